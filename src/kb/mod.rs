@@ -1,0 +1,317 @@
+//! Agents' beliefs: a world of named agents, each a sequence of immutable snapshots written
+//! through one path, with forks, overlays and belief differences.
+
+pub mod change;
+pub mod describe;
+pub mod diff;
+pub mod schema;
+pub mod snapshot;
+pub mod table;
+pub mod write;
+
+use crate::load;
+use change::Change;
+use snapshot::{OverlayOrigin, Snapshot};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex, RwLock};
+use write::{Edit, Strictness};
+
+pub use crate::vocab::{Interner, TermId};
+
+/// What can go wrong in the knowledge base. Every message names the culprit.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum KbError {
+    /// No agent of that name.
+    #[error("unknown agent `{0}`")]
+    UnknownAgent(String),
+    /// An agent of that name exists already.
+    #[error("agent `{0}` already exists")]
+    AgentExists(String),
+    /// An agent name that cannot be used.
+    #[error("invalid agent name `{0}`: use letters, digits, `_` and `-`")]
+    BadAgentName(String),
+    /// An element of a batch is wrong; nothing of the batch was applied.
+    #[error("{origin}: {message}")]
+    BadStatement {
+        /// Which element (`change #2`, `file.owl:42`).
+        origin: String,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// A file could not be read or parsed; nothing was loaded.
+    #[error("{path}:{line}: {message}")]
+    Load {
+        /// The file.
+        path: String,
+        /// 1-based line (0 when unknown).
+        line: u32,
+        /// The cause.
+        message: String,
+    },
+    /// The agent changed since the version the caller expected.
+    #[error("agent `{agent}` is at version {actual}, not the expected {expected}")]
+    VersionConflict {
+        /// Agent.
+        agent: String,
+        /// The version the caller expected.
+        expected: u64,
+        /// The agent's version.
+        actual: u64,
+    },
+    /// An entity the agent knows nothing of.
+    #[error("agent `{agent}` knows no entity `{entity}`")]
+    UnknownEntity {
+        /// Agent.
+        agent: String,
+        /// Entity name.
+        entity: String,
+    },
+}
+
+/// One agent: its current snapshot and the lock that serialises its writers.
+#[derive(Debug)]
+pub struct Agent {
+    name: String,
+    current: RwLock<Arc<Snapshot>>,
+    writer: Mutex<()>,
+}
+
+impl Agent {
+    fn new(snapshot: Snapshot) -> Agent {
+        Agent {
+            name: snapshot.agent.to_string(),
+            current: RwLock::new(Arc::new(snapshot)),
+            writer: Mutex::new(()),
+        }
+    }
+
+    /// The agent's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The current snapshot: a consistent view that later writes do not change.
+    pub fn snapshot(&self) -> Arc<Snapshot> {
+        self.current
+            .read()
+            .unwrap_or_else(|e| e.into_inner())
+            .clone()
+    }
+
+    /// The current version.
+    pub fn version(&self) -> u64 {
+        self.snapshot().version
+    }
+
+    /// Applies an atomic batch of changes; returns the new version.
+    pub fn apply(&self, changes: &[Change]) -> Result<u64, KbError> {
+        self.apply_expecting(changes, None)
+    }
+
+    /// Applies a batch if the agent is still at `expected` (when given).
+    pub fn apply_expecting(
+        &self,
+        changes: &[Change],
+        expected: Option<u64>,
+    ) -> Result<u64, KbError> {
+        self.write(expected, Strictness::Strict, |kb| {
+            write::resolve_changes(kb, changes)
+        })
+    }
+
+    /// Loads files (or directories of files) as one atomic batch.
+    pub fn load(&self, paths: &[PathBuf]) -> Result<load::LoadReport, KbError> {
+        let snap = self.snapshot();
+        let (edits, report) = load::read_files(snap.terms(), paths)?;
+        self.write(None, Strictness::Lenient, |_| Ok(edits))?;
+        Ok(report)
+    }
+
+    /// Loads ontology text (format named by an extension: `ttl`, `nt`, `owl`) as one batch.
+    pub fn load_text(
+        &self,
+        text: &str,
+        extension: &str,
+        name: &str,
+    ) -> Result<load::LoadReport, KbError> {
+        let snap = self.snapshot();
+        let (edits, report) = load::read_text(snap.terms(), text, extension, name)?;
+        self.write(None, Strictness::Lenient, |_| Ok(edits))?;
+        Ok(report)
+    }
+
+    /// Applies already resolved edits (SPARQL Update's path).
+    pub(crate) fn apply_edits(
+        &self,
+        edits: Vec<Edit>,
+        strictness: Strictness,
+    ) -> Result<u64, KbError> {
+        self.write(None, strictness, |_| Ok(edits))
+    }
+
+    /// Sets the working language (for labels and realisation).
+    pub fn set_language(&self, lang: &str) {
+        let _w = self.writer.lock().unwrap_or_else(|e| e.into_inner());
+        let mut next = (*self.snapshot()).clone();
+        next.language = lang.into();
+        next.version += 1;
+        self.publish(next);
+    }
+
+    fn write(
+        &self,
+        expected: Option<u64>,
+        strictness: Strictness,
+        edits: impl FnOnce(&Snapshot) -> Result<Vec<Edit>, KbError>,
+    ) -> Result<u64, KbError> {
+        let _w = self.writer.lock().unwrap_or_else(|e| e.into_inner());
+        let base = self.snapshot();
+        if let Some(expected) = expected {
+            if expected != base.version {
+                return Err(KbError::VersionConflict {
+                    agent: self.name.clone(),
+                    expected,
+                    actual: base.version,
+                });
+            }
+        }
+        let edits = edits(&base)?;
+        let next = write::apply(&base, edits, strictness)?;
+        let version = next.version;
+        if version != base.version {
+            self.publish(next);
+        }
+        Ok(version)
+    }
+
+    fn publish(&self, next: Snapshot) {
+        *self.current.write().unwrap_or_else(|e| e.into_inner()) = Arc::new(next);
+    }
+}
+
+impl Snapshot {
+    /// A hypothetical state: this snapshot plus a delta, with reasoning applied to the delta.
+    /// Nothing is written; the result reports this snapshot's version.
+    pub fn overlay(&self, delta: &[Change]) -> Result<Snapshot, KbError> {
+        let edits = write::resolve_changes(self, delta)?;
+        let mut next = write::apply(self, edits, Strictness::Strict)?;
+        next.overlay = Some(OverlayOrigin {
+            base_version: self.version(),
+        });
+        next.version = self.version;
+        Ok(next)
+    }
+
+    /// The id of an entity the agent knows, or a clear error.
+    pub fn require(&self, name: &str) -> Result<TermId, KbError> {
+        self.find(name)
+            .filter(|id| {
+                self.entities.get(*id).is_some()
+                    || self.schema.is_class(*id)
+                    || self.schema.is_property(*id)
+            })
+            .ok_or_else(|| KbError::UnknownEntity {
+                agent: self.agent.to_string(),
+                entity: name.to_string(),
+            })
+    }
+}
+
+/// Named agents sharing one term table.
+#[derive(Debug, Default)]
+pub struct World {
+    terms: Arc<Interner>,
+    agents: RwLock<BTreeMap<String, Arc<Agent>>>,
+}
+
+fn valid_name(name: &str) -> bool {
+    !name.is_empty()
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+}
+
+impl World {
+    /// An empty world.
+    pub fn new() -> World {
+        World::default()
+    }
+
+    /// The shared term table.
+    pub fn terms(&self) -> &Arc<Interner> {
+        &self.terms
+    }
+
+    /// Creates an empty agent.
+    pub fn create_agent(&self, name: &str) -> Result<Arc<Agent>, KbError> {
+        self.insert(Snapshot::empty(name, self.terms.clone()))
+    }
+
+    fn insert(&self, snapshot: Snapshot) -> Result<Arc<Agent>, KbError> {
+        let name = snapshot.agent.to_string();
+        if !valid_name(&name) {
+            return Err(KbError::BadAgentName(name));
+        }
+        let mut agents = self.agents.write().unwrap_or_else(|e| e.into_inner());
+        if agents.contains_key(&name) {
+            return Err(KbError::AgentExists(name));
+        }
+        let agent = Arc::new(Agent::new(snapshot));
+        agents.insert(name, agent.clone());
+        Ok(agent)
+    }
+
+    /// Creates an agent from common-ground files and its own files, in one atomic load.
+    /// On error no agent is created.
+    pub fn create_agent_from(
+        &self,
+        name: &str,
+        common: &[PathBuf],
+        own: &[PathBuf],
+    ) -> Result<Arc<Agent>, KbError> {
+        let paths: Vec<PathBuf> = common.iter().chain(own).cloned().collect();
+        let (edits, _) = load::read_files(&self.terms, &paths)?;
+        let empty = Snapshot::empty(name, self.terms.clone());
+        let snap = write::apply(&empty, edits, Strictness::Lenient)?;
+        self.insert(snap)
+    }
+
+    /// The agent of that name.
+    pub fn agent(&self, name: &str) -> Result<Arc<Agent>, KbError> {
+        self.agents
+            .read()
+            .unwrap_or_else(|e| e.into_inner())
+            .get(name)
+            .cloned()
+            .ok_or_else(|| KbError::UnknownAgent(name.to_string()))
+    }
+
+    /// Names of all agents, sorted.
+    pub fn agent_names(&self) -> Vec<String> {
+        self.agents
+            .read()
+            .unwrap_or_else(|e| e.into_inner())
+            .keys()
+            .cloned()
+            .collect()
+    }
+
+    /// Deletes an agent (snapshots already handed out stay valid).
+    pub fn delete_agent(&self, name: &str) -> Result<(), KbError> {
+        self.agents
+            .write()
+            .unwrap_or_else(|e| e.into_inner())
+            .remove(name)
+            .map(|_| ())
+            .ok_or_else(|| KbError::UnknownAgent(name.to_string()))
+    }
+
+    /// A new agent that starts as a copy of `source`'s current beliefs. Costs one pointer per
+    /// 64 entities: the records are shared until either side changes them.
+    pub fn fork(&self, source: &str, name: &str) -> Result<Arc<Agent>, KbError> {
+        let mut snap = (*self.agent(source)?.snapshot()).clone();
+        snap.agent = name.into();
+        self.insert(snap)
+    }
+}

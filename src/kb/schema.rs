@@ -1,0 +1,360 @@
+//! TBox and RBox of one agent: the class DAG, the property DAG and the property axioms,
+//! with the closures reasoning and REG read (ancestors, descendants, effective inverses).
+//!
+//! A schema is immutable once built; a write that touches it builds a new one from its
+//! [`SchemaAxioms`] (schema changes are rare, ABox changes are the planner's daily bread).
+
+use crate::vocab::TermId;
+use rustc_hash::{FxHashMap, FxHashSet};
+use std::collections::BTreeSet;
+
+/// Whether a property relates individuals or an individual to a literal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum PropertyKind {
+    /// Relates individuals.
+    Object,
+    /// Relates an individual to a literal.
+    Data,
+}
+
+/// The asserted schema statements, the source of truth a [`Schema`] is built from.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct SchemaAxioms {
+    /// Declared classes.
+    pub classes: BTreeSet<TermId>,
+    /// Declared properties with their kind.
+    pub properties: BTreeSet<(TermId, PropertyKind)>,
+    /// `sub rdfs:subClassOf sup`.
+    pub sub_classes: BTreeSet<(TermId, TermId)>,
+    /// `sub rdfs:subPropertyOf sup`.
+    pub sub_properties: BTreeSet<(TermId, TermId)>,
+    /// `a owl:inverseOf b`, as written.
+    pub inverses: BTreeSet<(TermId, TermId)>,
+    /// Symmetric properties.
+    pub symmetric: BTreeSet<TermId>,
+    /// Transitive properties.
+    pub transitive: BTreeSet<TermId>,
+    /// `p owl:propertyChainAxiom (p1 p2 …)`.
+    pub chains: BTreeSet<(TermId, Vec<TermId>)>,
+}
+
+/// What the schema knows of one class.
+#[derive(Debug, Clone, Default)]
+pub struct ClassInfo {
+    /// Direct super-classes.
+    pub parents: Vec<TermId>,
+    /// Direct sub-classes.
+    pub children: Vec<TermId>,
+    /// All super-classes, the class itself included, sorted.
+    pub ancestors: Vec<TermId>,
+    /// Depth in the DAG (longest path from a root), for "most specific" choices.
+    pub depth: u32,
+}
+
+/// What the schema knows of one property.
+#[derive(Debug, Clone, Default)]
+pub struct PropertyInfo {
+    /// Object or data property (object unless declared otherwise).
+    pub kind: Option<PropertyKind>,
+    /// Direct super-properties.
+    pub parents: Vec<TermId>,
+    /// Direct sub-properties.
+    pub children: Vec<TermId>,
+    /// All super-properties, the property itself included, sorted.
+    pub ancestors: Vec<TermId>,
+    /// All sub-properties, the property itself included, sorted.
+    pub descendants: Vec<TermId>,
+    /// Declared inverses (either side of an `owl:inverseOf`).
+    pub inverses: Vec<TermId>,
+    /// Effective inverses: the declared ones, else those of the nearest super-properties.
+    pub effective_inverses: Vec<TermId>,
+    /// Properties whose effective inverse is this one.
+    pub effective_inverse_of: Vec<TermId>,
+    /// `owl:SymmetricProperty`.
+    pub symmetric: bool,
+    /// `owl:TransitiveProperty`.
+    pub transitive: bool,
+    /// Chains concluding on this property.
+    pub chains: Vec<Vec<TermId>>,
+    /// Chains in which this property appears (conclusion, chain).
+    pub in_chains: Vec<(TermId, Vec<TermId>)>,
+}
+
+/// An agent's built schema.
+#[derive(Debug, Clone, Default)]
+pub struct Schema {
+    axioms: SchemaAxioms,
+    classes: FxHashMap<TermId, ClassInfo>,
+    properties: FxHashMap<TermId, PropertyInfo>,
+}
+
+impl Schema {
+    /// Builds the closures of a set of axioms.
+    pub fn build(axioms: SchemaAxioms) -> Schema {
+        let mut classes: FxHashMap<TermId, ClassInfo> = FxHashMap::default();
+        for c in &axioms.classes {
+            classes.entry(*c).or_default();
+        }
+        for (sub, sup) in &axioms.sub_classes {
+            classes.entry(*sup).or_default().children.push(*sub);
+            classes.entry(*sub).or_default().parents.push(*sup);
+        }
+        let mut properties: FxHashMap<TermId, PropertyInfo> = FxHashMap::default();
+        for (p, kind) in &axioms.properties {
+            let info = properties.entry(*p).or_default();
+            // A property declared both ways (hasVolume in the apartment) stays an object
+            // property: Ontologenius accepts both uses.
+            if info.kind != Some(PropertyKind::Object) {
+                info.kind = Some(*kind);
+            }
+        }
+        for (sub, sup) in &axioms.sub_properties {
+            properties.entry(*sup).or_default().children.push(*sub);
+            properties.entry(*sub).or_default().parents.push(*sup);
+        }
+        for (a, b) in &axioms.inverses {
+            properties.entry(*a).or_default().inverses.push(*b);
+            properties.entry(*b).or_default().inverses.push(*a);
+        }
+        for p in &axioms.symmetric {
+            properties.entry(*p).or_default().symmetric = true;
+        }
+        for p in &axioms.transitive {
+            properties.entry(*p).or_default().transitive = true;
+        }
+        for (p, chain) in &axioms.chains {
+            properties.entry(*p).or_default().chains.push(chain.clone());
+            for link in chain {
+                properties
+                    .entry(*link)
+                    .or_default()
+                    .in_chains
+                    .push((*p, chain.clone()));
+            }
+        }
+        let class_ids: Vec<TermId> = classes.keys().copied().collect();
+        for c in &class_ids {
+            let ancestors = closure(*c, |x| classes.get(&x).map(|i| i.parents.clone()));
+            let depth = depth_of(*c, &classes, &mut FxHashMap::default());
+            let info = classes.get_mut(c).expect("class present");
+            info.ancestors = ancestors;
+            info.depth = depth;
+        }
+        let prop_ids: Vec<TermId> = properties.keys().copied().collect();
+        for p in &prop_ids {
+            let anc = closure(*p, |x| properties.get(&x).map(|i| i.parents.clone()));
+            let desc = closure(*p, |x| properties.get(&x).map(|i| i.children.clone()));
+            let eff = effective_inverses(*p, &properties);
+            let info = properties.get_mut(p).expect("property present");
+            info.ancestors = anc;
+            info.descendants = desc;
+            info.effective_inverses = eff;
+        }
+        for p in &prop_ids {
+            let effs = properties[p].effective_inverses.clone();
+            for q in effs {
+                properties
+                    .entry(q)
+                    .or_default()
+                    .effective_inverse_of
+                    .push(*p);
+            }
+        }
+        for info in properties.values_mut() {
+            for v in [
+                &mut info.parents,
+                &mut info.children,
+                &mut info.inverses,
+                &mut info.effective_inverse_of,
+            ] {
+                v.sort_unstable();
+                v.dedup();
+            }
+        }
+        for info in classes.values_mut() {
+            info.parents.sort_unstable();
+            info.parents.dedup();
+            info.children.sort_unstable();
+            info.children.dedup();
+        }
+        Schema {
+            axioms,
+            classes,
+            properties,
+        }
+    }
+
+    /// The axioms this schema was built from.
+    pub fn axioms(&self) -> &SchemaAxioms {
+        &self.axioms
+    }
+
+    /// True when the term is a class.
+    pub fn is_class(&self, id: TermId) -> bool {
+        self.classes.contains_key(&id)
+    }
+
+    /// True when the term is a property.
+    pub fn is_property(&self, id: TermId) -> bool {
+        self.properties.contains_key(&id)
+    }
+
+    /// A class's info.
+    pub fn class(&self, id: TermId) -> Option<&ClassInfo> {
+        self.classes.get(&id)
+    }
+
+    /// A property's info.
+    pub fn property(&self, id: TermId) -> Option<&PropertyInfo> {
+        self.properties.get(&id)
+    }
+
+    /// All classes (unordered).
+    pub fn classes(&self) -> impl Iterator<Item = (TermId, &ClassInfo)> {
+        self.classes.iter().map(|(k, v)| (*k, v))
+    }
+
+    /// All properties (unordered).
+    pub fn properties(&self) -> impl Iterator<Item = (TermId, &PropertyInfo)> {
+        self.properties.iter().map(|(k, v)| (*k, v))
+    }
+
+    /// Super-classes of a class, itself included (empty for an unknown class).
+    pub fn class_ancestors(&self, id: TermId) -> &[TermId] {
+        self.classes
+            .get(&id)
+            .map(|c| c.ancestors.as_slice())
+            .unwrap_or(&[])
+    }
+
+    /// Super-properties of a property, itself included.
+    pub fn property_ancestors(&self, id: TermId) -> &[TermId] {
+        self.properties
+            .get(&id)
+            .map(|p| p.ancestors.as_slice())
+            .unwrap_or(&[])
+    }
+
+    /// Sub-properties of a property, itself included.
+    pub fn property_descendants(&self, id: TermId) -> &[TermId] {
+        self.properties
+            .get(&id)
+            .map(|p| p.descendants.as_slice())
+            .unwrap_or(&[])
+    }
+
+    /// True when `sub` is `sup` or one of its sub-properties.
+    pub fn is_sub_property(&self, sub: TermId, sup: TermId) -> bool {
+        self.property_ancestors(sub).binary_search(&sup).is_ok()
+    }
+
+    /// True when `sub` is `sup` or one of its sub-classes.
+    pub fn is_sub_class(&self, sub: TermId, sup: TermId) -> bool {
+        self.class_ancestors(sub).binary_search(&sup).is_ok()
+    }
+
+    /// The kind of a property (object when never declared).
+    pub fn kind(&self, id: TermId) -> PropertyKind {
+        self.properties
+            .get(&id)
+            .and_then(|p| p.kind)
+            .unwrap_or(PropertyKind::Object)
+    }
+}
+
+/// Reflexive transitive closure of a relation given by `next`, sorted.
+fn closure(start: TermId, next: impl Fn(TermId) -> Option<Vec<TermId>>) -> Vec<TermId> {
+    let mut seen = FxHashSet::default();
+    let mut stack = vec![start];
+    while let Some(x) = stack.pop() {
+        if seen.insert(x) {
+            stack.extend(next(x).unwrap_or_default());
+        }
+    }
+    let mut v: Vec<TermId> = seen.into_iter().collect();
+    v.sort_unstable();
+    v
+}
+
+fn depth_of(
+    c: TermId,
+    classes: &FxHashMap<TermId, ClassInfo>,
+    memo: &mut FxHashMap<TermId, u32>,
+) -> u32 {
+    if let Some(d) = memo.get(&c) {
+        return *d;
+    }
+    memo.insert(c, 0); // guards against cycles
+    let d = classes
+        .get(&c)
+        .map(|i| i.parents.clone())
+        .unwrap_or_default()
+        .into_iter()
+        .map(|p| depth_of(p, classes, memo) + 1)
+        .max()
+        .unwrap_or(0);
+    memo.insert(c, d);
+    d
+}
+
+/// The declared inverses of `p`, else those of its nearest super-properties that have one.
+fn effective_inverses(p: TermId, props: &FxHashMap<TermId, PropertyInfo>) -> Vec<TermId> {
+    let mut frontier = vec![p];
+    let mut seen = FxHashSet::default();
+    while !frontier.is_empty() {
+        let mut found: Vec<TermId> = frontier
+            .iter()
+            .filter_map(|x| props.get(x))
+            .flat_map(|i| i.inverses.iter().copied())
+            .collect();
+        if !found.is_empty() {
+            found.sort_unstable();
+            found.dedup();
+            return found;
+        }
+        let mut next = Vec::new();
+        for x in frontier {
+            if seen.insert(x) {
+                if let Some(i) = props.get(&x) {
+                    next.extend(i.parents.iter().copied());
+                }
+            }
+        }
+        frontier = next;
+    }
+    Vec::new()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn t(i: u32) -> TermId {
+        TermId(i)
+    }
+
+    #[test]
+    fn ancestors_and_inherited_inverse() {
+        let mut ax = SchemaAxioms::default();
+        // 1 ⊑ 2 ⊑ 3 classes
+        ax.sub_classes.insert((t(1), t(2)));
+        ax.sub_classes.insert((t(2), t(3)));
+        // property 10 ⊑ 11, 11 inverse 12; 13 ⊑ 11 with own inverse 14
+        ax.sub_properties.insert((t(10), t(11)));
+        ax.sub_properties.insert((t(13), t(11)));
+        ax.inverses.insert((t(11), t(12)));
+        ax.inverses.insert((t(13), t(14)));
+        let s = Schema::build(ax);
+        assert_eq!(s.class_ancestors(t(1)), &[t(1), t(2), t(3)]);
+        assert_eq!(s.class(t(1)).unwrap().depth, 2);
+        assert_eq!(s.property(t(10)).unwrap().effective_inverses, vec![t(12)]);
+        assert_eq!(s.property(t(13)).unwrap().effective_inverses, vec![t(14)]);
+        assert_eq!(s.property(t(12)).unwrap().effective_inverses, vec![t(11)]);
+        assert!(s.is_sub_property(t(10), t(11)));
+        assert!(!s.is_sub_property(t(11), t(10)));
+        assert_eq!(
+            s.property(t(12)).unwrap().effective_inverse_of,
+            vec![t(10), t(11)]
+        );
+    }
+}

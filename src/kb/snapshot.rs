@@ -1,0 +1,276 @@
+//! An agent's beliefs at one version: immutable once published, shared by `Arc`, read by
+//! REG, SPARQL, diffs and descriptions alike. Overlays are snapshots too.
+
+use super::schema::{PropertyKind, Schema};
+use super::table::Table;
+use crate::vocab::{Interner, TermData, TermId};
+use std::sync::Arc;
+
+/// The fact was asserted (by a file, a fact update or a SPARQL update).
+pub const ASSERTED: u8 = 1;
+/// The fact is *direct*: asserted, or inferred as an inverse, a symmetric twin, a transitive
+/// or chain consequence. REG compares entities on direct facts.
+pub const DIRECT: u8 = 2;
+/// The fact is visible (to SPARQL): direct, or lifted to a super-property.
+pub const VISIBLE: u8 = 4;
+
+/// One outgoing fact of an entity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub struct Edge {
+    /// Property.
+    pub p: TermId,
+    /// Object (individual or literal).
+    pub o: TermId,
+    /// [`ASSERTED`] | [`DIRECT`] | [`VISIBLE`].
+    pub flags: u8,
+}
+
+impl Edge {
+    /// True when asserted.
+    pub fn asserted(&self) -> bool {
+        self.flags & ASSERTED != 0
+    }
+    /// True when direct (see [`DIRECT`]).
+    pub fn direct(&self) -> bool {
+        self.flags & DIRECT != 0
+    }
+}
+
+/// A label in one language.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Label {
+    /// Language tag (empty when none).
+    pub lang: Arc<str>,
+    /// The text.
+    pub text: Arc<str>,
+}
+
+/// Everything an agent believes of one term.
+#[derive(Debug, Clone, Default)]
+pub struct Entity {
+    /// Declared or used as an individual.
+    pub individual: bool,
+    /// Asserted types, sorted.
+    pub asserted_types: Vec<TermId>,
+    /// All types (asserted and inherited), sorted.
+    pub types: Vec<TermId>,
+    /// Outgoing visible facts, sorted by (property, object).
+    pub out: Vec<Edge>,
+    /// Incoming visible facts as (property, subject), sorted.
+    pub inc: Vec<(TermId, TermId)>,
+    /// Labels, sorted.
+    pub labels: Vec<Label>,
+    /// When the term is a class: every individual that has it (by inference), sorted.
+    pub instances: Vec<TermId>,
+}
+
+impl Entity {
+    /// The outgoing facts with property `p`.
+    #[inline]
+    pub fn out_with(&self, p: TermId) -> &[Edge] {
+        let lo = self.out.partition_point(|e| e.p < p);
+        let hi = lo + self.out[lo..].partition_point(|e| e.p == p);
+        &self.out[lo..hi]
+    }
+
+    /// The incoming facts with property `p`, as (p, subject).
+    #[inline]
+    pub fn inc_with(&self, p: TermId) -> &[(TermId, TermId)] {
+        let lo = self.inc.partition_point(|e| e.0 < p);
+        let hi = lo + self.inc[lo..].partition_point(|e| e.0 == p);
+        &self.inc[lo..hi]
+    }
+
+    pub(crate) fn edge_index(&self, p: TermId, o: TermId) -> Result<usize, usize> {
+        self.out.binary_search_by(|e| (e.p, e.o).cmp(&(p, o)))
+    }
+
+    /// The flags of fact (self, p, o), 0 when absent.
+    #[inline]
+    pub fn flags(&self, p: TermId, o: TermId) -> u8 {
+        self.edge_index(p, o)
+            .map(|i| self.out[i].flags)
+            .unwrap_or(0)
+    }
+}
+
+/// How an overlay snapshot came to be.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct OverlayOrigin {
+    /// Version of the agent the delta was applied to.
+    pub base_version: u64,
+}
+
+/// An agent's beliefs at one version.
+#[derive(Debug, Clone)]
+pub struct Snapshot {
+    pub(crate) agent: Arc<str>,
+    pub(crate) terms: Arc<Interner>,
+    pub(crate) schema: Arc<Schema>,
+    pub(crate) entities: Table<Entity>,
+    pub(crate) version: u64,
+    pub(crate) overlay: Option<OverlayOrigin>,
+    pub(crate) language: Arc<str>,
+    pub(crate) asserted_count: usize,
+    pub(crate) visible_count: usize,
+}
+
+static EMPTY: std::sync::LazyLock<Entity> = std::sync::LazyLock::new(Entity::default);
+
+impl Snapshot {
+    pub(crate) fn empty(agent: &str, terms: Arc<Interner>) -> Snapshot {
+        Snapshot {
+            agent: agent.into(),
+            terms,
+            schema: Arc::new(Schema::default()),
+            entities: Table::default(),
+            version: 0,
+            overlay: None,
+            language: "en".into(),
+            asserted_count: 0,
+            visible_count: 0,
+        }
+    }
+
+    /// The agent whose beliefs these are.
+    pub fn agent(&self) -> &str {
+        &self.agent
+    }
+
+    /// The version: for an overlay, the version of the agent it was computed on.
+    pub fn version(&self) -> u64 {
+        self.overlay.map(|o| o.base_version).unwrap_or(self.version)
+    }
+
+    /// Set when this snapshot is an overlay (a hypothetical state nobody wrote).
+    pub fn overlay_origin(&self) -> Option<OverlayOrigin> {
+        self.overlay
+    }
+
+    /// The working language (for labels), default `en`.
+    pub fn language(&self) -> &str {
+        &self.language
+    }
+
+    /// The world's term table.
+    pub fn terms(&self) -> &Arc<Interner> {
+        &self.terms
+    }
+
+    /// The TBox and RBox.
+    pub fn schema(&self) -> &Schema {
+        &self.schema
+    }
+
+    /// Number of asserted relation facts.
+    pub fn asserted_count(&self) -> usize {
+        self.asserted_count
+    }
+
+    /// Number of visible relation facts (asserted and inferred).
+    pub fn visible_count(&self) -> usize {
+        self.visible_count
+    }
+
+    /// The record of a term (an empty one when the agent knows nothing of it).
+    #[inline]
+    pub fn entity(&self, id: TermId) -> &Entity {
+        self.entities.get(id).unwrap_or(&EMPTY)
+    }
+
+    /// Every term with a record, in id order.
+    pub fn entities(&self) -> impl Iterator<Item = (TermId, &Entity)> + '_ {
+        self.entities.iter()
+    }
+
+    /// Every individual, in id order.
+    pub fn individuals(&self) -> impl Iterator<Item = TermId> + '_ {
+        self.entities
+            .iter()
+            .filter(|(_, e)| e.individual)
+            .map(|(id, _)| id)
+    }
+
+    /// True when the agent knows the term as an individual.
+    pub fn is_individual(&self, id: TermId) -> bool {
+        self.entity(id).individual
+    }
+
+    /// All types of an individual (inherited included), sorted.
+    #[inline]
+    pub fn types(&self, id: TermId) -> &[TermId] {
+        &self.entity(id).types
+    }
+
+    /// True when the individual has the class (by inference).
+    #[inline]
+    pub fn has_type(&self, id: TermId, class: TermId) -> bool {
+        self.entity(id).types.binary_search(&class).is_ok()
+    }
+
+    /// Every individual of a class (by inference), sorted.
+    #[inline]
+    pub fn instances(&self, class: TermId) -> &[TermId] {
+        &self.entity(class).instances
+    }
+
+    /// The visible objects of (s, p): facts with p or any of its sub-properties.
+    pub fn objects(&self, s: TermId, p: TermId) -> impl Iterator<Item = TermId> + '_ {
+        self.entity(s).out_with(p).iter().map(|e| e.o)
+    }
+
+    /// The visible subjects of (p, o).
+    pub fn subjects(&self, p: TermId, o: TermId) -> impl Iterator<Item = TermId> + '_ {
+        self.entity(o).inc_with(p).iter().map(|e| e.1)
+    }
+
+    /// The flags of a fact (0 when the agent does not believe it).
+    #[inline]
+    pub fn fact_flags(&self, s: TermId, p: TermId, o: TermId) -> u8 {
+        self.entity(s).flags(p, o)
+    }
+
+    /// True when the agent believes the fact (asserted or inferred).
+    #[inline]
+    pub fn holds(&self, s: TermId, p: TermId, o: TermId) -> bool {
+        self.fact_flags(s, p, o) != 0
+    }
+
+    /// Labels of a term.
+    pub fn labels(&self, id: TermId) -> &[Label] {
+        &self.entity(id).labels
+    }
+
+    /// The label of a term in a language (the first one, in sorted order).
+    pub fn label_in(&self, id: TermId, lang: &str) -> Option<&str> {
+        self.labels(id)
+            .iter()
+            .find(|l| &*l.lang == lang)
+            .map(|l| &*l.text)
+    }
+
+    /// The label of a term in the working language.
+    pub fn label(&self, id: TermId) -> Option<&str> {
+        self.label_in(id, &self.language)
+    }
+
+    /// The local name (or lexical form) of a term.
+    pub fn name(&self, id: TermId) -> Arc<str> {
+        self.terms.display(id)
+    }
+
+    /// The id of a local name, if the world has ever seen it.
+    pub fn find(&self, name: &str) -> Option<TermId> {
+        self.terms.find_name(name)
+    }
+
+    /// True when the term is a literal.
+    pub fn is_literal(&self, id: TermId) -> bool {
+        matches!(self.terms.get(id), TermData::Literal(_))
+    }
+
+    /// The kind of a property.
+    pub fn property_kind(&self, p: TermId) -> PropertyKind {
+        self.schema.kind(p)
+    }
+}

@@ -1,0 +1,469 @@
+//! The one write path: every file load, fact update, replace-values, SPARQL Update and overlay
+//! goes through [`apply`]. A batch is resolved and validated whole, applied to a private copy
+//! of the snapshot (copy-on-write, so cheap), reasoned over, and only then published: a bad
+//! element leaves the agent untouched.
+
+use super::KbError;
+use super::change::{Change, Triple, Value};
+use super::schema::{PropertyKind, Schema, SchemaAxioms};
+use super::snapshot::{ASSERTED, DIRECT, Label, Snapshot};
+use crate::reason;
+use crate::vocab::{Named, TermId, Vocab, classify};
+use rustc_hash::FxHashMap;
+use std::fmt;
+use std::sync::Arc;
+
+/// A normalised statement over interned terms.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Stmt {
+    /// `c a owl:Class`.
+    Class(TermId),
+    /// `p a owl:ObjectProperty` / `owl:DatatypeProperty`.
+    Property(TermId, PropertyKind),
+    /// `i a owl:NamedIndividual`.
+    Individual(TermId),
+    /// `sub rdfs:subClassOf sup`.
+    SubClass(TermId, TermId),
+    /// `sub rdfs:subPropertyOf sup`.
+    SubProperty(TermId, TermId),
+    /// `a owl:inverseOf b`.
+    Inverse(TermId, TermId),
+    /// `p a owl:SymmetricProperty`.
+    Symmetric(TermId),
+    /// `p a owl:TransitiveProperty`.
+    Transitive(TermId),
+    /// `p owl:propertyChainAxiom (…)`.
+    Chain(TermId, Vec<TermId>),
+    /// `i a C`.
+    Type(TermId, TermId),
+    /// `t rdfs:label "…"@lang`.
+    Label(TermId, Label),
+    /// `s p o`.
+    Relation(TermId, TermId, TermId),
+}
+
+impl Stmt {
+    fn is_schema(&self) -> bool {
+        !matches!(
+            self,
+            Stmt::Individual(_) | Stmt::Type(..) | Stmt::Label(..) | Stmt::Relation(..)
+        )
+    }
+}
+
+/// Where a statement came from, for error messages.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Origin {
+    /// Element `n` (0-based) of a batch of changes.
+    Change(usize),
+    /// A file and line.
+    File(Arc<str>, u32),
+}
+
+impl fmt::Display for Origin {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Origin::Change(i) => write!(f, "change #{i}"),
+            Origin::File(path, 0) => write!(f, "{path}"),
+            Origin::File(path, line) => write!(f, "{path}:{line}"),
+        }
+    }
+}
+
+/// One signed statement of a batch.
+#[derive(Debug, Clone)]
+pub struct Edit {
+    /// Add (true) or remove (false).
+    pub add: bool,
+    /// The statement.
+    pub stmt: Stmt,
+    /// Where it came from.
+    pub origin: Origin,
+}
+
+/// How strictly a batch is checked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Strictness {
+    /// Files: undeclared classes and properties are declared on first use (as Ontologenius does).
+    Lenient,
+    /// API calls: properties and classes must be known; removing an inferred fact is an error.
+    Strict,
+    /// SPARQL Update: like `Strict` for additions, but deleting an inferred triple is skipped.
+    Update,
+}
+
+fn bad(origin: &Origin, message: impl Into<String>) -> KbError {
+    KbError::BadStatement {
+        origin: origin.to_string(),
+        message: message.into(),
+    }
+}
+
+/// Resolves API changes to edits against a snapshot (which supplies the current values for
+/// replace-values operations).
+pub fn resolve_changes(kb: &Snapshot, changes: &[Change]) -> Result<Vec<Edit>, KbError> {
+    let mut edits = Vec::new();
+    for (i, change) in changes.iter().enumerate() {
+        let origin = Origin::Change(i);
+        match change {
+            Change::Add(t) => edits.push(Edit {
+                add: true,
+                stmt: resolve_triple(kb, t, &origin)?,
+                origin,
+            }),
+            Change::Remove(t) => edits.push(Edit {
+                add: false,
+                stmt: resolve_triple(kb, t, &origin)?,
+                origin,
+            }),
+            Change::Replace {
+                subject,
+                predicate,
+                values,
+            } => {
+                let s = entity_name(kb, subject, &origin, "subject")?;
+                let p = match classify(predicate) {
+                    Named::Local(p) if p != "isA" => kb.terms.name(p),
+                    _ => {
+                        return Err(bad(
+                            &origin,
+                            format!(
+                                "cannot replace values of `{predicate}`: only a property's values can be replaced"
+                            ),
+                        ));
+                    }
+                };
+                for o in kb.entity(s).out_with(p).iter().filter(|e| e.asserted()) {
+                    edits.push(Edit {
+                        add: false,
+                        stmt: Stmt::Relation(s, p, o.o),
+                        origin: origin.clone(),
+                    });
+                }
+                for v in values {
+                    let o = value_id(kb, v, &origin)?;
+                    edits.push(Edit {
+                        add: true,
+                        stmt: Stmt::Relation(s, p, o),
+                        origin: origin.clone(),
+                    });
+                }
+            }
+        }
+    }
+    Ok(edits)
+}
+
+fn entity_name(kb: &Snapshot, name: &str, origin: &Origin, role: &str) -> Result<TermId, KbError> {
+    match classify(name) {
+        Named::Local(n) if !n.is_empty() && !n.starts_with('?') => Ok(kb.terms.name(n)),
+        _ => Err(bad(
+            origin,
+            format!("{role} `{name}` is not an entity name"),
+        )),
+    }
+}
+
+fn value_id(kb: &Snapshot, v: &Value, origin: &Origin) -> Result<TermId, KbError> {
+    match v {
+        Value::Entity(n) => entity_name(kb, n, origin, "object"),
+        Value::Literal(l) => Ok(kb.terms.literal(l.clone())),
+    }
+}
+
+/// Resolves one named triple to a statement.
+pub fn resolve_triple(kb: &Snapshot, t: &Triple, origin: &Origin) -> Result<Stmt, KbError> {
+    let s = entity_name(kb, &t.subject, origin, "subject")?;
+    let pred = if t.predicate == "isA" || t.predicate == "a" {
+        Named::Vocab(Vocab::Type)
+    } else {
+        classify(&t.predicate)
+    };
+    let entity_object = |role: &str| match &t.object {
+        Value::Entity(n) => Ok(n.as_str()),
+        Value::Literal(l) => Err(bad(
+            origin,
+            format!(
+                "the {role} of `{}` must be an entity, not the literal \"{}\"",
+                t.predicate, l.value
+            ),
+        )),
+    };
+    let named = |n: &str| entity_name(kb, n, origin, "object");
+    Ok(match pred {
+        Named::Local(p) => Stmt::Relation(s, kb.terms.name(p), value_id(kb, &t.object, origin)?),
+        Named::Vocab(Vocab::Type) => {
+            let o = entity_object("class")?;
+            match classify(o) {
+                Named::Vocab(Vocab::Class) => Stmt::Class(s),
+                Named::Vocab(Vocab::ObjectProperty) => Stmt::Property(s, PropertyKind::Object),
+                Named::Vocab(Vocab::DatatypeProperty) => Stmt::Property(s, PropertyKind::Data),
+                Named::Vocab(Vocab::SymmetricProperty) => Stmt::Symmetric(s),
+                Named::Vocab(Vocab::TransitiveProperty) => Stmt::Transitive(s),
+                Named::Vocab(Vocab::NamedIndividual) => Stmt::Individual(s),
+                Named::Local(c) => Stmt::Type(s, kb.terms.name(c)),
+                Named::Vocab(_) => {
+                    return Err(bad(origin, format!("unsupported type `{o}`")));
+                }
+            }
+        }
+        Named::Vocab(Vocab::SubClassOf) => Stmt::SubClass(s, named(entity_object("super-class")?)?),
+        Named::Vocab(Vocab::SubPropertyOf) => {
+            Stmt::SubProperty(s, named(entity_object("super-property")?)?)
+        }
+        Named::Vocab(Vocab::InverseOf) => Stmt::Inverse(s, named(entity_object("inverse")?)?),
+        Named::Vocab(Vocab::Label) => match &t.object {
+            Value::Literal(l) => Stmt::Label(
+                s,
+                Label {
+                    lang: l.lang.clone().unwrap_or_else(|| "".into()),
+                    text: l.value.clone(),
+                },
+            ),
+            Value::Entity(e) => {
+                return Err(bad(origin, format!("a label must be a literal, not `{e}`")));
+            }
+        },
+        Named::Vocab(_) => {
+            return Err(bad(
+                origin,
+                format!("unsupported predicate `{}`", t.predicate),
+            ));
+        }
+    })
+}
+
+/// The asserted changes of a batch, netted (the last edit of a statement wins).
+#[derive(Default)]
+struct Net {
+    schema_changed: bool,
+    axioms: SchemaAxioms,
+    relations: FxHashMap<(TermId, TermId, TermId), (bool, Origin)>,
+    types: FxHashMap<(TermId, TermId), bool>,
+    labels: FxHashMap<(TermId, Label), bool>,
+    individuals: Vec<TermId>,
+}
+
+fn set_member<T: Ord>(set: &mut std::collections::BTreeSet<T>, add: bool, v: T) -> bool {
+    if add { set.insert(v) } else { set.remove(&v) }
+}
+
+impl Net {
+    fn schema_edit(&mut self, add: bool, stmt: Stmt) {
+        let ax = &mut self.axioms;
+        let changed = match stmt {
+            Stmt::Class(c) => set_member(&mut ax.classes, add, c),
+            Stmt::Property(p, k) => set_member(&mut ax.properties, add, (p, k)),
+            Stmt::SubClass(a, b) => set_member(&mut ax.sub_classes, add, (a, b)),
+            Stmt::SubProperty(a, b) => set_member(&mut ax.sub_properties, add, (a, b)),
+            Stmt::Inverse(a, b) => set_member(&mut ax.inverses, add, (a, b)),
+            Stmt::Symmetric(p) => set_member(&mut ax.symmetric, add, p),
+            Stmt::Transitive(p) => set_member(&mut ax.transitive, add, p),
+            Stmt::Chain(p, c) => set_member(&mut ax.chains, add, (p, c)),
+            _ => false,
+        };
+        self.schema_changed |= changed;
+    }
+}
+
+/// Applies a batch of edits to a copy of `base` and returns the new snapshot (not yet
+/// published). `base` is never modified.
+pub fn apply(
+    base: &Snapshot,
+    edits: Vec<Edit>,
+    strictness: Strictness,
+) -> Result<Snapshot, KbError> {
+    let mut net = Net {
+        axioms: base.schema.axioms().clone(),
+        ..Net::default()
+    };
+    // Schema statements first: a file declares its properties after using them.
+    for e in edits.iter().filter(|e| e.stmt.is_schema()) {
+        net.schema_edit(e.add, e.stmt.clone());
+    }
+    if strictness == Strictness::Lenient {
+        declare_on_first_use(&mut net, &edits);
+    }
+    let schema = if net.schema_changed {
+        Arc::new(Schema::build(net.axioms.clone()))
+    } else {
+        base.schema.clone()
+    };
+    for e in edits.into_iter().filter(|e| !e.stmt.is_schema()) {
+        check_abox(base, &schema, &e, strictness)?;
+        match e.stmt {
+            Stmt::Relation(s, p, o) => {
+                net.relations.insert((s, p, o), (e.add, e.origin));
+            }
+            Stmt::Type(i, c) => {
+                net.types.insert((i, c), e.add);
+            }
+            Stmt::Label(t, l) => {
+                net.labels.insert((t, l), e.add);
+            }
+            Stmt::Individual(i) => net.individuals.push(i),
+            _ => {}
+        }
+    }
+    let mut removed = Vec::new();
+    let mut added = Vec::new();
+    for ((s, p, o), (add, origin)) in &net.relations {
+        let flags = base.fact_flags(*s, *p, *o);
+        let asserted = flags & ASSERTED != 0;
+        match (add, asserted) {
+            (true, false) => added.push((*s, *p, *o)),
+            (false, true) => removed.push((*s, *p, *o)),
+            (false, false) if flags != 0 && strictness == Strictness::Strict => {
+                return Err(bad(
+                    origin,
+                    format!(
+                        "({} {} {}) is inferred, not asserted: remove its premises instead",
+                        base.name(*s),
+                        base.name(*p),
+                        base.name(*o)
+                    ),
+                ));
+            }
+            _ => {}
+        }
+    }
+    removed.sort_unstable();
+    added.sort_unstable();
+    let mut kb = base.clone();
+    kb.schema = schema;
+    let mut changed = net.schema_changed || !removed.is_empty() || !added.is_empty();
+    let mut typed = Vec::new();
+    for ((i, c), add) in &net.types {
+        let ent = kb.entities.get_mut(*i);
+        let pos = ent.asserted_types.binary_search(c);
+        match (add, pos) {
+            (true, Err(at)) => ent.asserted_types.insert(at, *c),
+            (false, Ok(at)) => {
+                ent.asserted_types.remove(at);
+            }
+            _ => continue,
+        }
+        ent.individual = true;
+        typed.push(*i);
+        changed = true;
+    }
+    for ((t, l), add) in net.labels {
+        let labels = &mut kb.entities.get_mut(t).labels;
+        match (add, labels.binary_search(&l)) {
+            (true, Err(at)) => labels.insert(at, l),
+            (false, Ok(at)) => {
+                labels.remove(at);
+            }
+            _ => continue,
+        }
+        changed = true;
+    }
+    for i in &net.individuals {
+        if !kb.entity(*i).individual {
+            kb.entities.get_mut(*i).individual = true;
+            changed = true;
+        }
+    }
+    for (s, p, o) in &added {
+        mark_individuals(&mut kb, *s, *p, *o);
+    }
+    if net.schema_changed {
+        for &(s, p, o) in &removed {
+            kb.clear_bits(s, p, o, ASSERTED);
+        }
+        for &(s, p, o) in &added {
+            kb.set_bits(s, p, o, ASSERTED);
+        }
+        reason::rematerialise(&mut kb);
+    } else {
+        reason::remove_facts(&mut kb, &removed);
+        reason::add_facts(&mut kb, &added);
+        typed.sort_unstable();
+        typed.dedup();
+        for i in typed {
+            reason::refresh_types(&mut kb, i);
+        }
+    }
+    if changed {
+        kb.version = base.version + 1;
+    }
+    Ok(kb)
+}
+
+fn mark_individuals(kb: &mut Snapshot, s: TermId, _p: TermId, o: TermId) {
+    if !kb.entity(s).individual {
+        kb.entities.get_mut(s).individual = true;
+    }
+    if !kb.terms.is_literal(o) && !kb.schema.is_class(o) && !kb.entity(o).individual {
+        kb.entities.get_mut(o).individual = true;
+    }
+}
+
+/// Files may use a class or property before (or without) declaring it.
+fn declare_on_first_use(net: &mut Net, edits: &[Edit]) {
+    let mut declared = Vec::new();
+    for e in edits.iter().filter(|e| e.add) {
+        match &e.stmt {
+            Stmt::Type(_, c) => declared.push(Stmt::Class(*c)),
+            Stmt::Relation(_, p, _) => {
+                if !net.axioms.properties.iter().any(|(q, _)| q == p)
+                    && !net.axioms.classes.contains(p)
+                {
+                    declared.push(Stmt::Property(*p, PropertyKind::Object));
+                }
+            }
+            _ => {}
+        }
+    }
+    for d in declared {
+        if let Stmt::Class(c) = d {
+            if net.axioms.classes.contains(&c) {
+                continue;
+            }
+        }
+        net.schema_edit(true, d);
+    }
+}
+
+fn check_abox(
+    base: &Snapshot,
+    schema: &Schema,
+    e: &Edit,
+    strictness: Strictness,
+) -> Result<(), KbError> {
+    let name = |id: TermId| base.name(id);
+    match &e.stmt {
+        Stmt::Relation(s, p, _) => {
+            if schema.is_class(*p) {
+                return Err(bad(
+                    &e.origin,
+                    format!("`{}` is a class, not a property", name(*p)),
+                ));
+            }
+            if e.add && strictness != Strictness::Lenient && !schema.is_property(*p) {
+                return Err(bad(&e.origin, format!("unknown property `{}`", name(*p))));
+            }
+            if base.terms.is_literal(*s) {
+                return Err(bad(&e.origin, "a literal cannot be a subject"));
+            }
+        }
+        Stmt::Type(i, c) => {
+            if e.add && strictness != Strictness::Lenient && !schema.is_class(*c) {
+                return Err(bad(&e.origin, format!("unknown class `{}`", name(*c))));
+            }
+            if schema.is_property(*i) {
+                return Err(bad(
+                    &e.origin,
+                    format!("`{}` is a property; it cannot have a type", name(*i)),
+                ));
+            }
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// True when the fact is direct (see [`DIRECT`]).
+pub fn is_direct(kb: &Snapshot, s: TermId, p: TermId, o: TermId) -> bool {
+    kb.fact_flags(s, p, o) & DIRECT != 0
+}

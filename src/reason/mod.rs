@@ -1,0 +1,339 @@
+//! Materialised, incremental reasoning over an agent's relations and types.
+//!
+//! Two layers of facts are kept: **D**, the *direct* facts (asserted, or inferred as an inverse,
+//! a symmetric twin, a transitive or chain consequence), and **C**, the *visible* facts (D plus
+//! everything lifted to super-properties). The rules:
+//!
+//! | premises | conclusion |
+//! |---|---|
+//! | asserted (s p o) | D(s p o) |
+//! | D(s p o) | C(s p o) |
+//! | D(s p o), q an effective inverse of p | D(o q s) |
+//! | D(s p o), p symmetric | D(o p s) |
+//! | C(s p x), C(x p o), p transitive | D(s p o) |
+//! | C(s p1 x1) … C(xn-1 pn o), p ← p1∘…∘pn | D(s p o) |
+//! | C(s p o), p ⊑ q | C(s q o) |
+//! | C(s q o), q inverse of q' | C(o q' s) |
+//! | C(s q o), q symmetric | C(o q s) |
+//!
+//! The effective inverse of a property is its declared one, else the one of its nearest
+//! super-properties. Additions are forward-chained; removals use DRed (over-delete everything
+//! that depended on the removed facts, then re-derive what still has a derivation), so a fact
+//! with two derivations survives losing one. Types are the upward closure of asserted types.
+
+pub mod explain;
+
+use crate::kb::snapshot::{ASSERTED, DIRECT, Edge, Snapshot, VISIBLE};
+use crate::vocab::TermId;
+use rustc_hash::FxHashSet;
+
+/// A reasoning atom: a fact in layer D (direct) or C (visible).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub(crate) struct Atom {
+    pub layer: u8,
+    pub s: TermId,
+    pub p: TermId,
+    pub o: TermId,
+}
+
+impl Atom {
+    pub fn d(s: TermId, p: TermId, o: TermId) -> Atom {
+        Atom {
+            layer: DIRECT,
+            s,
+            p,
+            o,
+        }
+    }
+    pub fn c(s: TermId, p: TermId, o: TermId) -> Atom {
+        Atom {
+            layer: VISIBLE,
+            s,
+            p,
+            o,
+        }
+    }
+}
+
+/// Low-level fact storage on a snapshot under construction.
+impl Snapshot {
+    pub(crate) fn set_bits(&mut self, s: TermId, p: TermId, o: TermId, bits: u8) {
+        let ent = self.entities.get_mut(s);
+        match ent.edge_index(p, o) {
+            Ok(i) => {
+                let old = ent.out[i].flags;
+                ent.out[i].flags |= bits;
+                let new = ent.out[i].flags;
+                self.count(old, new);
+            }
+            Err(i) => {
+                ent.out.insert(i, Edge { p, o, flags: bits });
+                let target = self.entities.get_mut(o);
+                let j = target.inc.binary_search(&(p, s)).unwrap_or_else(|j| j);
+                target.inc.insert(j, (p, s));
+                self.count(0, bits);
+            }
+        }
+    }
+
+    pub(crate) fn clear_bits(&mut self, s: TermId, p: TermId, o: TermId, bits: u8) {
+        if self.fact_flags(s, p, o) & bits == 0 {
+            return;
+        }
+        let ent = self.entities.get_mut(s);
+        let Ok(i) = ent.edge_index(p, o) else { return };
+        let old = ent.out[i].flags;
+        let new = old & !bits;
+        if new == 0 {
+            ent.out.remove(i);
+            let target = self.entities.get_mut(o);
+            if let Ok(j) = target.inc.binary_search(&(p, s)) {
+                target.inc.remove(j);
+            }
+        } else {
+            ent.out[i].flags = new;
+        }
+        self.count(old, new);
+    }
+
+    fn count(&mut self, old: u8, new: u8) {
+        let delta = |bit: u8| (new & bit != 0) as isize - (old & bit != 0) as isize;
+        self.asserted_count = (self.asserted_count as isize + delta(ASSERTED)) as usize;
+        self.visible_count = (self.visible_count as isize + delta(VISIBLE)) as usize;
+    }
+
+    fn has_atom(&self, a: Atom) -> bool {
+        self.fact_flags(a.s, a.p, a.o) & a.layer != 0
+    }
+}
+
+/// The conclusions that use `a` as a premise, given the facts of `kb`.
+fn consequences(kb: &Snapshot, a: Atom, out: &mut Vec<Atom>) {
+    let Some(info) = kb.schema.property(a.p) else {
+        return;
+    };
+    let object_is_entity = !kb.terms.is_literal(a.o);
+    if a.layer == DIRECT {
+        out.push(Atom::c(a.s, a.p, a.o));
+        if object_is_entity {
+            out.extend(
+                info.effective_inverses
+                    .iter()
+                    .map(|q| Atom::d(a.o, *q, a.s)),
+            );
+            if info.symmetric {
+                out.push(Atom::d(a.o, a.p, a.s));
+            }
+        }
+        return;
+    }
+    out.extend(info.parents.iter().map(|q| Atom::c(a.s, *q, a.o)));
+    if object_is_entity {
+        out.extend(info.inverses.iter().map(|q| Atom::c(a.o, *q, a.s)));
+        if info.symmetric {
+            out.push(Atom::c(a.o, a.p, a.s));
+        }
+        if info.transitive {
+            out.extend(kb.objects(a.o, a.p).map(|x| Atom::d(a.s, a.p, x)));
+            out.extend(kb.subjects(a.p, a.s).map(|y| Atom::d(y, a.p, a.o)));
+        }
+    }
+    for (r, chain) in &info.in_chains {
+        for (i, link) in chain.iter().enumerate() {
+            if *link != a.p {
+                continue;
+            }
+            let starts = walk(kb, a.s, chain[..i].iter().rev(), false);
+            let ends = walk(kb, a.o, chain[i + 1..].iter(), true);
+            for s in &starts {
+                out.extend(ends.iter().map(|o| Atom::d(*s, *r, *o)));
+            }
+        }
+    }
+}
+
+/// The nodes reached from `from` along a sequence of properties (forward along facts, or
+/// backward when `forward` is false).
+fn walk<'a>(
+    kb: &Snapshot,
+    from: TermId,
+    props: impl Iterator<Item = &'a TermId>,
+    forward: bool,
+) -> Vec<TermId> {
+    let mut nodes = vec![from];
+    for p in props {
+        let mut next: Vec<TermId> = nodes
+            .iter()
+            .flat_map(|n| {
+                if forward {
+                    kb.objects(*n, *p).collect::<Vec<_>>()
+                } else {
+                    kb.subjects(*p, *n).collect::<Vec<_>>()
+                }
+            })
+            .collect();
+        next.sort_unstable();
+        next.dedup();
+        nodes = next;
+    }
+    nodes
+}
+
+/// True when `a` follows in one step from the facts of `kb` (or is asserted).
+fn derivable(kb: &Snapshot, a: Atom) -> bool {
+    let flags = kb.fact_flags(a.s, a.p, a.o);
+    let Some(info) = kb.schema.property(a.p) else {
+        return a.layer == DIRECT && flags & ASSERTED != 0
+            || a.layer == VISIBLE && flags & DIRECT != 0;
+    };
+    if a.layer == DIRECT {
+        if flags & ASSERTED != 0 {
+            return true;
+        }
+        if info
+            .effective_inverse_of
+            .iter()
+            .any(|q| kb.fact_flags(a.o, *q, a.s) & DIRECT != 0)
+        {
+            return true;
+        }
+        if info.symmetric && kb.fact_flags(a.o, a.p, a.s) & DIRECT != 0 {
+            return true;
+        }
+        if info.transitive && kb.objects(a.s, a.p).any(|x| kb.holds(x, a.p, a.o)) {
+            return true;
+        }
+        return info
+            .chains
+            .iter()
+            .any(|chain| walk(kb, a.s, chain.iter(), true).contains(&a.o));
+    }
+    flags & DIRECT != 0
+        || info.children.iter().any(|c| kb.holds(a.s, *c, a.o))
+        || info.inverses.iter().any(|q| kb.holds(a.o, *q, a.s))
+        || info.symmetric && kb.holds(a.o, a.p, a.s)
+}
+
+/// Forward-chains from new atoms until nothing new follows.
+pub(crate) fn insert_atoms(kb: &mut Snapshot, mut work: Vec<Atom>) {
+    let mut buf = Vec::new();
+    while let Some(a) = work.pop() {
+        if kb.has_atom(a) {
+            continue;
+        }
+        kb.set_bits(a.s, a.p, a.o, a.layer);
+        buf.clear();
+        consequences(kb, a, &mut buf);
+        work.extend(buf.iter().filter(|c| !kb.has_atom(**c)));
+    }
+}
+
+/// Asserts relation facts and materialises what follows.
+pub(crate) fn add_facts(kb: &mut Snapshot, facts: &[(TermId, TermId, TermId)]) {
+    let mut work = Vec::with_capacity(facts.len());
+    for &(s, p, o) in facts {
+        kb.set_bits(s, p, o, ASSERTED);
+        work.push(Atom::d(s, p, o));
+    }
+    // `set_bits` marked the facts as present; the D atoms are inserted below.
+    insert_atoms(kb, work);
+}
+
+/// Retracts asserted relation facts and exactly what no longer follows (DRed).
+pub(crate) fn remove_facts(kb: &mut Snapshot, facts: &[(TermId, TermId, TermId)]) {
+    let mut marked: FxHashSet<Atom> = FxHashSet::default();
+    let mut work = Vec::new();
+    for &(s, p, o) in facts {
+        kb.clear_bits(s, p, o, ASSERTED);
+        let a = Atom::d(s, p, o);
+        if kb.has_atom(a) && marked.insert(a) {
+            work.push(a);
+        }
+    }
+    // Over-delete: everything that used a marked atom as a premise.
+    let mut buf = Vec::new();
+    while let Some(a) = work.pop() {
+        buf.clear();
+        consequences(kb, a, &mut buf);
+        for c in &buf {
+            if kb.has_atom(*c) && marked.insert(*c) {
+                work.push(*c);
+            }
+        }
+    }
+    let mut marked: Vec<Atom> = marked.into_iter().collect();
+    marked.sort_unstable();
+    for a in &marked {
+        kb.clear_bits(a.s, a.p, a.o, a.layer);
+    }
+    // Re-derive what still follows from what is left.
+    let rederived: Vec<Atom> = marked.into_iter().filter(|a| derivable(kb, *a)).collect();
+    insert_atoms(kb, rederived);
+}
+
+/// Recomputes an individual's inferred types from its asserted ones and keeps the classes'
+/// instance lists in step.
+pub(crate) fn refresh_types(kb: &mut Snapshot, id: TermId) {
+    let asserted = kb.entity(id).asserted_types.clone();
+    let mut types: Vec<TermId> = asserted
+        .iter()
+        .flat_map(|c| {
+            let anc = kb.schema.class_ancestors(*c);
+            if anc.is_empty() {
+                vec![*c]
+            } else {
+                anc.to_vec()
+            }
+        })
+        .collect();
+    types.sort_unstable();
+    types.dedup();
+    let old = std::mem::take(&mut kb.entities.get_mut(id).types);
+    for c in old.iter().filter(|c| types.binary_search(c).is_err()) {
+        let inst = &mut kb.entities.get_mut(*c).instances;
+        if let Ok(i) = inst.binary_search(&id) {
+            inst.remove(i);
+        }
+    }
+    for c in types.iter().filter(|c| old.binary_search(c).is_err()) {
+        let inst = &mut kb.entities.get_mut(*c).instances;
+        if let Err(i) = inst.binary_search(&id) {
+            inst.insert(i, id);
+        }
+    }
+    kb.entities.get_mut(id).types = types;
+}
+
+/// Recomputes every inference from the asserted facts (after a schema change).
+pub(crate) fn rematerialise(kb: &mut Snapshot) {
+    let ids: Vec<TermId> = kb.entities.iter().map(|(id, _)| id).collect();
+    let mut asserted = Vec::new();
+    for id in &ids {
+        let ent = kb.entity(*id);
+        let needs_reset = !ent.out.is_empty() || !ent.inc.is_empty() || !ent.instances.is_empty();
+        if !needs_reset {
+            continue;
+        }
+        asserted.extend(
+            ent.out
+                .iter()
+                .filter(|e| e.asserted())
+                .map(|e| (*id, e.p, e.o)),
+        );
+        let ent = kb.entities.get_mut(*id);
+        ent.out.clear();
+        ent.inc.clear();
+        ent.instances.clear();
+    }
+    for id in &ids {
+        kb.entities.get_mut(*id).types.clear();
+    }
+    kb.asserted_count = 0;
+    kb.visible_count = 0;
+    for id in &ids {
+        if !kb.entity(*id).asserted_types.is_empty() {
+            refresh_types(kb, *id);
+        }
+    }
+    add_facts(kb, &asserted);
+}
