@@ -1,1 +1,7 @@
-fn main() {}
+//! The `kbreg` command: a thin adapter over the library.
+
+mod cli;
+
+fn main() -> std::process::ExitCode {
+    cli::main()
+}

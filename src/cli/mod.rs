@@ -1,0 +1,56 @@
+//! Command-line interface: argument parsing and the subcommands.
+
+mod reg;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// kbreg: per-agent knowledge bases, SPARQL and referring-expression generation for robots.
+#[derive(Parser)]
+#[command(name = "kbreg", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Referring-expression generation for one target or every instance of a class.
+    Reg(reg::RegArgs),
+}
+
+/// Files and the agent they load into, shared by several subcommands.
+#[derive(clap::Args, Debug, Clone)]
+pub struct LoadArgs {
+    /// Ontology files or directories (Turtle, N-Triples, RDF/XML, Ontologenius RDF/XML).
+    #[arg(long = "load", short = 'l', required = true, num_args = 1..)]
+    pub files: Vec<PathBuf>,
+    /// Name of the agent the files load into.
+    #[arg(long, default_value = "robot")]
+    pub agent: String,
+}
+
+impl LoadArgs {
+    /// A world with one agent holding the files.
+    pub fn world(&self) -> anyhow::Result<(kbreg::World, std::sync::Arc<kbreg::Agent>)> {
+        let world = kbreg::World::new();
+        let agent = world.create_agent_from(&self.agent, &[], &self.files)?;
+        Ok((world, agent))
+    }
+}
+
+/// Parses arguments and runs the subcommand.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Reg(args) => reg::run(args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

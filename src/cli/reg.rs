@@ -1,0 +1,190 @@
+//! `kbreg reg`: referring expressions from the command line, as text or JSON lines.
+
+use super::LoadArgs;
+use kbreg::reg::{Budget, RegAnswer, RegEngine, RegRequest};
+use kbreg::{Snapshot, Triple};
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::time::Instant;
+
+/// Arguments of `kbreg reg`.
+#[derive(clap::Args, Debug)]
+pub struct RegArgs {
+    #[command(flatten)]
+    load: LoadArgs,
+    /// The entity to refer to.
+    #[arg(long, conflicts_with = "all", required_unless_present = "all")]
+    target: Option<String>,
+    /// Refer to every individual of this class (by inference), one after the other.
+    #[arg(long)]
+    all: Option<String>,
+    /// A context triple `S P O` (variables `?0` = target, `?1`…).
+    #[arg(long)]
+    context: Vec<String>,
+    /// A context variable binding `?1=ID`.
+    #[arg(long)]
+    symbol: Vec<String>,
+    /// A usable property root (default: all properties).
+    #[arg(long)]
+    usable: Vec<String>,
+    /// A property cost `PROP=X`.
+    #[arg(long)]
+    cost: Vec<String>,
+    /// A property the hearer cannot use.
+    #[arg(long)]
+    unusable: Vec<String>,
+    /// Extra cost of a soft difference.
+    #[arg(long, default_value_t = 1.0)]
+    soft_extra: f64,
+    /// Cost of a typing triple.
+    #[arg(long, default_value_t = 1.0)]
+    typing_cost: f64,
+    /// Require every variable to be unique.
+    #[arg(long)]
+    complete: bool,
+    /// Maximum nodes expanded per target.
+    #[arg(long)]
+    max_nodes: Option<usize>,
+    /// Label language (default: en).
+    #[arg(long)]
+    lang: Option<String>,
+    /// Compare entities on lifted super-properties too.
+    #[arg(long)]
+    lifted: bool,
+    /// One JSON object per target per line.
+    #[arg(long)]
+    json: bool,
+}
+
+fn split_pair<'a>(s: &'a str, what: &str) -> anyhow::Result<(&'a str, &'a str)> {
+    s.split_once('=')
+        .map(|(a, b)| (a.trim(), b.trim()))
+        .ok_or_else(|| anyhow::anyhow!("{what} `{s}` must look like NAME=VALUE"))
+}
+
+impl RegArgs {
+    fn request(&self, target: &str) -> anyhow::Result<RegRequest> {
+        let mut req = RegRequest::new(target);
+        for c in &self.context {
+            req.context
+                .push(Triple::parse(c).map_err(anyhow::Error::msg)?);
+        }
+        for s in &self.symbol {
+            let (v, e) = split_pair(s, "symbol")?;
+            req.symbols.insert(v.to_string(), e.to_string());
+        }
+        for c in &self.cost {
+            let (p, x) = split_pair(c, "cost")?;
+            let x: f64 = x
+                .parse()
+                .map_err(|_| anyhow::anyhow!("cost `{c}`: `{x}` is not a number"))?;
+            req.costs.property_costs.insert(p.to_string(), x);
+        }
+        req.usable = self.usable.clone();
+        req.costs.unusable = self.unusable.clone();
+        req.costs.soft_extra = self.soft_extra;
+        req.costs.typing = self.typing_cost;
+        req.complete = self.complete;
+        req.language = self.lang.clone();
+        req.lifted = self.lifted;
+        req.budget = Budget {
+            max_nodes: self.max_nodes,
+            deadline: None,
+        };
+        Ok(req)
+    }
+}
+
+fn targets(kb: &Snapshot, args: &RegArgs) -> anyhow::Result<Vec<String>> {
+    if let Some(t) = &args.target {
+        return Ok(vec![t.clone()]);
+    }
+    let class = args.all.as_deref().unwrap_or_default();
+    let c = kb
+        .find(class)
+        .filter(|c| kb.schema().is_class(*c))
+        .ok_or_else(|| anyhow::anyhow!("unknown class `{class}`"))?;
+    let mut names: Vec<String> = kb
+        .instances(c)
+        .iter()
+        .map(|i| kb.name(*i).to_string())
+        .collect();
+    names.sort();
+    Ok(names)
+}
+
+fn print_line(a: &RegAnswer, micros: f64) {
+    let e = &a.expression;
+    let triples: Vec<String> = e.triples.iter().map(|t| t.pattern.join(" ")).collect();
+    if a.success {
+        println!(
+            "{}: \"{}\" cost {} [{}] ({} nodes, {micros:.1} µs)",
+            a.target,
+            e.text,
+            e.cost,
+            triples.join(", "),
+            a.nodes
+        );
+    } else {
+        println!(
+            "{}: FAILED{} — distractors {:?}; best partial \"{}\" [{}] ({} nodes)",
+            a.target,
+            if a.budget_exhausted {
+                " (budget exhausted)"
+            } else {
+                ""
+            },
+            e.distractors,
+            e.text,
+            triples.join(", "),
+            a.nodes
+        );
+    }
+}
+
+fn json_line(a: &RegAnswer, micros: f64) -> serde_json::Value {
+    let e = &a.expression;
+    serde_json::json!({
+        "target": a.target,
+        "success": a.success,
+        "cost": e.cost,
+        "triples": e.triples.iter().map(|t| t.pattern.clone()).collect::<Vec<_>>(),
+        "concrete": e.triples.iter().map(|t| t.concrete.clone()).collect::<Vec<_>>(),
+        "entities": e.entities,
+        "text": e.text,
+        "nodes": a.nodes,
+        "distractors": if a.success { Vec::new() } else { e.distractors.clone() },
+        "partial": if a.success { serde_json::Value::Null } else {
+            serde_json::json!({"triples": e.triples.iter().map(|t| t.pattern.clone()).collect::<Vec<_>>(), "cost": e.cost, "text": e.text})
+        },
+        "budget_exhausted": a.budget_exhausted,
+        "named": a.named,
+        "version": a.version,
+        "micros": micros,
+    })
+}
+
+/// Runs `kbreg reg`.
+pub fn run(args: RegArgs) -> anyhow::Result<ExitCode> {
+    let (_world, agent) = args.load.world()?;
+    let kb: Arc<Snapshot> = agent.snapshot();
+    let engine = RegEngine::new();
+    let mut failures = 0;
+    for target in targets(&kb, &args)? {
+        let req = args.request(&target)?;
+        let start = Instant::now();
+        let answer = engine.refer(&kb, &req)?;
+        let micros = start.elapsed().as_secs_f64() * 1e6;
+        failures += usize::from(!answer.success);
+        if args.json {
+            println!("{}", json_line(&answer, micros));
+        } else {
+            print_line(&answer, micros);
+        }
+    }
+    Ok(if failures > 0 && args.target.is_some() {
+        ExitCode::from(2)
+    } else {
+        ExitCode::SUCCESS
+    })
+}

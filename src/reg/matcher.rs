@@ -1,0 +1,266 @@
+//! The goal test without SPARQL: which individuals can each variable of a reference bind to?
+//!
+//! Unary patterns (types, a property towards a constant) become bitsets over the dense
+//! individual numbering; binary patterns between variables are propagated by arc consistency,
+//! which is exact on tree-shaped references; references with a cycle are settled exactly by
+//! backtracking over the (already pruned) domains.
+
+use super::bits::Bits;
+use super::index::RegIndex;
+use crate::kb::snapshot::Snapshot;
+use crate::vocab::TermId;
+use rustc_hash::FxHashMap;
+use std::cell::RefCell;
+
+/// A subject or object of a pattern.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Slot {
+    /// A variable, by index (`?0` is 0).
+    Var(usize),
+    /// A constant entity or literal.
+    Const(TermId),
+}
+
+/// A pattern's predicate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Pred {
+    /// `isA` the class (with inheritance).
+    Type(TermId),
+    /// The property (visible facts: sub-properties included).
+    Prop(TermId),
+}
+
+/// One triple pattern.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Pattern {
+    /// Subject.
+    pub s: Slot,
+    /// Predicate.
+    pub p: Pred,
+    /// Object (ignored for [`Pred::Type`], whose class is in the predicate).
+    pub o: Slot,
+}
+
+/// The bitsets of unary patterns, kept across the goal tests of one search.
+pub type UnaryCache = RefCell<FxHashMap<(Pred, Slot, bool), Bits>>;
+
+/// Matches references on one snapshot.
+pub struct Matcher<'a> {
+    kb: &'a Snapshot,
+    index: &'a RegIndex,
+    unary: &'a UnaryCache,
+}
+
+impl<'a> Matcher<'a> {
+    /// A matcher over a snapshot and its REG index, filling `cache`.
+    pub fn with_cache(kb: &'a Snapshot, index: &'a RegIndex, cache: &'a UnaryCache) -> Matcher<'a> {
+        Matcher {
+            kb,
+            index,
+            unary: cache,
+        }
+    }
+
+    /// The REG index.
+    pub fn index(&self) -> &RegIndex {
+        self.index
+    }
+
+    /// Applies the unary constraint of `pat` on its variable to `domain`, using a cached bitset.
+    fn unary_filter(&self, pat: &Pattern, domain: &mut Bits) {
+        let key = match (pat.s, pat.p, pat.o) {
+            (Slot::Var(_), Pred::Type(c), _) => (Pred::Type(c), Slot::Const(c), true),
+            (Slot::Var(_), p, c @ Slot::Const(_)) => (p, c, true),
+            (c @ Slot::Const(_), p, Slot::Var(_)) => (p, c, false),
+            _ => return,
+        };
+        let mut cache = self.unary.borrow_mut();
+        let bits = cache.entry(key).or_insert_with(|| {
+            let kb = self.kb;
+            match key {
+                (Pred::Type(c), _, _) => self.index.bits_of(kb.instances(c).iter().copied()),
+                (Pred::Prop(p), Slot::Const(c), true) => self.index.bits_of(kb.subjects(p, c)),
+                (Pred::Prop(p), Slot::Const(c), false) => self.index.bits_of(kb.objects(c, p)),
+                _ => Bits::empty(self.index.len()),
+            }
+        });
+        domain.and_with(bits);
+    }
+
+    fn holds(&self, s: TermId, p: Pred, o: TermId) -> bool {
+        match p {
+            Pred::Type(c) => self.kb.has_type(s, c),
+            Pred::Prop(p) => self.kb.holds(s, p, o),
+        }
+    }
+
+    /// The unary domains of `nvars` variables under `patterns` (binary patterns ignored).
+    pub fn unary_domains(&self, nvars: usize, patterns: &[Pattern]) -> Vec<Bits> {
+        let mut domains = vec![Bits::full(self.index.len()); nvars];
+        for pat in patterns {
+            self.apply_unary(pat, &mut domains);
+        }
+        domains
+    }
+
+    /// Narrows `domains` by one pattern's unary part (no-op for binary patterns).
+    pub fn apply_unary(&self, pat: &Pattern, domains: &mut [Bits]) {
+        match (pat.s, pat.o) {
+            (Slot::Var(v), Slot::Var(w)) if v == w => {
+                let keep: Vec<usize> = domains[v]
+                    .iter()
+                    .filter(|x| {
+                        let e = self.index.universe[*x];
+                        self.holds(e, pat.p, e)
+                    })
+                    .collect();
+                let mut b = Bits::empty(self.index.len());
+                keep.into_iter().for_each(|x| b.set(x));
+                domains[v] = b;
+            }
+            (Slot::Var(_), Slot::Var(_)) if !matches!(pat.p, Pred::Type(_)) => {}
+            (Slot::Var(v), _) => self.unary_filter(pat, &mut domains[v]),
+            (Slot::Const(_), Slot::Var(w)) => self.unary_filter(pat, &mut domains[w]),
+            (Slot::Const(s), Slot::Const(o)) => {
+                if !self.holds(s, pat.p, o) {
+                    domains
+                        .iter_mut()
+                        .for_each(|d| *d = Bits::empty(self.index.len()));
+                }
+            }
+        }
+    }
+
+    /// Exact projections: for each variable, the individuals it binds to in some solution.
+    /// `domains` holds the unary domains and is narrowed in place.
+    pub fn project(&self, domains: &mut [Bits], patterns: &[Pattern]) {
+        let binary: Vec<(usize, TermId, usize)> = patterns
+            .iter()
+            .filter_map(|pat| match (pat.s, pat.p, pat.o) {
+                (Slot::Var(v), Pred::Prop(p), Slot::Var(w)) if v != w => Some((v, p, w)),
+                _ => None,
+            })
+            .collect();
+        if domains.iter().any(|d| d.is_empty()) {
+            domains
+                .iter_mut()
+                .for_each(|d| *d = Bits::empty(self.index.len()));
+            return;
+        }
+        if binary.is_empty() {
+            return;
+        }
+        self.arc_consistency(domains, &binary);
+        if is_forest(domains.len(), &binary) || domains.iter().any(|d| d.is_empty()) {
+            if domains.iter().any(|d| d.is_empty()) {
+                domains
+                    .iter_mut()
+                    .for_each(|d| *d = Bits::empty(self.index.len()));
+            }
+            return;
+        }
+        self.exact_support(domains, &binary);
+    }
+
+    fn revise(&self, domains: &mut [Bits], v: usize, p: TermId, w: usize, forward: bool) -> bool {
+        let (from, to) = if forward { (v, w) } else { (w, v) };
+        let mut removed = Vec::new();
+        for x in domains[from].iter() {
+            let e = self.index.universe[x];
+            let supported = if forward {
+                self.kb
+                    .objects(e, p)
+                    .any(|o| self.index.dense(o).is_some_and(|d| domains[to].get(d)))
+            } else {
+                self.kb
+                    .subjects(p, e)
+                    .any(|s| self.index.dense(s).is_some_and(|d| domains[to].get(d)))
+            };
+            if !supported {
+                removed.push(x);
+            }
+        }
+        for x in &removed {
+            domains[from].clear(*x);
+        }
+        !removed.is_empty()
+    }
+
+    fn arc_consistency(&self, domains: &mut [Bits], binary: &[(usize, TermId, usize)]) {
+        loop {
+            let mut changed = false;
+            for &(v, p, w) in binary {
+                changed |= self.revise(domains, v, p, w, true);
+                changed |= self.revise(domains, v, p, w, false);
+            }
+            if !changed {
+                return;
+            }
+        }
+    }
+
+    /// Backtracking over the pruned domains, keeping each value that is part of a solution.
+    fn exact_support(&self, domains: &mut [Bits], binary: &[(usize, TermId, usize)]) {
+        let n = domains.len();
+        let mut supported: Vec<Bits> = vec![Bits::empty(self.index.len()); n];
+        let mut assignment = vec![usize::MAX; n];
+        self.backtrack(0, domains, binary, &mut assignment, &mut supported);
+        for (d, s) in domains.iter_mut().zip(supported) {
+            *d = s;
+        }
+    }
+
+    fn backtrack(
+        &self,
+        var: usize,
+        domains: &[Bits],
+        binary: &[(usize, TermId, usize)],
+        assignment: &mut [usize],
+        supported: &mut [Bits],
+    ) {
+        if var == domains.len() {
+            for (v, x) in assignment.iter().enumerate() {
+                supported[v].set(*x);
+            }
+            return;
+        }
+        for x in domains[var].iter() {
+            assignment[var] = x;
+            let consistent = binary.iter().all(|&(v, p, w)| {
+                if v > var || w > var {
+                    return true;
+                }
+                self.kb.holds(
+                    self.index.universe[assignment[v]],
+                    p,
+                    self.index.universe[assignment[w]],
+                )
+            });
+            if consistent {
+                self.backtrack(var + 1, domains, binary, assignment, supported);
+            }
+        }
+        assignment[var] = usize::MAX;
+    }
+}
+
+/// True when the undirected graph of binary patterns has no cycle (parallel edges count).
+fn is_forest(n: usize, edges: &[(usize, TermId, usize)]) -> bool {
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn find(parent: &mut [usize], x: usize) -> usize {
+        let mut x = x;
+        while parent[x] != x {
+            parent[x] = parent[parent[x]];
+            x = parent[x];
+        }
+        x
+    }
+    for &(v, _, w) in edges {
+        let (a, b) = (find(&mut parent, v), find(&mut parent, w));
+        if a == b {
+            return false;
+        }
+        parent[a] = b;
+    }
+    true
+}

@@ -1,0 +1,180 @@
+//! Referring-expression generation on a hearer's beliefs (Buisan 2021, ch. 3): a uniform-cost
+//! search over sets of triples that single out a target, with the goal test run on the
+//! knowledge core's interned index.
+//!
+//! Entry points: [`RegEngine::refer`] (one target), [`RegEngine::cursor`] (the best expression
+//! then the next-best ones, for replanning), [`RegEngine::batch`] (several targets on one
+//! snapshot) and [`RegEngine::rank`] (candidates by cost).
+
+pub mod bits;
+pub mod index;
+pub mod matcher;
+pub mod problem;
+pub mod realise;
+pub mod search;
+
+use crate::kb::KbError;
+use crate::kb::snapshot::Snapshot;
+pub use index::RegIndex;
+pub use problem::{Budget, CostProfile, RegRequest};
+pub use search::Search;
+use std::collections::BTreeMap;
+use std::sync::{Arc, Mutex};
+
+/// What can make a REG request invalid.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RegError {
+    /// An unknown target, symbol entity or constant.
+    #[error(transparent)]
+    Kb(#[from] KbError),
+    /// The request is malformed; the message names the bad part.
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// One triple of an expression: with variables (`?0`, `?1`…) and with concrete ids.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+pub struct ExprTriple {
+    /// `[subject, property, object]` with variables; `isA` for types.
+    pub pattern: [String; 3],
+    /// The same with the entities the variables stand for.
+    pub concrete: [String; 3],
+}
+
+/// A (possibly partial) referring expression.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Expression {
+    /// Summed cost.
+    pub cost: f64,
+    /// Triples ordered for reading: the target first, each landmark after the triple that
+    /// introduces it.
+    pub triples: Vec<ExprTriple>,
+    /// Variable → entity.
+    pub entities: BTreeMap<String, String>,
+    /// English rendering.
+    pub text: String,
+    /// The target's remaining distractors (empty for a success).
+    pub distractors: Vec<String>,
+}
+
+/// The answer to a REG request.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RegAnswer {
+    /// The target.
+    pub target: String,
+    /// True when the expression refers to the target alone (and is complete if asked).
+    pub success: bool,
+    /// The expression (on failure: the best partial one, fewest distractors then cheapest).
+    pub expression: Expression,
+    /// Search nodes expanded.
+    pub nodes: usize,
+    /// True when the search stopped on its node budget or deadline.
+    pub budget_exhausted: bool,
+    /// The version of the agent the answer was computed on.
+    pub version: u64,
+    /// True when the target was named by its own label.
+    pub named: bool,
+}
+
+impl RegAnswer {
+    /// The cost (also of a failure's partial expression).
+    pub fn cost(&self) -> f64 {
+        self.expression.cost
+    }
+}
+
+/// The REG engine: caches per-snapshot indexes by agent version.
+#[derive(Debug, Default)]
+pub struct RegEngine {
+    cache: Mutex<Vec<(CacheKey, Arc<RegIndex>)>>,
+}
+
+#[derive(Debug, Clone, PartialEq, Eq)]
+struct CacheKey {
+    agent: Arc<str>,
+    version: u64,
+    language: Arc<str>,
+}
+
+const CACHE_SIZE: usize = 32;
+
+impl RegEngine {
+    /// A new engine.
+    pub fn new() -> RegEngine {
+        RegEngine::default()
+    }
+
+    /// The REG index of a snapshot in a language: cached by (agent, version) for published
+    /// snapshots, built afresh for overlays.
+    pub fn index(&self, kb: &Snapshot, language: &str) -> Arc<RegIndex> {
+        if kb.overlay_origin().is_some() {
+            return Arc::new(RegIndex::build(kb, language));
+        }
+        let key = CacheKey {
+            agent: kb.agent().into(),
+            version: kb.version(),
+            language: language.into(),
+        };
+        let mut cache = self.cache.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(pos) = cache.iter().position(|(k, _)| *k == key) {
+            let hit = cache.remove(pos);
+            let index = hit.1.clone();
+            cache.push(hit);
+            return index;
+        }
+        let index = Arc::new(RegIndex::build(kb, language));
+        if cache.len() >= CACHE_SIZE {
+            cache.remove(0);
+        }
+        cache.push((key, index.clone()));
+        index
+    }
+
+    /// A search for one request, to be run with [`Search::next_answer`] (the first call gives
+    /// the optimal expression, the next ones the next-best).
+    pub fn cursor(&self, kb: Arc<Snapshot>, req: &RegRequest) -> Result<Search, RegError> {
+        let language = req
+            .language
+            .clone()
+            .unwrap_or_else(|| kb.language().to_string());
+        let index = self.index(&kb, &language);
+        Search::new(kb, index, req)
+    }
+
+    /// The optimal expression for one target.
+    pub fn refer(&self, kb: &Arc<Snapshot>, req: &RegRequest) -> Result<RegAnswer, RegError> {
+        let mut search = self.cursor(kb.clone(), req)?;
+        Ok(search.next_answer())
+    }
+
+    /// Several targets on one snapshot (one communication): per-target answers and the summed
+    /// cost.
+    pub fn batch(
+        &self,
+        kb: &Arc<Snapshot>,
+        reqs: &[RegRequest],
+    ) -> Result<(Vec<RegAnswer>, f64), RegError> {
+        let answers = reqs
+            .iter()
+            .map(|r| self.refer(kb, r))
+            .collect::<Result<Vec<_>, _>>()?;
+        let total = answers.iter().map(RegAnswer::cost).sum();
+        Ok((answers, total))
+    }
+
+    /// Candidates sorted by cost: successes first, cheapest first, ties by target name.
+    pub fn rank(
+        &self,
+        kb: &Arc<Snapshot>,
+        reqs: &[RegRequest],
+    ) -> Result<Vec<RegAnswer>, RegError> {
+        let (mut answers, _) = self.batch(kb, reqs)?;
+        answers.sort_by(|a, b| {
+            (!a.success, a.cost())
+                .partial_cmp(&(!b.success, b.cost()))
+                .unwrap_or(std::cmp::Ordering::Equal)
+                .then_with(|| a.target.cmp(&b.target))
+        });
+        Ok(answers)
+    }
+}

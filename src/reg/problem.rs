@@ -1,0 +1,304 @@
+//! A REG request and its compiled, validated form.
+
+use super::RegError;
+use super::matcher::{Pattern, Pred, Slot};
+use crate::kb::change::{Triple, Value};
+use crate::kb::snapshot::Snapshot;
+use crate::vocab::{Named, TermId, Vocab, classify};
+use rustc_hash::FxHashMap;
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+/// Per-hearer costs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CostProfile {
+    /// Cost of a property (inherited by its sub-properties); default 1.
+    pub property_costs: BTreeMap<String, f64>,
+    /// Properties this hearer cannot use (with their sub-properties).
+    pub unusable: Vec<String>,
+    /// Extra cost of a soft difference (default 1).
+    pub soft_extra: f64,
+    /// Cost of a typing triple (default 1).
+    pub typing: f64,
+}
+
+impl Default for CostProfile {
+    fn default() -> Self {
+        CostProfile {
+            property_costs: BTreeMap::new(),
+            unusable: Vec::new(),
+            soft_extra: 1.0,
+            typing: 1.0,
+        }
+    }
+}
+
+/// Limits of one search.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Budget {
+    /// Maximum number of nodes expanded.
+    pub max_nodes: Option<usize>,
+    /// Wall-clock deadline.
+    pub deadline: Option<Instant>,
+}
+
+/// A REG request, by names.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RegRequest {
+    /// The entity to refer to.
+    pub target: String,
+    /// Implicit facts, with variables (`?0` is the target) and constants.
+    pub context: Vec<Triple>,
+    /// Variable → entity, for the context's variables (`?0` may be omitted).
+    pub symbols: BTreeMap<String, String>,
+    /// Usable property roots (empty: all properties).
+    pub usable: Vec<String>,
+    /// The hearer's costs.
+    pub costs: CostProfile,
+    /// Require every variable to have a single binding.
+    pub complete: bool,
+    /// Label language (default: the agent's working language).
+    pub language: Option<String>,
+    /// Node and time limits.
+    pub budget: Budget,
+    /// Compare entities on lifted super-properties too (not the thesis' reading).
+    pub lifted: bool,
+}
+
+impl RegRequest {
+    /// A request for one target with defaults.
+    pub fn new(target: impl Into<String>) -> RegRequest {
+        RegRequest {
+            target: target.into(),
+            ..RegRequest::default()
+        }
+    }
+}
+
+/// A request resolved against a snapshot.
+#[derive(Debug)]
+pub struct Problem {
+    /// The target.
+    pub target: TermId,
+    /// The context as patterns.
+    pub context: Vec<Pattern>,
+    /// Entity of each context variable (index = variable number; `None` for gaps).
+    pub var_entities: Vec<Option<TermId>>,
+    /// Variable names as given, by index.
+    pub var_names: Vec<String>,
+    /// Cost of each usable property (absent: unusable).
+    pub property_cost: FxHashMap<TermId, f64>,
+    /// Typing cost.
+    pub typing_cost: f64,
+    /// Soft-difference extra.
+    pub soft_extra: f64,
+    /// Completeness required.
+    pub complete: bool,
+    /// Lifted properties allowed.
+    pub lifted: bool,
+    /// Budget.
+    pub budget: Budget,
+    /// The cheapest transition (for the heuristic).
+    pub min_step: f64,
+}
+
+fn invalid(msg: impl Into<String>) -> RegError {
+    RegError::Invalid(msg.into())
+}
+
+fn check_cost(what: &str, x: f64) -> Result<f64, RegError> {
+    if x.is_finite() && x > 0.0 {
+        Ok(x)
+    } else {
+        Err(invalid(format!(
+            "{what} must be a positive number, got {x}"
+        )))
+    }
+}
+
+fn var_index(name: &str) -> Option<usize> {
+    name.strip_prefix('?')?.parse().ok()
+}
+
+impl Problem {
+    /// Validates and compiles a request.
+    pub fn compile(kb: &Snapshot, req: &RegRequest) -> Result<Problem, RegError> {
+        let target = kb.require(&req.target)?;
+        if !kb.is_individual(target) {
+            return Err(invalid(format!(
+                "target `{}` is not an individual",
+                req.target
+            )));
+        }
+        let typing_cost = check_cost("the typing cost", req.costs.typing)?;
+        if !(req.costs.soft_extra.is_finite() && req.costs.soft_extra >= 0.0) {
+            return Err(invalid(format!(
+                "the soft-difference extra cost must be a number ≥ 0, got {}",
+                req.costs.soft_extra
+            )));
+        }
+        let property_cost = property_costs(kb, req)?;
+        let mut var_entities: Vec<Option<TermId>> = vec![Some(target)];
+        let mut var_names = vec!["?0".to_string()];
+        for (var, entity) in &req.symbols {
+            let i = var_index(var)
+                .ok_or_else(|| invalid(format!("symbol `{var}` is not a variable like ?1")))?;
+            let id = kb.require(entity)?;
+            if i == 0 && id != target {
+                return Err(invalid(format!(
+                    "symbol ?0 is bound to `{entity}` but the target is `{}`",
+                    req.target
+                )));
+            }
+            if i >= var_entities.len() {
+                var_entities.resize(i + 1, None);
+                var_names.resize(i + 1, String::new());
+            }
+            var_entities[i] = Some(id);
+            var_names[i] = var.clone();
+        }
+        let mut context = Vec::new();
+        for t in &req.context {
+            context.push(compile_context(kb, t, &var_entities)?);
+        }
+        let min_step = property_cost.values().copied().fold(typing_cost, f64::min);
+        Ok(Problem {
+            target,
+            context,
+            var_entities,
+            var_names,
+            property_cost,
+            typing_cost,
+            soft_extra: req.costs.soft_extra,
+            complete: req.complete,
+            lifted: req.lifted,
+            budget: req.budget,
+            min_step,
+        })
+    }
+}
+
+fn property_costs(kb: &Snapshot, req: &RegRequest) -> Result<FxHashMap<TermId, f64>, RegError> {
+    let schema = kb.schema();
+    let known = |name: &str| -> Result<TermId, RegError> {
+        kb.find(name)
+            .filter(|p| schema.is_property(*p))
+            .ok_or_else(|| invalid(format!("unknown property `{name}`")))
+    };
+    let roots = req
+        .usable
+        .iter()
+        .map(|n| known(n))
+        .collect::<Result<Vec<_>, _>>()?;
+    let unusable = req
+        .costs
+        .unusable
+        .iter()
+        .map(|n| known(n))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut given = FxHashMap::default();
+    for (name, cost) in &req.costs.property_costs {
+        given.insert(
+            known(name)?,
+            check_cost(&format!("the cost of `{name}`"), *cost)?,
+        );
+    }
+    let mut costs = FxHashMap::default();
+    for (p, info) in schema.properties() {
+        let anc = &info.ancestors;
+        if !roots.is_empty() && !roots.iter().any(|r| anc.binary_search(r).is_ok()) {
+            continue;
+        }
+        if unusable.iter().any(|u| anc.binary_search(u).is_ok()) {
+            continue;
+        }
+        costs.insert(p, nearest_cost(schema, p, &given));
+    }
+    Ok(costs)
+}
+
+/// The cost given for a property, else for its nearest super-property, else 1.
+fn nearest_cost(
+    schema: &crate::kb::schema::Schema,
+    p: TermId,
+    given: &FxHashMap<TermId, f64>,
+) -> f64 {
+    let mut frontier = vec![p];
+    let mut depth = 0;
+    while !frontier.is_empty() && depth < 64 {
+        let found: Vec<f64> = frontier
+            .iter()
+            .filter_map(|q| given.get(q).copied())
+            .collect();
+        if !found.is_empty() {
+            return found.into_iter().fold(f64::INFINITY, f64::min);
+        }
+        frontier = frontier
+            .iter()
+            .flat_map(|q| {
+                schema
+                    .property(*q)
+                    .map(|i| i.parents.clone())
+                    .unwrap_or_default()
+            })
+            .collect();
+        depth += 1;
+    }
+    1.0
+}
+
+fn compile_context(
+    kb: &Snapshot,
+    t: &Triple,
+    vars: &[Option<TermId>],
+) -> Result<Pattern, RegError> {
+    let slot = |name: &str| -> Result<Slot, RegError> {
+        if name.starts_with('?') {
+            let i = var_index(name)
+                .ok_or_else(|| invalid(format!("`{name}` is not a variable like ?1")))?;
+            if vars.get(i).copied().flatten().is_none() {
+                return Err(invalid(format!(
+                    "context variable `{name}` in {t} is not bound in the symbol table"
+                )));
+            }
+            Ok(Slot::Var(i))
+        } else {
+            Ok(Slot::Const(kb.require(name)?))
+        }
+    };
+    let s = slot(&t.subject)?;
+    let is_type = t.predicate == "isA"
+        || t.predicate == "a"
+        || classify(&t.predicate) == Named::Vocab(Vocab::Type);
+    if is_type {
+        let Value::Entity(c) = &t.object else {
+            return Err(invalid(format!("the class in {t} must be an entity")));
+        };
+        let class = kb
+            .find(c)
+            .filter(|c| kb.schema().is_class(*c))
+            .ok_or_else(|| invalid(format!("unknown class `{c}` in context {t}")))?;
+        return Ok(Pattern {
+            s,
+            p: Pred::Type(class),
+            o: Slot::Const(class),
+        });
+    }
+    let p = kb
+        .find(&t.predicate)
+        .filter(|p| kb.schema().is_property(*p))
+        .ok_or_else(|| invalid(format!("unknown property `{}` in context {t}", t.predicate)))?;
+    let o = match &t.object {
+        Value::Entity(n) => slot(n)?,
+        Value::Literal(l) => Slot::Const(
+            kb.terms()
+                .find(&crate::vocab::TermData::Literal(l.clone()))
+                .ok_or_else(|| invalid(format!("no entity has the literal {t}")))?,
+        ),
+    };
+    Ok(Pattern {
+        s,
+        p: Pred::Prop(p),
+        o,
+    })
+}

@@ -1,0 +1,223 @@
+//! Reading an expression: the order of its triples, the names of its variables, and its
+//! English rendering ("the pen in the blue cup", "a white small circular object").
+
+use super::bits::Bits;
+use super::index::RegIndex;
+use super::problem::Problem;
+use super::search::Key;
+use crate::kb::snapshot::Snapshot;
+use crate::reg::matcher::{Pred, Slot};
+use crate::vocab::TermId;
+
+/// An expression prepared for reading.
+pub struct Reading<'a> {
+    kb: &'a Snapshot,
+    index: &'a RegIndex,
+    problem: &'a Problem,
+    /// Chosen triples in path order.
+    keys: &'a [Key],
+    /// Entity of each variable.
+    vars: &'a [TermId],
+    /// Bindings of each variable.
+    proj: &'a [Bits],
+}
+
+impl<'a> Reading<'a> {
+    /// Prepares the reading of an expression.
+    pub(crate) fn new(
+        kb: &'a Snapshot,
+        index: &'a RegIndex,
+        problem: &'a Problem,
+        keys: &'a [Key],
+        vars: &'a [TermId],
+        proj: &'a [Bits],
+    ) -> Reading<'a> {
+        Reading {
+            kb,
+            index,
+            problem,
+            keys,
+            vars,
+            proj,
+        }
+    }
+
+    fn var_of(&self, e: TermId) -> Option<usize> {
+        self.vars.iter().position(|v| *v == e)
+    }
+
+    /// The triples in reading order: the target's first (its type first), each landmark's
+    /// right after the triple that introduces it; then those of other context variables.
+    pub(crate) fn order(&self) -> Vec<Key> {
+        let mut out = Vec::new();
+        let mut visited = vec![false; self.vars.len()];
+        self.visit(0, &mut visited, &mut out);
+        for v in 1..self.vars.len() {
+            self.visit(v, &mut visited, &mut out);
+        }
+        out
+    }
+
+    fn visit(&self, v: usize, visited: &mut [bool], out: &mut Vec<Key>) {
+        if visited[v] {
+            return;
+        }
+        visited[v] = true;
+        let e = self.vars[v];
+        let mine = |typing: bool| {
+            self.keys
+                .iter()
+                .filter(move |k| k.s == e && k.p.is_none() == typing)
+        };
+        out.extend(mine(true));
+        for k in mine(false) {
+            out.push(*k);
+            if let Some(w) = self.var_of(k.o) {
+                self.visit(w, visited, out);
+            }
+        }
+    }
+
+    /// Variable names: the context's as given, then `?n` for landmarks in reading order.
+    pub(crate) fn var_names(&self) -> Vec<String> {
+        let given = &self.problem.var_names;
+        let mut names: Vec<String> = (0..self.vars.len())
+            .map(|i| given.get(i).cloned().unwrap_or_default())
+            .collect();
+        let mut next = given.len();
+        for k in self.order() {
+            if let Some(w) = self.var_of(k.o)
+                && names[w].is_empty()
+            {
+                names[w] = format!("?{next}");
+                next += 1;
+            }
+        }
+        for (i, n) in names.iter_mut().enumerate() {
+            if n.is_empty() {
+                *n = format!("?{i}");
+            }
+        }
+        names
+    }
+
+    fn noun(&self, v: usize) -> String {
+        let e = self.vars[v];
+        let typed = self
+            .keys
+            .iter()
+            .find(|k| k.s == e && k.p.is_none())
+            .map(|k| k.o);
+        let from_context = || {
+            self.problem.context.iter().find_map(|p| match (p.s, p.p) {
+                (Slot::Var(x), Pred::Type(c)) if x == v => Some(c),
+                _ => None,
+            })
+        };
+        typed
+            .or_else(from_context)
+            .and_then(|c| self.index.usable_classes.get(&c))
+            .map(|l| l.to_string())
+            .unwrap_or_else(|| "one".to_string())
+    }
+
+    fn is_adjective(&self, k: &Key) -> bool {
+        let Some(p) = k.p else { return false };
+        self.var_of(k.o).is_none()
+            && self.index.is_nameable(k.o)
+            && self.kb.label_in(p, &self.index.language).is_none()
+            && self.kb.name(p).starts_with("has")
+    }
+
+    fn phrase(&self, p: TermId) -> String {
+        if let Some(l) = self.kb.label_in(p, &self.index.language) {
+            return l.to_string();
+        }
+        let words = split_camel(&self.kb.name(p));
+        match words.first().map(String::as_str) {
+            Some("is") if words.len() > 1 => words[1..].join(" "),
+            Some("has") if words.len() > 1 => format!("with {}", words[1..].join(" ")),
+            _ => words.join(" "),
+        }
+    }
+
+    fn object_text(&self, o: TermId, visited: &mut Vec<usize>) -> String {
+        if let Some(w) = self.var_of(o) {
+            return self.noun_phrase(w, visited);
+        }
+        if let Some(l) = self.index.nameable.get(&o) {
+            return l.to_string();
+        }
+        self.kb.name(o).to_string()
+    }
+
+    /// The noun phrase of a variable.
+    fn noun_phrase(&self, v: usize, visited: &mut Vec<usize>) -> String {
+        let det = if self.proj.get(v).is_some_and(|d| d.count() == 1) {
+            "the"
+        } else {
+            "a"
+        };
+        if visited.contains(&v) {
+            return format!("{det} {}", self.noun(v));
+        }
+        visited.push(v);
+        let e = self.vars[v];
+        let own: Vec<&Key> = self.order_of(e);
+        let adjectives: Vec<String> = own
+            .iter()
+            .filter(|k| self.is_adjective(k))
+            .filter_map(|k| self.index.nameable.get(&k.o).map(|l| l.to_string()))
+            .collect();
+        let mut words = vec![det.to_string()];
+        words.extend(adjectives);
+        words.push(self.noun(v));
+        for k in own
+            .iter()
+            .filter(|k| k.p.is_some() && !self.is_adjective(k))
+        {
+            let p = k.p.expect("relation");
+            words.push(self.phrase(p));
+            words.push(self.object_text(k.o, visited));
+        }
+        words.join(" ")
+    }
+
+    fn order_of(&self, e: TermId) -> Vec<&Key> {
+        self.keys.iter().filter(|k| k.s == e).collect()
+    }
+}
+
+/// `isReachableBy` → `["is", "reachable", "by"]`.
+fn split_camel(name: &str) -> Vec<String> {
+    let mut words = Vec::new();
+    let mut cur = String::new();
+    for c in name.chars() {
+        if (c.is_uppercase() || c == '_') && !cur.is_empty() {
+            words.push(std::mem::take(&mut cur));
+        }
+        if c != '_' {
+            cur.extend(c.to_lowercase());
+        }
+    }
+    if !cur.is_empty() {
+        words.push(cur);
+    }
+    words
+}
+
+/// The English rendering of an expression.
+pub fn render(reading: &Reading<'_>) -> String {
+    reading.noun_phrase(0, &mut Vec::new())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::split_camel;
+
+    #[test]
+    fn camel_case_splits() {
+        assert_eq!(split_camel("isReachableBy"), vec!["is", "reachable", "by"]);
+        assert_eq!(split_camel("isOnTopOf"), vec!["is", "on", "top", "of"]);
+    }
+}
