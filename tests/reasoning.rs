@@ -1,6 +1,6 @@
 //! Reasoning rules, incremental maintenance, atomicity, forks and overlays.
 
-use kbreg::kb::snapshot::{ASSERTED, DIRECT};
+use kbreg::kb::snapshot::{ANY_DIRECT, ASSERTED, DIRECT, INHERITED};
 use kbreg::reason::explain::{Rule, explain_fact, explain_type};
 use kbreg::{Change, Snapshot, Triple, World};
 use proptest::prelude::*;
@@ -97,7 +97,13 @@ fn inverse_declared_on_a_super_property_is_inherited() {
     let (_w, a) = world();
     a.apply(&[add("pen", "isInBag", "bag")]).unwrap();
     let kb = a.snapshot();
-    assert!(flags(&kb, "bag", "hasIn", "pen") & DIRECT != 0);
+    assert!(flags(&kb, "bag", "hasIn", "pen") & INHERITED != 0);
+    // its inverse is only the original lifted to isIn, not a new direct fact
+    let back = flags(&kb, "pen", "isIn", "bag");
+    assert!(
+        back != 0 && back & ANY_DIRECT == 0,
+        "isIn is lifted: {back}"
+    );
     let proof = explain_fact(
         &kb,
         kb.find("bag").unwrap(),

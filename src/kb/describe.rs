@@ -61,7 +61,7 @@ pub fn describe(kb: &Snapshot, id: TermId) -> Description {
             p,
             o,
             asserted: flags & super::snapshot::ASSERTED != 0,
-            direct: flags & super::snapshot::DIRECT != 0,
+            direct: flags & super::snapshot::ANY_DIRECT != 0,
         }
     };
     Description {

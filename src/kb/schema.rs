@@ -70,6 +70,8 @@ pub struct PropertyInfo {
     pub effective_inverses: Vec<TermId>,
     /// Properties whose effective inverse is this one.
     pub effective_inverse_of: Vec<TermId>,
+    /// Properties with no declared inverse that inherit this one as their inverse.
+    pub inherited_inverse_of: Vec<TermId>,
     /// `owl:SymmetricProperty`.
     pub symmetric: bool,
     /// `owl:TransitiveProperty`.
@@ -152,12 +154,13 @@ impl Schema {
         }
         for p in &prop_ids {
             let effs = properties[p].effective_inverses.clone();
+            let inherited = properties[p].inverses.is_empty();
             for q in effs {
-                properties
-                    .entry(q)
-                    .or_default()
-                    .effective_inverse_of
-                    .push(*p);
+                let info = properties.entry(q).or_default();
+                info.effective_inverse_of.push(*p);
+                if inherited {
+                    info.inherited_inverse_of.push(*p);
+                }
             }
         }
         for info in properties.values_mut() {
@@ -166,6 +169,7 @@ impl Schema {
                 &mut info.children,
                 &mut info.inverses,
                 &mut info.effective_inverse_of,
+                &mut info.inherited_inverse_of,
             ] {
                 v.sort_unstable();
                 v.dedup();

@@ -13,6 +13,12 @@ pub const ASSERTED: u8 = 1;
 pub const DIRECT: u8 = 2;
 /// The fact is visible (to SPARQL): direct, or lifted to a super-property.
 pub const VISIBLE: u8 = 4;
+/// The fact is the inverse of a direct fact through an inverse its property inherits from a
+/// super-property (`isInArea ⊑ isIn`, `isIn owl:inverseOf hasIn`: `area hasIn key`). Direct
+/// for REG, but its own inverse is only the lifted original, not a new direct fact.
+pub const INHERITED: u8 = 8;
+/// Either kind of direct fact.
+pub const ANY_DIRECT: u8 = DIRECT | INHERITED;
 
 /// One outgoing fact of an entity.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -30,9 +36,9 @@ impl Edge {
     pub fn asserted(&self) -> bool {
         self.flags & ASSERTED != 0
     }
-    /// True when direct (see [`DIRECT`]).
+    /// True when direct (see [`DIRECT`] and [`INHERITED`]).
     pub fn direct(&self) -> bool {
-        self.flags & DIRECT != 0
+        self.flags & ANY_DIRECT != 0
     }
 }
 

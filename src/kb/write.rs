@@ -6,7 +6,7 @@
 use super::KbError;
 use super::change::{Change, Triple, Value};
 use super::schema::{PropertyKind, Schema, SchemaAxioms};
-use super::snapshot::{ASSERTED, DIRECT, Label, Snapshot};
+use super::snapshot::{ANY_DIRECT, ASSERTED, Label, Snapshot};
 use crate::reason;
 use crate::vocab::{Named, TermId, Vocab, classify};
 use rustc_hash::FxHashMap;
@@ -462,7 +462,7 @@ fn check_abox(
     Ok(())
 }
 
-/// True when the fact is direct (see [`DIRECT`]).
+/// True when the fact is direct (see [`ANY_DIRECT`]).
 pub fn is_direct(kb: &Snapshot, s: TermId, p: TermId, o: TermId) -> bool {
-    kb.fact_flags(s, p, o) & DIRECT != 0
+    kb.fact_flags(s, p, o) & ANY_DIRECT != 0
 }

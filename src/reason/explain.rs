@@ -1,7 +1,7 @@
 //! Why does an agent believe a fact? A proof down to asserted facts.
 
 use super::Atom;
-use crate::kb::snapshot::{ASSERTED, DIRECT, Snapshot, VISIBLE};
+use crate::kb::snapshot::{ASSERTED, DIRECT, INHERITED, Snapshot, VISIBLE};
 use crate::vocab::TermId;
 use rustc_hash::FxHashSet;
 
@@ -49,7 +49,13 @@ impl Proof {
 /// A proof of (s p o), or `None` when the agent does not believe it.
 pub fn explain_fact(kb: &Snapshot, s: TermId, p: TermId, o: TermId) -> Option<Proof> {
     let flags = kb.fact_flags(s, p, o);
-    let layer = if flags & DIRECT != 0 { DIRECT } else { VISIBLE };
+    let layer = if flags & DIRECT != 0 {
+        DIRECT
+    } else if flags & INHERITED != 0 {
+        INHERITED
+    } else {
+        VISIBLE
+    };
     prove(kb, Atom { layer, s, p, o }, &mut FxHashSet::default(), 0)
 }
 
@@ -133,9 +139,20 @@ fn prove_by_rules(
     }
     let info = kb.schema().property(a.p)?;
     let sub = |b: Atom, path: &mut FxHashSet<Atom>| prove(kb, b, path, depth + 1);
+    if a.layer == INHERITED {
+        for q in &info.inherited_inverse_of {
+            if let Some(pr) = sub(Atom::d(a.o, *q, a.s), path) {
+                return Some(step(a, Rule::Inverse, vec![pr]));
+            }
+        }
+        return None;
+    }
     if a.layer == VISIBLE {
         if flags & DIRECT != 0 {
             return sub(Atom::d(a.s, a.p, a.o), path);
+        }
+        if flags & INHERITED != 0 {
+            return sub(Atom::inherited(a.s, a.p, a.o), path);
         }
         for c in &info.children {
             if let Some(pr) = sub(Atom::c(a.s, *c, a.o), path) {
@@ -154,7 +171,7 @@ fn prove_by_rules(
         }
         return None;
     }
-    for q in &info.effective_inverse_of {
+    for q in &info.inverses {
         if let Some(pr) = sub(Atom::d(a.o, *q, a.s), path) {
             return Some(step(a, Rule::Inverse, vec![pr]));
         }

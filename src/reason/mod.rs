@@ -8,7 +8,8 @@
 //! |---|---|
 //! | asserted (s p o) | D(s p o) |
 //! | D(s p o) | C(s p o) |
-//! | D(s p o), q an effective inverse of p | D(o q s) |
+//! | D(s p o), q a declared inverse of p | D(o q s) |
+//! | D(s p o), p declares none, q inherited from a super-property | D'(o q s), D' ⊆ D, not inverted again |
 //! | D(s p o), p symmetric | D(o p s) |
 //! | C(s p x), C(x p o), p transitive | D(s p o) |
 //! | C(s p1 x1) … C(xn-1 pn o), p ← p1∘…∘pn | D(s p o) |
@@ -17,13 +18,15 @@
 //! | C(s q o), q symmetric | C(o q s) |
 //!
 //! The effective inverse of a property is its declared one, else the one of its nearest
-//! super-properties. Additions are forward-chained; removals use DRed (over-delete everything
+//! super-properties; an inverse obtained through such an inherited inverse is marked
+//! [`INHERITED`] (direct for REG) and does not itself invert again (that would only give back
+//! the original fact lifted to a super-property). Additions are forward-chained; removals use DRed (over-delete everything
 //! that depended on the removed facts, then re-derive what still has a derivation), so a fact
 //! with two derivations survives losing one. Types are the upward closure of asserted types.
 
 pub mod explain;
 
-use crate::kb::snapshot::{ASSERTED, DIRECT, Edge, Snapshot, VISIBLE};
+use crate::kb::snapshot::{ANY_DIRECT, ASSERTED, DIRECT, Edge, INHERITED, Snapshot, VISIBLE};
 use crate::vocab::TermId;
 use rustc_hash::FxHashSet;
 
@@ -40,6 +43,14 @@ impl Atom {
     pub fn d(s: TermId, p: TermId, o: TermId) -> Atom {
         Atom {
             layer: DIRECT,
+            s,
+            p,
+            o,
+        }
+    }
+    pub fn inherited(s: TermId, p: TermId, o: TermId) -> Atom {
+        Atom {
+            layer: INHERITED,
             s,
             p,
             o,
@@ -113,14 +124,19 @@ fn consequences(kb: &Snapshot, a: Atom, out: &mut Vec<Atom>) {
         return;
     };
     let object_is_entity = !kb.terms.is_literal(a.o);
+    if a.layer == INHERITED {
+        out.push(Atom::c(a.s, a.p, a.o));
+        return;
+    }
     if a.layer == DIRECT {
         out.push(Atom::c(a.s, a.p, a.o));
         if object_is_entity {
-            out.extend(
-                info.effective_inverses
-                    .iter()
-                    .map(|q| Atom::d(a.o, *q, a.s)),
-            );
+            if info.inverses.is_empty() {
+                let inherited = info.effective_inverses.iter();
+                out.extend(inherited.map(|q| Atom::inherited(a.o, *q, a.s)));
+            } else {
+                out.extend(info.inverses.iter().map(|q| Atom::d(a.o, *q, a.s)));
+            }
             if info.symmetric {
                 out.push(Atom::d(a.o, a.p, a.s));
             }
@@ -184,14 +200,20 @@ fn derivable(kb: &Snapshot, a: Atom) -> bool {
     let flags = kb.fact_flags(a.s, a.p, a.o);
     let Some(info) = kb.schema.property(a.p) else {
         return a.layer == DIRECT && flags & ASSERTED != 0
-            || a.layer == VISIBLE && flags & DIRECT != 0;
+            || a.layer == VISIBLE && flags & ANY_DIRECT != 0;
     };
+    if a.layer == INHERITED {
+        return info
+            .inherited_inverse_of
+            .iter()
+            .any(|q| kb.fact_flags(a.o, *q, a.s) & DIRECT != 0);
+    }
     if a.layer == DIRECT {
         if flags & ASSERTED != 0 {
             return true;
         }
         if info
-            .effective_inverse_of
+            .inverses
             .iter()
             .any(|q| kb.fact_flags(a.o, *q, a.s) & DIRECT != 0)
         {
@@ -208,7 +230,7 @@ fn derivable(kb: &Snapshot, a: Atom) -> bool {
             .iter()
             .any(|chain| walk(kb, a.s, chain.iter(), true).contains(&a.o));
     }
-    flags & DIRECT != 0
+    flags & ANY_DIRECT != 0
         || info.children.iter().any(|c| kb.holds(a.s, *c, a.o))
         || info.inverses.iter().any(|q| kb.holds(a.o, *q, a.s))
         || info.symmetric && kb.holds(a.o, a.p, a.s)

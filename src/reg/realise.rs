@@ -129,9 +129,29 @@ impl<'a> Reading<'a> {
             && self.kb.name(p).starts_with("has")
     }
 
+    /// A property's words: its label, else the label of its nearest labelled
+    /// super-property, else its name split (`isReachableBy` → "reachable by",
+    /// `hasVolume` → "with volume").
     fn phrase(&self, p: TermId) -> String {
-        if let Some(l) = self.kb.label_in(p, &self.index.language) {
+        let lang = &self.index.language;
+        if let Some(l) = self.kb.label_in(p, lang) {
             return l.to_string();
+        }
+        let schema = self.kb.schema();
+        let mut level = vec![p];
+        for _ in 0..16 {
+            level = level
+                .iter()
+                .flat_map(|q| {
+                    schema
+                        .property(*q)
+                        .map(|i| i.parents.clone())
+                        .unwrap_or_default()
+                })
+                .collect();
+            if let Some(l) = level.iter().find_map(|q| self.kb.label_in(*q, lang)) {
+                return l.to_string();
+            }
         }
         let words = split_camel(&self.kb.name(p));
         match words.first().map(String::as_str) {
@@ -164,11 +184,16 @@ impl<'a> Reading<'a> {
         visited.push(v);
         let e = self.vars[v];
         let own: Vec<&Key> = self.order_of(e);
-        let adjectives: Vec<String> = own
+        let mut adjectives: Vec<(u8, String)> = own
             .iter()
             .filter(|k| self.is_adjective(k))
-            .filter_map(|k| self.index.nameable.get(&k.o).map(|l| l.to_string()))
+            .filter_map(|k| {
+                let rank = adjective_rank(&self.kb.name(k.p.expect("relation")));
+                self.index.nameable.get(&k.o).map(|l| (rank, l.to_string()))
+            })
             .collect();
+        adjectives.sort_by_key(|(rank, _)| *rank);
+        let adjectives = adjectives.into_iter().map(|(_, a)| a);
         let mut words = vec![det.to_string()];
         words.extend(adjectives);
         words.push(self.noun(v));
@@ -185,6 +210,21 @@ impl<'a> Reading<'a> {
 
     fn order_of(&self, e: TermId) -> Vec<&Key> {
         self.keys.iter().filter(|k| k.s == e).collect()
+    }
+}
+
+/// Prenominal order: colour, size, shape, then the others in reading order (the thesis'
+/// "the white small circular object").
+fn adjective_rank(property: &str) -> u8 {
+    let p = property.to_lowercase();
+    if p.contains("colo") {
+        0
+    } else if p.contains("size") {
+        1
+    } else if p.contains("shape") {
+        2
+    } else {
+        3
     }
 }
 

@@ -14,7 +14,7 @@ use super::matcher::{Matcher, Pattern, Pred, Slot, UnaryCache};
 use super::problem::{Problem, RegRequest};
 use super::realise::{self, Reading};
 use super::{ExprTriple, Expression, RegAnswer, RegError};
-use crate::kb::snapshot::{DIRECT, Snapshot};
+use crate::kb::snapshot::Snapshot;
 use crate::vocab::TermId;
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::cell::RefCell;
@@ -492,7 +492,7 @@ impl Search {
         let mut props: Vec<TermId> = ent
             .out
             .iter()
-            .filter(|x| self.problem.lifted || x.flags & DIRECT != 0)
+            .filter(|x| self.problem.lifted || x.direct())
             .map(|x| x.p)
             .filter(|p| self.problem.property_cost.contains_key(p))
             .collect();
