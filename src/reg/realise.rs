@@ -194,9 +194,11 @@ impl<'a> Reading<'a> {
             .collect();
         adjectives.sort_by_key(|(rank, _)| *rank);
         let adjectives = adjectives.into_iter().map(|(_, a)| a);
-        let mut words = vec![det.to_string()];
-        words.extend(adjectives);
+        let mut words: Vec<String> = adjectives.collect();
         words.push(self.noun(v));
+        let vowel = words[0].starts_with(['a', 'e', 'i', 'o', 'u']);
+        let det = if det == "a" && vowel { "an" } else { det };
+        words.insert(0, det.to_string());
         for k in own
             .iter()
             .filter(|k| k.p.is_some() && !self.is_adjective(k))
