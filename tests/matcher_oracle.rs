@@ -31,7 +31,10 @@ enum Gen {
     Rel(usize, usize, usize),
 }
 
-fn arb_kb() -> impl Strategy<Value = (Vec<(usize, usize)>, Vec<(usize, usize, usize)>)> {
+/// Random types (individual, class) and relations (subject, property, object).
+type RandomKb = (Vec<(usize, usize)>, Vec<(usize, usize, usize)>);
+
+fn arb_kb() -> impl Strategy<Value = RandomKb> {
     (
         proptest::collection::vec((0..N, 0..4usize), N..2 * N),
         proptest::collection::vec((0..N, 0..5usize, 0..N), 0..24),
