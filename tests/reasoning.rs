@@ -356,3 +356,55 @@ proptest! {
         prop_assert_eq!(kb.visible_count(), fresh.snapshot().visible_count());
     }
 }
+
+#[test]
+fn belief_difference_between_agents() {
+    let (w, robot) = world();
+    robot
+        .apply(&[add("cube", "isOnTopOf", "table"), add("cube", "isA", "Cup")])
+        .unwrap();
+    let human = w.fork("robot", "human_0").unwrap();
+    human
+        .apply(&[
+            rm("cube", "isOnTopOf", "table"),
+            add("cube", "isOnTopOf", "box"),
+        ])
+        .unwrap();
+    let (r, h) = (robot.snapshot(), human.snapshot());
+    let d = kbreg::kb::diff::diff(&r, &h, None);
+    let id = |n: &str| r.find(n).unwrap();
+    use kbreg::kb::diff::{Fact, Signed};
+    let on = id("isOnTopOf");
+    assert!(d.contains(&Signed {
+        only_in_first: true,
+        fact: Fact::Relation(id("cube"), on, id("table"))
+    }));
+    assert!(d.contains(&Signed {
+        only_in_first: false,
+        fact: Fact::Relation(id("cube"), on, id("box"))
+    }));
+    // inverses differ too, types do not
+    assert!(d.contains(&Signed {
+        only_in_first: true,
+        fact: Fact::Relation(id("table"), id("isUnder"), id("cube"))
+    }));
+    assert!(!d.iter().any(|s| matches!(s.fact, Fact::Type(..))));
+    let only_cube = kbreg::kb::diff::diff(&r, &h, Some(id("cube")));
+    assert_eq!(only_cube.len(), 2);
+}
+
+#[test]
+fn descriptions_separate_asserted_from_inferred() {
+    let (_w, a) = world();
+    a.apply(&[add("cube", "isOnTopOf", "table"), add("cube", "isA", "Cup")])
+        .unwrap();
+    let kb = a.snapshot();
+    let d = kbreg::kb::describe::describe(&kb, kb.find("table").unwrap());
+    assert_eq!(d.outgoing.len(), 1);
+    assert!(!d.outgoing[0].asserted && d.outgoing[0].direct);
+    assert_eq!(d.incoming.len(), 1);
+    assert!(d.incoming[0].asserted);
+    let c = kbreg::kb::describe::describe(&kb, kb.find("cube").unwrap());
+    assert!(c.types[0].asserted);
+    assert!(c.types.iter().filter(|t| !t.asserted).count() >= 2);
+}
