@@ -1,0 +1,90 @@
+//! REG on the apartment: per-object median time over repeated runs (after warm-up), max,
+//! time per node, and the 77 objects together. `cargo bench --bench reg`.
+
+use kbreg::World;
+use kbreg::reg::{RegEngine, RegRequest};
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+fn main() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/corpora/sarthou_apartment/ontology");
+    let files: Vec<PathBuf> = [
+        "expe_ontology.owl",
+        "living_room.owl",
+        "office.owl",
+        "bedroom.owl",
+    ]
+    .iter()
+    .map(|f| dir.join(f))
+    .collect();
+    let w = World::new();
+    let a = w.create_agent_from("robot", &[], &files).unwrap();
+    let kb = a.snapshot();
+    let object = kb.find("Object").unwrap();
+    let mut targets: Vec<String> = kb
+        .instances(object)
+        .iter()
+        .map(|i| kb.name(*i).to_string())
+        .collect();
+    targets.sort();
+    let engine = RegEngine::new();
+    let reqs: Vec<RegRequest> = targets
+        .iter()
+        .map(|t| RegRequest::new(t.as_str()))
+        .collect();
+    let runs = 200;
+    let mut rows = Vec::new();
+    for req in &reqs {
+        let first = engine.refer(&kb, req).unwrap();
+        let mut times: Vec<Duration> = (0..runs)
+            .map(|_| {
+                let t = Instant::now();
+                let ans = engine.refer(&kb, req).unwrap();
+                let d = t.elapsed();
+                std::hint::black_box(ans);
+                d
+            })
+            .collect();
+        times.sort();
+        rows.push((
+            times[runs / 2],
+            first.nodes,
+            first.expression.triples.len(),
+            req.target.clone(),
+        ));
+    }
+    let all = {
+        let mut v: Vec<Duration> = (0..50)
+            .map(|_| {
+                let t = Instant::now();
+                for r in &reqs {
+                    std::hint::black_box(engine.refer(&kb, r).unwrap());
+                }
+                t.elapsed()
+            })
+            .collect();
+        v.sort();
+        v[25]
+    };
+    rows.sort();
+    let us = |d: Duration| d.as_secs_f64() * 1e6;
+    let pct = |p: f64| us(rows[((rows.len() as f64 - 1.0) * p).round() as usize].0);
+    let nodes: usize = rows.iter().map(|r| r.1).sum();
+    let total: f64 = rows.iter().map(|r| us(r.0)).sum();
+    println!(
+        "apartment, {} objects, median of {runs} runs each",
+        rows.len()
+    );
+    println!(
+        "p50 {:.1} µs  p75 {:.1} µs  p90 {:.1} µs  max {:.1} µs ({})  mean nodes {:.1}  {:.2} µs/node  all 77 together {:.0} µs",
+        pct(0.5),
+        pct(0.75),
+        pct(0.9),
+        us(rows.last().unwrap().0),
+        rows.last().unwrap().3,
+        nodes as f64 / rows.len() as f64,
+        total / nodes as f64,
+        us(all)
+    );
+}
