@@ -22,23 +22,23 @@ impl Value {
     /// a bare number (an integer or a decimal literal), or else an entity name.
     pub fn parse(text: &str) -> Value {
         let t = text.trim();
-        if let Some(rest) = t.strip_prefix('"') {
-            if let Some(end) = rest.rfind('"') {
-                let value = &rest[..end];
-                let tail = &rest[end + 1..];
-                if let Some(lang) = tail.strip_prefix('@') {
-                    return Value::Literal(Literal {
-                        value: value.into(),
-                        datatype: format!("{}langString", crate::vocab::RDF).into(),
-                        lang: Some(lang.to_lowercase().into()),
-                    });
-                }
-                if let Some(dt) = tail.strip_prefix("^^") {
-                    let dt = dt.trim_start_matches('<').trim_end_matches('>');
-                    return Value::Literal(Literal::typed(value, &normalize_datatype(dt)));
-                }
-                return Value::Literal(Literal::string(value));
+        if let Some(rest) = t.strip_prefix('"')
+            && let Some(end) = rest.rfind('"')
+        {
+            let value = &rest[..end];
+            let tail = &rest[end + 1..];
+            if let Some(lang) = tail.strip_prefix('@') {
+                return Value::Literal(Literal {
+                    value: value.into(),
+                    datatype: format!("{}langString", crate::vocab::RDF).into(),
+                    lang: Some(lang.to_lowercase().into()),
+                });
             }
+            if let Some(dt) = tail.strip_prefix("^^") {
+                let dt = dt.trim_start_matches('<').trim_end_matches('>');
+                return Value::Literal(Literal::typed(value, &normalize_datatype(dt)));
+            }
+            return Value::Literal(Literal::string(value));
         }
         if let Some(lit) = ontologenius_literal(t) {
             return Value::Literal(lit);

@@ -142,6 +142,7 @@ impl Agent {
     }
 
     /// Applies already resolved edits (SPARQL Update's path).
+    #[expect(dead_code, reason = "SPARQL Update's path, not wired in yet")]
     pub(crate) fn apply_edits(
         &self,
         edits: Vec<Edit>,
@@ -167,14 +168,14 @@ impl Agent {
     ) -> Result<u64, KbError> {
         let _w = self.writer.lock().unwrap_or_else(|e| e.into_inner());
         let base = self.snapshot();
-        if let Some(expected) = expected {
-            if expected != base.version {
-                return Err(KbError::VersionConflict {
-                    agent: self.name.clone(),
-                    expected,
-                    actual: base.version,
-                });
-            }
+        if let Some(expected) = expected
+            && expected != base.version
+        {
+            return Err(KbError::VersionConflict {
+                agent: self.name.clone(),
+                expected,
+                actual: base.version,
+            });
         }
         let edits = edits(&base)?;
         let next = write::apply(&base, edits, strictness)?;

@@ -314,10 +314,10 @@ fn effective_inverses(p: TermId, props: &FxHashMap<TermId, PropertyInfo>) -> Vec
         }
         let mut next = Vec::new();
         for x in frontier {
-            if seen.insert(x) {
-                if let Some(i) = props.get(&x) {
-                    next.extend(i.parents.iter().copied());
-                }
+            if seen.insert(x)
+                && let Some(i) = props.get(&x)
+            {
+                next.extend(i.parents.iter().copied());
             }
         }
         frontier = next;

@@ -405,21 +405,20 @@ fn declare_on_first_use(net: &mut Net, edits: &[Edit]) {
     for e in edits.iter().filter(|e| e.add) {
         match &e.stmt {
             Stmt::Type(_, c) => declared.push(Stmt::Class(*c)),
-            Stmt::Relation(_, p, _) => {
+            Stmt::Relation(_, p, _)
                 if !net.axioms.properties.iter().any(|(q, _)| q == p)
-                    && !net.axioms.classes.contains(p)
-                {
-                    declared.push(Stmt::Property(*p, PropertyKind::Object));
-                }
+                    && !net.axioms.classes.contains(p) =>
+            {
+                declared.push(Stmt::Property(*p, PropertyKind::Object));
             }
             _ => {}
         }
     }
     for d in declared {
-        if let Stmt::Class(c) = d {
-            if net.axioms.classes.contains(&c) {
-                continue;
-            }
+        if let Stmt::Class(c) = d
+            && net.axioms.classes.contains(&c)
+        {
+            continue;
         }
         net.schema_edit(true, d);
     }

@@ -147,10 +147,10 @@ fn prove_by_rules(
                 return Some(step(a, Rule::Inverse, vec![pr]));
             }
         }
-        if info.symmetric {
-            if let Some(pr) = sub(Atom::c(a.o, a.p, a.s), path) {
-                return Some(step(a, Rule::Symmetric, vec![pr]));
-            }
+        if info.symmetric
+            && let Some(pr) = sub(Atom::c(a.o, a.p, a.s), path)
+        {
+            return Some(step(a, Rule::Symmetric, vec![pr]));
         }
         return None;
     }
@@ -159,10 +159,10 @@ fn prove_by_rules(
             return Some(step(a, Rule::Inverse, vec![pr]));
         }
     }
-    if info.symmetric {
-        if let Some(pr) = sub(Atom::d(a.o, a.p, a.s), path) {
-            return Some(step(a, Rule::Symmetric, vec![pr]));
-        }
+    if info.symmetric
+        && let Some(pr) = sub(Atom::d(a.o, a.p, a.s), path)
+    {
+        return Some(step(a, Rule::Symmetric, vec![pr]));
     }
     if info.transitive {
         let mids: Vec<TermId> = kb.objects(a.s, a.p).collect();
