@@ -8,6 +8,7 @@
 pub mod kb;
 pub mod load;
 pub mod reason;
+pub mod sparql;
 pub mod vocab;
 
 pub use kb::change::{Change, Triple, Value};

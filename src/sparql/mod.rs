@@ -1,0 +1,202 @@
+//! SPARQL 1.1 over snapshots: queries over one agent or over several agents as named graphs.
+//!
+//! Every local name `X` is the IRI `http://kbreg.org/onto#X`; the prefixes of
+//! [`crate::vocab::PREFIXES`] (`:`, `onto:`, `rdf:`, `rdfs:`, `owl:`, `xsd:`) are known without
+//! declaration. What a snapshot exposes as triples is described in [`dataset`].
+
+pub mod dataset;
+pub mod results;
+pub mod terms;
+
+pub use dataset::{AGENT_NS, KbDataset, agent_graph_iri};
+pub use results::{ResultFormat, write_results};
+
+use crate::kb::KbError;
+use crate::kb::snapshot::Snapshot;
+use oxrdf::{GraphName, NamedNode, NamedOrBlankNode};
+use spareval::{QueryEvaluator, QueryResults};
+use spargebra::SparqlParser;
+use std::fmt;
+use std::sync::LazyLock;
+
+/// What can go wrong with a SPARQL request.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SparqlError {
+    /// The text is not SPARQL; the message keeps the parser's position (`error at 1:17: …`).
+    #[error("SPARQL syntax error: {message}")]
+    Syntax {
+        /// The parser's message.
+        message: String,
+    },
+    /// The query could not be evaluated.
+    #[error("SPARQL evaluation error: {0}")]
+    Evaluation(String),
+    /// The knowledge base refused an update.
+    #[error(transparent)]
+    Kb(#[from] KbError),
+    /// A well-formed request kbreg does not support (names the operation).
+    #[error("unsupported SPARQL: {0}")]
+    Unsupported(String),
+}
+
+impl SparqlError {
+    fn syntax(e: spargebra::SparqlSyntaxError) -> SparqlError {
+        SparqlError::Syntax {
+            message: e.to_string(),
+        }
+    }
+
+    fn evaluation(e: spareval::QueryEvaluationError) -> SparqlError {
+        SparqlError::Evaluation(e.to_string())
+    }
+}
+
+/// The parser with kbreg's prefixes declared.
+fn parser() -> SparqlParser {
+    static PARSER: LazyLock<SparqlParser> = LazyLock::new(|| {
+        crate::vocab::PREFIXES
+            .iter()
+            .fold(SparqlParser::new(), |parser, (prefix, ns)| {
+                parser
+                    .with_prefix(*prefix, *ns)
+                    .expect("the vocabulary namespaces are valid IRIs")
+            })
+    });
+    PARSER.clone()
+}
+
+/// The result of a query.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum QueryOutcome {
+    /// `SELECT`: the projected variables (without `?`) and one row of values per solution.
+    Solutions {
+        /// Variable names, in projection order.
+        variables: Vec<String>,
+        /// Values in variable order; `None` when unbound.
+        rows: Vec<Vec<Option<oxrdf::Term>>>,
+    },
+    /// `ASK`.
+    Boolean(bool),
+    /// `CONSTRUCT` and `DESCRIBE`.
+    Graph(Vec<oxrdf::Triple>),
+}
+
+/// A parsed query, reusable across snapshots.
+#[derive(Debug, Clone)]
+pub struct Query {
+    inner: spargebra::Query,
+}
+
+impl Query {
+    /// Parses a query (the kbreg prefixes need no declaration).
+    pub fn parse(text: &str) -> Result<Query, SparqlError> {
+        let inner = parser().parse_query(text).map_err(SparqlError::syntax)?;
+        Ok(Query { inner })
+    }
+
+    /// True for `CONSTRUCT` and `DESCRIBE`, whose result is a graph.
+    pub fn returns_graph(&self) -> bool {
+        matches!(
+            self.inner,
+            spargebra::Query::Construct { .. } | spargebra::Query::Describe { .. }
+        )
+    }
+
+    /// Runs the query with one snapshot (or overlay) as the default graph.
+    pub fn run(&self, kb: &Snapshot) -> Result<QueryOutcome, SparqlError> {
+        self.evaluate(KbDataset::single(kb), &[], &[])
+    }
+
+    /// Runs the query over several agents: an optional default graph and named graphs
+    /// `(graph IRI, snapshot)` (see [`agent_graph_iri`]). Non-empty `default_graph_uris` /
+    /// `named_graph_uris` (the SPARQL Protocol's parameters) replace the query's `FROM` /
+    /// `FROM NAMED`: the default graph is then the merge of the listed graphs.
+    pub fn run_graphs(
+        &self,
+        default: Option<&Snapshot>,
+        named: &[(String, &Snapshot)],
+        default_graph_uris: &[String],
+        named_graph_uris: &[String],
+    ) -> Result<QueryOutcome, SparqlError> {
+        let graphs: Vec<String> = named.iter().map(|(g, _)| g.clone()).collect();
+        let snaps: Vec<&Snapshot> = named.iter().map(|(_, kb)| *kb).collect();
+        let dataset = KbDataset::new(default, &snaps, &graphs)?;
+        self.evaluate(dataset, default_graph_uris, named_graph_uris)
+    }
+
+    fn evaluate(
+        &self,
+        dataset: KbDataset<'_>,
+        default_graph_uris: &[String],
+        named_graph_uris: &[String],
+    ) -> Result<QueryOutcome, SparqlError> {
+        let evaluator = QueryEvaluator::new();
+        let mut prepared = evaluator.prepare(&self.inner);
+        if !default_graph_uris.is_empty() || !named_graph_uris.is_empty() {
+            let spec = prepared.dataset_mut();
+            spec.set_default_graph(
+                iris(default_graph_uris)?
+                    .into_iter()
+                    .map(GraphName::from)
+                    .collect(),
+            );
+            spec.set_available_named_graphs(
+                iris(named_graph_uris)?
+                    .into_iter()
+                    .map(NamedOrBlankNode::from)
+                    .collect(),
+            );
+        }
+        match prepared.execute(dataset).map_err(SparqlError::evaluation)? {
+            QueryResults::Solutions(solutions) => {
+                let variables: Vec<oxrdf::Variable> = solutions.variables().to_vec();
+                let mut rows = Vec::new();
+                for solution in solutions {
+                    let solution = solution.map_err(SparqlError::evaluation)?;
+                    rows.push(variables.iter().map(|v| solution.get(v).cloned()).collect());
+                }
+                Ok(QueryOutcome::Solutions {
+                    variables: variables.iter().map(|v| v.as_str().to_string()).collect(),
+                    rows,
+                })
+            }
+            QueryResults::Boolean(b) => Ok(QueryOutcome::Boolean(b)),
+            QueryResults::Graph(triples) => Ok(QueryOutcome::Graph(
+                triples
+                    .collect::<Result<_, _>>()
+                    .map_err(SparqlError::evaluation)?,
+            )),
+        }
+    }
+}
+
+impl fmt::Display for Query {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.inner.fmt(f)
+    }
+}
+
+fn iris(uris: &[String]) -> Result<Vec<NamedNode>, SparqlError> {
+    uris.iter()
+        .map(|u| {
+            NamedNode::new(u.as_str())
+                .map_err(|e| SparqlError::Evaluation(format!("bad graph IRI `{u}`: {e}")))
+        })
+        .collect()
+}
+
+/// Parses and runs a query with one snapshot (or overlay) as the default graph.
+pub fn query(kb: &Snapshot, text: &str) -> Result<QueryOutcome, SparqlError> {
+    Query::parse(text)?.run(kb)
+}
+
+/// Parses and runs a query over several agents as named graphs (see [`Query::run_graphs`]).
+pub fn query_graphs(
+    default: Option<&Snapshot>,
+    named: &[(String, &Snapshot)],
+    text: &str,
+    default_graph_uris: &[String],
+    named_graph_uris: &[String],
+) -> Result<QueryOutcome, SparqlError> {
+    Query::parse(text)?.run_graphs(default, named, default_graph_uris, named_graph_uris)
+}
