@@ -1,9 +1,9 @@
 //! SPARQL over snapshots: inferred facts are visible, lookups agree with a reference store,
-//! overlays, named graphs and result formats.
+//! overlays, updates through the write path, named graphs and result formats.
 
 use kbreg::sparql::{
     self, Query, QueryOutcome, ResultFormat, SparqlError, agent_graph_iri, query, query_graphs,
-    write_results,
+    update, write_results,
 };
 use kbreg::vocab::{KB_NS, OWL, PREFIXES, RDF, RDFS, TermData};
 use kbreg::{Agent, Change, Snapshot, Triple, World};
@@ -441,6 +441,155 @@ fn a_query_on_an_overlay_equals_one_on_a_fork() {
     let q = Query::parse("SELECT ?x WHERE { ?x :isOnTopOf :cup_2 }").unwrap();
     assert_eq!(rows(q.run(&over).unwrap()).len(), 1);
     assert_eq!(rows(q.run(&base).unwrap()).len(), 0);
+}
+
+// ---------------------------------------------------------------- updates
+
+#[test]
+fn insert_data_is_reasoned_over() {
+    let (_w, a) = robot();
+    let v = a.version();
+    let v1 = update(
+        &a,
+        r#"INSERT DATA { :cube_3 :isOnTopOf :table_1 . :cup_3 a :Cup ; rdfs:label "green cup"@EN ;
+           :hasWeight "300"^^xsd:integer }"#,
+    )
+    .unwrap();
+    assert_eq!(v1, v + 1);
+    assert_eq!(a.version(), v + 1);
+    let kb = a.snapshot();
+    assert_eq!(
+        names(&kb, "SELECT ?x WHERE { :table_1 :isUnder ?x }"),
+        ["cube_1", "cube_3"]
+    );
+    assert_eq!(
+        names(
+            &kb,
+            r#"SELECT ?x WHERE { ?x rdfs:label "green cup"@en ; a :Object }"#
+        ),
+        ["cup_3"]
+    );
+    assert_eq!(
+        names(&kb, "SELECT ?x WHERE { ?x :hasWeight 300 }"),
+        ["cup_3"]
+    );
+    // schema through update
+    update(
+        &a,
+        "INSERT DATA { :Bowl rdfs:subClassOf :Container . :bowl_1 a :Bowl }",
+    )
+    .unwrap();
+    assert!(ask(&a.snapshot(), "ASK { :bowl_1 a :Object }"));
+}
+
+#[test]
+fn delete_data_retracts_consequences_and_skips_inferred() {
+    let (_w, a) = robot();
+    let v = a.version();
+    update(&a, "DELETE DATA { :cube_2 :isOnTopOf :cube_1 }").unwrap();
+    assert_eq!(a.version(), v + 1);
+    let kb = a.snapshot();
+    assert!(names(&kb, "SELECT ?x WHERE { :cube_1 :isUnder ?x }").is_empty());
+    // deleting an inferred-only triple is skipped, not an error
+    let v = a.version();
+    assert_eq!(
+        update(&a, "DELETE DATA { :table_1 :isUnder :cube_1 }").unwrap(),
+        v
+    );
+    assert!(ask(&a.snapshot(), "ASK { :table_1 :isUnder :cube_1 }"));
+    // deleting a type and a label
+    update(
+        &a,
+        r#"DELETE DATA { :cup_2 a :Cup ; rdfs:label "plain label" }"#,
+    )
+    .unwrap();
+    let kb = a.snapshot();
+    assert!(!ask(&kb, "ASK { :cup_2 a :Object }"));
+    assert!(!ask(&kb, "ASK { :cup_2 rdfs:label ?l }"));
+}
+
+#[test]
+fn delete_insert_where_moves_a_cube() {
+    let (_w, a) = robot();
+    let v = a.version();
+    update(
+        &a,
+        "DELETE { :cube_1 :isOnTopOf ?old } INSERT { :cube_1 :isOnTopOf :cup_2 } \
+         WHERE { :cube_1 :isOnTopOf ?old }",
+    )
+    .unwrap();
+    assert_eq!(a.version(), v + 1);
+    let kb = a.snapshot();
+    assert_eq!(
+        names(&kb, "SELECT ?y WHERE { :cube_1 :isOnTopOf ?y }"),
+        ["cup_2"]
+    );
+    assert!(names(&kb, "SELECT ?x WHERE { :table_1 :isUnder ?x }").is_empty());
+    // several operations: one version step, later ones see earlier ones
+    let v = a.version();
+    update(
+        &a,
+        "INSERT DATA { :cube_4 :isOnTopOf :table_1 } ;
+         DELETE { ?x :isOnTopOf :table_1 } INSERT { ?x :isOnTopOf :floor } \
+         WHERE { ?x :isOnTopOf :table_1 }",
+    )
+    .unwrap();
+    assert_eq!(a.version(), v + 1);
+    let kb = a.snapshot();
+    assert_eq!(
+        names(&kb, "SELECT ?x WHERE { ?x :isOnTopOf :floor }"),
+        ["cube_4"]
+    );
+    // DELETE WHERE
+    update(&a, "DELETE WHERE { ?x :isOnTopOf :floor }").unwrap();
+    assert!(!ask(&a.snapshot(), "ASK { ?x :isOnTopOf :floor }"));
+}
+
+#[test]
+fn a_bad_update_changes_nothing_and_names_the_culprit() {
+    let (_w, a) = robot();
+    let v = a.version();
+    let err = update(
+        &a,
+        "INSERT DATA { :cube_9 :isOnTopOf :table_1 } ; INSERT DATA { :cube_9 :Cup :table_1 }",
+    )
+    .unwrap_err();
+    assert!(matches!(err, SparqlError::Kb(_)), "{err:?}");
+    let msg = err.to_string();
+    assert!(msg.contains("`Cup` is a class"), "{msg}");
+    assert!(
+        msg.contains("operation #1") && msg.contains("cube_9 Cup table_1"),
+        "{msg}"
+    );
+    assert_eq!(a.version(), v);
+    assert!(!ask(&a.snapshot(), "ASK { :cube_9 ?p ?o }"));
+
+    let err = update(&a, "INSERT DATA { :a :isOnTopOf }").unwrap_err();
+    let SparqlError::Syntax { message } = &err else {
+        panic!("{err:?}")
+    };
+    assert!(message.contains("error at 1:"), "{message}");
+    let err = query(&a.snapshot(), "SELECT ?x WHERE { ?x a :Cup").unwrap_err();
+    assert!(err.to_string().contains("error at 1:"), "{err}");
+
+    for (text, op) in [
+        ("CLEAR ALL", "CLEAR"),
+        ("LOAD <http://example.org/x.ttl>", "LOAD"),
+        ("CREATE GRAPH <http://example.org/g>", "CREATE"),
+        ("DROP DEFAULT", "DROP"),
+        (
+            "INSERT DATA { GRAPH <http://example.org/g> { :a :isOnTopOf :b } }",
+            "named graph",
+        ),
+        ("INSERT { _:b :isOnTopOf :table_1 } WHERE {}", "blank nodes"),
+    ] {
+        let err = update(&a, text).unwrap_err();
+        assert!(
+            matches!(&err, SparqlError::Unsupported(m) if m.contains(op)),
+            "{text}: {err:?}"
+        );
+    }
+    assert_eq!(a.version(), v);
 }
 
 // ---------------------------------------------------------------- named graphs

@@ -141,14 +141,25 @@ impl Agent {
         Ok(report)
     }
 
-    /// Applies already resolved edits (SPARQL Update's path).
-    #[expect(dead_code, reason = "SPARQL Update's path, not wired in yet")]
-    pub(crate) fn apply_edits(
+    /// Publishes, as one new version, a snapshot derived from the current one under the writer
+    /// lock. `build` receives the current snapshot and returns its successor, computed with
+    /// [`write::apply`] (possibly several times, each on the previous private result, as SPARQL
+    /// Update does for the operations of one request). Nothing is published when `build` fails
+    /// or changes nothing; otherwise the version advances by exactly one.
+    pub(crate) fn write_derived<E>(
         &self,
-        edits: Vec<Edit>,
-        strictness: Strictness,
-    ) -> Result<u64, KbError> {
-        self.write(None, strictness, |_| Ok(edits))
+        build: impl FnOnce(&Snapshot) -> Result<Snapshot, E>,
+    ) -> Result<u64, E> {
+        let _w = self.writer.lock().unwrap_or_else(|e| e.into_inner());
+        let base = self.snapshot();
+        let mut next = build(&base)?;
+        if next.version == base.version {
+            return Ok(base.version);
+        }
+        next.version = base.version + 1;
+        let version = next.version;
+        self.publish(next);
+        Ok(version)
     }
 
     /// Sets the working language (for labels and realisation).

@@ -1,4 +1,5 @@
-//! SPARQL 1.1 over snapshots: queries over one agent or over several agents as named graphs.
+//! SPARQL 1.1 over snapshots: queries over one agent or over several agents as named graphs,
+//! and SPARQL Update through the knowledge base's one write path.
 //!
 //! Every local name `X` is the IRI `http://kbreg.org/onto#X`; the prefixes of
 //! [`crate::vocab::PREFIXES`] (`:`, `onto:`, `rdf:`, `rdfs:`, `owl:`, `xsd:`) are known without
@@ -7,9 +8,11 @@
 pub mod dataset;
 pub mod results;
 pub mod terms;
+mod update;
 
 pub use dataset::{AGENT_NS, KbDataset, agent_graph_iri};
 pub use results::{ResultFormat, write_results};
+pub use update::update;
 
 use crate::kb::KbError;
 use crate::kb::snapshot::Snapshot;
