@@ -9,6 +9,7 @@ pub mod kb;
 pub mod load;
 pub mod reason;
 pub mod reg;
+pub mod sparql;
 pub mod vocab;
 
 pub use kb::change::{Change, Triple, Value};
