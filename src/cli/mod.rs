@@ -1,5 +1,6 @@
 //! Command-line interface: argument parsing and the subcommands.
 
+mod query;
 mod reg;
 
 use clap::{Parser, Subcommand};
@@ -16,6 +17,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// SPARQL 1.1 query (or update) on an agent's beliefs, inferred facts included.
+    Query(query::QueryArgs),
     /// Referring-expression generation for one target or every instance of a class.
     Reg(reg::RegArgs),
 }
@@ -44,6 +47,7 @@ impl LoadArgs {
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Query(args) => query::run(args),
         Command::Reg(args) => reg::run(args),
     };
     match result {

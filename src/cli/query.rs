@@ -1,0 +1,67 @@
+//! `kbreg query`: SPARQL 1.1 on one agent's beliefs.
+
+use super::LoadArgs;
+use kbreg::sparql::{self, ResultFormat};
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Arguments of `kbreg query`.
+#[derive(clap::Args, Debug)]
+pub struct QueryArgs {
+    #[command(flatten)]
+    load: LoadArgs,
+    /// Output format: table, json, xml, csv, tsv (ttl or nt for CONSTRUCT/DESCRIBE).
+    #[arg(long, short = 'f', default_value = "table")]
+    format: String,
+    /// Run the text as a SPARQL Update, then print the new version.
+    #[arg(long)]
+    update: bool,
+    /// The SPARQL query (known prefixes are predeclared: `:`, `rdf:`, `rdfs:`, `owl:`, `xsd:`).
+    /// It may follow the `--load` files directly.
+    sparql: Option<String>,
+}
+
+impl QueryArgs {
+    /// Splits `--load a.owl b.owl 'SELECT …'` into files and query: `--load` takes several
+    /// values, so a trailing query lands among them; it is the last value that is no file.
+    fn split(mut self) -> anyhow::Result<(LoadArgs, String)> {
+        if let Some(q) = self.sparql.take() {
+            return Ok((self.load, q));
+        }
+        match self.load.files.last() {
+            Some(last) if !last.exists() && self.load.files.len() > 1 => {
+                let q = self
+                    .load
+                    .files
+                    .pop()
+                    .map(|p| p.to_string_lossy().into_owned());
+                Ok((self.load, q.unwrap_or_default()))
+            }
+            _ => anyhow::bail!("no SPARQL query given"),
+        }
+    }
+}
+
+/// Runs `kbreg query`.
+pub fn run(args: QueryArgs) -> anyhow::Result<ExitCode> {
+    let (update, format) = (args.update, args.format.clone());
+    let (load, text) = args.split()?;
+    let (_world, agent) = load.world()?;
+    if update {
+        let version = sparql::update(&agent, &text)?;
+        println!("agent `{}` now at version {version}", agent.name());
+        return Ok(ExitCode::SUCCESS);
+    }
+    let format: ResultFormat = format
+        .parse()
+        .map_err(|e| anyhow::anyhow!("--format: {e}"))?;
+    let start = Instant::now();
+    let outcome = sparql::query(&agent.snapshot(), &text)?;
+    let elapsed = start.elapsed();
+    let mut out = std::io::stdout().lock();
+    sparql::write_results(&outcome, format, &mut out)?;
+    if format == ResultFormat::Table {
+        eprintln!("({:.2} ms)", elapsed.as_secs_f64() * 1e3);
+    }
+    Ok(ExitCode::SUCCESS)
+}

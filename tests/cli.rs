@@ -1,0 +1,150 @@
+//! The `kbreg` binary, as scripts and people use it.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn apartment() -> Vec<String> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/corpora/sarthou_apartment/ontology");
+    [
+        "expe_ontology.owl",
+        "living_room.owl",
+        "office.owl",
+        "bedroom.owl",
+    ]
+    .iter()
+    .map(|f| dir.join(f).display().to_string())
+    .collect()
+}
+
+fn kbreg(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_kbreg"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn query(q: &str, format: &str) -> String {
+    let files = apartment();
+    let mut args = vec!["query", "--format", format, "--load"];
+    args.extend(files.iter().map(String::as_str));
+    args.push(q);
+    let (ok, out, err) = kbreg(&args);
+    assert!(ok, "{err}");
+    out
+}
+
+#[test]
+fn query_counts_77_objects_by_inference() {
+    let out = query(
+        "SELECT (COUNT(DISTINCT ?x) AS ?n) WHERE { ?x a :Object }",
+        "csv",
+    );
+    assert_eq!(out.trim().lines().collect::<Vec<_>>(), ["n", "77"]);
+}
+
+#[test]
+fn is_under_facts_are_the_inverses_of_is_on_top_of_facts() {
+    let q = "SELECT (COUNT(*) AS ?n) WHERE { { ?a :isUnder ?b FILTER NOT EXISTS { ?b :isOnTopOf ?a } } UNION { ?a :isOnTopOf ?b FILTER NOT EXISTS { ?b :isUnder ?a } } }";
+    assert_eq!(query(q, "csv").trim().lines().nth(1), Some("0"));
+    let n = query("SELECT (COUNT(*) AS ?n) WHERE { ?a :isUnder ?b }", "csv");
+    assert_ne!(n.trim().lines().nth(1), Some("0"));
+}
+
+#[test]
+fn is_in_returns_the_is_in_container_and_is_in_room_facts() {
+    let q = "SELECT (COUNT(*) AS ?n) WHERE { ?a :isIn ?b FILTER NOT EXISTS { { ?a :isInContainer ?b } UNION { ?a :isInRoom ?b } } }";
+    assert_eq!(query(q, "csv").trim().lines().nth(1), Some("0"));
+    let all = query("SELECT (COUNT(*) AS ?n) WHERE { ?a :isIn ?b }", "csv");
+    let parts = query(
+        "SELECT (COUNT(*) AS ?n) WHERE { { SELECT DISTINCT ?a ?b WHERE { { ?a :isInContainer ?b } UNION { ?a :isInRoom ?b } } } }",
+        "csv",
+    );
+    assert_eq!(all, parts);
+}
+
+#[test]
+fn bad_input_is_a_clear_error() {
+    let (ok, _, err) = kbreg(&[
+        "query",
+        "--load",
+        "no/such/file.owl",
+        "SELECT * WHERE { ?s ?p ?o }",
+    ]);
+    assert!(!ok && err.contains("no/such/file.owl"), "{err}");
+    let files = apartment();
+    let mut args = vec!["query", "--load"];
+    args.extend(files.iter().map(String::as_str));
+    args.push("SELECT ?x WHERE { ?x a :Cup ");
+    let (ok, _, err) = kbreg(&args);
+    assert!(!ok && err.contains("1:"), "{err}");
+}
+
+#[test]
+fn reg_json_lines_carry_the_fields_scripts_need() {
+    let files = apartment();
+    let mut args = vec!["reg", "--json", "--all", "Cube", "--load"];
+    args.extend(files.iter().map(String::as_str));
+    let (ok, out, err) = kbreg(&args);
+    assert!(ok, "{err}");
+    let lines: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 2);
+    for key in [
+        "target",
+        "success",
+        "cost",
+        "triples",
+        "entities",
+        "text",
+        "nodes",
+        "distractors",
+        "partial",
+        "budget_exhausted",
+    ] {
+        assert!(lines[0].get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(lines[0]["text"], "the blue cube");
+    assert_eq!(
+        lines[0]["triples"][0],
+        serde_json::json!(["?0", "isA", "Cube"])
+    );
+}
+
+#[test]
+fn reg_with_context_and_symbols() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let common = format!("{root}/ontologies/common/tabletop.ttl");
+    let scene = format!("{root}/ontologies/examples/pens_and_cups.ttl");
+    let (ok, out, err) = kbreg(&[
+        "reg",
+        "--target",
+        "pen_a",
+        "--context",
+        "?0 isIn ?1",
+        "--symbol",
+        "?1=cup_d",
+        "--json",
+        "--load",
+        &common,
+        &scene,
+    ]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert_eq!(v["success"], true);
+    assert_eq!(v["entities"]["?1"], "cup_d");
+    // the implicit cup ?1 is a variable (it could be either cup), so the search tells it
+    // apart: the blue one; the context triple itself is not said
+    assert_eq!(v["cost"], 2.0);
+    assert_eq!(
+        v["triples"],
+        serde_json::json!([["?0", "isA", "Pen"], ["?1", "hasColor", "blue"]])
+    );
+}
