@@ -592,6 +592,34 @@ fn a_bad_update_changes_nothing_and_names_the_culprit() {
     assert_eq!(a.version(), v);
 }
 
+#[test]
+fn names_that_need_escaping_round_trip() {
+    let (_w, a) = robot();
+    a.apply(&[Change::Add(Triple::new("cup 3", "isOnTopOf", "table_1"))])
+        .unwrap();
+    let kb = a.snapshot();
+    assert_eq!(
+        select(
+            &kb,
+            "SELECT ?x WHERE { ?x :isOnTopOf :table_1 FILTER(?x != :cube_1) }"
+        ),
+        vec![vec![Some(iri("cup%203"))]]
+    );
+    assert!(ask(
+        &kb,
+        "ASK { :table_1 :isUnder <http://kbreg.org/onto#cup%203> }"
+    ));
+    update(
+        &a,
+        "DELETE DATA { <http://kbreg.org/onto#cup%203> :isOnTopOf :table_1 }",
+    )
+    .unwrap();
+    assert!(!ask(
+        &a.snapshot(),
+        "ASK { ?x :isOnTopOf :table_1 FILTER(?x != :cube_1) }"
+    ));
+}
+
 // ---------------------------------------------------------------- named graphs
 
 #[test]
@@ -799,22 +827,30 @@ fn three_pattern_bgp_timing() {
     let q =
         Query::parse("SELECT ?x ?t WHERE { ?x a :Cube . ?x :isOnTopOf ?t . ?t a :Table }").unwrap();
     assert_eq!(rows(q.run(&kb).unwrap()).len(), 201);
-    let n = 200;
+    let runs: u32 = std::env::var("KBREG_TIMING_RUNS")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(200);
+    let time = |q: &Query| {
+        let start = std::time::Instant::now();
+        for _ in 0..runs {
+            std::hint::black_box(q.run(&kb).unwrap());
+        }
+        start.elapsed() / runs
+    };
+    let text = "SELECT ?t WHERE { :cube_x7 a :Cube ; :isOnTopOf ?t . ?t a :Table }";
+    let selective = Query::parse(text).unwrap();
+    assert_eq!(rows(selective.run(&kb).unwrap()).len(), 1);
     let start = std::time::Instant::now();
-    for _ in 0..n {
-        std::hint::black_box(q.run(&kb).unwrap());
+    for _ in 0..runs {
+        std::hint::black_box(Query::parse(text).unwrap());
     }
-    let per = start.elapsed() / n;
-    let parse_start = std::time::Instant::now();
-    for _ in 0..n {
-        std::hint::black_box(
-            Query::parse("SELECT ?x ?t WHERE { ?x a :Cube . ?x :isOnTopOf ?t . ?t a :Table }")
-                .unwrap(),
-        );
-    }
+    let parse = start.elapsed() / runs;
     println!(
-        "3-pattern BGP, {} entities, 201 solutions: {per:?} per run; parse {:?}",
+        "3-pattern BGP over {} entities: {:?} for 201 solutions, {:?} with a bound subject \
+         (1 solution); parsing {parse:?}",
         kb.entities().count(),
-        parse_start.elapsed() / n
+        time(&q),
+        time(&selective),
     );
 }

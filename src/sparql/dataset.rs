@@ -20,7 +20,7 @@
 use super::SparqlError;
 use super::terms::{KbTerm, TermMap, Voc};
 use crate::kb::schema::PropertyKind;
-use crate::kb::snapshot::{Edge, Snapshot};
+use crate::kb::snapshot::{Edge, Entity, Snapshot};
 use crate::vocab::{Interner, KB_NS, OWL, RDF, RDFS, TermId, XSD};
 use oxrdf::Term;
 use spareval::{InternalQuad, QueryableDataset};
@@ -100,7 +100,7 @@ impl<'a> View<'a> {
             Some(_) => return none(),
         };
         let fact = |s: TermId, e: &Edge| [KbTerm::Id(s), KbTerm::Id(e.p), KbTerm::Id(e.o)];
-        let edges = move |ent: &'a crate::kb::snapshot::Entity| match p {
+        let edges = move |ent: &'a Entity| match p {
             Some(p) => ent.out_with(p),
             None => &ent.out[..],
         };
@@ -185,6 +185,10 @@ impl<'a> View<'a> {
         let schema = kb.schema();
         let decl = move |v: Voc| move |s: TermId| [KbTerm::Id(s), TYPE, KbTerm::Vocab(v)];
         match (s, o) {
+            (Some(s), Some(KbTerm::Id(c))) if kb.has_type(s, c) => {
+                one([KbTerm::Id(s), TYPE, KbTerm::Id(c)])
+            }
+            (Some(_), Some(KbTerm::Id(_))) => none(),
             (Some(s), o) => with_object(
                 Box::new(self.entity_types(s).chain(self.schema_types(s))),
                 o,
@@ -488,5 +492,67 @@ impl<'a> QueryableDataset<'a> for KbDataset<'a> {
 
     fn externalize_term(&self, term: KbTerm) -> Result<Term, Infallible> {
         Ok(self.map.externalize(&term))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kb::World;
+
+    const KB: &str = r#"
+    @prefix : <http://example.org/t#> .
+    @prefix owl: <http://www.w3.org/2002/07/owl#> .
+    @prefix rdfs: <http://www.w3.org/2000/01/rdf-schema#> .
+    :Object a owl:Class . :Cup rdfs:subClassOf :Object . :Cup rdfs:label "cup"@en .
+    :isIn a owl:ObjectProperty, owl:TransitiveProperty ; owl:inverseOf :hasIn .
+    :isInCup rdfs:subPropertyOf :isIn . :nextTo a owl:SymmetricProperty .
+    :hasWeight a owl:DatatypeProperty .
+    :cup a :Cup ; rdfs:label "a cup"@en, "cup" ; :hasWeight 3 ; :nextTo :pen .
+    :pen :isInCup :cup . :ink :isIn :pen .
+    "#;
+
+    fn sorted(mut v: Vec<[KbTerm; 3]>) -> Vec<String> {
+        let mut s: Vec<String> = v.drain(..).map(|t| format!("{t:?}")).collect();
+        s.sort();
+        s
+    }
+
+    /// Every index path returns exactly what filtering the full scan returns.
+    #[test]
+    fn every_lookup_path_agrees_with_the_scan() {
+        let w = World::new();
+        let a = w.create_agent("robot").unwrap();
+        a.load_text(KB, "ttl", "kb.ttl").unwrap();
+        let kb = a.snapshot();
+        let view = View {
+            kb: &kb,
+            map: TermMap::new(kb.terms(), &[]),
+        };
+        let all: Vec<[KbTerm; 3]> = view.triples(None, None, None).collect();
+        // 10 facts (with inverses, symmetric twin, lifted and transitive ones), 5 types,
+        // 3 labels, 12 schema triples
+        assert_eq!(all.len(), 30);
+        let distinct = sorted(all.clone());
+        let mut dedup = distinct.clone();
+        dedup.dedup();
+        assert_eq!(distinct, dedup, "the scan repeats a triple");
+        let absent = KbTerm::Other(Arc::new(oxrdf::NamedNode::new_unchecked("urn:x").into()));
+        for t in all
+            .iter()
+            .cloned()
+            .chain([[absent.clone(), absent.clone(), absent]])
+        {
+            for mask in 0..8u8 {
+                let bound = |i: usize| (mask >> i & 1 == 1).then(|| &t[i]);
+                let want: Vec<[KbTerm; 3]> = all
+                    .iter()
+                    .filter(|u| (0..3).all(|i| bound(i).is_none_or(|b| *b == u[i])))
+                    .cloned()
+                    .collect();
+                let got: Vec<[KbTerm; 3]> = view.triples(bound(0), bound(1), bound(2)).collect();
+                assert_eq!(sorted(got), sorted(want), "{t:?} mask {mask}");
+            }
+        }
     }
 }

@@ -96,7 +96,10 @@ impl Voc {
 }
 
 fn escaped(c: char) -> bool {
-    c <= ' ' || c == '\u{7f}' || "<>\"{}|\\^`%#".contains(c)
+    matches!(
+        c,
+        '\0'..=' ' | '\u{7f}' | '<' | '>' | '"' | '{' | '}' | '|' | '\\' | '^' | '`' | '%' | '#'
+    )
 }
 
 /// The IRI under which a local name is exposed: `http://kbreg.org/onto#NAME`, with the
@@ -104,6 +107,10 @@ fn escaped(c: char) -> bool {
 pub fn name_iri(name: &str) -> String {
     let mut iri = String::with_capacity(KB_NS.len() + name.len());
     iri.push_str(KB_NS);
+    if !name.chars().any(escaped) {
+        iri.push_str(name);
+        return iri;
+    }
     for c in name.chars() {
         if escaped(c) {
             let mut buf = [0u8; 4];
