@@ -346,3 +346,24 @@ fn deterministic_across_runs() {
     assert_eq!(a, b);
     let _ = Path::new("");
 }
+
+#[test]
+fn the_sparql_goal_test_gives_the_same_answers() {
+    let w = World::new();
+    let a = w.create_agent_from("robot", &[], &apartment()).unwrap();
+    let kb = a.snapshot();
+    let engine = RegEngine::new();
+    for t in [
+        "room_B_book_13",
+        "cup_O_2",
+        "box_l_4",
+        "TV_O_0",
+        "room_B_cube_0",
+    ] {
+        let fast = engine.refer(&kb, &RegRequest::new(t)).unwrap();
+        let mut req = RegRequest::new(t);
+        req.goal_test = kbreg::reg::GoalTest::Sparql;
+        let slow = engine.refer(&kb, &req).unwrap();
+        assert_eq!(fast, slow, "{t}");
+    }
+}

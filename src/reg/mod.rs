@@ -12,11 +12,12 @@ pub mod matcher;
 pub mod problem;
 pub mod realise;
 pub mod search;
+pub mod sparql_goal;
 
 use crate::kb::KbError;
 use crate::kb::snapshot::Snapshot;
 pub use index::RegIndex;
-pub use problem::{Budget, CostProfile, RegRequest};
+pub use problem::{Budget, CostProfile, GoalTest, RegRequest};
 pub use search::Search;
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex};

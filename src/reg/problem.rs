@@ -42,6 +42,17 @@ pub struct Budget {
     pub deadline: Option<Instant>,
 }
 
+/// How the search tests whether a reference singles out its target.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum GoalTest {
+    /// The bitset matcher on the interned index (the default).
+    #[default]
+    Index,
+    /// One SPARQL query per node through oxigraph's evaluator: the thesis' architecture, kept
+    /// as a baseline for benchmarks.
+    Sparql,
+}
+
 /// A REG request, by names.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct RegRequest {
@@ -63,6 +74,8 @@ pub struct RegRequest {
     pub budget: Budget,
     /// Compare entities on lifted super-properties too (not the thesis' reading).
     pub lifted: bool,
+    /// How goal tests are run.
+    pub goal_test: GoalTest,
 }
 
 impl RegRequest {
@@ -96,6 +109,8 @@ pub struct Problem {
     pub complete: bool,
     /// Lifted properties allowed.
     pub lifted: bool,
+    /// How goal tests are run.
+    pub goal_test: GoalTest,
     /// Budget.
     pub budget: Budget,
     /// The cheapest transition (for the heuristic).
@@ -172,6 +187,7 @@ impl Problem {
             soft_extra: req.costs.soft_extra,
             complete: req.complete,
             lifted: req.lifted,
+            goal_test: req.goal_test,
             budget: req.budget,
             min_step,
         })

@@ -11,7 +11,7 @@
 use super::bits::Bits;
 use super::index::RegIndex;
 use super::matcher::{Matcher, Pattern, Pred, Slot, UnaryCache};
-use super::problem::{Problem, RegRequest};
+use super::problem::{GoalTest, Problem, RegRequest};
 use super::realise::{self, Reading};
 use super::{ExprTriple, Expression, RegAnswer, RegError};
 use crate::kb::snapshot::Snapshot;
@@ -351,7 +351,12 @@ impl Search {
         let mut proj = unary.clone();
         let mut goal = false;
         if pending.is_empty() {
-            matcher.project(&mut proj, &patterns);
+            match self.problem.goal_test {
+                GoalTest::Index => matcher.project(&mut proj, &patterns),
+                GoalTest::Sparql => {
+                    proj = super::sparql_goal::project(&self.kb, &self.index, vars.len(), &patterns)
+                }
+            }
             let target_ok = self
                 .index
                 .dense(self.problem.target)
