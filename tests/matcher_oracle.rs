@@ -3,7 +3,7 @@
 //! answers for the same query over the same (materialised) triples.
 
 use kbreg::reg::RegIndex;
-use kbreg::reg::matcher::{Matcher, Pattern, Pred, Slot, UnaryCache};
+use kbreg::reg::matcher::{Matcher, Pattern, Pred, Slot};
 use kbreg::vocab::KB_NS;
 use kbreg::{Change, Triple, World};
 use oxigraph::model::{GraphName, NamedNode, Quad};
@@ -111,8 +111,7 @@ proptest! {
         for pat in patterns.iter_mut() {
             if let Pred::Type(c) = pat.p { pat.o = Slot::Const(c); }
         }
-        let cache = UnaryCache::default();
-        let m = Matcher::with_cache(&kb, &index, &cache);
+        let m = Matcher::new(&kb, &index);
         let mut domains = m.unary_domains(3, &patterns);
         m.project(&mut domains, &patterns);
         for v in &used {

@@ -2,10 +2,48 @@
 //! individuals its bitsets use, which individuals are nameable and which classes are usable.
 
 use super::bits::Bits;
+use super::matcher::{Pred, Slot};
 use crate::kb::snapshot::Snapshot;
 use crate::vocab::TermId;
-use rustc_hash::FxHashMap;
-use std::sync::Arc;
+use rustc_hash::{FxHashMap, FxHashSet};
+use std::sync::{Arc, OnceLock, RwLock};
+
+/// The properties an individual has, each with all its values (sub-properties included) and
+/// whether the individual uses it directly. Sorted by property.
+pub type Profile = Arc<[ProfileEntry]>;
+
+/// One property of a [`Profile`].
+#[derive(Debug, Clone)]
+pub struct ProfileEntry {
+    /// The property.
+    pub p: TermId,
+    /// Its values (individuals and literals).
+    pub values: Box<[TermId]>,
+    /// Used directly (asserted, inverse, symmetric, transitive, chain), not only lifted.
+    pub direct: bool,
+}
+
+/// A memo table shared by the searches on one snapshot.
+#[derive(Debug)]
+struct Memo<K, V>(RwLock<FxHashMap<K, V>>);
+
+impl<K: std::hash::Hash + Eq, V: Clone> Memo<K, V> {
+    fn new() -> Self {
+        Memo(RwLock::new(FxHashMap::default()))
+    }
+
+    fn get_or(&self, k: K, make: impl FnOnce() -> V) -> V {
+        if let Some(v) = self.0.read().unwrap_or_else(|e| e.into_inner()).get(&k) {
+            return v.clone();
+        }
+        let v = make();
+        self.0
+            .write()
+            .unwrap_or_else(|e| e.into_inner())
+            .insert(k, v.clone());
+        v
+    }
+}
 
 /// Per-snapshot REG data.
 #[derive(Debug)]
@@ -20,6 +58,10 @@ pub struct RegIndex {
     pub usable_classes: FxHashMap<TermId, Arc<str>>,
     /// The language the labels were read in.
     pub language: Arc<str>,
+    profiles: Memo<TermId, Profile>,
+    classes: Memo<TermId, Arc<[TermId]>>,
+    unary: Memo<(Pred, Slot, bool), Arc<Bits>>,
+    default_costs: OnceLock<Arc<FxHashMap<TermId, f64>>>,
 }
 
 impl RegIndex {
@@ -70,7 +112,95 @@ impl RegIndex {
             nameable: unique(ind_labels),
             usable_classes: unique(class_labels),
             language: language.into(),
+            profiles: Memo::new(),
+            classes: Memo::new(),
+            unary: Memo::new(),
+            default_costs: OnceLock::new(),
         }
+    }
+
+    /// Every property cost 1: the cost map of a request with the default profile.
+    pub fn default_costs(&self, kb: &Snapshot) -> Arc<FxHashMap<TermId, f64>> {
+        self.default_costs
+            .get_or_init(|| Arc::new(kb.schema().properties().map(|(p, _)| (p, 1.0)).collect()))
+            .clone()
+    }
+
+    /// The profile of an individual (memoised for this snapshot).
+    pub fn profile(&self, kb: &Snapshot, e: TermId) -> Profile {
+        self.profiles.get_or(e, || {
+            let ent = kb.entity(e);
+            let mut out: Vec<ProfileEntry> = Vec::new();
+            for edge in &ent.out {
+                if !(kb.is_individual(edge.o) || kb.is_literal(edge.o)) {
+                    continue;
+                }
+                match out.last_mut() {
+                    Some(last) if last.p == edge.p => last.direct |= edge.direct(),
+                    _ => out.push(ProfileEntry {
+                        p: edge.p,
+                        values: Box::new([]),
+                        direct: edge.direct(),
+                    }),
+                }
+            }
+            for entry in &mut out {
+                entry.values = ent
+                    .out_with(entry.p)
+                    .iter()
+                    .map(|x| x.o)
+                    .filter(|o| kb.is_individual(*o) || kb.is_literal(*o))
+                    .collect();
+            }
+            out.into()
+        })
+    }
+
+    /// The most specific usable classes of an individual: walk up from its asserted types and
+    /// stop at the first level that has usable classes (memoised).
+    pub fn typing_classes(&self, kb: &Snapshot, e: TermId) -> Arc<[TermId]> {
+        self.classes.get_or(e, || {
+            let schema = kb.schema();
+            let mut level: Vec<TermId> = kb.entity(e).asserted_types.clone();
+            let mut seen: FxHashSet<TermId> = FxHashSet::default();
+            let mut found = Vec::new();
+            while !level.is_empty() {
+                found = level
+                    .iter()
+                    .copied()
+                    .filter(|c| self.usable_classes.contains_key(c))
+                    .collect();
+                if !found.is_empty() {
+                    break;
+                }
+                level = level
+                    .iter()
+                    .filter(|c| seen.insert(**c))
+                    .flat_map(|c| {
+                        schema
+                            .class(*c)
+                            .map(|i| i.parents.clone())
+                            .unwrap_or_default()
+                    })
+                    .collect();
+            }
+            found.sort_unstable();
+            found.dedup();
+            found.into()
+        })
+    }
+
+    /// The bitset of a unary pattern: instances of a class, subjects of (p, c) (`subject`
+    /// true) or objects of (c, p) (memoised).
+    pub fn unary_bits(&self, kb: &Snapshot, key: (Pred, Slot, bool)) -> Arc<Bits> {
+        self.unary.get_or(key, || {
+            Arc::new(match key {
+                (Pred::Type(c), _, _) => self.bits_of(kb.instances(c).iter().copied()),
+                (Pred::Prop(p), Slot::Const(c), true) => self.bits_of(kb.subjects(p, c)),
+                (Pred::Prop(p), Slot::Const(c), false) => self.bits_of(kb.objects(c, p)),
+                _ => Bits::empty(self.len()),
+            })
+        })
     }
 
     /// Number of individuals.

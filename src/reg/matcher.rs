@@ -9,8 +9,6 @@ use super::bits::Bits;
 use super::index::RegIndex;
 use crate::kb::snapshot::Snapshot;
 use crate::vocab::TermId;
-use rustc_hash::FxHashMap;
-use std::cell::RefCell;
 
 /// A subject or object of a pattern.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -41,24 +39,16 @@ pub struct Pattern {
     pub o: Slot,
 }
 
-/// The bitsets of unary patterns, kept across the goal tests of one search.
-pub type UnaryCache = RefCell<FxHashMap<(Pred, Slot, bool), Bits>>;
-
-/// Matches references on one snapshot.
+/// Matches references on one snapshot (unary bitsets are memoised in the REG index).
 pub struct Matcher<'a> {
     kb: &'a Snapshot,
     index: &'a RegIndex,
-    unary: &'a UnaryCache,
 }
 
 impl<'a> Matcher<'a> {
-    /// A matcher over a snapshot and its REG index, filling `cache`.
-    pub fn with_cache(kb: &'a Snapshot, index: &'a RegIndex, cache: &'a UnaryCache) -> Matcher<'a> {
-        Matcher {
-            kb,
-            index,
-            unary: cache,
-        }
+    /// A matcher over a snapshot and its REG index.
+    pub fn new(kb: &'a Snapshot, index: &'a RegIndex) -> Matcher<'a> {
+        Matcher { kb, index }
     }
 
     /// The REG index.
@@ -74,17 +64,7 @@ impl<'a> Matcher<'a> {
             (c @ Slot::Const(_), p, Slot::Var(_)) => (p, c, false),
             _ => return,
         };
-        let mut cache = self.unary.borrow_mut();
-        let bits = cache.entry(key).or_insert_with(|| {
-            let kb = self.kb;
-            match key {
-                (Pred::Type(c), _, _) => self.index.bits_of(kb.instances(c).iter().copied()),
-                (Pred::Prop(p), Slot::Const(c), true) => self.index.bits_of(kb.subjects(p, c)),
-                (Pred::Prop(p), Slot::Const(c), false) => self.index.bits_of(kb.objects(c, p)),
-                _ => Bits::empty(self.index.len()),
-            }
-        });
-        domain.and_with(bits);
+        domain.and_with(&self.index.unary_bits(self.kb, key));
     }
 
     fn holds(&self, s: TermId, p: Pred, o: TermId) -> bool {
@@ -134,69 +114,66 @@ impl<'a> Matcher<'a> {
     /// Exact projections: for each variable, the individuals it binds to in some solution.
     /// `domains` holds the unary domains and is narrowed in place.
     pub fn project(&self, domains: &mut [Bits], patterns: &[Pattern]) {
-        let binary: Vec<(usize, TermId, usize)> = patterns
-            .iter()
-            .filter_map(|pat| match (pat.s, pat.p, pat.o) {
-                (Slot::Var(v), Pred::Prop(p), Slot::Var(w)) if v != w => Some((v, p, w)),
-                _ => None,
-            })
-            .collect();
         if domains.iter().any(|d| d.is_empty()) {
-            domains
-                .iter_mut()
-                .for_each(|d| *d = Bits::empty(self.index.len()));
+            domains.iter_mut().for_each(Bits::clear_all);
             return;
         }
-        if binary.is_empty() {
+        let binary = || {
+            patterns
+                .iter()
+                .filter_map(|pat| match (pat.s, pat.p, pat.o) {
+                    (Slot::Var(v), Pred::Prop(p), Slot::Var(w)) if v != w => Some((v, p, w)),
+                    _ => None,
+                })
+        };
+        if binary().next().is_none() {
             return;
         }
-        self.arc_consistency(domains, &binary);
-        if is_forest(domains.len(), &binary) || domains.iter().any(|d| d.is_empty()) {
-            if domains.iter().any(|d| d.is_empty()) {
-                domains
-                    .iter_mut()
-                    .for_each(|d| *d = Bits::empty(self.index.len()));
-            }
-            return;
-        }
-        self.exact_support(domains, &binary);
-    }
-
-    fn revise(&self, domains: &mut [Bits], v: usize, p: TermId, w: usize, forward: bool) -> bool {
-        let (from, to) = if forward { (v, w) } else { (w, v) };
-        let mut removed = Vec::new();
-        for x in domains[from].iter() {
-            let e = self.index.universe[x];
-            let supported = if forward {
-                self.kb
-                    .objects(e, p)
-                    .any(|o| self.index.dense(o).is_some_and(|d| domains[to].get(d)))
-            } else {
-                self.kb
-                    .subjects(p, e)
-                    .any(|s| self.index.dense(s).is_some_and(|d| domains[to].get(d)))
-            };
-            if !supported {
-                removed.push(x);
-            }
-        }
-        for x in &removed {
-            domains[from].clear(*x);
-        }
-        !removed.is_empty()
-    }
-
-    fn arc_consistency(&self, domains: &mut [Bits], binary: &[(usize, TermId, usize)]) {
         loop {
             let mut changed = false;
-            for &(v, p, w) in binary {
+            for (v, p, w) in binary() {
                 changed |= self.revise(domains, v, p, w, true);
                 changed |= self.revise(domains, v, p, w, false);
             }
             if !changed {
-                return;
+                break;
             }
         }
+        if domains.iter().any(|d| d.is_empty()) {
+            domains.iter_mut().for_each(Bits::clear_all);
+            return;
+        }
+        if !is_forest(domains.len(), binary()) {
+            let edges: Vec<(usize, TermId, usize)> = binary().collect();
+            self.exact_support(domains, &edges);
+        }
+    }
+
+    fn revise(&self, domains: &mut [Bits], v: usize, p: TermId, w: usize, forward: bool) -> bool {
+        let (from, to) = if forward { (v, w) } else { (w, v) };
+        let mut kept = domains[from].clone();
+        let mut changed = false;
+        for x in domains[from].iter() {
+            let e = self.index.universe[x];
+            let target = &domains[to];
+            let supported = if forward {
+                self.kb
+                    .objects(e, p)
+                    .any(|o| self.index.dense(o).is_some_and(|d| target.get(d)))
+            } else {
+                self.kb
+                    .subjects(p, e)
+                    .any(|s| self.index.dense(s).is_some_and(|d| target.get(d)))
+            };
+            if !supported {
+                kept.clear(x);
+                changed = true;
+            }
+        }
+        if changed {
+            domains[from] = kept;
+        }
+        changed
     }
 
     /// Backtracking over the pruned domains, keeping each value that is part of a solution.
@@ -245,8 +222,14 @@ impl<'a> Matcher<'a> {
 }
 
 /// True when the undirected graph of binary patterns has no cycle (parallel edges count).
-fn is_forest(n: usize, edges: &[(usize, TermId, usize)]) -> bool {
-    let mut parent: Vec<usize> = (0..n).collect();
+fn is_forest(n: usize, edges: impl Iterator<Item = (usize, TermId, usize)>) -> bool {
+    let mut parent = [0usize; 64];
+    if n > parent.len() {
+        return false;
+    }
+    for (i, p) in parent.iter_mut().enumerate() {
+        *p = i;
+    }
     fn find(parent: &mut [usize], x: usize) -> usize {
         let mut x = x;
         while parent[x] != x {
@@ -255,7 +238,7 @@ fn is_forest(n: usize, edges: &[(usize, TermId, usize)]) -> bool {
         }
         x
     }
-    for &(v, _, w) in edges {
+    for (v, _, w) in edges {
         let (a, b) = (find(&mut parent, v), find(&mut parent, w));
         if a == b {
             return false;

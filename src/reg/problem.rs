@@ -1,12 +1,14 @@
 //! A REG request and its compiled, validated form.
 
 use super::RegError;
+use super::index::RegIndex;
 use super::matcher::{Pattern, Pred, Slot};
 use crate::kb::change::{Triple, Value};
 use crate::kb::snapshot::Snapshot;
 use crate::vocab::{Named, TermId, Vocab, classify};
 use rustc_hash::FxHashMap;
 use std::collections::BTreeMap;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Per-hearer costs.
@@ -100,7 +102,7 @@ pub struct Problem {
     /// Variable names as given, by index.
     pub var_names: Vec<String>,
     /// Cost of each usable property (absent: unusable).
-    pub property_cost: FxHashMap<TermId, f64>,
+    pub property_cost: Arc<FxHashMap<TermId, f64>>,
     /// Typing cost.
     pub typing_cost: f64,
     /// Soft-difference extra.
@@ -137,7 +139,7 @@ fn var_index(name: &str) -> Option<usize> {
 
 impl Problem {
     /// Validates and compiles a request.
-    pub fn compile(kb: &Snapshot, req: &RegRequest) -> Result<Problem, RegError> {
+    pub fn compile(kb: &Snapshot, index: &RegIndex, req: &RegRequest) -> Result<Problem, RegError> {
         let target = kb.require(&req.target)?;
         if !kb.is_individual(target) {
             return Err(invalid(format!(
@@ -152,7 +154,14 @@ impl Problem {
                 req.costs.soft_extra
             )));
         }
-        let property_cost = property_costs(kb, req)?;
+        let default_profile = req.usable.is_empty()
+            && req.costs.property_costs.is_empty()
+            && req.costs.unusable.is_empty();
+        let property_cost = if default_profile {
+            index.default_costs(kb)
+        } else {
+            Arc::new(property_costs(kb, req)?)
+        };
         let mut var_entities: Vec<Option<TermId>> = vec![Some(target)];
         let mut var_names = vec!["?0".to_string()];
         for (var, entity) in &req.symbols {

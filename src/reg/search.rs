@@ -10,16 +10,16 @@
 
 use super::bits::Bits;
 use super::index::RegIndex;
-use super::matcher::{Matcher, Pattern, Pred, Slot, UnaryCache};
+use super::matcher::{Matcher, Pattern, Pred, Slot};
 use super::problem::{GoalTest, Problem, RegRequest};
 use super::realise::{self, Reading};
 use super::{ExprTriple, Expression, RegAnswer, RegError};
 use crate::kb::snapshot::Snapshot;
 use crate::vocab::TermId;
-use rustc_hash::{FxHashMap, FxHashSet};
-use std::cell::RefCell;
+use rustc_hash::FxHashMap;
 use std::cmp::{Ordering, Reverse};
 use std::collections::{BTreeMap, BinaryHeap};
+use std::hash::{Hash, Hasher};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -31,20 +31,14 @@ pub(crate) struct Key {
     pub o: TermId,
 }
 
-/// A difference between an entity and a distractor.
-#[derive(Debug, Clone, Copy)]
-struct Diff {
-    p: TermId,
-    o: TermId,
-    hard: bool,
-}
-
 #[derive(Debug)]
 struct Node {
     parent: u32,
     triple: u32,
     g: f64,
     set: Box<[u32]>,
+    /// Next node whose set has the same hash.
+    next_same: u32,
     closed: bool,
     eval: Option<Eval>,
 }
@@ -53,6 +47,8 @@ struct Node {
 struct Eval {
     /// Entity of each variable.
     vars: Vec<TermId>,
+    /// The reference as patterns: the context, then the chosen triples in path order.
+    patterns: Vec<Pattern>,
     /// Unary domains of each variable (kept for the children's incremental match).
     unary: Vec<Bits>,
     /// Exact projections.
@@ -60,6 +56,8 @@ struct Eval {
     /// Variables still to be typed, in order.
     pending: Vec<usize>,
     goal: bool,
+    /// Admissible estimate of the cost still needed (infinite: no goal below).
+    h: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -87,8 +85,17 @@ impl Ord for Entry {
 
 const ROOT: u32 = u32::MAX;
 
-/// The usable properties an entity uses, each with all its values.
-type Profile = Arc<[(TermId, Vec<TermId>)]>;
+fn set_hash(set: &[u32]) -> u64 {
+    let mut h = rustc_hash::FxHasher::default();
+    set.hash(&mut h);
+    h.finish()
+}
+
+fn is_typed(patterns: &[Pattern], v: usize) -> bool {
+    patterns
+        .iter()
+        .any(|p| p.s == Slot::Var(v) && matches!(p.p, Pred::Type(_)))
+}
 
 /// A resumable REG search on one snapshot.
 pub struct Search {
@@ -98,16 +105,17 @@ pub struct Search {
     keys: Vec<Key>,
     key_ids: FxHashMap<Key, u32>,
     nodes: Vec<Node>,
-    by_set: FxHashMap<Box<[u32]>, u32>,
+    by_set: FxHashMap<u64, u32>,
     heap: BinaryHeap<Reverse<Entry>>,
     seq: u64,
     expanded: usize,
     returned: Vec<Box<[u32]>>,
     best_partial: Option<(usize, f64, u32)>,
-    diffs: FxHashMap<(TermId, TermId), Arc<[Diff]>>,
-    profiles: FxHashMap<TermId, Profile>,
-    classes: FxHashMap<TermId, Arc<[TermId]>>,
-    unary_cache: UnaryCache,
+    scratch: Vec<(u32, f64)>,
+    /// Distractors of the target that no reference can rule out (no usable difference): once
+    /// one is known, success is impossible and the search looks for the cheapest reference
+    /// that rules out all the others (the best partial).
+    hopeless: Bits,
     named_pending: bool,
     budget_exhausted: bool,
     started: Instant,
@@ -126,8 +134,9 @@ impl Search {
         index: Arc<RegIndex>,
         req: &RegRequest,
     ) -> Result<Search, RegError> {
-        let problem = Problem::compile(&kb, req)?;
+        let problem = Problem::compile(&kb, &index, req)?;
         let named_pending = index.is_nameable(problem.target);
+        let hopeless = Bits::empty(index.len());
         let mut s = Search {
             kb,
             index,
@@ -141,10 +150,8 @@ impl Search {
             expanded: 0,
             returned: Vec::new(),
             best_partial: None,
-            diffs: FxHashMap::default(),
-            profiles: FxHashMap::default(),
-            classes: FxHashMap::default(),
-            unary_cache: RefCell::new(FxHashMap::default()),
+            scratch: Vec::new(),
+            hopeless,
             named_pending,
             budget_exhausted: false,
             started: Instant::now(),
@@ -161,16 +168,30 @@ impl Search {
     fn push_node(&mut self, parent: u32, triple: u32, g: f64, set: Box<[u32]>) {
         let id = self.nodes.len() as u32;
         let len = set.len() as u32;
-        self.by_set.insert(set.clone(), id);
+        let next_same = self.by_set.insert(set_hash(&set), id).unwrap_or(ROOT);
         self.nodes.push(Node {
             parent,
             triple,
             g,
             set,
+            next_same,
             closed: false,
             eval: None,
         });
         self.push_entry(id, g, len);
+    }
+
+    /// The node whose set is `set`, if any.
+    fn find_set(&self, set: &[u32]) -> Option<u32> {
+        let mut cur = *self.by_set.get(&set_hash(set))?;
+        while cur != ROOT {
+            let n = &self.nodes[cur as usize];
+            if &*n.set == set {
+                return Some(cur);
+            }
+            cur = n.next_same;
+        }
+        None
     }
 
     fn push_entry(&mut self, node: u32, f: f64, len: u32) {
@@ -214,6 +235,7 @@ impl Search {
             if self.nodes[id].eval.is_none() {
                 self.evaluate(id);
                 let eval = self.nodes[id].eval.as_ref().expect("evaluated");
+                let success = eval.proj[0].count() == 1;
                 if eval.goal {
                     if self.is_superset_of_returned(id) {
                         self.nodes[id].closed = true;
@@ -221,9 +243,13 @@ impl Search {
                     }
                     self.nodes[id].closed = true;
                     self.returned.push(self.nodes[id].set.clone());
-                    return self.answer(id, true);
+                    return self.answer(id, success);
                 }
                 let h = self.heuristic(id);
+                if h.is_infinite() {
+                    self.nodes[id].closed = true;
+                    continue;
+                }
                 if h > 0.0 {
                     let len = self.nodes[id].set.len() as u32;
                     self.push_entry(entry.node, self.nodes[id].g + h, len);
@@ -241,12 +267,7 @@ impl Search {
     }
 
     fn heuristic(&self, id: usize) -> f64 {
-        let eval = self.nodes[id].eval.as_ref().expect("evaluated");
-        if !eval.pending.is_empty() {
-            eval.pending.len() as f64 * self.problem.typing_cost
-        } else {
-            self.problem.min_step
-        }
+        self.nodes[id].eval.as_ref().map_or(0.0, |e| e.h)
     }
 
     fn is_superset_of_returned(&self, id: usize) -> bool {
@@ -312,44 +333,46 @@ impl Search {
     }
 
     fn evaluate(&mut self, id: usize) {
-        let path = self.path(id);
-        let vars = self.variables(&path);
-        let matcher = Matcher::with_cache(&self.kb, &self.index, &self.unary_cache);
-        let mut patterns: Vec<Pattern> = self.problem.context.clone();
-        patterns.extend(
-            path.iter()
-                .map(|t| self.pattern(self.keys[*t as usize], &vars)),
-        );
-        // Incremental: the parent's unary domains narrowed by the one new triple.
         let parent = self.nodes[id].parent;
-        let unary = match self
+        let matcher = Matcher::new(&self.kb, &self.index);
+        // Incremental: the parent's reference and unary domains, plus the one new triple.
+        let (vars, patterns, unary) = match self
             .nodes
             .get(parent as usize)
             .and_then(|p| p.eval.as_ref())
         {
             Some(pe) => {
-                let mut u = pe.unary.clone();
-                u.resize(vars.len(), Bits::full(self.index.len()));
-                if let Some(last) = patterns.last() {
-                    matcher.apply_unary(last, &mut u);
+                let mut vars = pe.vars.clone();
+                let k = self.keys[self.nodes[id].triple as usize];
+                if k.p.is_some() && self.is_variable_entity(k.o) && !vars.contains(&k.o) {
+                    vars.push(k.o);
                 }
-                u
+                let mut patterns = pe.patterns.clone();
+                patterns.push(self.pattern(k, &vars));
+                let mut unary = pe.unary.clone();
+                unary.resize(vars.len(), Bits::full(self.index.len()));
+                matcher.apply_unary(patterns.last().expect("one pattern"), &mut unary);
+                (vars, patterns, unary)
             }
-            None => matcher.unary_domains(vars.len(), &patterns),
+            None => {
+                let path = self.path(id);
+                let vars = self.variables(&path);
+                let mut patterns: Vec<Pattern> = self.problem.context.clone();
+                patterns.extend(
+                    path.iter()
+                        .map(|t| self.pattern(self.keys[*t as usize], &vars)),
+                );
+                let unary = matcher.unary_domains(vars.len(), &patterns);
+                (vars, patterns, unary)
+            }
         };
-        let typed: FxHashSet<usize> = patterns
-            .iter()
-            .filter_map(|p| match (p.s, p.p) {
-                (Slot::Var(v), Pred::Type(_)) => Some(v),
-                _ => None,
-            })
-            .collect();
         let ctx_vars = self.problem.var_entities.len();
         let pending: Vec<usize> = (0..vars.len())
-            .filter(|v| (*v == 0 || *v >= ctx_vars) && !typed.contains(v))
+            .filter(|v| (*v == 0 || *v >= ctx_vars) && !is_typed(&patterns, *v))
             .collect();
         let mut proj = unary.clone();
         let mut goal = false;
+        let mut h = pending.len() as f64 * self.problem.typing_cost;
         if pending.is_empty() {
             match self.problem.goal_test {
                 GoalTest::Index => matcher.project(&mut proj, &patterns),
@@ -361,8 +384,13 @@ impl Search {
                 .index
                 .dense(self.problem.target)
                 .is_some_and(|d| proj[0].get(d));
+            if target_ok {
+                self.mark_hopeless(&vars, &proj, ctx_vars);
+            }
+            let mut open = proj[0].clone();
+            open.and_not(&self.hopeless);
             goal = target_ok
-                && proj[0].count() == 1
+                && open.count() == 1
                 && (!self.problem.complete || proj.iter().skip(1).all(|d| d.count() <= 1));
             let distractors = proj[0].count().saturating_sub(target_ok as usize);
             let g = self.nodes[id].g;
@@ -372,14 +400,95 @@ impl Search {
             if better && target_ok {
                 self.best_partial = Some((distractors, g, id as u32));
             }
+            if !goal {
+                h = self.lower_bound(&vars, &proj, ctx_vars);
+            }
         }
         self.nodes[id].eval = Some(Eval {
             vars,
+            patterns,
             unary,
             proj,
             pending,
             goal,
+            h,
         });
+    }
+
+    /// Records the target's distractors that no usable difference separates from it (only
+    /// meaningful while the reference has no other variable: then nothing else could).
+    fn mark_hopeless(&mut self, vars: &[TermId], proj: &[Bits], ctx_vars: usize) {
+        if vars.len() > 1 || ctx_vars > 1 {
+            return;
+        }
+        let target = self.problem.target;
+        let profile = self.index.profile(&self.kb, target);
+        for x in proj[0].iter() {
+            let b = self.index.universe[x];
+            if b == target || self.hopeless.get(x) {
+                continue;
+            }
+            let bent = self.kb.entity(b);
+            let separable = profile
+                .iter()
+                .filter(|e| e.direct || self.problem.lifted)
+                .filter(|e| self.problem.property_cost.contains_key(&e.p))
+                .any(|e| e.values.iter().any(|o| bent.flags(e.p, *o) == 0));
+            if !separable {
+                self.hopeless.set(x);
+            }
+        }
+    }
+
+    /// An admissible bound on the cost still needed by a complete, non-goal node: every
+    /// remaining distractor b of the target must be ruled out, either by a new triple on the
+    /// target that b lacks (its cost, plus a typing when its object becomes a landmark) or, if
+    /// the reference has other variables, by refining them (at least the cheapest step).
+    /// Infinite when some distractor can never be ruled out from here.
+    fn lower_bound(&self, vars: &[TermId], proj: &[Bits], ctx_vars: usize) -> f64 {
+        let step = self.problem.min_step;
+        if self.problem.complete && proj.iter().skip(1).any(|d| d.count() > 1) {
+            return step;
+        }
+        let others = vars.len() > 1 || ctx_vars > 1;
+        let target = self.problem.target;
+        let profile = self.index.profile(&self.kb, target);
+        let mut bound: f64 = step;
+        for x in proj[0].iter() {
+            let b = self.index.universe[x];
+            if b == target || self.hopeless.get(x) {
+                continue;
+            }
+            let mut best = if others { step } else { f64::INFINITY };
+            let bent = self.kb.entity(b);
+            for entry in profile.iter().filter(|e| e.direct || self.problem.lifted) {
+                let Some(&pc) = self.problem.property_cost.get(&entry.p) else {
+                    continue;
+                };
+                let b_values = bent.out_with(entry.p);
+                let soft = if b_values.is_empty() {
+                    self.problem.soft_extra
+                } else {
+                    0.0
+                };
+                for o in entry.values.iter() {
+                    if bent.flags(entry.p, *o) != 0 {
+                        continue;
+                    }
+                    let typing = if self.is_variable_entity(*o) && !vars.contains(o) {
+                        self.problem.typing_cost
+                    } else {
+                        0.0
+                    };
+                    best = best.min(pc + soft + typing);
+                }
+            }
+            if best.is_infinite() {
+                return f64::INFINITY;
+            }
+            bound = bound.max(best);
+        }
+        bound
     }
 
     fn expand(&mut self, id: usize) {
@@ -389,29 +498,33 @@ impl Search {
             .eval
             .take()
             .expect("evaluated before expansion");
-        let mut children: BTreeMap<u32, f64> = BTreeMap::new();
+        let mut children = std::mem::take(&mut self.scratch);
+        children.clear();
         if let Some(&v) = eval.pending.first() {
             let e = eval.vars[v];
-            for c in self.most_specific_classes(e).iter() {
+            for c in self.index.typing_classes(&self.kb, e).iter() {
                 let k = self.key_id(Key {
                     s: e,
                     p: None,
                     o: *c,
                 });
-                children.insert(k, self.problem.typing_cost);
+                children.push((k, self.problem.typing_cost));
             }
         } else {
             self.differences(id, &eval, &mut children);
         }
+        // a triple several distractors justify costs its cheapest justification
+        children.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        children.dedup_by_key(|c| c.0);
         let g = self.nodes[id].g;
-        let parent_set = self.nodes[id].set.clone();
-        for (t, cost) in children {
-            let mut set: Vec<u32> = parent_set.to_vec();
+        let mut set: Vec<u32> = Vec::with_capacity(self.nodes[id].set.len() + 1);
+        for &(t, cost) in &children {
+            set.clear();
+            set.extend_from_slice(&self.nodes[id].set);
             let at = set.binary_search(&t).unwrap_or_else(|i| i);
             set.insert(at, t);
-            let set: Box<[u32]> = set.into();
             let child_g = g + cost;
-            match self.by_set.get(&set).copied() {
+            match self.find_set(&set) {
                 Some(existing) => {
                     let n = &mut self.nodes[existing as usize];
                     if !n.closed && child_g < n.g {
@@ -423,45 +536,52 @@ impl Search {
                         self.push_entry(existing, child_g, len);
                     }
                 }
-                None => self.push_node(id as u32, t, child_g, set),
+                None => self.push_node(id as u32, t, child_g, set.as_slice().into()),
             }
         }
+        self.scratch = children;
         self.nodes[id].eval = Some(eval);
     }
 
-    fn differences(&mut self, id: usize, eval: &Eval, children: &mut BTreeMap<u32, f64>) {
-        let set = self.nodes[id].set.clone();
+    fn differences(&mut self, id: usize, eval: &Eval, children: &mut Vec<(u32, f64)>) {
+        let kb = self.kb.clone();
+        let lifted = self.problem.lifted;
+        let soft_extra = self.problem.soft_extra;
+        let costs = self.problem.property_cost.clone();
         for (v, proj) in eval.proj.iter().enumerate() {
             let e = eval.vars[v];
             if e.0 == u32::MAX {
                 continue;
             }
+            let profile = self.index.profile(&kb, e);
             for x in proj.iter() {
                 let b = self.index.universe[x];
                 if b == e {
                     continue;
                 }
-                let diffs = self.diff(e, b);
-                for d in diffs.iter() {
-                    let Some(&pc) = self.problem.property_cost.get(&d.p) else {
+                let bent = kb.entity(b);
+                for entry in profile.iter().filter(|en| en.direct || lifted) {
+                    let Some(&pc) = costs.get(&entry.p) else {
                         continue;
                     };
-                    let cost = if d.hard {
-                        pc
-                    } else {
-                        pc + self.problem.soft_extra
-                    };
-                    let k = self.key_id(Key {
-                        s: e,
-                        p: Some(d.p),
-                        o: d.o,
-                    });
-                    if set.binary_search(&k).is_ok() || self.inverse_present(e, d.p, d.o, &set) {
-                        continue;
-                    }
-                    let slot = children.entry(k).or_insert(cost);
-                    if cost < *slot {
-                        *slot = cost;
+                    let hard = !bent.out_with(entry.p).is_empty();
+                    let cost = if hard { pc } else { pc + soft_extra };
+                    for o in entry.values.iter() {
+                        if bent.flags(entry.p, *o) != 0 {
+                            continue;
+                        }
+                        let k = self.key_id(Key {
+                            s: e,
+                            p: Some(entry.p),
+                            o: *o,
+                        });
+                        let set = &self.nodes[id].set;
+                        if set.binary_search(&k).is_ok()
+                            || self.inverse_present(e, entry.p, *o, set)
+                        {
+                            continue;
+                        }
+                        children.push((k, cost));
                     }
                 }
             }
@@ -484,98 +604,6 @@ impl Search {
                     })
                     .is_some_and(|k| set.binary_search(k).is_ok())
             })
-    }
-
-    /// The usable properties `e` uses (directly, unless lifted reading is asked) with all its
-    /// values for each (sub-properties included).
-    fn profile(&mut self, e: TermId) -> Profile {
-        if let Some(p) = self.profiles.get(&e) {
-            return p.clone();
-        }
-        let kb = &self.kb;
-        let ent = kb.entity(e);
-        let mut props: Vec<TermId> = ent
-            .out
-            .iter()
-            .filter(|x| self.problem.lifted || x.direct())
-            .map(|x| x.p)
-            .filter(|p| self.problem.property_cost.contains_key(p))
-            .collect();
-        props.dedup();
-        let profile: Profile = props
-            .into_iter()
-            .map(|p| {
-                let values = ent
-                    .out_with(p)
-                    .iter()
-                    .map(|x| x.o)
-                    .filter(|o| kb.is_individual(*o) || kb.is_literal(*o))
-                    .collect();
-                (p, values)
-            })
-            .collect();
-        self.profiles.insert(e, profile.clone());
-        profile
-    }
-
-    fn diff(&mut self, a: TermId, b: TermId) -> Arc<[Diff]> {
-        if let Some(d) = self.diffs.get(&(a, b)) {
-            return d.clone();
-        }
-        let profile = self.profile(a);
-        let kb = &self.kb;
-        let bent = kb.entity(b);
-        let mut out = Vec::new();
-        for (p, values) in profile.iter() {
-            let b_values = bent.out_with(*p);
-            let hard = !b_values.is_empty();
-            for o in values {
-                if bent.flags(*p, *o) == 0 {
-                    out.push(Diff { p: *p, o: *o, hard });
-                }
-            }
-        }
-        let d: Arc<[Diff]> = out.into();
-        self.diffs.insert((a, b), d.clone());
-        d
-    }
-
-    /// The most specific usable classes of an individual: walk up from its asserted types and
-    /// stop at the first level that has usable classes.
-    fn most_specific_classes(&mut self, e: TermId) -> Arc<[TermId]> {
-        if let Some(c) = self.classes.get(&e) {
-            return c.clone();
-        }
-        let schema = self.kb.schema();
-        let mut level: Vec<TermId> = self.kb.entity(e).asserted_types.clone();
-        let mut seen: FxHashSet<TermId> = FxHashSet::default();
-        let mut found = Vec::new();
-        while !level.is_empty() {
-            found = level
-                .iter()
-                .copied()
-                .filter(|c| self.index.usable_classes.contains_key(c))
-                .collect();
-            if !found.is_empty() {
-                break;
-            }
-            let next: Vec<TermId> = level
-                .iter()
-                .filter(|c| seen.insert(**c))
-                .flat_map(|c| {
-                    schema
-                        .class(*c)
-                        .map(|i| i.parents.clone())
-                        .unwrap_or_default()
-                })
-                .collect();
-            level = next;
-        }
-        found.sort_unstable();
-        found.dedup();
-        let found: Arc<[TermId]> = found.into();
-        self.classes.insert(e, found.clone());
-        found
     }
 
     fn named_answer(&self) -> RegAnswer {
