@@ -9,6 +9,7 @@
 pub mod bits;
 pub mod index;
 pub mod matcher;
+mod pairs;
 pub mod problem;
 pub mod realise;
 pub mod search;

@@ -11,6 +11,7 @@
 use super::bits::Bits;
 use super::index::RegIndex;
 use super::matcher::{Matcher, Pattern, Pred, Slot};
+use super::pairs::Differences;
 use super::problem::{GoalTest, Problem, RegRequest};
 use super::realise::{self, Reading};
 use super::{ExprTriple, Expression, RegAnswer, RegError};
@@ -116,6 +117,8 @@ pub struct Search {
     /// one is known, success is impossible and the search looks for the cheapest reference
     /// that rules out all the others (the best partial).
     hopeless: Bits,
+    pairs: Differences,
+    best: Vec<f64>,
     named_pending: bool,
     budget_exhausted: bool,
     started: Instant,
@@ -152,6 +155,8 @@ impl Search {
             best_partial: None,
             scratch: Vec::new(),
             hopeless,
+            pairs: Differences::default(),
+            best: Vec::new(),
             named_pending,
             budget_exhausted: false,
             started: Instant::now(),
@@ -422,19 +427,16 @@ impl Search {
             return;
         }
         let target = self.problem.target;
-        let profile = self.index.profile(&self.kb, target);
         for x in proj[0].iter() {
             let b = self.index.universe[x];
             if b == target || self.hopeless.get(x) {
                 continue;
             }
-            let bent = self.kb.entity(b);
-            let separable = profile
-                .iter()
-                .filter(|e| e.direct || self.problem.lifted)
-                .filter(|e| self.problem.property_cost.contains_key(&e.p))
-                .any(|e| e.values.iter().any(|o| bent.flags(e.p, *o) == 0));
-            if !separable {
+            if self
+                .pairs
+                .row(&self.kb, &self.index, &self.problem, target, b)
+                .is_empty()
+            {
                 self.hopeless.set(x);
             }
         }
@@ -445,43 +447,35 @@ impl Search {
     /// target that b lacks (its cost, plus a typing when its object becomes a landmark) or, if
     /// the reference has other variables, by refining them (at least the cheapest step).
     /// Infinite when some distractor can never be ruled out from here.
-    fn lower_bound(&self, vars: &[TermId], proj: &[Bits], ctx_vars: usize) -> f64 {
+    fn lower_bound(&mut self, vars: &[TermId], proj: &[Bits], ctx_vars: usize) -> f64 {
         let step = self.problem.min_step;
         if self.problem.complete && proj.iter().skip(1).any(|d| d.count() > 1) {
             return step;
         }
         let others = vars.len() > 1 || ctx_vars > 1;
         let target = self.problem.target;
-        let profile = self.index.profile(&self.kb, target);
+        let cands = self
+            .pairs
+            .cands(&self.kb, &self.index, &self.problem, target);
+        let typing = self.problem.typing_cost;
         let mut bound: f64 = step;
         for x in proj[0].iter() {
             let b = self.index.universe[x];
             if b == target || self.hopeless.get(x) {
                 continue;
             }
+            let row = self
+                .pairs
+                .row(&self.kb, &self.index, &self.problem, target, b);
             let mut best = if others { step } else { f64::INFINITY };
-            let bent = self.kb.entity(b);
-            for entry in profile.iter().filter(|e| e.direct || self.problem.lifted) {
-                let Some(&pc) = self.problem.property_cost.get(&entry.p) else {
-                    continue;
-                };
-                let b_values = bent.out_with(entry.p);
-                let soft = if b_values.is_empty() {
-                    self.problem.soft_extra
+            for &(i, cost) in row.iter() {
+                let c = &cands[i as usize];
+                let extra = if c.landmark && !vars.contains(&c.o) {
+                    typing
                 } else {
                     0.0
                 };
-                for o in entry.values.iter() {
-                    if bent.flags(entry.p, *o) != 0 {
-                        continue;
-                    }
-                    let typing = if self.is_variable_entity(*o) && !vars.contains(o) {
-                        self.problem.typing_cost
-                    } else {
-                        0.0
-                    };
-                    best = best.min(pc + soft + typing);
-                }
+                best = best.min(cost + extra);
             }
             if best.is_infinite() {
                 return f64::INFINITY;
@@ -544,48 +538,43 @@ impl Search {
     }
 
     fn differences(&mut self, id: usize, eval: &Eval, children: &mut Vec<(u32, f64)>) {
-        let kb = self.kb.clone();
-        let lifted = self.problem.lifted;
-        let soft_extra = self.problem.soft_extra;
-        let costs = self.problem.property_cost.clone();
+        let mut best = std::mem::take(&mut self.best);
         for (v, proj) in eval.proj.iter().enumerate() {
             let e = eval.vars[v];
             if e.0 == u32::MAX {
                 continue;
             }
-            let profile = self.index.profile(&kb, e);
+            let cands = self.pairs.cands(&self.kb, &self.index, &self.problem, e);
+            best.clear();
+            best.resize(cands.len(), f64::INFINITY);
             for x in proj.iter() {
                 let b = self.index.universe[x];
                 if b == e {
                     continue;
                 }
-                let bent = kb.entity(b);
-                for entry in profile.iter().filter(|en| en.direct || lifted) {
-                    let Some(&pc) = costs.get(&entry.p) else {
-                        continue;
-                    };
-                    let hard = !bent.out_with(entry.p).is_empty();
-                    let cost = if hard { pc } else { pc + soft_extra };
-                    for o in entry.values.iter() {
-                        if bent.flags(entry.p, *o) != 0 {
-                            continue;
-                        }
-                        let k = self.key_id(Key {
-                            s: e,
-                            p: Some(entry.p),
-                            o: *o,
-                        });
-                        let set = &self.nodes[id].set;
-                        if set.binary_search(&k).is_ok()
-                            || self.inverse_present(e, entry.p, *o, set)
-                        {
-                            continue;
-                        }
-                        children.push((k, cost));
-                    }
+                let row = self.pairs.row(&self.kb, &self.index, &self.problem, e, b);
+                for &(i, cost) in row.iter() {
+                    let slot = &mut best[i as usize];
+                    *slot = slot.min(cost);
                 }
             }
+            for (c, cost) in cands.iter().zip(&best) {
+                if cost.is_infinite() {
+                    continue;
+                }
+                let k = self.key_id(Key {
+                    s: e,
+                    p: Some(c.p),
+                    o: c.o,
+                });
+                let set = &self.nodes[id].set;
+                if set.binary_search(&k).is_ok() || self.inverse_present(e, c.p, c.o, set) {
+                    continue;
+                }
+                children.push((k, *cost));
+            }
         }
+        self.best = best;
     }
 
     fn inverse_present(&self, s: TermId, p: TermId, o: TermId, set: &[u32]) -> bool {

@@ -1,0 +1,108 @@
+//! The differences between two entities, computed once per search: they do not change while
+//! it runs. For an entity `a`, its *candidates* are the (property, value) pairs it uses (on
+//! usable properties); for a pair (a, b), the *row* lists the candidates b lacks, each with
+//! its cost against b: C(p) for a hard difference (b has p, other values), C(p) + extra for a
+//! soft one (b has no p at all).
+
+use super::index::RegIndex;
+use super::problem::Problem;
+use crate::kb::snapshot::Snapshot;
+use crate::vocab::TermId;
+use rustc_hash::FxHashMap;
+use std::sync::Arc;
+
+/// A triple `(a p o)` the entity could be described by.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Cand {
+    /// Property.
+    pub p: TermId,
+    /// Value.
+    pub o: TermId,
+    /// C(p).
+    pub cost: f64,
+    /// The value is an individual without a name: it would become a landmark variable.
+    pub landmark: bool,
+}
+
+/// The candidates of `a` that `b` lacks: (candidate index, cost against b).
+pub(crate) type Row = Arc<[(u16, f64)]>;
+
+/// Per-search memo of candidates and rows.
+#[derive(Debug, Default)]
+pub(crate) struct Differences {
+    cands: FxHashMap<TermId, Arc<[Cand]>>,
+    rows: FxHashMap<(TermId, TermId), Row>,
+}
+
+impl Differences {
+    /// The candidates of an entity.
+    pub fn cands(
+        &mut self,
+        kb: &Snapshot,
+        index: &RegIndex,
+        problem: &Problem,
+        a: TermId,
+    ) -> Arc<[Cand]> {
+        if let Some(c) = self.cands.get(&a) {
+            return c.clone();
+        }
+        let profile = index.profile(kb, a);
+        let mut out = Vec::new();
+        for entry in profile.iter().filter(|e| e.direct || problem.lifted) {
+            let Some(&cost) = problem.property_cost.get(&entry.p) else {
+                continue;
+            };
+            for o in entry.values.iter() {
+                out.push(Cand {
+                    p: entry.p,
+                    o: *o,
+                    cost,
+                    landmark: kb.is_individual(*o) && !index.is_nameable(*o),
+                });
+            }
+        }
+        let out: Arc<[Cand]> = out.into();
+        self.cands.insert(a, out.clone());
+        out
+    }
+
+    /// The row of the pair (a, b).
+    pub fn row(
+        &mut self,
+        kb: &Snapshot,
+        index: &RegIndex,
+        problem: &Problem,
+        a: TermId,
+        b: TermId,
+    ) -> Row {
+        if let Some(r) = self.rows.get(&(a, b)) {
+            return r.clone();
+        }
+        let cands = self.cands(kb, index, problem, a);
+        let bent = kb.entity(b);
+        let mut out = Vec::new();
+        let mut last: Option<(TermId, bool)> = None;
+        for (i, c) in cands.iter().enumerate() {
+            let hard = match last {
+                Some((p, hard)) if p == c.p => hard,
+                _ => {
+                    let hard = !bent.out_with(c.p).is_empty();
+                    last = Some((c.p, hard));
+                    hard
+                }
+            };
+            if bent.flags(c.p, c.o) != 0 {
+                continue;
+            }
+            let cost = if hard {
+                c.cost
+            } else {
+                c.cost + problem.soft_extra
+            };
+            out.push((i as u16, cost));
+        }
+        let row: Row = out.into();
+        self.rows.insert((a, b), row.clone());
+        row
+    }
+}
