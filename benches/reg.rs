@@ -77,6 +77,12 @@ fn main() {
         rows.len()
     );
     println!(
+        "fastest: {} {:.2} µs ({} nodes)",
+        rows[0].3,
+        us(rows[0].0),
+        rows[0].1
+    );
+    println!(
         "p50 {:.1} µs  p75 {:.1} µs  p90 {:.1} µs  max {:.1} µs ({})  mean nodes {:.1}  {:.2} µs/node  all 77 together {:.0} µs",
         pct(0.5),
         pct(0.75),

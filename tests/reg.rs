@@ -367,3 +367,31 @@ fn the_sparql_goal_test_gives_the_same_answers() {
         assert_eq!(fast, slow, "{t}");
     }
 }
+
+#[test]
+fn one_engine_never_mixes_two_agents_at_the_same_version() {
+    let engine = RegEngine::new();
+    let (_w1, a) = example("pens_and_cups.ttl");
+    let (_w2, b) = example("pens_and_cups.ttl");
+    b.apply(&[Change::Add(Triple::with_value(
+        "pen_a",
+        "rdfs:label",
+        Value::parse("\"my pen\"@en"),
+    ))])
+    .unwrap();
+    a.apply(&[Change::Add(Triple::new("pen_a", "isOnTopOf", "table_1"))])
+        .unwrap();
+    assert_eq!(a.version(), b.version());
+    assert!(
+        engine
+            .refer(&b.snapshot(), &RegRequest::new("pen_a"))
+            .unwrap()
+            .named
+    );
+    assert!(
+        !engine
+            .refer(&a.snapshot(), &RegRequest::new("pen_a"))
+            .unwrap()
+            .named
+    );
+}

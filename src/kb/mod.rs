@@ -173,6 +173,7 @@ impl Agent {
         let mut next = (*self.snapshot()).clone();
         next.language = lang.into();
         next.version += 1;
+        next.stamp = snapshot::next_stamp();
         self.publish(next);
     }
 

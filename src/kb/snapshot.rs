@@ -119,6 +119,14 @@ pub struct Snapshot {
     pub(crate) language: Arc<str>,
     pub(crate) asserted_count: usize,
     pub(crate) visible_count: usize,
+    pub(crate) stamp: u64,
+}
+
+static STAMPS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+
+/// A process-wide unique content stamp.
+pub(crate) fn next_stamp() -> u64 {
+    STAMPS.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
 
 static EMPTY: std::sync::LazyLock<Entity> = std::sync::LazyLock::new(Entity::default);
@@ -135,7 +143,14 @@ impl Snapshot {
             language: "en".into(),
             asserted_count: 0,
             visible_count: 0,
+            stamp: next_stamp(),
         }
+    }
+
+    /// Identifies the content: two snapshots with the same stamp hold the same beliefs (a fork
+    /// keeps its source's stamp until it changes). Caches key on it.
+    pub fn stamp(&self) -> u64 {
+        self.stamp
     }
 
     /// The agent whose beliefs these are.

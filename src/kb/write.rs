@@ -386,6 +386,7 @@ pub fn apply(
     }
     if changed {
         kb.version = base.version + 1;
+        kb.stamp = super::snapshot::next_stamp();
     }
     Ok(kb)
 }

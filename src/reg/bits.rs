@@ -82,6 +82,14 @@ impl Bits {
         changed
     }
 
+    /// Adds what is in `other`.
+    #[inline]
+    pub fn or_with(&mut self, other: &Bits) {
+        for (a, b) in self.words_mut().iter_mut().zip(other.words()) {
+            *a |= *b;
+        }
+    }
+
     /// Removes what is in `other`.
     #[inline]
     pub fn and_not(&mut self, other: &Bits) {

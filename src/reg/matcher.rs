@@ -149,31 +149,18 @@ impl<'a> Matcher<'a> {
         }
     }
 
+    /// Semi-join of the pattern (v p w): keeps in one side only what has a neighbour on the
+    /// other, as the union of the other side's (memoised) neighbour bitsets.
     fn revise(&self, domains: &mut [Bits], v: usize, p: TermId, w: usize, forward: bool) -> bool {
         let (from, to) = if forward { (v, w) } else { (w, v) };
-        let mut kept = domains[from].clone();
-        let mut changed = false;
-        for x in domains[from].iter() {
-            let e = self.index.universe[x];
-            let target = &domains[to];
-            let supported = if forward {
-                self.kb
-                    .objects(e, p)
-                    .any(|o| self.index.dense(o).is_some_and(|d| target.get(d)))
-            } else {
-                self.kb
-                    .subjects(p, e)
-                    .any(|s| self.index.dense(s).is_some_and(|d| target.get(d)))
-            };
-            if !supported {
-                kept.clear(x);
-                changed = true;
-            }
+        let mut support = Bits::empty(self.index.len());
+        for y in domains[to].iter() {
+            let e = self.index.universe[y];
+            // forward: subjects of (p, e); backward: objects of (e, p)
+            let key = (Pred::Prop(p), Slot::Const(e), forward);
+            support.or_with(&self.index.unary_bits(self.kb, key));
         }
-        if changed {
-            domains[from] = kept;
-        }
-        changed
+        domains[from].and_with(&support)
     }
 
     /// Backtracking over the pruned domains, keeping each value that is part of a solution.

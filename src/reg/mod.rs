@@ -93,8 +93,7 @@ pub struct RegEngine {
 
 #[derive(Debug, Clone, PartialEq, Eq)]
 struct CacheKey {
-    agent: Arc<str>,
-    version: u64,
+    stamp: u64,
     language: Arc<str>,
 }
 
@@ -106,24 +105,26 @@ impl RegEngine {
         RegEngine::default()
     }
 
-    /// The REG index of a snapshot in a language: cached by (agent, version) for published
-    /// snapshots, built afresh for overlays.
+    /// The REG index of a snapshot in a language: cached by content stamp (which changes with
+    /// every version) for published snapshots, built afresh for overlays.
     pub fn index(&self, kb: &Snapshot, language: &str) -> Arc<RegIndex> {
         if kb.overlay_origin().is_some() {
             return Arc::new(RegIndex::build(kb, language));
         }
-        let key = CacheKey {
-            agent: kb.agent().into(),
-            version: kb.version(),
-            language: language.into(),
-        };
         let mut cache = self.cache.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(pos) = cache.iter().position(|(k, _)| *k == key) {
+        let hit = cache
+            .iter()
+            .position(|(k, _)| k.stamp == kb.stamp() && *k.language == *language);
+        if let Some(pos) = hit {
             let hit = cache.remove(pos);
             let index = hit.1.clone();
             cache.push(hit);
             return index;
         }
+        let key = CacheKey {
+            stamp: kb.stamp(),
+            language: language.into(),
+        };
         let index = Arc::new(RegIndex::build(kb, language));
         if cache.len() >= CACHE_SIZE {
             cache.remove(0);
