@@ -34,6 +34,16 @@ fn main() {
         .map(|t| RegRequest::new(t.as_str()))
         .collect();
     let runs = 200;
+    if let Ok(only) = std::env::var("KBREG_BENCH_ONLY") {
+        // profiling aid: one target, many times
+        let req = RegRequest::new(only.as_str());
+        let t = Instant::now();
+        for _ in 0..100_000 {
+            std::hint::black_box(engine.refer(&kb, &req).unwrap());
+        }
+        println!("{only}: {:.2} µs", t.elapsed().as_secs_f64() * 10.0);
+        return;
+    }
     let mut rows = Vec::new();
     for req in &reqs {
         let first = engine.refer(&kb, req).unwrap();
@@ -76,6 +86,17 @@ fn main() {
         "apartment, {} objects, median of {runs} runs each",
         rows.len()
     );
+    if std::env::var("KBREG_BENCH_ROWS").is_ok() {
+        for r in &rows {
+            println!(
+                "{:>8.2} µs {:>3} nodes {} triples {}",
+                us(r.0),
+                r.1,
+                r.2,
+                r.3
+            );
+        }
+    }
     println!(
         "fastest: {} {:.2} µs ({} nodes)",
         rows[0].3,

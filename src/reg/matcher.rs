@@ -9,6 +9,9 @@ use super::bits::Bits;
 use super::index::RegIndex;
 use crate::kb::snapshot::Snapshot;
 use crate::vocab::TermId;
+use rustc_hash::FxHashMap;
+use std::cell::RefCell;
+use std::sync::Arc;
 
 /// A subject or object of a pattern.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -39,16 +42,48 @@ pub struct Pattern {
     pub o: Slot,
 }
 
+/// A search-local front for the index's memo of unary bitsets (no lock, no refcount).
+pub type LocalBits = RefCell<FxHashMap<(Pred, Slot, bool), Arc<Bits>>>;
+
 /// Matches references on one snapshot (unary bitsets are memoised in the REG index).
 pub struct Matcher<'a> {
     kb: &'a Snapshot,
     index: &'a RegIndex,
+    local: Option<&'a LocalBits>,
 }
 
 impl<'a> Matcher<'a> {
     /// A matcher over a snapshot and its REG index.
     pub fn new(kb: &'a Snapshot, index: &'a RegIndex) -> Matcher<'a> {
-        Matcher { kb, index }
+        Matcher {
+            kb,
+            index,
+            local: None,
+        }
+    }
+
+    /// A matcher that also keeps the bitsets it uses in `local` (one per search).
+    pub fn with_local(kb: &'a Snapshot, index: &'a RegIndex, local: &'a LocalBits) -> Matcher<'a> {
+        Matcher {
+            kb,
+            index,
+            local: Some(local),
+        }
+    }
+
+    /// Applies `f` to the bitset of a unary pattern key.
+    #[inline]
+    fn with_bits<R>(&self, key: (Pred, Slot, bool), f: impl FnOnce(&Bits) -> R) -> R {
+        let Some(local) = self.local else {
+            return f(&self.index.unary_bits(self.kb, key));
+        };
+        if let Some(b) = local.borrow().get(&key) {
+            return f(b);
+        }
+        let b = self.index.unary_bits(self.kb, key);
+        let r = f(&b);
+        local.borrow_mut().insert(key, b);
+        r
     }
 
     /// The REG index.
@@ -64,7 +99,7 @@ impl<'a> Matcher<'a> {
             (c @ Slot::Const(_), p, Slot::Var(_)) => (p, c, false),
             _ => return,
         };
-        domain.and_with(&self.index.unary_bits(self.kb, key));
+        self.with_bits(key, |b| domain.and_with(b));
     }
 
     fn holds(&self, s: TermId, p: Pred, o: TermId) -> bool {
@@ -158,7 +193,7 @@ impl<'a> Matcher<'a> {
             let e = self.index.universe[y];
             // forward: subjects of (p, e); backward: objects of (e, p)
             let key = (Pred::Prop(p), Slot::Const(e), forward);
-            support.or_with(&self.index.unary_bits(self.kb, key));
+            self.with_bits(key, |b| support.or_with(b));
         }
         domains[from].and_with(&support)
     }

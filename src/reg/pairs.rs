@@ -24,14 +24,26 @@ pub(crate) struct Cand {
     pub landmark: bool,
 }
 
-/// The candidates of `a` that `b` lacks: (candidate index, cost against b).
-pub(crate) type Row = Arc<[(u16, f64)]>;
+/// A row: where its entries (candidate index, cost against b) lie in the arena.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Row {
+    start: u32,
+    len: u32,
+}
 
-/// Per-search memo of candidates and rows.
+impl Row {
+    /// True when b lacks none of a's candidates: nothing tells them apart.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+}
+
+/// Per-search memo of candidates and rows (rows live in one arena: no allocation per pair).
 #[derive(Debug, Default)]
 pub(crate) struct Differences {
     cands: FxHashMap<TermId, Arc<[Cand]>>,
     rows: FxHashMap<(TermId, TermId), Row>,
+    arena: Vec<(u16, f64)>,
 }
 
 impl Differences {
@@ -66,6 +78,12 @@ impl Differences {
         out
     }
 
+    /// The entries of a row: (candidate index, cost against b).
+    #[inline]
+    pub fn entries(&self, row: Row) -> &[(u16, f64)] {
+        &self.arena[row.start as usize..(row.start + row.len) as usize]
+    }
+
     /// The row of the pair (a, b).
     pub fn row(
         &mut self,
@@ -76,24 +94,23 @@ impl Differences {
         b: TermId,
     ) -> Row {
         if let Some(r) = self.rows.get(&(a, b)) {
-            return r.clone();
+            return *r;
         }
         let cands = self.cands(kb, index, problem, a);
-        let bent = kb.entity(b);
-        let mut out = Vec::new();
-        let mut last: Option<(TermId, bool)> = None;
+        // both sorted by (property, value): one merge, no lookups
+        let bout = &kb.entity(b).out;
+        let start = self.arena.len() as u32;
+        let out = &mut self.arena;
+        let mut j = 0;
         for (i, c) in cands.iter().enumerate() {
-            let hard = match last {
-                Some((p, hard)) if p == c.p => hard,
-                _ => {
-                    let hard = !bent.out_with(c.p).is_empty();
-                    last = Some((c.p, hard));
-                    hard
-                }
-            };
-            if bent.flags(c.p, c.o) != 0 {
+            while j < bout.len() && (bout[j].p, bout[j].o) < (c.p, c.o) {
+                j += 1;
+            }
+            let here = bout.get(j).is_some_and(|e| e.p == c.p);
+            if here && bout[j].o == c.o {
                 continue;
             }
+            let hard = here || (j > 0 && bout[j - 1].p == c.p);
             let cost = if hard {
                 c.cost
             } else {
@@ -101,8 +118,11 @@ impl Differences {
             };
             out.push((i as u16, cost));
         }
-        let row: Row = out.into();
-        self.rows.insert((a, b), row.clone());
+        let row = Row {
+            start,
+            len: self.arena.len() as u32 - start,
+        };
+        self.rows.insert((a, b), row);
         row
     }
 }

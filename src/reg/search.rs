@@ -10,7 +10,7 @@
 
 use super::bits::Bits;
 use super::index::RegIndex;
-use super::matcher::{Matcher, Pattern, Pred, Slot};
+use super::matcher::{LocalBits, Matcher, Pattern, Pred, Slot};
 use super::pairs::Differences;
 use super::problem::{GoalTest, Problem, RegRequest};
 use super::realise::{self, Reading};
@@ -64,6 +64,7 @@ struct Eval {
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Entry {
     f: f64,
+    g: f64,
     len: u32,
     seq: u64,
     node: u32,
@@ -77,8 +78,11 @@ impl PartialOrd for Entry {
 }
 impl Ord for Entry {
     fn cmp(&self, other: &Self) -> Ordering {
+        // equal estimates: the node further along first (it is nearer a goal), then the
+        // smaller reference, then the order of generation
         self.f
             .total_cmp(&other.f)
+            .then(other.g.total_cmp(&self.g))
             .then(self.len.cmp(&other.len))
             .then(self.seq.cmp(&other.seq))
     }
@@ -118,6 +122,7 @@ pub struct Search {
     /// that rules out all the others (the best partial).
     hopeless: Bits,
     pairs: Differences,
+    local_bits: LocalBits,
     best: Vec<f64>,
     named_pending: bool,
     budget_exhausted: bool,
@@ -156,6 +161,7 @@ impl Search {
             scratch: Vec::new(),
             hopeless,
             pairs: Differences::default(),
+            local_bits: LocalBits::default(),
             best: Vec::new(),
             named_pending,
             budget_exhausted: false,
@@ -201,8 +207,10 @@ impl Search {
 
     fn push_entry(&mut self, node: u32, f: f64, len: u32) {
         self.seq += 1;
+        let g = self.nodes[node as usize].g;
         self.heap.push(Reverse(Entry {
             f,
+            g,
             len,
             seq: self.seq,
             node,
@@ -339,7 +347,7 @@ impl Search {
 
     fn evaluate(&mut self, id: usize) {
         let parent = self.nodes[id].parent;
-        let matcher = Matcher::new(&self.kb, &self.index);
+        let matcher = Matcher::with_local(&self.kb, &self.index, &self.local_bits);
         // Incremental: the parent's reference and unary domains, plus the one new triple.
         let (vars, patterns, unary) = match self
             .nodes
@@ -468,7 +476,7 @@ impl Search {
                 .pairs
                 .row(&self.kb, &self.index, &self.problem, target, b);
             let mut best = if others { step } else { f64::INFINITY };
-            for &(i, cost) in row.iter() {
+            for &(i, cost) in self.pairs.entries(row) {
                 let c = &cands[i as usize];
                 let extra = if c.landmark && !vars.contains(&c.o) {
                     typing
@@ -553,7 +561,7 @@ impl Search {
                     continue;
                 }
                 let row = self.pairs.row(&self.kb, &self.index, &self.problem, e, b);
-                for &(i, cost) in row.iter() {
+                for &(i, cost) in self.pairs.entries(row) {
                     let slot = &mut best[i as usize];
                     *slot = slot.min(cost);
                 }
