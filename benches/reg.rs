@@ -38,10 +38,17 @@ fn main() {
         // profiling aid: one target, many times
         let req = RegRequest::new(only.as_str());
         let t = Instant::now();
-        for _ in 0..100_000 {
+        let iters: usize = std::env::var("KBREG_BENCH_ITERS")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(100_000);
+        for _ in 0..iters {
             std::hint::black_box(engine.refer(&kb, &req).unwrap());
         }
-        println!("{only}: {:.2} µs", t.elapsed().as_secs_f64() * 10.0);
+        println!(
+            "{only}: {:.2} µs",
+            t.elapsed().as_secs_f64() * 1e6 / iters as f64
+        );
         return;
     }
     let mut rows = Vec::new();

@@ -39,11 +39,21 @@ impl Row {
 }
 
 /// Per-search memo of candidates and rows (rows live in one arena: no allocation per pair).
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub(crate) struct Differences {
     cands: FxHashMap<TermId, Arc<[Cand]>>,
     rows: FxHashMap<(TermId, TermId), Row>,
     arena: Vec<(u16, f64)>,
+}
+
+impl Default for Differences {
+    fn default() -> Self {
+        Differences {
+            cands: FxHashMap::with_capacity_and_hasher(8, Default::default()),
+            rows: FxHashMap::with_capacity_and_hasher(64, Default::default()),
+            arena: Vec::with_capacity(256),
+        }
+    }
 }
 
 impl Differences {
@@ -59,7 +69,7 @@ impl Differences {
             return c.clone();
         }
         let profile = index.profile(kb, a);
-        let mut out = Vec::new();
+        let mut out = Vec::with_capacity(profile.len() + 4);
         for entry in profile.iter().filter(|e| e.direct || problem.lifted) {
             let Some(&cost) = problem.property_cost.get(&entry.p) else {
                 continue;

@@ -37,7 +37,9 @@ struct Node {
     parent: u32,
     triple: u32,
     g: f64,
-    set: Box<[u32]>,
+    /// Where the node's sorted set of triple ids lies in the set arena.
+    set_start: u32,
+    set_len: u32,
     /// Next node whose set has the same hash.
     next_same: u32,
     closed: bool,
@@ -111,6 +113,7 @@ pub struct Search {
     key_ids: FxHashMap<Key, u32>,
     nodes: Vec<Node>,
     by_set: FxHashMap<u64, u32>,
+    sets: Vec<u32>,
     heap: BinaryHeap<Reverse<Entry>>,
     seq: u64,
     expanded: usize,
@@ -149,25 +152,27 @@ impl Search {
             kb,
             index,
             problem,
-            keys: Vec::new(),
-            key_ids: FxHashMap::default(),
-            nodes: Vec::new(),
-            by_set: FxHashMap::default(),
-            heap: BinaryHeap::new(),
+            // sized for a typical search, to spare the allocator the first doublings
+            keys: Vec::with_capacity(32),
+            key_ids: FxHashMap::with_capacity_and_hasher(32, Default::default()),
+            nodes: Vec::with_capacity(32),
+            by_set: FxHashMap::with_capacity_and_hasher(32, Default::default()),
+            sets: Vec::with_capacity(128),
+            heap: BinaryHeap::with_capacity(32),
             seq: 0,
             expanded: 0,
             returned: Vec::new(),
             best_partial: None,
-            scratch: Vec::new(),
+            scratch: Vec::with_capacity(32),
             hopeless,
             pairs: Differences::default(),
             local_bits: LocalBits::default(),
-            best: Vec::new(),
+            best: Vec::with_capacity(32),
             named_pending,
             budget_exhausted: false,
             started: Instant::now(),
         };
-        s.push_node(ROOT, ROOT, 0.0, Box::new([]));
+        s.push_node(ROOT, ROOT, 0.0, &[]);
         Ok(s)
     }
 
@@ -176,31 +181,39 @@ impl Search {
         self.expanded
     }
 
-    fn push_node(&mut self, parent: u32, triple: u32, g: f64, set: Box<[u32]>) {
+    fn push_node(&mut self, parent: u32, triple: u32, g: f64, set: &[u32]) {
         let id = self.nodes.len() as u32;
-        let len = set.len() as u32;
-        let next_same = self.by_set.insert(set_hash(&set), id).unwrap_or(ROOT);
+        let next_same = self.by_set.insert(set_hash(set), id).unwrap_or(ROOT);
+        let set_start = self.sets.len() as u32;
+        self.sets.extend_from_slice(set);
         self.nodes.push(Node {
             parent,
             triple,
             g,
-            set,
+            set_start,
+            set_len: set.len() as u32,
             next_same,
             closed: false,
             eval: None,
         });
-        self.push_entry(id, g, len);
+        self.push_entry(id, g, set.len() as u32);
+    }
+
+    /// The sorted triple ids of a node.
+    #[inline]
+    fn set_of(&self, id: usize) -> &[u32] {
+        let n = &self.nodes[id];
+        &self.sets[n.set_start as usize..(n.set_start + n.set_len) as usize]
     }
 
     /// The node whose set is `set`, if any.
     fn find_set(&self, set: &[u32]) -> Option<u32> {
         let mut cur = *self.by_set.get(&set_hash(set))?;
         while cur != ROOT {
-            let n = &self.nodes[cur as usize];
-            if &*n.set == set {
+            if self.set_of(cur as usize) == set {
                 return Some(cur);
             }
-            cur = n.next_same;
+            cur = self.nodes[cur as usize].next_same;
         }
         None
     }
@@ -255,7 +268,7 @@ impl Search {
                         continue;
                     }
                     self.nodes[id].closed = true;
-                    self.returned.push(self.nodes[id].set.clone());
+                    self.returned.push(self.set_of(id).into());
                     return self.answer(id, success);
                 }
                 let h = self.heuristic(id);
@@ -264,7 +277,7 @@ impl Search {
                     continue;
                 }
                 if h > 0.0 {
-                    let len = self.nodes[id].set.len() as u32;
+                    let len = self.nodes[id].set_len;
                     self.push_entry(entry.node, self.nodes[id].g + h, len);
                     continue;
                 }
@@ -284,7 +297,7 @@ impl Search {
     }
 
     fn is_superset_of_returned(&self, id: usize) -> bool {
-        let set = &self.nodes[id].set;
+        let set = self.set_of(id);
         self.returned
             .iter()
             .any(|r| r.iter().all(|t| set.binary_search(t).is_ok()))
@@ -519,10 +532,10 @@ impl Search {
         children.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
         children.dedup_by_key(|c| c.0);
         let g = self.nodes[id].g;
-        let mut set: Vec<u32> = Vec::with_capacity(self.nodes[id].set.len() + 1);
+        let mut set: Vec<u32> = Vec::with_capacity(self.nodes[id].set_len as usize + 1);
         for &(t, cost) in &children {
             set.clear();
-            set.extend_from_slice(&self.nodes[id].set);
+            set.extend_from_slice(self.set_of(id));
             let at = set.binary_search(&t).unwrap_or_else(|i| i);
             set.insert(at, t);
             let child_g = g + cost;
@@ -534,11 +547,11 @@ impl Search {
                         n.parent = id as u32;
                         n.triple = t;
                         n.eval = None;
-                        let len = n.set.len() as u32;
+                        let len = n.set_len;
                         self.push_entry(existing, child_g, len);
                     }
                 }
-                None => self.push_node(id as u32, t, child_g, set.as_slice().into()),
+                None => self.push_node(id as u32, t, child_g, &set),
             }
         }
         self.scratch = children;
@@ -575,7 +588,7 @@ impl Search {
                     p: Some(c.p),
                     o: c.o,
                 });
-                let set = &self.nodes[id].set;
+                let set = self.set_of(id);
                 if set.binary_search(&k).is_ok() || self.inverse_present(e, c.p, c.o, set) {
                     continue;
                 }
