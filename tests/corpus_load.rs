@@ -123,3 +123,29 @@ fn load_errors_name_file_and_line_and_load_nothing() {
         "{err}"
     );
 }
+
+#[test]
+fn turtle_errors_name_the_line_of_the_bad_statement() {
+    let w = World::new();
+    let a = w.create_agent("robot").unwrap();
+    let ttl = "@prefix : <http://kbreg.org/onto#> .\n:Cup a <http://www.w3.org/2002/07/owl#Class> .\n:cup_1 a :Cup .\n:pen :Cup :cup_1 .\n";
+    let err = a
+        .load_text(ttl, "ttl", "scene.ttl")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.starts_with("scene.ttl:4:") && err.contains("`Cup` is a class"),
+        "{err}"
+    );
+    let err = a
+        .load_text("@prefix : <x> .\n:a :b", "ttl", "bad.ttl")
+        .unwrap_err()
+        .to_string();
+    assert!(err.starts_with("bad.ttl:"), "{err}");
+    assert_eq!(a.snapshot().visible_count(), 0);
+    assert!(matches!(
+        w.agent("nobody"),
+        Err(kbreg::KbError::UnknownAgent(_))
+    ));
+    assert!(w.fork("nobody", "x").is_err());
+}

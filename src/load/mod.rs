@@ -126,14 +126,33 @@ pub fn parse_text(text: &str, extension: &str) -> Result<Vec<RawTriple>, raw::Pa
 }
 
 fn parse_turtle(text: &str) -> Result<Vec<RawTriple>, raw::ParseError> {
-    let parser = oxttl::TurtleParser::new()
+    let mut parser = oxttl::TurtleParser::new()
         .with_base_iri("http://kbreg.org/onto")
         .map_err(|e| raw::ParseError {
             line: 0,
             message: e.to_string(),
-        })?;
+        })?
+        .low_level();
     let mut out = Vec::new();
-    for t in parser.for_slice(text.as_bytes()) {
+    // Fed line by line, so that each statement carries the line on which it ended.
+    let lines = text.split_inclusive('\n');
+    let mut line = 0u32;
+    for chunk in lines {
+        line += 1;
+        parser.extend_from_slice(chunk.as_bytes());
+        drain_turtle(&mut parser, line, &mut out)?;
+    }
+    parser.end();
+    drain_turtle(&mut parser, line, &mut out)?;
+    Ok(out)
+}
+
+fn drain_turtle(
+    parser: &mut oxttl::turtle::LowLevelTurtleParser,
+    line: u32,
+    out: &mut Vec<RawTriple>,
+) -> Result<(), raw::ParseError> {
+    while let Some(t) = parser.parse_next() {
         let t = t.map_err(|e| raw::ParseError {
             line: e.location().start.line as u32 + 1,
             message: e.message().to_string(),
@@ -156,10 +175,10 @@ fn parse_turtle(text: &str) -> Result<Vec<RawTriple>, raw::ParseError> {
                     }
                 }
             },
-            line: 0,
+            line,
         });
     }
-    Ok(out)
+    Ok(())
 }
 
 /// A subject or object after the naming policy.
