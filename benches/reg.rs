@@ -84,6 +84,29 @@ fn main() {
         v.sort();
         v[25]
     };
+    // an overlay REG: the planner's hypothetical state (index built afresh)
+    let delta = [kbreg::Change::Replace {
+        subject: "room_B_cube_0".into(),
+        predicate: "hasColor".into(),
+        values: vec![kbreg::Value::entity("red")],
+    }];
+    let mut ov: Vec<Duration> = (0..200)
+        .map(|_| {
+            let t = Instant::now();
+            let o = std::sync::Arc::new(kb.overlay(&delta).unwrap());
+            std::hint::black_box(engine.refer(&o, &RegRequest::new("room_B_cube_1")).unwrap());
+            t.elapsed()
+        })
+        .collect();
+    ov.sort();
+    let mut idx: Vec<Duration> = (0..200)
+        .map(|_| {
+            let t = Instant::now();
+            std::hint::black_box(kbreg::reg::RegIndex::build(&kb, "en"));
+            t.elapsed()
+        })
+        .collect();
+    idx.sort();
     rows.sort();
     let us = |d: Duration| d.as_secs_f64() * 1e6;
     let pct = |p: f64| us(rows[((rows.len() as f64 - 1.0) * p).round() as usize].0);
@@ -104,6 +127,11 @@ fn main() {
             );
         }
     }
+    println!(
+        "overlay (1 replace) + REG: {:.1} µs; of which REG index build {:.1} µs",
+        us(ov[100]),
+        us(idx[100])
+    );
     println!(
         "fastest: {} {:.2} µs ({} nodes)",
         rows[0].3,
