@@ -257,6 +257,26 @@ impl Schema {
         self.class_ancestors(sub).binary_search(&sup).is_ok()
     }
 
+    /// The values `f` gives for a property or, failing that, for the nearest level of its
+    /// super-properties where it gives any (breadth-first up the DAG). Empty when none.
+    pub fn nearest_property_values<T>(&self, p: TermId, f: impl Fn(TermId) -> Option<T>) -> Vec<T> {
+        let mut level = vec![p];
+        let mut seen = FxHashSet::default();
+        while !level.is_empty() {
+            let found: Vec<T> = level.iter().filter_map(|q| f(*q)).collect();
+            if !found.is_empty() {
+                return found;
+            }
+            level = level
+                .iter()
+                .filter(|q| seen.insert(**q))
+                .filter_map(|q| self.properties.get(q))
+                .flat_map(|i| i.parents.iter().copied())
+                .collect();
+        }
+        Vec::new()
+    }
+
     /// The kind of a property (object when never declared).
     pub fn kind(&self, id: TermId) -> PropertyKind {
         self.properties

@@ -248,28 +248,11 @@ fn nearest_cost(
     p: TermId,
     given: &FxHashMap<TermId, f64>,
 ) -> f64 {
-    let mut frontier = vec![p];
-    let mut depth = 0;
-    while !frontier.is_empty() && depth < 64 {
-        let found: Vec<f64> = frontier
-            .iter()
-            .filter_map(|q| given.get(q).copied())
-            .collect();
-        if !found.is_empty() {
-            return found.into_iter().fold(f64::INFINITY, f64::min);
-        }
-        frontier = frontier
-            .iter()
-            .flat_map(|q| {
-                schema
-                    .property(*q)
-                    .map(|i| i.parents.clone())
-                    .unwrap_or_default()
-            })
-            .collect();
-        depth += 1;
-    }
-    1.0
+    schema
+        .nearest_property_values(p, |q| given.get(&q).copied())
+        .into_iter()
+        .reduce(f64::min)
+        .unwrap_or(1.0)
 }
 
 fn compile_context(

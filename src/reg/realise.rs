@@ -134,24 +134,12 @@ impl<'a> Reading<'a> {
     /// `hasVolume` → "with volume").
     fn phrase(&self, p: TermId) -> String {
         let lang = &self.index.language;
-        if let Some(l) = self.kb.label_in(p, lang) {
+        let labels = self
+            .kb
+            .schema()
+            .nearest_property_values(p, |q| self.kb.label_in(q, lang));
+        if let Some(l) = labels.first() {
             return l.to_string();
-        }
-        let schema = self.kb.schema();
-        let mut level = vec![p];
-        for _ in 0..16 {
-            level = level
-                .iter()
-                .flat_map(|q| {
-                    schema
-                        .property(*q)
-                        .map(|i| i.parents.clone())
-                        .unwrap_or_default()
-                })
-                .collect();
-            if let Some(l) = level.iter().find_map(|q| self.kb.label_in(*q, lang)) {
-                return l.to_string();
-            }
         }
         let words = split_camel(&self.kb.name(p));
         match words.first().map(String::as_str) {
