@@ -1,5 +1,6 @@
 //! Command-line interface: argument parsing and the subcommands.
 
+mod console;
 mod query;
 mod reg;
 
@@ -17,6 +18,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// An interactive (or scripted) console over agents' beliefs.
+    Console(console::ConsoleArgs),
     /// SPARQL 1.1 query (or update) on an agent's beliefs, inferred facts included.
     Query(query::QueryArgs),
     /// Referring-expression generation for one target or every instance of a class.
@@ -47,6 +50,7 @@ impl LoadArgs {
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Console(args) => console::run(args),
         Command::Query(args) => query::run(args),
         Command::Reg(args) => reg::run(args),
     };

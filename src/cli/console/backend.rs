@@ -1,0 +1,186 @@
+//! What the console talks to: an in-process world (`--load`), or a running `kbreg serve`.
+
+use anyhow::Result;
+use kbreg::kb::describe::describe;
+use kbreg::kb::diff::{Fact, diff};
+use kbreg::reason::explain::{explain_fact, explain_type};
+use kbreg::reg::{RegAnswer, RegEngine, RegRequest};
+use kbreg::sparql::{self, ResultFormat};
+use kbreg::{Change, Snapshot, World};
+use std::fmt::Write as _;
+
+/// The operations the console needs, whatever serves them.
+pub trait Backend {
+    /// Agent names.
+    fn agents(&self) -> Result<Vec<String>>;
+    /// Forks `source` into `name`.
+    fn fork(&self, source: &str, name: &str) -> Result<()>;
+    /// Applies a batch to an agent; returns the new version.
+    fn apply(&self, agent: &str, changes: &[Change]) -> Result<u64>;
+    /// A readable description of an entity (types, relations both ways, labels, why).
+    fn describe(&self, agent: &str, entity: &str) -> Result<String>;
+    /// A readable belief difference (`+` only in `a`, `-` only in `b`).
+    fn diff(&self, a: &str, b: &str, entity: Option<&str>) -> Result<String>;
+    /// A referring expression.
+    fn reg(&self, agent: &str, req: &RegRequest) -> Result<RegAnswer>;
+    /// A SPARQL query, written in a format.
+    fn query(&self, agent: &str, text: &str, format: ResultFormat) -> Result<String>;
+    /// A SPARQL update; returns the new version.
+    fn update(&self, agent: &str, text: &str) -> Result<u64>;
+    /// Local names known to an agent (for completion).
+    fn names(&self, agent: &str) -> Vec<String>;
+}
+
+/// Files loaded in this process.
+pub struct Embedded {
+    world: World,
+    engine: RegEngine,
+}
+
+impl Embedded {
+    /// A backend over a world.
+    pub fn new(world: World) -> Embedded {
+        Embedded {
+            world,
+            engine: RegEngine::new(),
+        }
+    }
+
+    fn snapshot(&self, agent: &str) -> Result<std::sync::Arc<Snapshot>> {
+        Ok(self.world.agent(agent)?.snapshot())
+    }
+}
+
+fn fact_text(kb: &Snapshot, f: &Fact) -> String {
+    match f {
+        Fact::Relation(s, p, o) => format!("{} {} {}", kb.name(*s), kb.name(*p), kb.name(*o)),
+        Fact::Type(i, c) => format!("{} isA {}", kb.name(*i), kb.name(*c)),
+    }
+}
+
+/// Describes an entity with, for each inferred fact, the rule and premises that give it.
+pub fn describe_text(kb: &Snapshot, name: &str) -> Result<String> {
+    let id = kb.require(name)?;
+    let d = describe(kb, id);
+    let mut out = String::new();
+    writeln!(
+        out,
+        "{name} (agent {}, version {})",
+        kb.agent(),
+        kb.version()
+    )?;
+    for l in &d.labels {
+        writeln!(out, "  label {:?}@{}", &*l.text, &*l.lang)?;
+    }
+    for t in &d.types {
+        let why = if t.asserted {
+            "asserted".to_string()
+        } else {
+            explain_type(kb, id, t.class)
+                .and_then(|p| {
+                    p.premises
+                        .first()
+                        .map(|q| format!("inferred from isA {}", kb.name(q.o)))
+                })
+                .unwrap_or_else(|| "inferred".into())
+        };
+        writeln!(out, "  isA {} ({why})", kb.name(t.class))?;
+    }
+    for (dir, lines) in [("→", &d.outgoing), ("←", &d.incoming)] {
+        for r in lines {
+            let why = if r.asserted {
+                "asserted".to_string()
+            } else {
+                let rule = explain_fact(kb, r.s, r.p, r.o)
+                    .map(|p| {
+                        let premises: Vec<String> = p
+                            .premises
+                            .iter()
+                            .map(|q| match q.p {
+                                Some(qp) => {
+                                    format!("{} {} {}", kb.name(q.s), kb.name(qp), kb.name(q.o))
+                                }
+                                None => format!("{} isA {}", kb.name(q.s), kb.name(q.o)),
+                            })
+                            .collect();
+                        format!("{:?} from {}", p.rule, premises.join(" and "))
+                    })
+                    .unwrap_or_else(|| "inferred".into());
+                let kind = if r.direct { "direct" } else { "lifted" };
+                format!("{kind}, {rule}")
+            };
+            let (other, rel) = if dir == "→" { (r.o, r.p) } else { (r.s, r.p) };
+            writeln!(out, "  {dir} {} {} ({why})", kb.name(rel), kb.name(other))?;
+        }
+    }
+    Ok(out)
+}
+
+impl Backend for Embedded {
+    fn agents(&self) -> Result<Vec<String>> {
+        Ok(self.world.agent_names())
+    }
+
+    fn fork(&self, source: &str, name: &str) -> Result<()> {
+        self.world.fork(source, name)?;
+        Ok(())
+    }
+
+    fn apply(&self, agent: &str, changes: &[Change]) -> Result<u64> {
+        Ok(self.world.agent(agent)?.apply(changes)?)
+    }
+
+    fn describe(&self, agent: &str, entity: &str) -> Result<String> {
+        describe_text(&*self.snapshot(agent)?, entity)
+    }
+
+    fn diff(&self, a: &str, b: &str, entity: Option<&str>) -> Result<String> {
+        let (ka, kb) = (self.snapshot(a)?, self.snapshot(b)?);
+        let id = entity
+            .map(|e| ka.require(e).or_else(|_| kb.require(e)))
+            .transpose()?;
+        let lines = diff(&ka, &kb, id);
+        let mut out = String::new();
+        for s in &lines {
+            let sign = if s.only_in_first { '+' } else { '-' };
+            writeln!(out, "{sign} {}", fact_text(&ka, &s.fact))?;
+        }
+        writeln!(out, "{} differences ({a} +, {b} -)", lines.len())?;
+        Ok(out)
+    }
+
+    fn reg(&self, agent: &str, req: &RegRequest) -> Result<RegAnswer> {
+        Ok(self.engine.refer(&self.snapshot(agent)?, req)?)
+    }
+
+    fn query(&self, agent: &str, text: &str, format: ResultFormat) -> Result<String> {
+        let outcome = sparql::query(&*self.snapshot(agent)?, text)?;
+        let mut buf = Vec::new();
+        sparql::write_results(&outcome, format, &mut buf)?;
+        Ok(String::from_utf8_lossy(&buf).into_owned())
+    }
+
+    fn update(&self, agent: &str, text: &str) -> Result<u64> {
+        Ok(sparql::update(&*self.world.agent(agent)?, text)?)
+    }
+
+    fn names(&self, agent: &str) -> Vec<String> {
+        let Ok(kb) = self.snapshot(agent) else {
+            return Vec::new();
+        };
+        let mut names: Vec<String> = kb
+            .entities()
+            .filter(|(id, _)| !kb.is_literal(*id))
+            .map(|(id, _)| kb.name(id).to_string())
+            .collect();
+        names.extend(kb.schema().classes().map(|(id, _)| kb.name(id).to_string()));
+        names.extend(
+            kb.schema()
+                .properties()
+                .map(|(id, _)| kb.name(id).to_string()),
+        );
+        names.sort();
+        names.dedup();
+        names
+    }
+}
