@@ -2,9 +2,11 @@
 //!
 //! The library is the core: per-agent knowledge bases with materialised reasoning
 //! ([`kb`], [`reason`]), file loading ([`load`]), SPARQL 1.1 over any snapshot or overlay
-//! ([`sparql`]) and referring-expression generation ([`reg`]). It knows nothing of
-//! transports; the service, the HTTP endpoint and the CLI are adapters over it.
+//! ([`sparql`]) and referring-expression generation ([`reg`]); [`corpus`] converts and
+//! measures the benchmark corpora. It knows nothing of transports; the service, the HTTP
+//! endpoint and the CLI are adapters over it.
 
+pub mod corpus;
 pub mod kb;
 pub mod load;
 pub mod reason;

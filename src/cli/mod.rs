@@ -1,5 +1,7 @@
 //! Command-line interface: argument parsing and the subcommands.
 
+mod bench;
+mod convert;
 mod query;
 mod reg;
 
@@ -21,6 +23,13 @@ enum Command {
     Query(query::QueryArgs),
     /// Referring-expression generation for one target or every instance of a class.
     Reg(reg::RegArgs),
+    /// Write an agent's asserted statements (schema, types, relations, labels) as Turtle.
+    Convert(convert::ConvertArgs),
+    /// Write the GRE3D3 scene annotation as one Turtle ontology per scene.
+    #[command(name = "convert-gre3d3")]
+    ConvertGre3d3(convert::Gre3d3Args),
+    /// Benchmarks on the bundled corpora: REG times, nodes, the SPARQL baseline, plots.
+    Bench(bench::BenchArgs),
 }
 
 /// Files and the agent they load into, shared by several subcommands.
@@ -49,6 +58,9 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Query(args) => query::run(args),
         Command::Reg(args) => reg::run(args),
+        Command::Convert(args) => convert::run(args),
+        Command::ConvertGre3d3(args) => convert::run_gre3d3(args),
+        Command::Bench(args) => bench::run(args),
     };
     match result {
         Ok(code) => code,

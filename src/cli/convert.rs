@@ -1,0 +1,115 @@
+//! `kbreg convert` (any loadable files → Turtle) and `kbreg convert-gre3d3` (the GRE3D3 scene
+//! annotation → one ontology per scene).
+
+use super::LoadArgs;
+use kbreg::corpus::{export, gre3d3};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `kbreg convert`.
+#[derive(clap::Args, Debug)]
+pub struct ConvertArgs {
+    #[command(flatten)]
+    load: LoadArgs,
+    /// Common-ground files loaded first: the output then holds only what `--load` adds to
+    /// them (load the base's own conversion before it).
+    #[arg(long, num_args = 1..)]
+    base: Vec<PathBuf>,
+    /// The Turtle file to write (`-` for standard output).
+    #[arg(long, short = 'o')]
+    out: PathBuf,
+}
+
+/// The command line as typed, for the header of generated files.
+fn command_line() -> String {
+    let mut args: Vec<String> = std::env::args().collect();
+    if let Some(first) = args.first_mut() {
+        *first = "kbreg".into();
+    }
+    args.join(" ")
+}
+
+/// Runs `kbreg convert`.
+pub fn run(args: ConvertArgs) -> anyhow::Result<ExitCode> {
+    let world = kbreg::World::new();
+    let full = world.create_agent_from(&args.load.agent, &args.base, &args.load.files)?;
+    let base = if args.base.is_empty() {
+        None
+    } else {
+        Some(world.create_agent_from("base", &[], &args.base)?)
+    };
+    let kb = full.snapshot();
+    let base_kb = base.as_ref().map(|b| b.snapshot());
+    let mut doc = export::export_beyond(&kb, base_kb.as_deref());
+    let files: Vec<String> = args
+        .load
+        .files
+        .iter()
+        .map(|f| f.display().to_string())
+        .collect();
+    doc.header = vec![format!(
+        "Converted by kbreg {} from:",
+        env!("CARGO_PKG_VERSION")
+    )];
+    doc.header.extend(files.iter().map(|f| format!("  {f}")));
+    if !args.base.is_empty() {
+        doc.header.push("beyond the common ground of:".into());
+        doc.header
+            .extend(args.base.iter().map(|f| format!("  {}", f.display())));
+    }
+    doc.header.push(format!("Command: {}", command_line()));
+    doc.header.push(
+        "Asserted statements only (reasoning is redone on load); names follow kbreg's policy."
+            .into(),
+    );
+    let text = doc.to_turtle();
+    if args.out.as_os_str() == "-" {
+        print!("{text}");
+    } else {
+        std::fs::write(&args.out, &text)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", args.out.display()))?;
+        eprintln!(
+            "wrote {} ({} statements; the knowledge base has {} asserted and {} visible relation facts)",
+            args.out.display(),
+            doc.len(),
+            kb.asserted_count(),
+            kb.visible_count()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Arguments of `kbreg convert-gre3d3`.
+#[derive(clap::Args, Debug)]
+pub struct Gre3d3Args {
+    /// The scene annotation (`gre3d3_scenes.json`).
+    #[arg(long)]
+    scenes: PathBuf,
+    /// The directory to write `scene_NN.ttl` and `targets.json` into.
+    #[arg(long, short = 'o')]
+    out: PathBuf,
+}
+
+/// Runs `kbreg convert-gre3d3`.
+pub fn run_gre3d3(args: Gre3d3Args) -> anyhow::Result<ExitCode> {
+    let scenes = gre3d3::read_scenes(&args.scenes).map_err(anyhow::Error::msg)?;
+    let source = args.scenes.display().to_string();
+    let written = gre3d3::write_scenes(&scenes, &source, &args.out).map_err(anyhow::Error::msg)?;
+    // Check that every file loads and its target is known.
+    for s in &scenes {
+        let w = kbreg::World::new();
+        let a = w.create_agent_from(
+            "check",
+            &[],
+            &[args.out.join(gre3d3::scene_file_name(s.scene))],
+        )?;
+        a.snapshot().require(&s.target)?;
+    }
+    eprintln!(
+        "wrote {} files into {} ({} scenes)",
+        written.len(),
+        args.out.display(),
+        scenes.len()
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,17 @@
+//! The corpora kbreg is measured on, and the tools that bring them in.
+//!
+//! - [`turtle`]: a small Turtle document model and writer over the naming policy.
+//! - [`export`]: an agent's asserted beliefs as Turtle (`kbreg convert`).
+//! - [`gre3d3`]: the GRE3D3 scene annotation as ontologies, the gold human descriptions, and
+//!   the attribute sets and Dice scores that compare REG with them (`kbreg convert-gre3d3`).
+//! - [`synth`]: synthetic apartments, ×k the bundled one, for the scaling benchmark.
+//! - [`measure`]: the timing harness of `kbreg bench` (median of repeated runs after warm-up,
+//!   the SPARQL goal-test baseline checked to give identical answers) and its summaries.
+//!
+//! Nothing here is on a request path; the CLI adapters in the binary render the results.
+
+pub mod export;
+pub mod gre3d3;
+pub mod measure;
+pub mod synth;
+pub mod turtle;
