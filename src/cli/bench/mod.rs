@@ -56,7 +56,8 @@ pub struct BenchArgs {
     #[arg(long)]
     json: Option<PathBuf>,
     /// Write the time distribution (thesis Figure 3.6) as SVG to this file, and as PNG beside
-    /// it. With `all`: the apartment's; with `scaling`: the largest size's.
+    /// it. With `all`: one per benchmark, `NAME-apartment.svg`, `NAME-gre3d3.svg`… beside the
+    /// given path; with `scaling`: the largest size's.
     #[arg(long)]
     plot: Option<PathBuf>,
     /// Also time the same searches with this goal test (answers must be identical).
@@ -707,6 +708,16 @@ fn run_scaling(ctx: &Ctx) -> anyhow::Result<Outcome> {
     })
 }
 
+fn corpus_name(c: Corpus) -> &'static str {
+    match c {
+        Corpus::Apartment => "apartment",
+        Corpus::Gre3d3 => "gre3d3",
+        Corpus::Scalise => "scalise",
+        Corpus::Scaling => "scaling",
+        Corpus::All => "all",
+    }
+}
+
 fn command_line() -> String {
     let mut args: Vec<String> = std::env::args().collect();
     if let Some(first) = args.first_mut() {
@@ -765,6 +776,19 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
         }?;
         outcomes.push((*c, outcome));
     }
+    // Plot files: the given path for one benchmark; with `all`, `NAME-corpus.svg` beside it.
+    let plots: Vec<Option<PathBuf>> = outcomes
+        .iter()
+        .map(|(c, o)| {
+            let path = args.plot.as_ref()?;
+            o.plot.as_ref()?;
+            if args.corpus != Corpus::All {
+                return Some(path.clone());
+            }
+            let stem = path.file_stem()?.to_string_lossy().to_string();
+            Some(path.with_file_name(format!("{stem}-{}.svg", corpus_name(*c))))
+        })
+        .collect();
     let mut md = String::new();
     if args.corpus == Corpus::All {
         md.push_str("# Benchmarks\n\n");
@@ -773,12 +797,26 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
              and on synthetic apartments. Every figure below was produced by one command on one machine; \
              rerun it to reproduce them (times vary with the machine and its load).\n\n",
         );
+        let args: Vec<String> = std::env::args().skip(1).collect();
+        let _ = writeln!(
+            md,
+            "Reproduce (from the repository root): `cargo run --release -- {} > BENCHMARKS.md`\n",
+            args.join(" ")
+        );
     }
     let _ = writeln!(md, "Command: `{}`\n", command_line());
     let _ = writeln!(md, "{}\n", machine.markdown());
     let _ = writeln!(md, "{}\n", settings_line(&ctx.settings));
-    for (_, o) in &outcomes {
+    for ((_, o), plot) in outcomes.iter().zip(&plots) {
         md.push_str(&o.markdown);
+        if let Some(p) = plot {
+            let _ = writeln!(
+                md,
+                "\n![time per target, sorted, coloured by expression length]({}) ([PNG]({}))",
+                p.display(),
+                p.with_extension("png").display()
+            );
+        }
         md.push('\n');
     }
     let _ = writeln!(
@@ -790,8 +828,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
     if let Some(path) = &args.json {
         let mut corpora = serde_json::Map::new();
         for (c, o) in &outcomes {
-            let name = format!("{c:?}").to_lowercase();
-            corpora.insert(name, o.json.clone());
+            corpora.insert(corpus_name(*c).to_string(), o.json.clone());
         }
         let json = serde_json::json!({
             "command": command_line(),
@@ -809,10 +846,10 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
             .with_context(|| path.display().to_string())?;
         eprintln!("wrote {}", path.display());
     }
-    if let Some(path) = &args.plot
-        && let Some(p) = outcomes.iter().find_map(|(_, o)| o.plot.as_ref())
-    {
-        write_plot(path, p)?;
+    for ((_, o), path) in outcomes.iter().zip(&plots) {
+        if let (Some(path), Some(p)) = (path, &o.plot) {
+            write_plot(path, p)?;
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

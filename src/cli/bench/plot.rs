@@ -103,6 +103,17 @@ fn nice_step(max: f64, ticks: f64) -> f64 {
     nice * mag
 }
 
+/// The label of the decade 10^k µs: `1 µs`, `100 µs`, `10 ms`, `1 s`.
+fn decade_label(k: f64) -> String {
+    let k = k as i32;
+    match k {
+        i32::MIN..=-1 => format!("{} µs", 10f64.powi(k)),
+        0..=2 => format!("{} µs", 10i64.pow(k as u32)),
+        3..=5 => format!("{} ms", 10i64.pow(k as u32 - 3)),
+        _ => format!("{} s", 10i64.pow(k as u32 - 6)),
+    }
+}
+
 fn format_tick(v: f64, unit_ms: bool) -> String {
     let v = if unit_ms { v / 1000.0 } else { v };
     if v == v.round() {
@@ -133,13 +144,11 @@ pub fn figure(title: &str, subtitle: &str, bars: &[Bar]) -> Figure {
     shapes.push(text(left, 24.0, 15.0, Anchor::Start, title));
     shapes.push(text(left, 44.0, 10.0, Anchor::Start, subtitle));
     let max = bars.iter().map(|b| b.micros).fold(0.0, f64::max).max(1e-3);
-    let step = nice_step(max, 5.0);
-    let top_value = (max / step).ceil() * step;
-    let unit_ms = top_value >= 2000.0;
-    let y_of = |v: f64| top + plot_h - v / top_value * plot_h;
-    let mut v = 0.0;
-    while v <= top_value + step / 2.0 {
-        let y = y_of(v);
+    let median = bars.get(bars.len() / 2).map(|b| b.micros).unwrap_or(max);
+    // A skewed distribution (the slowest target 30× the median or more) reads better on a
+    // logarithmic axis.
+    let log = median > 0.0 && max / median >= 30.0;
+    let grid_line = |y: f64, label: String, shapes: &mut Vec<Shape>| {
         shapes.push(Shape::Rect {
             x: left,
             y: y - 0.5,
@@ -148,22 +157,49 @@ pub fn figure(title: &str, subtitle: &str, bars: &[Bar]) -> Figure {
             fill: GRID,
             title: None,
         });
+        shapes.push(text(left - 6.0, y + 3.5, 10.0, Anchor::End, &label));
+    };
+    let y_of: Box<dyn Fn(f64) -> f64> = if log {
+        let lo = bars
+            .iter()
+            .map(|b| b.micros)
+            .fold(f64::INFINITY, f64::min)
+            .max(1e-3)
+            .log10()
+            .floor();
+        let hi = max.log10().ceil().max(lo + 1.0);
+        let mut k = lo;
+        while k <= hi {
+            let y = top + plot_h - (k - lo) / (hi - lo) * plot_h;
+            grid_line(y, decade_label(k), &mut shapes);
+            k += 1.0;
+        }
+        Box::new(move |v: f64| top + plot_h - (v.max(1e-3).log10() - lo) / (hi - lo) * plot_h)
+    } else {
+        let step = nice_step(max, 5.0);
+        let top_value = (max / step).ceil() * step;
+        let unit_ms = top_value >= 2000.0;
+        let mut v = 0.0;
+        while v <= top_value + step / 2.0 {
+            grid_line(
+                top + plot_h - v / top_value * plot_h,
+                format_tick(v, unit_ms),
+                &mut shapes,
+            );
+            v += step;
+        }
         shapes.push(text(
             left - 6.0,
-            y + 3.5,
+            top - 12.0,
             10.0,
             Anchor::End,
-            &format_tick(v, unit_ms),
+            if unit_ms { "ms" } else { "µs" },
         ));
-        v += step;
+        Box::new(move |v: f64| top + plot_h - v / top_value * plot_h)
+    };
+    if log {
+        shapes.push(text(left - 6.0, top - 12.0, 10.0, Anchor::End, "log"));
     }
-    shapes.push(text(
-        left - 6.0,
-        top - 12.0,
-        10.0,
-        Anchor::End,
-        if unit_ms { "ms" } else { "µs" },
-    ));
     let n = bars.len().max(1) as f64;
     let pitch = plot_w / n;
     let gap = if pitch >= 6.0 { 1.0 } else { 0.0 };
