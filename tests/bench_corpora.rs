@@ -331,6 +331,8 @@ fn the_human_comparison_covers_all_630_descriptions() {
     }
     let cmp = gre3d3::compare(&ours, &gold);
     assert_eq!(cmp.descriptions, 630);
+    // people say "small green cube", never "green small cube"
+    assert_eq!(gre3d3::size_colour_order(&gold), (225, 0));
     assert_eq!(cmp.scenes.len(), 20);
     assert!(cmp.mean_dice > 0.0 && cmp.mean_dice < 1.0);
     let s19 = &cmp.scenes[18];

@@ -341,6 +341,9 @@ pub struct GoldDescription {
     pub scene: u32,
     /// The cleaned description.
     pub cleaned: String,
+    /// The attribute pattern in the order of the words (`tg_size tg_col tg_type`…).
+    #[serde(default)]
+    pub pattern: String,
     /// Target attributes (a value or a list of values).
     pub target_attributes: BTreeMap<String, serde_json::Value>,
     /// Relations named (`on-top-of`…).
@@ -500,4 +503,21 @@ pub fn compare(ours: &BTreeMap<u32, AttributeSet>, gold: &[GoldDescription]) -> 
         mean_dice: if n > 0 { sum / n as f64 } else { 0.0 },
         exact_share: if n > 0 { exact as f64 / n as f64 } else { 0.0 },
     }
+}
+
+/// How people order size and colour before the target's noun: (size first, colour first),
+/// over the descriptions that use both.
+pub fn size_colour_order(gold: &[GoldDescription]) -> (usize, usize) {
+    let (mut size_first, mut colour_first) = (0, 0);
+    for d in gold {
+        let tokens: Vec<&str> = d.pattern.split_whitespace().collect();
+        let size = tokens.iter().position(|t| *t == "tg_size");
+        let colour = tokens.iter().position(|t| *t == "tg_col");
+        match (size, colour) {
+            (Some(s), Some(c)) if s < c => size_first += 1,
+            (Some(_), Some(_)) => colour_first += 1,
+            _ => {}
+        }
+    }
+    (size_first, colour_first)
 }

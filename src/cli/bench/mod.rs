@@ -370,13 +370,23 @@ fn run_gre3d3(ctx: &Ctx) -> anyhow::Result<Outcome> {
     );
     md.push_str(&report::summary_table(&s));
     if let Some(r19) = entries.iter().zip(&rows).find(|(e, _)| e.scene == 19) {
-        let _ = writeln!(
+        let _ = write!(
             md,
             "\nScene 19: \"{}\" in {} (thesis: \"the small green cube\", 0.87 ms for the ontology-based \
              UCS engine on an i7-7700; Longest-First 109 ms with length 3).",
             r19.1.answer.expression.text,
             us(r19.1.time.micros())
         );
+        if let Some(g) = &gold {
+            let (size_first, colour_first) = gre3d3::size_colour_order(g);
+            let _ = write!(
+                md,
+                " The adjective order is the realiser's (colour, then size); the corpus' people put \
+                 size first in {size_first} of the {} descriptions that name both.",
+                size_first + colour_first
+            );
+        }
+        md.push('\n');
     }
     md.push('\n');
     let by_scene: BTreeMap<u32, &gre3d3::SceneScore> = human
