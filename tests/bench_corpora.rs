@@ -227,11 +227,7 @@ fn gre3d3_scene_19_is_the_small_green_cube() {
         ["?0 hasColor green", "?0 hasSize small", "?0 isA Cube"]
     );
     assert_eq!(ans.cost(), 3.0);
-    // The words of "the small green cube"; their order is the realiser's (src/reg/realise.rs
-    // puts colour before size, GRE3D3's people put size first).
-    let mut words: Vec<&str> = ans.expression.text.split(' ').collect();
-    words.sort();
-    assert_eq!(words, ["cube", "green", "small", "the"]);
+    assert_eq!(ans.expression.text, "the small green cube");
     let set = gre3d3::answer_attributes(&ans);
     let expected: AttributeSet = ["tg:colour=green", "tg:size=small", "tg:type=cube"]
         .map(String::from)

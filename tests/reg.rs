@@ -309,7 +309,7 @@ fn apartment_all_77_objects_and_the_distribution() {
     assert_eq!(at_most_2, 32);
     assert_eq!(at_least_4, 24);
     assert_eq!(*lens.iter().max().unwrap(), 6);
-    assert_eq!(landmark, 41);
+    assert_eq!(landmark, 35);
 }
 
 #[test]

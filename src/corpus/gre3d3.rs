@@ -157,10 +157,13 @@ pub fn vocabulary() -> Section {
         Statement::declared("Location", OWL, "Class"),
         en("Location", "location"),
         Statement::declared("VisualRelation", OWL, "ObjectProperty"),
-        Statement::declared("hasColor", OWL, "ObjectProperty"),
-        sub_prop("hasColor", "VisualRelation"),
+        // Size is declared before colour: REG breaks exact ties on the order of first mention
+        // and the realiser says attributes in the order REG chose them; GRE3D3's speakers put
+        // size before colour in all 225 descriptions naming both ("the small green cube").
         Statement::declared("hasSize", OWL, "ObjectProperty"),
         sub_prop("hasSize", "VisualRelation"),
+        Statement::declared("hasColor", OWL, "ObjectProperty"),
+        sub_prop("hasColor", "VisualRelation"),
         Statement::declared("hasLocation", OWL, "ObjectProperty"),
         sub_prop("hasLocation", "VisualRelation"),
         Statement::declared("GeometricalRelation", OWL, "ObjectProperty"),
@@ -215,10 +218,10 @@ pub fn scene_doc(scene: &Scene, source: &str) -> Result<Doc, String> {
     let mut objects = Vec::new();
     for o in &scene.objects {
         objects.push(Statement::typed(&o.id, class_of(&o.kind).map_err(err)?));
-        check_value("colour", &o.colour, COLOURS).map_err(err)?;
-        objects.push(Statement::relation(&o.id, "hasColor", &o.colour));
         check_value("size", &o.size, SIZES).map_err(err)?;
         objects.push(Statement::relation(&o.id, "hasSize", &o.size));
+        check_value("colour", &o.colour, COLOURS).map_err(err)?;
+        objects.push(Statement::relation(&o.id, "hasColor", &o.colour));
         for l in &o.loc {
             check_value("location", l, LOCATIONS).map_err(err)?;
             objects.push(Statement::relation(&o.id, "hasLocation", l));

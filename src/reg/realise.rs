@@ -172,16 +172,11 @@ impl<'a> Reading<'a> {
         visited.push(v);
         let e = self.vars[v];
         let own: Vec<&Key> = self.order_of(e);
-        let mut adjectives: Vec<(u8, String)> = own
+        // in the order the search chose them: the most telling first
+        let adjectives = own
             .iter()
             .filter(|k| self.is_adjective(k))
-            .filter_map(|k| {
-                let rank = adjective_rank(&self.kb.name(k.p.expect("relation")));
-                self.index.nameable.get(&k.o).map(|l| (rank, l.to_string()))
-            })
-            .collect();
-        adjectives.sort_by_key(|(rank, _)| *rank);
-        let adjectives = adjectives.into_iter().map(|(_, a)| a);
+            .filter_map(|k| self.index.nameable.get(&k.o).map(|l| l.to_string()));
         let mut words: Vec<String> = adjectives.collect();
         words.push(self.noun(v));
         let vowel = words[0].starts_with(['a', 'e', 'i', 'o', 'u']);
@@ -200,21 +195,6 @@ impl<'a> Reading<'a> {
 
     fn order_of(&self, e: TermId) -> Vec<&Key> {
         self.keys.iter().filter(|k| k.s == e).collect()
-    }
-}
-
-/// Prenominal order: colour, size, shape, then the others in reading order (the thesis'
-/// "the white small circular object").
-fn adjective_rank(property: &str) -> u8 {
-    let p = property.to_lowercase();
-    if p.contains("colo") {
-        0
-    } else if p.contains("size") {
-        1
-    } else if p.contains("shape") {
-        2
-    } else {
-        3
     }
 }
 

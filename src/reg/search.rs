@@ -67,6 +67,8 @@ struct Eval {
 struct Entry {
     f: f64,
     g: f64,
+    /// The target's remaining distractors (0 while the node is not evaluated).
+    left: u32,
     len: u32,
     seq: u64,
     node: u32,
@@ -80,11 +82,12 @@ impl PartialOrd for Entry {
 }
 impl Ord for Entry {
     fn cmp(&self, other: &Self) -> Ordering {
-        // equal estimates: the node further along first (it is nearer a goal), then the
-        // smaller reference, then the order of generation
+        // equal estimates: the node further along first (it is nearer a goal), then the one
+        // with fewer distractors left, then the smaller reference, then generation order
         self.f
             .total_cmp(&other.f)
             .then(other.g.total_cmp(&self.g))
+            .then(self.left.cmp(&other.left))
             .then(self.len.cmp(&other.len))
             .then(self.seq.cmp(&other.seq))
     }
@@ -220,10 +223,13 @@ impl Search {
 
     fn push_entry(&mut self, node: u32, f: f64, len: u32) {
         self.seq += 1;
-        let g = self.nodes[node as usize].g;
+        let n = &self.nodes[node as usize];
+        let g = n.g;
+        let left = n.eval.as_ref().map_or(0, |e| e.proj[0].count() as u32);
         self.heap.push(Reverse(Entry {
             f,
             g,
+            left,
             len,
             seq: self.seq,
             node,
