@@ -2,6 +2,7 @@
 
 mod query;
 mod reg;
+mod serve;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -21,6 +22,8 @@ enum Command {
     Query(query::QueryArgs),
     /// Referring-expression generation for one target or every instance of a class.
     Reg(reg::RegArgs),
+    /// The gRPC service (kbreg.v1) with health and reflection, until Ctrl-C or SIGTERM.
+    Serve(serve::ServeArgs),
 }
 
 /// Files and the agent they load into, shared by several subcommands.
@@ -49,6 +52,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Query(args) => query::run(args),
         Command::Reg(args) => reg::run(args),
+        Command::Serve(args) => serve::run(args),
     };
     match result {
         Ok(code) => code,

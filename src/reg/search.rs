@@ -158,6 +158,15 @@ impl Search {
         self.expanded
     }
 
+    /// Replaces the budget for the following calls of [`Search::next_answer`] and clears the
+    /// budget-exhausted mark: a cursor resumed by a later request runs under that request's
+    /// deadline. `max_nodes` counts every node the search has expanded, so pass
+    /// `nodes_expanded() + n` to allow `n` more.
+    pub fn set_budget(&mut self, budget: super::Budget) {
+        self.problem.budget = budget;
+        self.budget_exhausted = false;
+    }
+
     fn push_node(&mut self, parent: u32, triple: u32, g: f64, set: Box<[u32]>) {
         let id = self.nodes.len() as u32;
         let len = set.len() as u32;

@@ -1,0 +1,150 @@
+//! `kbreg serve`: the gRPC service on a world of agents loaded from files (by default, the
+//! bundled cube-sorting scene with a `robot` and a `human_0` agent).
+
+use crate::service::{self, Config};
+use anyhow::Context;
+use kbreg::World;
+use std::io::IsTerminal;
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Duration;
+
+/// Arguments of `kbreg serve`.
+#[derive(clap::Args, Debug)]
+pub struct ServeArgs {
+    /// Address to listen on (`127.0.0.1:0` picks a free port; the bound address is printed).
+    #[arg(long, default_value = "127.0.0.1:50051")]
+    addr: SocketAddr,
+    /// Common-ground files or directories, loaded into every agent of `--agent`.
+    #[arg(long)]
+    common: Vec<PathBuf>,
+    /// An agent and its own files: `NAME=PATH[,PATH…]`, or `NAME` for the common files only.
+    /// Without `--agent`: `robot` and `human_0`. Without `--common` and `--agent`: the bundled
+    /// cube-sorting scene.
+    #[arg(long = "agent", value_name = "NAME[=PATH,…]")]
+    agents: Vec<String>,
+    /// Seconds a REG cursor lives after its last use.
+    #[arg(long, default_value_t = 60.0)]
+    cursor_ttl: f64,
+    /// The most cursors open at once.
+    #[arg(long, default_value_t = 10_000)]
+    max_cursors: usize,
+    /// The largest request or answer, in MiB.
+    #[arg(long, default_value_t = 16)]
+    max_message_mib: usize,
+}
+
+/// The bundled scene: (name, Turtle), loaded into `robot` and `human_0`.
+const BUNDLED: &[(&str, &str)] = &[
+    (
+        "ontologies/common/tabletop.ttl",
+        include_str!("../../ontologies/common/tabletop.ttl"),
+    ),
+    (
+        "ontologies/sorting/table.ttl",
+        include_str!("../../ontologies/sorting/table.ttl"),
+    ),
+    (
+        "ontologies/sorting/scene.ttl",
+        include_str!("../../ontologies/sorting/scene.ttl"),
+    ),
+];
+
+const DEFAULT_AGENTS: [&str; 2] = ["robot", "human_0"];
+
+/// Builds the world the server starts with.
+fn world(args: &ServeArgs) -> anyhow::Result<World> {
+    let world = World::new();
+    if args.common.is_empty() && args.agents.is_empty() {
+        for name in DEFAULT_AGENTS {
+            let agent = world.create_agent(name)?;
+            for (file, text) in BUNDLED {
+                agent
+                    .load_text(text, "ttl", file)
+                    .with_context(|| format!("bundled {file}"))?;
+            }
+        }
+        tracing::info!("agents robot and human_0 on the bundled cube-sorting scene");
+        return Ok(world);
+    }
+    let specs: Vec<String> = if args.agents.is_empty() {
+        DEFAULT_AGENTS.iter().map(|s| s.to_string()).collect()
+    } else {
+        args.agents.clone()
+    };
+    for spec in &specs {
+        let (name, own) = match spec.split_once('=') {
+            Some((n, paths)) => (n.trim(), paths.split(',').map(PathBuf::from).collect()),
+            None => (spec.trim(), Vec::new()),
+        };
+        let agent = world
+            .create_agent_from(name, &args.common, &own)
+            .with_context(|| format!("--agent {spec}"))?;
+        tracing::info!(agent = name, version = agent.version(), "agent loaded");
+    }
+    Ok(world)
+}
+
+/// Resolves on Ctrl-C or SIGTERM.
+async fn shutdown_signal() {
+    let ctrl_c = async {
+        let _ = tokio::signal::ctrl_c().await;
+    };
+    #[cfg(unix)]
+    let term = async {
+        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
+            Ok(mut s) => {
+                s.recv().await;
+            }
+            Err(_) => std::future::pending::<()>().await,
+        }
+    };
+    #[cfg(not(unix))]
+    let term = std::future::pending::<()>();
+    tokio::select! {
+        _ = ctrl_c => {},
+        _ = term => {},
+    }
+    tracing::info!("shutting down: finishing the calls in progress");
+}
+
+/// Runs `kbreg serve`.
+pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info")),
+        )
+        .with_writer(std::io::stderr)
+        .with_ansi(std::io::stderr().is_terminal())
+        .init();
+    if !(args.cursor_ttl.is_finite() && args.cursor_ttl > 0.0) {
+        anyhow::bail!("--cursor-ttl must be a positive number of seconds");
+    }
+    let config = Config {
+        cursor_ttl: Duration::from_secs_f64(args.cursor_ttl),
+        max_cursors: args.max_cursors,
+        max_message_bytes: args.max_message_mib.saturating_mul(1 << 20),
+    };
+    let world = world(&args)?;
+    let runtime = tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .build()?;
+    runtime.block_on(async {
+        let listener = tokio::net::TcpListener::bind(args.addr)
+            .await
+            .with_context(|| format!("cannot listen on {}", args.addr))?;
+        let addr = listener.local_addr()?;
+        println!("kbreg listening on {addr}");
+        tracing::info!(%addr, agents = ?world.agent_names(), "serving kbreg.v1");
+        service::serve(
+            service::Core::new(world, config),
+            listener,
+            shutdown_signal(),
+        )
+        .await?;
+        tracing::info!("stopped");
+        anyhow::Ok(ExitCode::SUCCESS)
+    })
+}
