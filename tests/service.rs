@@ -1,0 +1,1348 @@
+//! The gRPC service end to end: the `kbreg serve` binary on a free loopback port, driven by the
+//! generated tonic clients.
+
+use std::io::{BufRead, BufReader};
+use std::path::PathBuf;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+use tonic::transport::Channel;
+use tonic::{Code, Request};
+
+#[allow(clippy::all, dead_code, missing_docs)]
+pub mod pb {
+    tonic::include_proto!("kbreg.v1");
+}
+
+use pb::agents_client::AgentsClient;
+use pb::belief_diff_client::BeliefDiffClient;
+use pb::facts_client::FactsClient;
+use pb::reg_client::RegClient;
+use pb::sparql_client::SparqlClient;
+
+/// A `kbreg serve` process, killed on drop.
+struct Server {
+    child: Child,
+    addr: String,
+}
+
+impl Server {
+    fn start(extra: &[&str]) -> Server {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_kbreg"))
+            .args(["serve", "--addr", "127.0.0.1:0"])
+            .args(extra)
+            .env("RUST_LOG", "warn")
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .expect("kbreg serve starts");
+        let mut line = String::new();
+        BufReader::new(child.stdout.take().expect("stdout"))
+            .read_line(&mut line)
+            .expect("the server prints its address");
+        let addr = line
+            .trim()
+            .strip_prefix("kbreg listening on ")
+            .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
+            .to_string();
+        Server { child, addr }
+    }
+
+    async fn channel(&self) -> Channel {
+        Channel::from_shared(format!("http://{}", self.addr))
+            .unwrap()
+            .connect()
+            .await
+            .expect("connects")
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+struct Clients {
+    agents: AgentsClient<Channel>,
+    facts: FactsClient<Channel>,
+    sparql: SparqlClient<Channel>,
+    diff: BeliefDiffClient<Channel>,
+    reg: RegClient<Channel>,
+}
+
+async fn clients(server: &Server) -> Clients {
+    let ch = server.channel().await;
+    Clients {
+        agents: AgentsClient::new(ch.clone()),
+        facts: FactsClient::new(ch.clone()),
+        sparql: SparqlClient::new(ch.clone()),
+        diff: BeliefDiffClient::new(ch.clone()),
+        reg: RegClient::new(ch),
+    }
+}
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn document(path: &str) -> pb::Document {
+    pb::Document {
+        name: path.to_string(),
+        format: String::new(),
+        content: std::fs::read_to_string(root().join(path)).unwrap(),
+    }
+}
+
+fn text_document(name: &str, content: String) -> pb::Document {
+    pb::Document {
+        name: name.to_string(),
+        format: "ttl".into(),
+        content,
+    }
+}
+
+/// The common ground and the table of the sorting task, as documents.
+fn table_documents() -> Vec<pb::Document> {
+    vec![
+        document("ontologies/common/tabletop.ttl"),
+        document("ontologies/sorting/table.ttl"),
+    ]
+}
+
+fn ent(name: &str) -> Option<pb::Value> {
+    Some(pb::Value {
+        kind: Some(pb::value::Kind::Entity(name.into())),
+    })
+}
+
+fn triple(s: &str, p: &str, o: &str) -> pb::Triple {
+    pb::Triple {
+        subject: s.into(),
+        predicate: p.into(),
+        object: ent(o),
+    }
+}
+
+fn add(s: &str, p: &str, o: &str) -> pb::Change {
+    pb::Change {
+        kind: Some(pb::change::Kind::Add(triple(s, p, o))),
+    }
+}
+
+fn replace(s: &str, p: &str, values: &[&str]) -> pb::Change {
+    pb::Change {
+        kind: Some(pb::change::Kind::Replace(pb::ReplaceValues {
+            subject: s.into(),
+            predicate: p.into(),
+            values: values.iter().map(|v| ent(v).unwrap()).collect(),
+        })),
+    }
+}
+
+fn overlay(changes: Vec<pb::Change>) -> Option<pb::Overlay> {
+    Some(pb::Overlay { changes })
+}
+
+fn refer(agent: &str, target: &str) -> pb::ReferRequest {
+    pb::ReferRequest {
+        agent: agent.into(),
+        target: target.into(),
+        ..Default::default()
+    }
+}
+
+fn patterns(a: &pb::RegAnswer) -> Vec<String> {
+    a.triples
+        .iter()
+        .map(|t| format!("{} {} {}", t.subject, t.predicate, t.object))
+        .collect()
+}
+
+/// Asserts a call failed with `code` and a message containing every one of `words`.
+fn assert_status<T: std::fmt::Debug>(r: Result<T, tonic::Status>, code: Code, words: &[&str]) {
+    let s = r.expect_err("the call must fail");
+    assert_eq!(s.code(), code, "{}", s.message());
+    for w in words {
+        assert!(
+            s.message().contains(w),
+            "`{}` does not mention `{w}`",
+            s.message()
+        );
+    }
+}
+
+async fn create(c: &mut Clients, name: &str, documents: Vec<pb::Document>) -> pb::AgentInfo {
+    c.agents
+        .create_agent(pb::CreateAgentRequest {
+            name: name.into(),
+            documents,
+            ..Default::default()
+        })
+        .await
+        .unwrap()
+        .into_inner()
+        .agent
+        .unwrap()
+}
+
+#[tokio::test]
+async fn agents_are_created_forked_loaded_listed_and_deleted() {
+    let server = Server::start(&[]);
+    let mut c = clients(&server).await;
+    let names =
+        |l: pb::ListAgentsResponse| l.agents.into_iter().map(|a| a.name).collect::<Vec<_>>();
+    let list = c
+        .agents
+        .list_agents(pb::ListAgentsRequest {})
+        .await
+        .unwrap();
+    assert_eq!(names(list.into_inner()), ["human_0", "robot"]);
+
+    let empty = create(&mut c, "empty", vec![]).await;
+    assert_eq!(empty.version, 0);
+    let paths = c
+        .agents
+        .create_agent(pb::CreateAgentRequest {
+            name: "from_paths".into(),
+            paths: vec![
+                root().join("ontologies/common").display().to_string(),
+                root()
+                    .join("ontologies/examples/keys.ttl")
+                    .display()
+                    .to_string(),
+            ],
+            ..Default::default()
+        })
+        .await
+        .unwrap()
+        .into_inner();
+    assert_eq!(paths.loaded.unwrap().sources.len(), 2);
+    assert!(paths.agent.unwrap().asserted_facts > 0);
+
+    let fork = c
+        .agents
+        .create_agent(pb::CreateAgentRequest {
+            name: "fork".into(),
+            fork_of: "human_0".into(),
+            ..Default::default()
+        })
+        .await
+        .unwrap()
+        .into_inner()
+        .agent
+        .unwrap();
+    let human = c
+        .agents
+        .get_agent(pb::GetAgentRequest {
+            name: "human_0".into(),
+        })
+        .await
+        .unwrap()
+        .into_inner();
+    assert_eq!(fork.asserted_facts, human.asserted_facts);
+
+    let loaded = c
+        .agents
+        .load(pb::LoadRequest {
+            agent: "empty".into(),
+            documents: table_documents(),
+            ..Default::default()
+        })
+        .await
+        .unwrap()
+        .into_inner();
+    assert_eq!(loaded.agent.unwrap().version, 1, "one load, one version");
+    assert_eq!(loaded.loaded.unwrap().sources.len(), 2);
+
+    c.agents
+        .delete_agent(pb::DeleteAgentRequest {
+            name: "fork".into(),
+        })
+        .await
+        .unwrap();
+    let list = c
+        .agents
+        .list_agents(pb::ListAgentsRequest {})
+        .await
+        .unwrap();
+    assert_eq!(
+        names(list.into_inner()),
+        ["empty", "from_paths", "human_0", "robot"]
+    );
+
+    // errors
+    let again = c
+        .agents
+        .create_agent(pb::CreateAgentRequest {
+            name: "robot".into(),
+            ..Default::default()
+        })
+        .await;
+    assert_status(again, Code::AlreadyExists, &["robot"]);
+    let bad = c
+        .agents
+        .create_agent(pb::CreateAgentRequest {
+            name: "a b".into(),
+            ..Default::default()
+        })
+        .await;
+    assert_status(bad, Code::InvalidArgument, &["a b"]);
+    let both = c
+        .agents
+        .create_agent(pb::CreateAgentRequest {
+            name: "x".into(),
+            fork_of: "robot".into(),
+            paths: vec!["a.ttl".into()],
+            ..Default::default()
+        })
+        .await;
+    assert_status(both, Code::InvalidArgument, &["fork_of"]);
+    let broken = c
+        .agents
+        .create_agent(pb::CreateAgentRequest {
+            name: "broken".into(),
+            documents: vec![text_document("broken.ttl", ":a :b".into())],
+            ..Default::default()
+        })
+        .await;
+    assert_status(
+        broken,
+        Code::InvalidArgument,
+        &["documents[0]", "broken.ttl"],
+    );
+    let missing = c
+        .agents
+        .load(pb::LoadRequest {
+            agent: "robot".into(),
+            paths: vec!["/nonexistent/scene.ttl".into()],
+            ..Default::default()
+        })
+        .await;
+    assert_status(
+        missing,
+        Code::InvalidArgument,
+        &["paths", "/nonexistent/scene.ttl"],
+    );
+    let gone = c
+        .agents
+        .delete_agent(pb::DeleteAgentRequest {
+            name: "fork".into(),
+        })
+        .await;
+    assert_status(gone, Code::NotFound, &["fork"]);
+    let list = c
+        .agents
+        .list_agents(pb::ListAgentsRequest {})
+        .await
+        .unwrap();
+    assert!(!names(list.into_inner()).contains(&"broken".to_string()));
+}
+
+#[tokio::test]
+async fn updates_are_atomic_and_checked_against_the_expected_version() {
+    let server = Server::start(&[]);
+    let mut c = clients(&server).await;
+    let v0 = c
+        .agents
+        .get_agent(pb::GetAgentRequest {
+            name: "robot".into(),
+        })
+        .await
+        .unwrap()
+        .into_inner()
+        .version;
+    let update = |changes, expected_version| pb::UpdateRequest {
+        agent: "robot".into(),
+        changes,
+        expected_version,
+    };
+    let v1 = c
+        .facts
+        .update(update(
+            vec![
+                replace("C1", "isInArea", &["area_black"]),
+                add("C13", "isA", "Cube"),
+            ],
+            Some(v0),
+        ))
+        .await
+        .unwrap()
+        .into_inner()
+        .version;
+    assert_eq!(v1, v0 + 1);
+    // the second change is bad: nothing of the batch is applied
+    let bad = c
+        .facts
+        .update(update(
+            vec![add("C14", "isA", "Cube"), add("C14", "isOnTop", "table_1")],
+            None,
+        ))
+        .await;
+    assert_status(bad, Code::InvalidArgument, &["changes[1]", "isOnTop"]);
+    let d = c
+        .facts
+        .describe(pb::DescribeRequest {
+            agent: "robot".into(),
+            entity: "C14".into(),
+            ..Default::default()
+        })
+        .await;
+    assert_status(d, Code::NotFound, &["entity", "C14"]);
+    let stale = c
+        .facts
+        .update(update(vec![add("C15", "isA", "Cube")], Some(v0)))
+        .await;
+    assert_status(stale, Code::FailedPrecondition, &["robot", "expected"]);
+    let empty = c
+        .facts
+        .update(update(vec![pb::Change { kind: None }], None))
+        .await;
+    assert_status(empty, Code::InvalidArgument, &["changes[0]"]);
+    let unknown = c
+        .facts
+        .update(pb::UpdateRequest {
+            agent: "nobody".into(),
+            ..Default::default()
+        })
+        .await;
+    assert_status(unknown, Code::NotFound, &["nobody"]);
+    // reads can be pinned to a version too
+    let pinned = c
+        .reg
+        .refer(pb::ReferRequest {
+            expected_version: Some(v0),
+            ..refer("robot", "C12")
+        })
+        .await;
+    assert_status(pinned, Code::FailedPrecondition, &["expected"]);
+}
+
+#[tokio::test]
+async fn overlay_reads_equal_fork_reads_and_write_nothing() {
+    let server = Server::start(&[]);
+    let mut c = clients(&server).await;
+    let changes = vec![
+        replace("C12", "isInArea", &["area_black"]),
+        add("C13", "isA", "Cube"),
+        add("C13", "hasColor", "yellow"),
+        add("C13", "isInArea", "area_red"),
+    ];
+    c.agents
+        .create_agent(pb::CreateAgentRequest {
+            name: "planned".into(),
+            fork_of: "human_0".into(),
+            ..Default::default()
+        })
+        .await
+        .unwrap();
+    c.facts
+        .update(pb::UpdateRequest {
+            agent: "planned".into(),
+            changes: changes.clone(),
+            expected_version: None,
+        })
+        .await
+        .unwrap();
+    let before = c
+        .agents
+        .get_agent(pb::GetAgentRequest {
+            name: "human_0".into(),
+        })
+        .await
+        .unwrap()
+        .into_inner();
+    for target in ["C12", "C13", "C1"] {
+        let forked = c
+            .reg
+            .refer(refer("planned", target))
+            .await
+            .unwrap()
+            .into_inner();
+        let overlaid = c
+            .reg
+            .refer(pb::ReferRequest {
+                overlay: overlay(changes.clone()),
+                ..refer("human_0", target)
+            })
+            .await
+            .unwrap()
+            .into_inner();
+        assert_eq!(forked.answer, overlaid.answer, "{target}");
+        assert_eq!(overlaid.version, before.version);
+    }
+    let yellow = c
+        .reg
+        .refer(refer("planned", "C12"))
+        .await
+        .unwrap()
+        .into_inner();
+    assert_eq!(
+        yellow.answer.unwrap().text,
+        "the yellow cube in the black area"
+    );
+    for entity in ["C12", "area_black"] {
+        let describe = |agent: &str, overlay| pb::DescribeRequest {
+            agent: agent.into(),
+            entity: entity.into(),
+            overlay,
+            expected_version: None,
+        };
+        let a = c
+            .facts
+            .describe(describe("planned", None))
+            .await
+            .unwrap()
+            .into_inner();
+        let b = c
+            .facts
+            .describe(describe("human_0", overlay(changes.clone())))
+            .await
+            .unwrap()
+            .into_inner();
+        assert_eq!(
+            (a.types, a.outgoing, a.incoming),
+            (b.types, b.outgoing, b.incoming)
+        );
+    }
+    let q = "SELECT ?c ?a WHERE { ?c a :Cube ; :isInArea ?a } ORDER BY ?c";
+    let query = |agent: &str, overlay| pb::QueryRequest {
+        agent: agent.into(),
+        query: q.into(),
+        overlay,
+        ..Default::default()
+    };
+    let a = c
+        .sparql
+        .query(query("planned", None))
+        .await
+        .unwrap()
+        .into_inner();
+    let b = c
+        .sparql
+        .query(query("human_0", overlay(changes.clone())))
+        .await
+        .unwrap()
+        .into_inner();
+    assert_eq!(a.result, b.result);
+    let d = c
+        .diff
+        .diff(pb::DiffRequest {
+            first: "planned".into(),
+            second: "human_0".into(),
+            second_overlay: overlay(changes.clone()),
+            ..Default::default()
+        })
+        .await
+        .unwrap()
+        .into_inner();
+    assert!(
+        d.only_in_first.is_empty() && d.only_in_second.is_empty(),
+        "{d:?}"
+    );
+    let after = c
+        .agents
+        .get_agent(pb::GetAgentRequest {
+            name: "human_0".into(),
+        })
+        .await
+        .unwrap()
+        .into_inner();
+    assert_eq!(after, before, "overlays write nothing");
+    let bad = c
+        .reg
+        .refer(pb::ReferRequest {
+            overlay: overlay(vec![add("C1", "", "x")]),
+            ..refer("human_0", "C1")
+        })
+        .await;
+    assert_status(
+        bad,
+        Code::InvalidArgument,
+        &["overlay.changes[0].add.predicate"],
+    );
+    let bad = c
+        .reg
+        .refer(pb::ReferRequest {
+            overlay: overlay(vec![add("C1", "isOnTop", "table_1")]),
+            ..refer("human_0", "C1")
+        })
+        .await;
+    assert_status(
+        bad,
+        Code::InvalidArgument,
+        &["overlay.changes[0]", "isOnTop"],
+    );
+}
+
+#[tokio::test]
+async fn descriptions_and_belief_differences() {
+    let server = Server::start(&[]);
+    let mut c = clients(&server).await;
+    let d = c
+        .facts
+        .describe(pb::DescribeRequest {
+            agent: "human_0".into(),
+            entity: "C1".into(),
+            ..Default::default()
+        })
+        .await
+        .unwrap()
+        .into_inner();
+    let ty = |name: &str| d.types.iter().find(|t| t.class_name == name).cloned();
+    assert!(ty("Cube").unwrap().asserted);
+    assert!(!ty("Pickable").unwrap().asserted);
+    let rel = |lines: &[pb::RelationFact], p: &str| {
+        lines.iter().find(|r| r.predicate == p).cloned().unwrap()
+    };
+    let area = rel(&d.outgoing, "isInArea");
+    assert!(area.asserted && area.direct);
+    assert_eq!(area.object, ent("area_red"));
+    let lifted = rel(&d.outgoing, "isIn");
+    assert!(!lifted.asserted && !lifted.direct);
+    let inverse = rel(&d.incoming, "hasIn");
+    assert_eq!(inverse.subject, "area_red");
+    assert!(!inverse.asserted);
+
+    // the robot sees C1 move, the human does not
+    c.facts
+        .update(pb::UpdateRequest {
+            agent: "robot".into(),
+            changes: vec![replace("C1", "isInArea", &["area_white"])],
+            expected_version: None,
+        })
+        .await
+        .unwrap();
+    let diff = c
+        .diff
+        .diff(pb::DiffRequest {
+            first: "robot".into(),
+            second: "human_0".into(),
+            entity: "C1".into(),
+            ..Default::default()
+        })
+        .await
+        .unwrap()
+        .into_inner();
+    let show = |ts: &[pb::Triple]| {
+        ts.iter()
+            .map(|t| match t.object.as_ref().and_then(|o| o.kind.clone()) {
+                Some(pb::value::Kind::Entity(e)) => format!("{} {} {e}", t.subject, t.predicate),
+                other => format!("{} {} {other:?}", t.subject, t.predicate),
+            })
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(
+        show(&diff.only_in_first),
+        [
+            "C1 GeometricalRelation area_white",
+            "C1 VisualRelation area_white",
+            "C1 isIn area_white",
+            "C1 isInArea area_white"
+        ]
+    );
+    assert_eq!(
+        show(&diff.only_in_second),
+        [
+            "C1 GeometricalRelation area_red",
+            "C1 VisualRelation area_red",
+            "C1 isIn area_red",
+            "C1 isInArea area_red"
+        ]
+    );
+    let unknown = c
+        .diff
+        .diff(pb::DiffRequest {
+            first: "robot".into(),
+            second: "human_0".into(),
+            entity: "C99".into(),
+            ..Default::default()
+        })
+        .await;
+    assert_status(unknown, Code::NotFound, &["entity", "C99"]);
+    let unknown = c
+        .diff
+        .diff(pb::DiffRequest {
+            first: "robot".into(),
+            second: "nobody".into(),
+            ..Default::default()
+        })
+        .await;
+    assert_status(unknown, Code::NotFound, &["second", "nobody"]);
+}
+
+#[tokio::test]
+async fn sparql_queries_and_updates() {
+    let server = Server::start(&[]);
+    let mut c = clients(&server).await;
+    let query = |q: &str, format: pb::ResultFormat| pb::QueryRequest {
+        agent: "human_0".into(),
+        query: q.into(),
+        format: format as i32,
+        ..Default::default()
+    };
+    let red = "SELECT ?c WHERE { ?c :isIn :area_red } ORDER BY ?c";
+    let a = c
+        .sparql
+        .query(query(red, pb::ResultFormat::Json))
+        .await
+        .unwrap()
+        .into_inner();
+    let Some(pb::query_response::Result::Solutions(s)) = &a.result else {
+        panic!("solutions expected: {a:?}")
+    };
+    assert_eq!(s.variables, ["c"]);
+    let names: Vec<&str> = s.rows.iter().map(|r| r.values[0].name.as_str()).collect();
+    assert_eq!(names, ["C1", "C12", "C2", "C3"]);
+    assert_eq!(a.media_type, "application/sparql-results+json");
+    assert!(String::from_utf8_lossy(&a.serialized).contains("\"bindings\""));
+    let ask = c
+        .sparql
+        .query(query(
+            "ASK { :C1 :hasDigit ?d . ?d rdfs:label \"1\"@en }",
+            pb::ResultFormat::Unspecified,
+        ))
+        .await
+        .unwrap()
+        .into_inner();
+    assert_eq!(ask.result, Some(pb::query_response::Result::Boolean(true)));
+    let graph = c
+        .sparql
+        .query(query(
+            "CONSTRUCT { ?c :inRed true } WHERE { ?c :isInArea :area_red }",
+            pb::ResultFormat::Turtle,
+        ))
+        .await
+        .unwrap()
+        .into_inner();
+    let Some(pb::query_response::Result::Graph(g)) = &graph.result else {
+        panic!("graph expected")
+    };
+    assert_eq!(g.triples.len(), 4);
+    assert_eq!(graph.media_type, "text/turtle");
+
+    let v = c
+        .sparql
+        .update(pb::SparqlUpdateRequest {
+            agent: "human_0".into(),
+            update: "DELETE { :C1 :isInArea ?a } INSERT { :C1 :isInArea :area_black } WHERE { :C1 :isInArea ?a }".into(),
+        })
+        .await
+        .unwrap()
+        .into_inner()
+        .version;
+    let a = c
+        .sparql
+        .query(query(red, pb::ResultFormat::Unspecified))
+        .await
+        .unwrap()
+        .into_inner();
+    assert_eq!(a.version, v);
+    let Some(pb::query_response::Result::Solutions(s)) = &a.result else {
+        panic!()
+    };
+    assert_eq!(s.rows.len(), 3);
+
+    let syntax = c
+        .sparql
+        .query(query(
+            "SELECT ?x WHERE { ?x a }",
+            pb::ResultFormat::Unspecified,
+        ))
+        .await;
+    assert_status(syntax, Code::InvalidArgument, &["query", "syntax"]);
+    let format = c.sparql.query(query(red, pb::ResultFormat::Turtle)).await;
+    assert_status(format, Code::InvalidArgument, &["format"]);
+    let unsupported = c
+        .sparql
+        .update(pb::SparqlUpdateRequest {
+            agent: "human_0".into(),
+            update: "CLEAR ALL".into(),
+        })
+        .await;
+    assert_status(unsupported, Code::InvalidArgument, &["CLEAR"]);
+}
+
+#[tokio::test]
+async fn refer_batch_rank_and_next_through_cursors() {
+    let server = Server::start(&["--cursor-ttl", "0.5"]);
+    let mut c = clients(&server).await;
+    let yellow = c
+        .reg
+        .refer(refer("human_0", "C12"))
+        .await
+        .unwrap()
+        .into_inner();
+    let a = yellow.answer.unwrap();
+    assert!(a.success);
+    assert_eq!(a.text, "the yellow cube");
+    assert_eq!(patterns(&a), ["?0 isA Cube", "?0 hasColor yellow"]);
+    assert_eq!(a.triples[1].subject_entity, "C12");
+    assert_eq!(a.cost, 2.0);
+    assert!(yellow.cursor.is_empty());
+
+    let named = c
+        .reg
+        .refer(refer("human_0", "area_red"))
+        .await
+        .unwrap()
+        .into_inner();
+    let named = named.answer.unwrap();
+    assert!(named.success && named.named);
+    assert_eq!((named.text.as_str(), named.cost), ("the red area", 0.0));
+
+    let batch = c
+        .reg
+        .refer_batch(pb::ReferBatchRequest {
+            agent: "human_0".into(),
+            targets: ["C12", "C3", "C1"]
+                .iter()
+                .map(|t| pb::BatchTarget {
+                    target: t.to_string(),
+                    options: None,
+                })
+                .collect(),
+            ..Default::default()
+        })
+        .await
+        .unwrap()
+        .into_inner();
+    assert_eq!(batch.answers.len(), 3);
+    let sum: f64 = batch.answers.iter().map(|a| a.cost).sum();
+    assert_eq!(batch.total_cost, sum);
+    assert!(batch.all_succeeded);
+
+    let rank = c
+        .reg
+        .rank(pb::RankRequest {
+            agent: "human_0".into(),
+            candidates: vec!["C1".into(), "C12".into(), "C3".into()],
+            ..Default::default()
+        })
+        .await
+        .unwrap()
+        .into_inner();
+    assert_eq!(rank.answers[0].target, "C12");
+    assert!(rank.answers.windows(2).all(|w| w[0].cost <= w[1].cost));
+
+    // the next-best expressions, then the cursor expires
+    let first = c
+        .reg
+        .refer(pb::ReferRequest {
+            keep_cursor: true,
+            ..refer("human_0", "C1")
+        })
+        .await
+        .unwrap()
+        .into_inner();
+    assert!(!first.cursor.is_empty());
+    assert_eq!(first.cursor_ttl_ms, 500);
+    let best = first.answer.unwrap();
+    let next = c
+        .reg
+        .next(pb::NextRequest {
+            cursor: first.cursor.clone(),
+            max_nodes: None,
+        })
+        .await
+        .unwrap()
+        .into_inner();
+    let second = next.answer.unwrap();
+    assert!(second.success);
+    assert!(second.cost >= best.cost);
+    assert_ne!(patterns(&second), patterns(&best));
+    assert_eq!(next.version, first.version);
+    tokio::time::sleep(Duration::from_millis(700)).await;
+    let expired = c
+        .reg
+        .next(pb::NextRequest {
+            cursor: first.cursor.clone(),
+            max_nodes: None,
+        })
+        .await;
+    assert_status(expired, Code::NotFound, &["cursor", "expired"]);
+    let none = c.reg.next(pb::NextRequest::default()).await;
+    assert_status(none, Code::InvalidArgument, &["cursor"]);
+}
+
+#[tokio::test]
+async fn every_error_names_its_field_or_entity() {
+    let server = Server::start(&["--max-cursors", "2", "--max-message-mib", "1"]);
+    let mut c = clients(&server).await;
+    let unknown = c.reg.refer(refer("nobody", "C1")).await;
+    assert_status(unknown, Code::NotFound, &["unknown agent `nobody`"]);
+    let target = c.reg.refer(refer("human_0", "C99")).await;
+    assert_status(target, Code::NotFound, &["target", "C99"]);
+    let empty = c.reg.refer(refer("human_0", "")).await;
+    assert_status(empty, Code::InvalidArgument, &["target"]);
+    let options = |o: pb::RegOptions| pb::ReferRequest {
+        options: Some(o),
+        ..refer("human_0", "C1")
+    };
+    let context = c
+        .reg
+        .refer(options(pb::RegOptions {
+            context: vec![triple("?0", "isOnTop", "table_1")],
+            ..Default::default()
+        }))
+        .await;
+    assert_status(context, Code::InvalidArgument, &["options", "isOnTop"]);
+    let context = c
+        .reg
+        .refer(options(pb::RegOptions {
+            context: vec![
+                triple("?0", "isInArea", "area_red"),
+                pb::Triple {
+                    object: None,
+                    ..triple("?0", "hasColor", "")
+                },
+            ],
+            ..Default::default()
+        }))
+        .await;
+    assert_status(
+        context,
+        Code::InvalidArgument,
+        &["options.context[1].object"],
+    );
+    let symbol = c
+        .reg
+        .refer(options(pb::RegOptions {
+            context: vec![triple("?0", "isInArea", "?1")],
+            symbols: [("?1".to_string(), "area_nowhere".to_string())].into(),
+            ..Default::default()
+        }))
+        .await;
+    assert_status(symbol, Code::NotFound, &["area_nowhere"]);
+    let cost = c
+        .reg
+        .refer(options(pb::RegOptions {
+            typing_cost: Some(-1.0),
+            ..Default::default()
+        }))
+        .await;
+    assert_status(cost, Code::InvalidArgument, &["options", "typing cost"]);
+    let property = c
+        .reg
+        .refer(options(pb::RegOptions {
+            property_costs: [("hasColour".to_string(), 2.0)].into(),
+            ..Default::default()
+        }))
+        .await;
+    assert_status(property, Code::InvalidArgument, &["hasColour"]);
+    let batch = c
+        .reg
+        .refer_batch(pb::ReferBatchRequest {
+            agent: "human_0".into(),
+            targets: vec![
+                pb::BatchTarget {
+                    target: "C1".into(),
+                    options: None,
+                },
+                pb::BatchTarget {
+                    target: "C2".into(),
+                    options: Some(pb::RegOptions {
+                        usable_properties: vec!["hasShade".into()],
+                        ..Default::default()
+                    }),
+                },
+            ],
+            ..Default::default()
+        })
+        .await;
+    assert_status(batch, Code::InvalidArgument, &["targets[1]", "hasShade"]);
+    let batch = c
+        .reg
+        .refer_batch(pb::ReferBatchRequest {
+            agent: "human_0".into(),
+            targets: vec![pb::BatchTarget {
+                target: "C77".into(),
+                options: None,
+            }],
+            ..Default::default()
+        })
+        .await;
+    assert_status(batch, Code::NotFound, &["targets[0].target", "C77"]);
+    let rank = c
+        .reg
+        .rank(pb::RankRequest {
+            agent: "human_0".into(),
+            candidates: vec!["C1".into(), "C88".into()],
+            ..Default::default()
+        })
+        .await;
+    assert_status(rank, Code::NotFound, &["candidates[1]", "C88"]);
+    let literal_target = c.reg.refer(refer("human_0", "Cube")).await;
+    assert_status(
+        literal_target,
+        Code::InvalidArgument,
+        &["Cube", "not an individual"],
+    );
+
+    // resource limits: the cursor table, the message size
+    for _ in 0..2 {
+        c.reg
+            .refer(pb::ReferRequest {
+                keep_cursor: true,
+                ..refer("human_0", "C1")
+            })
+            .await
+            .unwrap();
+    }
+    let full = c
+        .reg
+        .refer(pb::ReferRequest {
+            keep_cursor: true,
+            ..refer("human_0", "C1")
+        })
+        .await;
+    assert_status(full, Code::ResourceExhausted, &["keep_cursor", "cursors"]);
+    let big = c
+        .agents
+        .load(pb::LoadRequest {
+            agent: "human_0".into(),
+            documents: vec![text_document("big.ttl", "#".repeat(2 << 20))],
+            ..Default::default()
+        })
+        .await;
+    assert_status(big, Code::ResourceExhausted, &["too large"]);
+    // the server is still up
+    c.reg.refer(refer("human_0", "C12")).await.unwrap();
+}
+
+/// Forty cubes with forty three-valued attributes (named values: no landmarks), and two
+/// identical cubes `X0` and `X40`: REG on `X0` explores subsets of attributes for a long time
+/// (seconds), one cheap node after the other.
+fn hard_scene() -> String {
+    let mut seed: u64 = 7;
+    let mut next = |n: u64| {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 33) % n
+    };
+    let mut s = String::from(
+        "@prefix : <http://kbreg.org/onto#> .\n@prefix owl: <http://www.w3.org/2002/07/owl#> .\n\
+         @prefix rdfs: <http://www.w3.org/2000/01/rdf-schema#> .\n",
+    );
+    for p in 0..40 {
+        s.push_str(&format!(":p{p} a owl:ObjectProperty .\n"));
+    }
+    for v in 0..3 {
+        s.push_str(&format!(":v{v} a :Color ; rdfs:label \"v{v}\"@en .\n"));
+    }
+    for i in 1..40 {
+        let attrs: Vec<String> = (0..40).map(|p| format!(":p{p} :v{}", next(3))).collect();
+        s.push_str(&format!(":X{i} a :Cube ; {} .\n", attrs.join(" ; ")));
+    }
+    for t in ["X0", "X40"] {
+        let attrs: Vec<String> = (0..40).map(|p| format!(":p{p} :v0")).collect();
+        s.push_str(&format!(":{t} a :Cube ; {} .\n", attrs.join(" ; ")));
+    }
+    s
+}
+
+#[tokio::test]
+async fn the_deadline_bounds_the_search() {
+    let server = Server::start(&[]);
+    let mut c = clients(&server).await;
+    create(
+        &mut c,
+        "hard",
+        vec![
+            document("ontologies/common/tabletop.ttl"),
+            text_document("hard.ttl", hard_scene()),
+        ],
+    )
+    .await;
+    let started = Instant::now();
+    let mut req = Request::new(refer("hard", "X0"));
+    req.set_timeout(Duration::from_millis(300));
+    match c.reg.refer(req).await {
+        Ok(r) => {
+            let a = r.into_inner().answer.unwrap();
+            assert!(!a.success && a.budget_exhausted, "{a:?}");
+            assert_eq!(a.distractors, ["X40"]);
+            eprintln!("deadline: budget exhausted after {} nodes", a.nodes);
+        }
+        Err(s) => {
+            assert_eq!(s.code(), Code::DeadlineExceeded, "{}", s.message());
+            eprintln!("deadline: {}", s.message());
+        }
+    }
+    assert!(
+        started.elapsed() < Duration::from_secs(2),
+        "{:?}",
+        started.elapsed()
+    );
+    let bounded = c
+        .reg
+        .refer(pb::ReferRequest {
+            options: Some(pb::RegOptions {
+                max_nodes: Some(50),
+                ..Default::default()
+            }),
+            ..refer("hard", "X0")
+        })
+        .await
+        .unwrap()
+        .into_inner()
+        .answer
+        .unwrap();
+    assert!(bounded.budget_exhausted && bounded.nodes <= 51);
+}
+
+#[tokio::test]
+async fn health_and_reflection_v1_and_v1alpha() {
+    use tonic_health::pb::health_check_response::ServingStatus;
+    use tonic_health::pb::{HealthCheckRequest, health_client::HealthClient};
+    let server = Server::start(&[]);
+    let ch = server.channel().await;
+    let mut health = HealthClient::new(ch.clone());
+    for service in ["", "kbreg.v1.Reg", "kbreg.v1.Agents"] {
+        let status = health
+            .check(HealthCheckRequest {
+                service: service.into(),
+            })
+            .await
+            .unwrap()
+            .into_inner()
+            .status;
+        assert_eq!(status, ServingStatus::Serving as i32, "{service}");
+    }
+
+    let expected = [
+        "grpc.health.v1.Health",
+        "kbreg.v1.Agents",
+        "kbreg.v1.BeliefDiff",
+        "kbreg.v1.Facts",
+        "kbreg.v1.Reg",
+        "kbreg.v1.Sparql",
+    ];
+    {
+        use tonic_reflection::pb::v1::ServerReflectionRequest;
+        use tonic_reflection::pb::v1::server_reflection_client::ServerReflectionClient;
+        use tonic_reflection::pb::v1::server_reflection_request::MessageRequest;
+        use tonic_reflection::pb::v1::server_reflection_response::MessageResponse;
+        let mut client = ServerReflectionClient::new(ch.clone());
+        let requests = vec![
+            ServerReflectionRequest {
+                host: String::new(),
+                message_request: Some(MessageRequest::ListServices(String::new())),
+            },
+            ServerReflectionRequest {
+                host: String::new(),
+                message_request: Some(MessageRequest::FileContainingSymbol("kbreg.v1.Reg".into())),
+            },
+        ];
+        let mut stream = client
+            .server_reflection_info(tokio_stream::iter(requests))
+            .await
+            .unwrap()
+            .into_inner();
+        let Some(MessageResponse::ListServicesResponse(list)) =
+            stream.message().await.unwrap().unwrap().message_response
+        else {
+            panic!("a service list")
+        };
+        let names: Vec<String> = list.service.into_iter().map(|s| s.name).collect();
+        for e in expected {
+            assert!(names.iter().any(|n| n == e), "{e} in {names:?}");
+        }
+        let Some(MessageResponse::FileDescriptorResponse(files)) =
+            stream.message().await.unwrap().unwrap().message_response
+        else {
+            panic!("a file descriptor")
+        };
+        assert!(!files.file_descriptor_proto.is_empty());
+    }
+    {
+        use tonic_reflection::pb::v1alpha::ServerReflectionRequest;
+        use tonic_reflection::pb::v1alpha::server_reflection_client::ServerReflectionClient;
+        use tonic_reflection::pb::v1alpha::server_reflection_request::MessageRequest;
+        use tonic_reflection::pb::v1alpha::server_reflection_response::MessageResponse;
+        let mut client = ServerReflectionClient::new(ch);
+        let requests = vec![ServerReflectionRequest {
+            host: String::new(),
+            message_request: Some(MessageRequest::ListServices(String::new())),
+        }];
+        let mut stream = client
+            .server_reflection_info(tokio_stream::iter(requests))
+            .await
+            .unwrap()
+            .into_inner();
+        let Some(MessageResponse::ListServicesResponse(list)) =
+            stream.message().await.unwrap().unwrap().message_response
+        else {
+            panic!("a service list")
+        };
+        let names: Vec<String> = list.service.into_iter().map(|s| s.name).collect();
+        assert!(names.iter().any(|n| n == "kbreg.v1.Reg"), "{names:?}");
+    }
+}
+
+/// The concurrency scene: twins `A` and `B` that every update moves together (a REG that saw
+/// half an update could tell them apart), distinct cubes `K0`…`K3`, and a tag that every update
+/// changes (so that every update makes a version).
+fn concurrency_scene() -> String {
+    let mut s = String::from(
+        "@prefix : <http://kbreg.org/onto#> .\n@prefix owl: <http://www.w3.org/2002/07/owl#> .\n\
+         :hasTag a owl:DatatypeProperty .\n:tracker a :Object .\n\
+         :A a :Cube ; :hasColor :blue ; :isInArea :area_red .\n\
+         :B a :Cube ; :hasColor :blue ; :isInArea :area_red .\n",
+    );
+    for (i, colour) in ["red", "green", "yellow", "white"].iter().enumerate() {
+        s.push_str(&format!(
+            ":K{i} a :Cube ; :hasColor :{colour} ; :isInArea :area_white .\n"
+        ));
+    }
+    s
+}
+
+const AREAS: [&str; 3] = ["area_red", "area_white", "area_black"];
+
+/// The `n`-th update of client `client`.
+fn concurrent_update(client: usize, n: usize) -> Vec<pb::Change> {
+    let area = AREAS[(client + n) % 3];
+    let other = AREAS[(client * 7 + n) % 3];
+    vec![
+        replace("A", "isInArea", &[area]),
+        replace("B", "isInArea", &[area]),
+        replace(&format!("K{}", n % 4), "isInArea", &[other]),
+        pb::Change {
+            kind: Some(pb::change::Kind::Replace(pb::ReplaceValues {
+                subject: "tracker".into(),
+                predicate: "hasTag".into(),
+                values: vec![pb::Value {
+                    kind: Some(pb::value::Kind::Literal(pb::Literal {
+                        value: format!("{client}-{n}"),
+                        ..Default::default()
+                    })),
+                }],
+            })),
+        },
+    ]
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 4)]
+async fn thirty_two_clients_mix_reg_and_updates_without_error() {
+    let server = Server::start(&[]);
+    let mut c = clients(&server).await;
+    let mut docs = table_documents();
+    docs.push(text_document("concurrency.ttl", concurrency_scene()));
+    let start = create(&mut c, "shared", docs.clone()).await.version;
+    let until = Instant::now() + Duration::from_secs(2);
+    let mut tasks = Vec::new();
+    for client in 0..32 {
+        let ch = server.channel().await;
+        tasks.push(tokio::spawn(async move {
+            let mut reg = RegClient::new(ch.clone());
+            let mut facts = FactsClient::new(ch);
+            let (mut updates, mut errors, mut calls) = (Vec::new(), Vec::new(), 0usize);
+            let mut n = 0;
+            while Instant::now() < until {
+                n += 1;
+                calls += 1;
+                if (client + n) % 4 == 0 {
+                    let changes = concurrent_update(client, n);
+                    match facts
+                        .update(pb::UpdateRequest {
+                            agent: "shared".into(),
+                            changes: changes.clone(),
+                            expected_version: None,
+                        })
+                        .await
+                    {
+                        Ok(r) => updates.push((r.into_inner().version, changes)),
+                        Err(s) => errors.push(format!("update: {s}")),
+                    }
+                } else if n % 2 == 0 {
+                    match reg.refer(refer("shared", "A")).await {
+                        Ok(r) => {
+                            let a = r.into_inner().answer.unwrap();
+                            if a.success || a.distractors != ["B"] {
+                                errors.push(format!("saw half an update: {a:?}"));
+                            }
+                        }
+                        Err(s) => errors.push(format!("refer: {s}")),
+                    }
+                } else {
+                    let targets = ["K0", "K1", "K2", "K3"]
+                        .iter()
+                        .map(|t| pb::BatchTarget {
+                            target: t.to_string(),
+                            options: None,
+                        })
+                        .collect();
+                    match reg
+                        .refer_batch(pb::ReferBatchRequest {
+                            agent: "shared".into(),
+                            targets,
+                            overlay: overlay(vec![replace("K0", "isInArea", &["area_black"])]),
+                            ..Default::default()
+                        })
+                        .await
+                    {
+                        Ok(r) if r.get_ref().all_succeeded => {}
+                        Ok(r) => errors.push(format!("batch failed: {:?}", r.into_inner())),
+                        Err(s) => errors.push(format!("batch: {s}")),
+                    }
+                }
+            }
+            (updates, errors, calls)
+        }));
+    }
+    let (mut updates, mut errors, mut calls) = (Vec::new(), Vec::new(), 0);
+    for t in tasks {
+        let (u, e, n) = t.await.unwrap();
+        updates.extend(u);
+        errors.extend(e);
+        calls += n;
+    }
+    assert!(
+        errors.is_empty(),
+        "{} errors, first: {:?}",
+        errors.len(),
+        errors.first()
+    );
+    assert!(
+        updates.len() > 10 && calls > 100,
+        "{} updates, {calls} calls",
+        updates.len()
+    );
+    // every update made exactly one version: they were serialised
+    updates.sort_by_key(|(v, _)| *v);
+    let versions: Vec<u64> = updates.iter().map(|(v, _)| *v).collect();
+    let expected: Vec<u64> = (start + 1..=start + updates.len() as u64).collect();
+    assert_eq!(versions, expected);
+    // the final state is the sequential replay of the updates in version order
+    create(&mut c, "replay", docs).await;
+    for (_, changes) in updates {
+        c.facts
+            .update(pb::UpdateRequest {
+                agent: "replay".into(),
+                changes,
+                expected_version: None,
+            })
+            .await
+            .unwrap();
+    }
+    let d = c
+        .diff
+        .diff(pb::DiffRequest {
+            first: "shared".into(),
+            second: "replay".into(),
+            ..Default::default()
+        })
+        .await
+        .unwrap()
+        .into_inner();
+    assert!(
+        d.only_in_first.is_empty() && d.only_in_second.is_empty(),
+        "{d:?}"
+    );
+    eprintln!(
+        "concurrency: {calls} calls by 32 clients in 2 s, {} versions",
+        versions.len()
+    );
+}
