@@ -1,0 +1,63 @@
+"""kbreg: the Python client of the kbreg knowledge service (gRPC API kbreg.v1).
+
+- `Client`: agents, facts, SPARQL, belief differences and referring expressions, with plain
+  Python values in and out;
+- `REGHandler`: the drop-in for HATP/EHDA planners' REG handler (planned states become
+  overlays: nothing is written);
+- `add`, `remove`, `replace`: the changes of an update or an overlay;
+- `kbreg.v1`: the generated protobuf and gRPC stubs, for everything else.
+"""
+
+from kbreg.client import (
+    AgentInfo,
+    AlreadyExists,
+    Batch,
+    Client,
+    DeadlineExceeded,
+    Description,
+    Diff,
+    Expression,
+    ExpressionTriple,
+    FailedPrecondition,
+    Fact,
+    InvalidArgument,
+    KbregError,
+    Literal,
+    NotFound,
+    QueryResult,
+    ResourceExhausted,
+    Unavailable,
+    add,
+    reg_options,
+    remove,
+    replace,
+)
+from kbreg.reg_handler import REGAnswer, REGHandler, state_overlay
+
+__all__ = [
+    "AgentInfo",
+    "AlreadyExists",
+    "Batch",
+    "Client",
+    "DeadlineExceeded",
+    "Description",
+    "Diff",
+    "Expression",
+    "ExpressionTriple",
+    "FailedPrecondition",
+    "Fact",
+    "InvalidArgument",
+    "KbregError",
+    "Literal",
+    "NotFound",
+    "QueryResult",
+    "REGAnswer",
+    "REGHandler",
+    "ResourceExhausted",
+    "Unavailable",
+    "add",
+    "reg_options",
+    "remove",
+    "replace",
+    "state_overlay",
+]

@@ -1,0 +1,673 @@
+"""A friendly layer over the kbreg.v1 gRPC API: plain Python values in, plain objects out.
+
+    from kbreg import Client, replace
+
+    with Client("127.0.0.1:50051") as kb:
+        e = kb.refer("human_0", "C1", overlay=[replace("C2", "isInArea", ["area_white"])])
+        print(e.success, e.cost, e.text)          # True 3.0 "the red cube in the red area"
+
+Values: a `str` is an entity's local name; `int`, `float` and `bool` become typed literals;
+`Literal(value, datatype, language)` is any other literal. Triples are `(subject, predicate,
+object)` tuples. Overlays and updates are lists of changes made with `add`, `remove` and
+`replace`, or a `{(subject, predicate): [values]}` dict of replace-values.
+
+Errors are raised as `KbregError` subclasses named after the gRPC code (`NotFound`,
+`InvalidArgument`, `FailedPrecondition`, `DeadlineExceeded`, `ResourceExhausted`...), whose
+message names the bad field or entity.
+"""
+
+from __future__ import annotations
+
+import pathlib
+from dataclasses import dataclass, field
+from typing import Any, Iterable, Mapping, Optional, Sequence, Union
+
+import grpc
+
+from kbreg.v1 import (
+    agents_pb2,
+    agents_pb2_grpc,
+    diff_pb2,
+    diff_pb2_grpc,
+    facts_pb2,
+    facts_pb2_grpc,
+    reg_pb2,
+    reg_pb2_grpc,
+    sparql_pb2,
+    sparql_pb2_grpc,
+    types_pb2,
+)
+
+XSD = "http://www.w3.org/2001/XMLSchema#"
+
+# ---------------------------------------------------------------------------- values and changes
+
+
+@dataclass(frozen=True)
+class Literal:
+    """An RDF literal: `Literal("5", "xsd:int")`, `Literal("bonjour", language="fr")`."""
+
+    value: str
+    datatype: str = ""
+    language: str = ""
+
+
+Value = Union[str, int, float, bool, Literal]
+TripleLike = Sequence[Any]  # (subject, predicate, object)
+
+
+def _value(v: Value) -> types_pb2.Value:
+    if isinstance(v, types_pb2.Value):
+        return v
+    if isinstance(v, Literal):
+        return types_pb2.Value(literal=types_pb2.Literal(value=v.value, datatype=v.datatype, language=v.language))
+    if isinstance(v, bool):
+        return types_pb2.Value(literal=types_pb2.Literal(value=str(v).lower(), datatype="xsd:boolean"))
+    if isinstance(v, int):
+        return types_pb2.Value(literal=types_pb2.Literal(value=str(v), datatype="xsd:integer"))
+    if isinstance(v, float):
+        return types_pb2.Value(literal=types_pb2.Literal(value=repr(v), datatype="xsd:double"))
+    if isinstance(v, str):
+        return types_pb2.Value(entity=v)
+    raise TypeError(f"cannot send {v!r} as a value: use a str (entity), int, float, bool or Literal")
+
+
+def _triple(t: TripleLike) -> types_pb2.Triple:
+    if isinstance(t, types_pb2.Triple):
+        return t
+    if len(t) != 3:
+        raise ValueError(f"a triple has three parts (subject, predicate, object), got {t!r}")
+    s, p, o = t
+    return types_pb2.Triple(subject=s, predicate=p, object=_value(o))
+
+
+def add(subject: str, predicate: str, obj: Value) -> types_pb2.Change:
+    """Asserts a statement."""
+    return types_pb2.Change(add=_triple((subject, predicate, obj)))
+
+
+def remove(subject: str, predicate: str, obj: Value) -> types_pb2.Change:
+    """Retracts an asserted statement."""
+    return types_pb2.Change(remove=_triple((subject, predicate, obj)))
+
+
+def replace(subject: str, predicate: str, values: Iterable[Value]) -> types_pb2.Change:
+    """Replaces every asserted value of (subject, predicate) by `values` (may be empty)."""
+    if isinstance(values, (str, int, float, bool, Literal)):
+        values = [values]
+    return types_pb2.Change(
+        replace=types_pb2.ReplaceValues(subject=subject, predicate=predicate, values=[_value(v) for v in values])
+    )
+
+
+Changes = Union[None, Iterable[types_pb2.Change], Mapping[tuple, Iterable[Value]]]
+
+
+def _changes(changes: Changes) -> list:
+    if changes is None:
+        return []
+    if isinstance(changes, Mapping):
+        return [replace(s, p, vs) for (s, p), vs in changes.items()]
+    out = list(changes)
+    for c in out:
+        if not isinstance(c, types_pb2.Change):
+            raise TypeError(f"a change must be made with add(), remove() or replace(), got {c!r}")
+    return out
+
+
+def _overlay(changes: Changes) -> Optional[types_pb2.Overlay]:
+    cs = _changes(changes)
+    return types_pb2.Overlay(changes=cs) if cs else None
+
+
+# ---------------------------------------------------------------------------- errors
+
+
+class KbregError(Exception):
+    """A failed call: `code` is the gRPC status code name, `message` the server's message."""
+
+    def __init__(self, code: str, message: str):
+        super().__init__(f"{code}: {message}")
+        self.code = code
+        self.message = message
+
+
+class NotFound(KbregError):
+    """Unknown agent, entity or cursor."""
+
+
+class InvalidArgument(KbregError):
+    """A malformed request; the message names the field."""
+
+
+class FailedPrecondition(KbregError):
+    """The agent is not at the expected version."""
+
+
+class AlreadyExists(KbregError):
+    """The agent name is taken."""
+
+
+class DeadlineExceeded(KbregError):
+    """The call's deadline ran out."""
+
+
+class ResourceExhausted(KbregError):
+    """A size or count limit of the server."""
+
+
+class Unavailable(KbregError):
+    """No server at the address (or it is shutting down)."""
+
+
+_ERRORS = {
+    grpc.StatusCode.NOT_FOUND: NotFound,
+    grpc.StatusCode.INVALID_ARGUMENT: InvalidArgument,
+    grpc.StatusCode.FAILED_PRECONDITION: FailedPrecondition,
+    grpc.StatusCode.ALREADY_EXISTS: AlreadyExists,
+    grpc.StatusCode.DEADLINE_EXCEEDED: DeadlineExceeded,
+    grpc.StatusCode.RESOURCE_EXHAUSTED: ResourceExhausted,
+    grpc.StatusCode.UNAVAILABLE: Unavailable,
+}
+
+
+def _error(e: grpc.RpcError) -> KbregError:
+    code = e.code() if hasattr(e, "code") else grpc.StatusCode.UNKNOWN
+    message = e.details() if hasattr(e, "details") else str(e)
+    return _ERRORS.get(code, KbregError)(code.name, message or "")
+
+
+# ---------------------------------------------------------------------------- answers
+
+
+@dataclass(frozen=True)
+class ExpressionTriple:
+    """One triple of an expression, with variables and with the entities they stand for."""
+
+    subject: str
+    predicate: str
+    object: str
+    subject_entity: str
+    object_entity: str
+
+    def __str__(self) -> str:
+        return f"{self.subject} {self.predicate} {self.object}"
+
+    def concrete(self) -> str:
+        """`C1 isInArea area_red`."""
+        return f"{self.subject_entity} {self.predicate} {self.object_entity}"
+
+
+@dataclass
+class Expression:
+    """A referring expression (on failure, the best partial one and the distractors)."""
+
+    target: str
+    success: bool
+    cost: float
+    triples: list
+    entities: dict
+    text: str
+    distractors: list
+    nodes: int
+    budget_exhausted: bool
+    named: bool
+    version: int
+    cursor: str = ""
+
+    @property
+    def relations(self) -> int:
+        """Number of triples (the thesis' count of relations)."""
+        return len(self.triples)
+
+
+def _expression(a: reg_pb2.RegAnswer, version: int, cursor: str = "") -> Expression:
+    return Expression(
+        target=a.target,
+        success=a.success,
+        cost=a.cost,
+        triples=[
+            ExpressionTriple(t.subject, t.predicate, t.object, t.subject_entity, t.object_entity) for t in a.triples
+        ],
+        entities=dict(a.entities),
+        text=a.text,
+        distractors=list(a.distractors),
+        nodes=a.nodes,
+        budget_exhausted=a.budget_exhausted,
+        named=a.named,
+        version=version,
+        cursor=cursor,
+    )
+
+
+@dataclass
+class Batch:
+    """Several targets referred to on one state."""
+
+    answers: list
+    total_cost: float
+    all_succeeded: bool
+    version: int
+
+
+@dataclass(frozen=True)
+class AgentInfo:
+    """An agent's name, version and size."""
+
+    name: str
+    version: int
+    asserted_facts: int
+    visible_facts: int
+    language: str
+
+
+def _agent(a: agents_pb2.AgentInfo) -> AgentInfo:
+    return AgentInfo(a.name, a.version, a.asserted_facts, a.visible_facts, a.language)
+
+
+@dataclass(frozen=True)
+class Fact:
+    """A relation of a description."""
+
+    subject: str
+    predicate: str
+    object: Any
+    asserted: bool
+    direct: bool
+
+
+@dataclass
+class Description:
+    """Everything an agent believes of one entity."""
+
+    entity: str
+    version: int
+    types: dict  # class -> asserted?
+    outgoing: list
+    incoming: list
+    labels: list  # (text, language)
+
+
+@dataclass
+class QueryResult:
+    """A SPARQL result: `rows` (dicts variable -> value) for SELECT, `boolean` for ASK,
+    `triples` for CONSTRUCT/DESCRIBE; `serialized` in the requested W3C format."""
+
+    version: int
+    variables: list = field(default_factory=list)
+    rows: list = field(default_factory=list)
+    boolean: Optional[bool] = None
+    triples: list = field(default_factory=list)
+    serialized: bytes = b""
+    media_type: str = ""
+
+
+@dataclass
+class Diff:
+    """Facts only the first agent holds, and only the second."""
+
+    only_in_first: list
+    only_in_second: list
+    first_version: int
+    second_version: int
+
+
+_NUMBERS = {"integer": int, "int": int, "long": int, "short": int, "byte": int, "decimal": float, "double": float, "float": float}
+
+
+def _literal_value(l: types_pb2.Literal) -> Any:
+    dt = l.datatype.replace(XSD, "xsd:")
+    local = dt[4:] if dt.startswith("xsd:") else ""
+    try:
+        if local in _NUMBERS:
+            return _NUMBERS[local](l.value)
+    except ValueError:
+        pass
+    if local == "boolean":
+        return l.value in ("true", "1")
+    if local in ("string", "") and not l.language:
+        return l.value
+    return Literal(l.value, l.datatype, l.language)
+
+
+def _from_value(v: types_pb2.Value) -> Any:
+    kind = v.WhichOneof("kind")
+    if kind == "entity":
+        return v.entity
+    if kind == "literal":
+        return _literal_value(v.literal)
+    return None
+
+
+def _from_term(t: sparql_pb2.Term) -> Any:
+    kind = t.WhichOneof("kind")
+    if kind == "iri":
+        return t.name or t.iri
+    if kind == "blank_node":
+        return "_:" + t.blank_node
+    if kind == "literal":
+        return _literal_value(t.literal)
+    return None
+
+
+FORMATS = {
+    None: sparql_pb2.RESULT_FORMAT_UNSPECIFIED,
+    "json": sparql_pb2.RESULT_FORMAT_JSON,
+    "xml": sparql_pb2.RESULT_FORMAT_XML,
+    "csv": sparql_pb2.RESULT_FORMAT_CSV,
+    "tsv": sparql_pb2.RESULT_FORMAT_TSV,
+    "ttl": sparql_pb2.RESULT_FORMAT_TURTLE,
+    "nt": sparql_pb2.RESULT_FORMAT_N_TRIPLES,
+}
+
+# ---------------------------------------------------------------------------- the client
+
+_OPTION_NAMES = (
+    "usable",
+    "unusable",
+    "costs",
+    "typing_cost",
+    "soft_difference_cost",
+    "complete",
+    "language",
+    "max_nodes",
+    "lifted",
+)
+
+
+def reg_options(
+    context: Optional[Iterable[TripleLike]] = None,
+    symbols: Optional[Mapping[str, str]] = None,
+    *,
+    usable: Iterable[str] = (),
+    unusable: Iterable[str] = (),
+    costs: Optional[Mapping[str, float]] = None,
+    typing_cost: Optional[float] = None,
+    soft_difference_cost: Optional[float] = None,
+    complete: bool = False,
+    language: str = "",
+    max_nodes: Optional[int] = None,
+    lifted: bool = False,
+) -> reg_pb2.RegOptions:
+    """REG options: context triples (`("?0", "isOnTopOf", "table_1")`), symbols
+    (`{"?1": "cube_3"}`), usable and unusable property roots, property costs, the typing and
+    soft-difference costs, completeness, the label language, a node budget, lifted properties."""
+    o = reg_pb2.RegOptions(
+        context=[_triple(t) for t in (context or [])],
+        symbols=dict(symbols or {}),
+        usable_properties=list(usable),
+        unusable_properties=list(unusable),
+        property_costs=dict(costs or {}),
+        complete=complete,
+        language=language,
+        lifted=lifted,
+    )
+    if typing_cost is not None:
+        o.typing_cost = typing_cost
+    if soft_difference_cost is not None:
+        o.soft_difference_cost = soft_difference_cost
+    if max_nodes is not None:
+        o.max_nodes = max_nodes
+    return o
+
+
+class Client:
+    """A connection to a kbreg server. `timeout` (seconds) is the default deadline of a call;
+    for a REG call the deadline also bounds the search (the answer then says
+    `budget_exhausted`)."""
+
+    def __init__(self, address: str = "127.0.0.1:50051", timeout: Optional[float] = 30.0, max_message_mib: int = 16):
+        size = max_message_mib << 20
+        self.address = address
+        self.timeout = timeout
+        self._channel = grpc.insecure_channel(
+            address,
+            options=[("grpc.max_send_message_length", size), ("grpc.max_receive_message_length", size)],
+        )
+        self._agents = agents_pb2_grpc.AgentsStub(self._channel)
+        self._facts = facts_pb2_grpc.FactsStub(self._channel)
+        self._sparql = sparql_pb2_grpc.SparqlStub(self._channel)
+        self._diff = diff_pb2_grpc.BeliefDiffStub(self._channel)
+        self._reg = reg_pb2_grpc.RegStub(self._channel)
+
+    def close(self) -> None:
+        """Closes the channel."""
+        self._channel.close()
+
+    def __enter__(self) -> "Client":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def _call(self, method, request, timeout: Optional[float] = None):
+        try:
+            return method(request, timeout=timeout if timeout is not None else self.timeout)
+        except grpc.RpcError as e:
+            raise _error(e) from None
+
+    def wait_ready(self, timeout: float = 10.0) -> None:
+        """Waits until the server accepts connections."""
+        try:
+            grpc.channel_ready_future(self._channel).result(timeout=timeout)
+        except grpc.FutureTimeoutError:
+            raise Unavailable("UNAVAILABLE", f"no kbreg server at {self.address} after {timeout} s") from None
+
+    # -- agents
+
+    def agents(self) -> list:
+        """Every agent, sorted by name."""
+        r = self._call(self._agents.ListAgents, agents_pb2.ListAgentsRequest())
+        return [_agent(a) for a in r.agents]
+
+    def agent(self, name: str) -> AgentInfo:
+        """One agent."""
+        return _agent(self._call(self._agents.GetAgent, agents_pb2.GetAgentRequest(name=name)))
+
+    @staticmethod
+    def _documents(files: Iterable, texts: Optional[Mapping[str, str]]) -> list:
+        docs = [agents_pb2.Document(name=str(f), content=pathlib.Path(f).read_text(encoding="utf-8")) for f in files]
+        docs += [agents_pb2.Document(name=n, content=t) for n, t in (texts or {}).items()]
+        return docs
+
+    def create_agent(
+        self,
+        name: str,
+        *,
+        fork_of: str = "",
+        files: Iterable = (),
+        texts: Optional[Mapping[str, str]] = None,
+        server_paths: Iterable[str] = (),
+    ) -> AgentInfo:
+        """Creates an agent: empty, as a fork of another, or from ontology documents — local
+        `files` (read here and sent), `texts` ({name: content}, the format from the name's
+        extension) and `server_paths` (read by the server)."""
+        r = self._call(
+            self._agents.CreateAgent,
+            agents_pb2.CreateAgentRequest(
+                name=name, fork_of=fork_of, paths=list(server_paths), documents=self._documents(files, texts)
+            ),
+        )
+        return _agent(r.agent)
+
+    def load(
+        self, agent: str, *, files: Iterable = (), texts: Optional[Mapping[str, str]] = None, server_paths: Iterable[str] = ()
+    ) -> AgentInfo:
+        """Loads more documents into an agent, as one batch."""
+        r = self._call(
+            self._agents.Load,
+            agents_pb2.LoadRequest(agent=agent, paths=list(server_paths), documents=self._documents(files, texts)),
+        )
+        return _agent(r.agent)
+
+    def delete_agent(self, name: str) -> None:
+        """Deletes an agent."""
+        self._call(self._agents.DeleteAgent, agents_pb2.DeleteAgentRequest(name=name))
+
+    # -- facts
+
+    def update(self, agent: str, changes: Changes, expected_version: Optional[int] = None) -> int:
+        """Applies one atomic batch; returns the new version. With `expected_version`, raises
+        FailedPrecondition (nothing applied) if the agent changed meanwhile."""
+        req = facts_pb2.UpdateRequest(agent=agent, changes=_changes(changes))
+        if expected_version is not None:
+            req.expected_version = expected_version
+        return self._call(self._facts.Update, req).version
+
+    def describe(self, agent: str, entity: str, overlay: Changes = None) -> Description:
+        """Types, relations both ways and labels of an entity."""
+        r = self._call(
+            self._facts.Describe, facts_pb2.DescribeRequest(agent=agent, entity=entity, overlay=_overlay(overlay))
+        )
+
+        def facts(lines):
+            return [Fact(f.subject, f.predicate, _from_value(f.object), f.asserted, f.direct) for f in lines]
+
+        return Description(
+            entity=r.entity,
+            version=r.version,
+            types={t.class_name: t.asserted for t in r.types},
+            outgoing=facts(r.outgoing),
+            incoming=facts(r.incoming),
+            labels=[(l.text, l.language) for l in r.labels],
+        )
+
+    # -- SPARQL
+
+    def query(self, agent: str, sparql: str, overlay: Changes = None, format: Optional[str] = None) -> QueryResult:
+        """A SPARQL 1.1 query; `format` (json, xml, csv, tsv, ttl, nt) adds a W3C serialisation."""
+        if format not in FORMATS:
+            raise ValueError(f"unknown format {format!r}: use one of {sorted(f for f in FORMATS if f)}")
+        r = self._call(
+            self._sparql.Query,
+            sparql_pb2.QueryRequest(agent=agent, query=sparql, overlay=_overlay(overlay), format=FORMATS[format]),
+        )
+        out = QueryResult(version=r.version, serialized=r.serialized, media_type=r.media_type)
+        kind = r.WhichOneof("result")
+        if kind == "solutions":
+            out.variables = list(r.solutions.variables)
+            out.rows = [
+                {v: _from_term(t) for v, t in zip(out.variables, row.values) if t.WhichOneof("kind")}
+                for row in r.solutions.rows
+            ]
+        elif kind == "boolean":
+            out.boolean = r.boolean
+        elif kind == "graph":
+            out.triples = [(_from_term(t.subject), _from_term(t.predicate), _from_term(t.object)) for t in r.graph.triples]
+        return out
+
+    def sparql_update(self, agent: str, update: str) -> int:
+        """A SPARQL 1.1 Update; returns the version afterwards."""
+        return self._call(self._sparql.Update, sparql_pb2.SparqlUpdateRequest(agent=agent, update=update)).version
+
+    # -- belief difference
+
+    def diff(
+        self, first: str, second: str, entity: str = "", first_overlay: Changes = None, second_overlay: Changes = None
+    ) -> Diff:
+        """Facts one agent holds and the other does not (types as `isA` triples)."""
+        r = self._call(
+            self._diff.Diff,
+            diff_pb2.DiffRequest(
+                first=first,
+                second=second,
+                entity=entity,
+                first_overlay=_overlay(first_overlay),
+                second_overlay=_overlay(second_overlay),
+            ),
+        )
+
+        def triples(ts):
+            return [(t.subject, t.predicate, _from_value(t.object)) for t in ts]
+
+        return Diff(triples(r.only_in_first), triples(r.only_in_second), r.first_version, r.second_version)
+
+    # -- REG
+
+    def refer(
+        self,
+        agent: str,
+        target: str,
+        context: Optional[Iterable[TripleLike]] = None,
+        symbols: Optional[Mapping[str, str]] = None,
+        overlay: Changes = None,
+        *,
+        keep_cursor: bool = False,
+        timeout: Optional[float] = None,
+        **options,
+    ) -> Expression:
+        """The optimal referring expression for `target` in `agent`'s beliefs (on the
+        hypothetical state `overlay`, when given). Options: see `reg_options`."""
+        req = reg_pb2.ReferRequest(
+            agent=agent,
+            target=target,
+            options=self._options(context, symbols, options),
+            overlay=_overlay(overlay),
+            keep_cursor=keep_cursor,
+        )
+        r = self._call(self._reg.Refer, req, timeout)
+        return _expression(r.answer, r.version, r.cursor)
+
+    def next(self, cursor: str, max_nodes: Optional[int] = None, timeout: Optional[float] = None) -> Expression:
+        """The next-best expression of a `refer(..., keep_cursor=True)`."""
+        req = reg_pb2.NextRequest(cursor=cursor)
+        if max_nodes is not None:
+            req.max_nodes = max_nodes
+        r = self._call(self._reg.Next, req, timeout)
+        return _expression(r.answer, r.version, r.cursor)
+
+    def refer_batch(
+        self,
+        agent: str,
+        targets: Iterable,
+        context: Optional[Iterable[TripleLike]] = None,
+        symbols: Optional[Mapping[str, str]] = None,
+        overlay: Changes = None,
+        *,
+        timeout: Optional[float] = None,
+        **options,
+    ) -> Batch:
+        """Several targets on one state (one communication). A target is a name (with the shared
+        options) or a dict `{"target": ..., "context": ..., "symbols": ..., other options}`."""
+        batch = []
+        for t in targets:
+            if isinstance(t, str):
+                batch.append(reg_pb2.BatchTarget(target=t))
+            else:
+                t = dict(t)
+                name = t.pop("target")
+                own = self._options(t.pop("context", None), t.pop("symbols", None), t)
+                batch.append(reg_pb2.BatchTarget(target=name, options=own))
+        req = reg_pb2.ReferBatchRequest(
+            agent=agent, targets=batch, defaults=self._options(context, symbols, options), overlay=_overlay(overlay)
+        )
+        r = self._call(self._reg.ReferBatch, req, timeout)
+        return Batch([_expression(a, r.version) for a in r.answers], r.total_cost, r.all_succeeded, r.version)
+
+    def rank(
+        self,
+        agent: str,
+        candidates: Iterable[str],
+        context: Optional[Iterable[TripleLike]] = None,
+        symbols: Optional[Mapping[str, str]] = None,
+        overlay: Changes = None,
+        *,
+        timeout: Optional[float] = None,
+        **options,
+    ) -> list:
+        """Candidates by the cost of referring to them, best first."""
+        req = reg_pb2.RankRequest(
+            agent=agent,
+            candidates=list(candidates),
+            options=self._options(context, symbols, options),
+            overlay=_overlay(overlay),
+        )
+        r = self._call(self._reg.Rank, req, timeout)
+        return [_expression(a, r.version) for a in r.answers]
+
+    @staticmethod
+    def _options(context, symbols, options: Mapping[str, Any]) -> reg_pb2.RegOptions:
+        unknown = set(options) - set(_OPTION_NAMES)
+        if unknown:
+            raise TypeError(f"unknown REG option(s) {sorted(unknown)}: use {list(_OPTION_NAMES)}")
+        return reg_options(context, symbols, **options)

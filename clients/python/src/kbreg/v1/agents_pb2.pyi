@@ -1,0 +1,112 @@
+from google.protobuf.internal import containers as _containers
+from google.protobuf import descriptor as _descriptor
+from google.protobuf import message as _message
+from collections.abc import Iterable as _Iterable, Mapping as _Mapping
+from typing import ClassVar as _ClassVar, Optional as _Optional, Union as _Union
+
+DESCRIPTOR: _descriptor.FileDescriptor
+
+class Document(_message.Message):
+    __slots__ = ("name", "format", "content")
+    NAME_FIELD_NUMBER: _ClassVar[int]
+    FORMAT_FIELD_NUMBER: _ClassVar[int]
+    CONTENT_FIELD_NUMBER: _ClassVar[int]
+    name: str
+    format: str
+    content: str
+    def __init__(self, name: _Optional[str] = ..., format: _Optional[str] = ..., content: _Optional[str] = ...) -> None: ...
+
+class AgentInfo(_message.Message):
+    __slots__ = ("name", "version", "asserted_facts", "visible_facts", "language")
+    NAME_FIELD_NUMBER: _ClassVar[int]
+    VERSION_FIELD_NUMBER: _ClassVar[int]
+    ASSERTED_FACTS_FIELD_NUMBER: _ClassVar[int]
+    VISIBLE_FACTS_FIELD_NUMBER: _ClassVar[int]
+    LANGUAGE_FIELD_NUMBER: _ClassVar[int]
+    name: str
+    version: int
+    asserted_facts: int
+    visible_facts: int
+    language: str
+    def __init__(self, name: _Optional[str] = ..., version: _Optional[int] = ..., asserted_facts: _Optional[int] = ..., visible_facts: _Optional[int] = ..., language: _Optional[str] = ...) -> None: ...
+
+class LoadSummary(_message.Message):
+    __slots__ = ("sources", "statements", "ignored")
+    class IgnoredEntry(_message.Message):
+        __slots__ = ("key", "value")
+        KEY_FIELD_NUMBER: _ClassVar[int]
+        VALUE_FIELD_NUMBER: _ClassVar[int]
+        key: str
+        value: int
+        def __init__(self, key: _Optional[str] = ..., value: _Optional[int] = ...) -> None: ...
+    SOURCES_FIELD_NUMBER: _ClassVar[int]
+    STATEMENTS_FIELD_NUMBER: _ClassVar[int]
+    IGNORED_FIELD_NUMBER: _ClassVar[int]
+    sources: _containers.RepeatedScalarFieldContainer[str]
+    statements: int
+    ignored: _containers.ScalarMap[str, int]
+    def __init__(self, sources: _Optional[_Iterable[str]] = ..., statements: _Optional[int] = ..., ignored: _Optional[_Mapping[str, int]] = ...) -> None: ...
+
+class CreateAgentRequest(_message.Message):
+    __slots__ = ("name", "fork_of", "paths", "documents")
+    NAME_FIELD_NUMBER: _ClassVar[int]
+    FORK_OF_FIELD_NUMBER: _ClassVar[int]
+    PATHS_FIELD_NUMBER: _ClassVar[int]
+    DOCUMENTS_FIELD_NUMBER: _ClassVar[int]
+    name: str
+    fork_of: str
+    paths: _containers.RepeatedScalarFieldContainer[str]
+    documents: _containers.RepeatedCompositeFieldContainer[Document]
+    def __init__(self, name: _Optional[str] = ..., fork_of: _Optional[str] = ..., paths: _Optional[_Iterable[str]] = ..., documents: _Optional[_Iterable[_Union[Document, _Mapping]]] = ...) -> None: ...
+
+class CreateAgentResponse(_message.Message):
+    __slots__ = ("agent", "loaded")
+    AGENT_FIELD_NUMBER: _ClassVar[int]
+    LOADED_FIELD_NUMBER: _ClassVar[int]
+    agent: AgentInfo
+    loaded: LoadSummary
+    def __init__(self, agent: _Optional[_Union[AgentInfo, _Mapping]] = ..., loaded: _Optional[_Union[LoadSummary, _Mapping]] = ...) -> None: ...
+
+class DeleteAgentRequest(_message.Message):
+    __slots__ = ("name",)
+    NAME_FIELD_NUMBER: _ClassVar[int]
+    name: str
+    def __init__(self, name: _Optional[str] = ...) -> None: ...
+
+class DeleteAgentResponse(_message.Message):
+    __slots__ = ()
+    def __init__(self) -> None: ...
+
+class ListAgentsRequest(_message.Message):
+    __slots__ = ()
+    def __init__(self) -> None: ...
+
+class ListAgentsResponse(_message.Message):
+    __slots__ = ("agents",)
+    AGENTS_FIELD_NUMBER: _ClassVar[int]
+    agents: _containers.RepeatedCompositeFieldContainer[AgentInfo]
+    def __init__(self, agents: _Optional[_Iterable[_Union[AgentInfo, _Mapping]]] = ...) -> None: ...
+
+class GetAgentRequest(_message.Message):
+    __slots__ = ("name",)
+    NAME_FIELD_NUMBER: _ClassVar[int]
+    name: str
+    def __init__(self, name: _Optional[str] = ...) -> None: ...
+
+class LoadRequest(_message.Message):
+    __slots__ = ("agent", "paths", "documents")
+    AGENT_FIELD_NUMBER: _ClassVar[int]
+    PATHS_FIELD_NUMBER: _ClassVar[int]
+    DOCUMENTS_FIELD_NUMBER: _ClassVar[int]
+    agent: str
+    paths: _containers.RepeatedScalarFieldContainer[str]
+    documents: _containers.RepeatedCompositeFieldContainer[Document]
+    def __init__(self, agent: _Optional[str] = ..., paths: _Optional[_Iterable[str]] = ..., documents: _Optional[_Iterable[_Union[Document, _Mapping]]] = ...) -> None: ...
+
+class LoadResponse(_message.Message):
+    __slots__ = ("agent", "loaded")
+    AGENT_FIELD_NUMBER: _ClassVar[int]
+    LOADED_FIELD_NUMBER: _ClassVar[int]
+    agent: AgentInfo
+    loaded: LoadSummary
+    def __init__(self, agent: _Optional[_Union[AgentInfo, _Mapping]] = ..., loaded: _Optional[_Union[LoadSummary, _Mapping]] = ...) -> None: ...

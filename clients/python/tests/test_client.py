@@ -1,0 +1,129 @@
+"""The friendly client against a server started on the bundled sorting scene."""
+
+import json
+import pathlib
+
+import pytest
+
+from kbreg import (
+    AlreadyExists,
+    FailedPrecondition,
+    InvalidArgument,
+    Literal,
+    NotFound,
+    add,
+    remove,
+    replace,
+)
+
+ROOT = pathlib.Path(__file__).resolve().parents[3]
+
+
+def test_bundled_agents(kb):
+    names = [a.name for a in kb.agents()]
+    assert "robot" in names and "human_0" in names
+    assert kb.agent("human_0").asserted_facts > 0
+
+
+def test_refer_returns_plain_objects(kb):
+    e = kb.refer("human_0", "C12")
+    assert e.success and e.cost == 2.0
+    assert e.text == "the yellow cube"
+    assert [str(t) for t in e.triples] == ["?0 isA Cube", "?0 hasColor yellow"]
+    assert [t.concrete() for t in e.triples] == ["C12 isA Cube", "C12 hasColor yellow"]
+    assert e.relations == 2 and e.version == kb.agent("human_0").version
+
+
+def test_overlay_is_a_planned_state_never_written(kb):
+    before = kb.agent("human_0").version
+    moved = [add("C13", "isA", "Cube"), add("C13", "hasColor", "yellow"), add("C13", "isInArea", "area_red")]
+    assert not kb.refer("human_0", "C12", overlay=moved).success
+    e = kb.refer("human_0", "C12", overlay=moved + [replace("C12", "isInArea", ["area_black"])])
+    assert e.success and e.text == "the yellow cube in the black area"
+    assert kb.agent("human_0").version == before
+    assert kb.refer("human_0", "C12").text == "the yellow cube"
+    # a dict is a shorthand for replace-values
+    e = kb.refer("human_0", "C7", overlay={("C12", "hasColor"): ["red"], ("C12", "isInArea"): ["area_black"]})
+    assert not e.success and e.distractors == ["C12"]
+
+
+def test_context_and_symbols(kb):
+    e = kb.refer("human_0", "C12", context=[("?0", "isInArea", "?1")], symbols={"?1": "area_red"})
+    assert e.success
+    assert "isInArea" not in [t.predicate for t in e.triples]
+
+
+def test_batch_rank_and_next(kb):
+    b = kb.refer_batch("human_0", ["C12", "C3", {"target": "C1", "costs": {"hasColor": 5}}])
+    assert b.all_succeeded and len(b.answers) == 3
+    assert b.total_cost == pytest.approx(sum(a.cost for a in b.answers))
+    assert "hasColor" not in [t.predicate for t in b.answers[2].triples]
+    ranked = kb.rank("human_0", ["C1", "C12", "C3"])
+    assert ranked[0].target == "C12"
+    first = kb.refer("human_0", "C1", keep_cursor=True)
+    assert first.cursor
+    second = kb.next(first.cursor)
+    assert second.cost >= first.cost and [str(t) for t in second.triples] != [str(t) for t in first.triples]
+
+
+def test_describe_and_query(kb):
+    d = kb.describe("human_0", "C1")
+    assert d.types["Cube"] is True and d.types["Pickable"] is False
+    area = [f for f in d.outgoing if f.predicate == "isInArea"]
+    assert area[0].object == "area_red" and area[0].asserted
+    r = kb.query("human_0", "SELECT ?c ?d WHERE { ?c :isInArea :area_red ; :hasDigit ?d } ORDER BY ?c")
+    assert r.variables == ["c", "d"]
+    assert r.rows == [{"c": "C1", "d": "one"}, {"c": "C3", "d": "two"}]
+    r = kb.query("human_0", "SELECT (COUNT(?c) AS ?n) WHERE { ?c a :Cube }", format="json")
+    assert r.rows == [{"n": 12}]
+    assert json.loads(r.serialized)["results"]["bindings"][0]["n"]["value"] == "12"
+    assert kb.query("human_0", "ASK { :C12 :hasColor :yellow }").boolean is True
+    labels = kb.query("human_0", "SELECT ?l WHERE { :one rdfs:label ?l }").rows
+    assert labels == [{"l": Literal("1", "", "en")}]
+
+
+def test_updates_versions_and_sparql_update(kb, scratch):
+    v = kb.agent(scratch).version
+    v1 = kb.update(scratch, [replace("C12", "isInArea", ["area_black"])], expected_version=v)
+    assert v1 == v + 1
+    with pytest.raises(FailedPrecondition) as e:
+        kb.update(scratch, [remove("C12", "hasColor", "yellow")], expected_version=v)
+    assert "expected" in e.value.message
+    v2 = kb.sparql_update(scratch, "INSERT DATA { :C12 :hasDigit :two }")
+    assert v2 == v1 + 1
+    diff = kb.diff(scratch, "human_0", entity="C12")
+    assert ("C12", "hasDigit", "two") in diff.only_in_first
+    assert ("C12", "isInArea", "area_red") in diff.only_in_second
+
+
+def test_create_from_files_and_texts(kb):
+    name = "pytest_files"
+    try:
+        info = kb.create_agent(
+            name,
+            files=[ROOT / "ontologies/common/tabletop.ttl", ROOT / "ontologies/examples/keys.ttl"],
+            texts={"extra.ttl": "@prefix : <http://kbreg.org/onto#> .\n:key_4 a :Key ; :hasColor :green ."},
+        )
+        assert info.version == 1
+        assert kb.refer(name, "key_4").text == "the green key"
+        with pytest.raises(AlreadyExists):
+            kb.create_agent(name)
+    finally:
+        kb.delete_agent(name)
+
+
+def test_errors_name_the_field(kb):
+    with pytest.raises(NotFound) as e:
+        kb.refer("human_0", "C99")
+    assert "C99" in e.value.message
+    with pytest.raises(NotFound) as e:
+        kb.refer("nobody", "C1")
+    assert "nobody" in e.value.message
+    with pytest.raises(InvalidArgument) as e:
+        kb.refer("human_0", "C1", overlay=[add("C1", "isOnTop", "table_1")])
+    assert "overlay.changes[0]" in e.value.message and "isOnTop" in e.value.message
+    with pytest.raises(InvalidArgument) as e:
+        kb.query("human_0", "SELECT ?x WHERE {")
+    assert "query" in e.value.message
+    with pytest.raises(TypeError):
+        kb.refer("human_0", "C1", colour="red")
