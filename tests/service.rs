@@ -423,7 +423,7 @@ async fn overlay_reads_equal_fork_reads_and_write_nothing() {
     let server = Server::start(&[]);
     let mut c = clients(&server).await;
     let changes = vec![
-        replace("C12", "isInArea", &["area_black"]),
+        replace("C4", "isInArea", &["area_black"]),
         add("C13", "isA", "Cube"),
         add("C13", "hasColor", "yellow"),
         add("C13", "isInArea", "area_red"),
@@ -452,7 +452,7 @@ async fn overlay_reads_equal_fork_reads_and_write_nothing() {
         .await
         .unwrap()
         .into_inner();
-    for target in ["C12", "C13", "C1"] {
+    for target in ["C4", "C13", "C1"] {
         let forked = c
             .reg
             .refer(refer("planned", target))
@@ -473,7 +473,7 @@ async fn overlay_reads_equal_fork_reads_and_write_nothing() {
     }
     let yellow = c
         .reg
-        .refer(refer("planned", "C12"))
+        .refer(refer("planned", "C4"))
         .await
         .unwrap()
         .into_inner();
@@ -481,7 +481,7 @@ async fn overlay_reads_equal_fork_reads_and_write_nothing() {
         yellow.answer.unwrap().text,
         "the yellow cube in the black area"
     );
-    for entity in ["C12", "area_black"] {
+    for entity in ["C4", "area_black"] {
         let describe = |agent: &str, overlay| pb::DescribeRequest {
             agent: agent.into(),
             entity: entity.into(),
@@ -693,13 +693,13 @@ async fn sparql_queries_and_updates() {
     };
     assert_eq!(s.variables, ["c"]);
     let names: Vec<&str> = s.rows.iter().map(|r| r.values[0].name.as_str()).collect();
-    assert_eq!(names, ["C1", "C12", "C2", "C3"]);
+    assert_eq!(names, ["C1", "C10", "C2", "C3"]);
     assert_eq!(a.media_type, "application/sparql-results+json");
     assert!(String::from_utf8_lossy(&a.serialized).contains("\"bindings\""));
     let ask = c
         .sparql
         .query(query(
-            "ASK { :C1 :hasDigit ?d . ?d rdfs:label \"1\"@en }",
+            "ASK { :C2 :hasDigit ?d . ?d rdfs:label \"1\"@en }",
             pb::ResultFormat::Unspecified,
         ))
         .await
@@ -769,7 +769,7 @@ async fn refer_batch_rank_and_next_through_cursors() {
     let mut c = clients(&server).await;
     let yellow = c
         .reg
-        .refer(refer("human_0", "C12"))
+        .refer(refer("human_0", "C4"))
         .await
         .unwrap()
         .into_inner();
@@ -777,7 +777,7 @@ async fn refer_batch_rank_and_next_through_cursors() {
     assert!(a.success);
     assert_eq!(a.text, "the yellow cube");
     assert_eq!(patterns(&a), ["?0 isA Cube", "?0 hasColor yellow"]);
-    assert_eq!(a.triples[1].subject_entity, "C12");
+    assert_eq!(a.triples[1].subject_entity, "C4");
     assert_eq!(a.cost, 2.0);
     assert!(yellow.cursor.is_empty());
 
@@ -795,7 +795,7 @@ async fn refer_batch_rank_and_next_through_cursors() {
         .reg
         .refer_batch(pb::ReferBatchRequest {
             agent: "human_0".into(),
-            targets: ["C12", "C3", "C1"]
+            targets: ["C4", "C3", "C7"]
                 .iter()
                 .map(|t| pb::BatchTarget {
                     target: t.to_string(),
@@ -816,13 +816,14 @@ async fn refer_batch_rank_and_next_through_cursors() {
         .reg
         .rank(pb::RankRequest {
             agent: "human_0".into(),
-            candidates: vec!["C1".into(), "C12".into(), "C3".into()],
+            candidates: vec!["C3".into(), "C4".into(), "C1".into()],
             ..Default::default()
         })
         .await
         .unwrap()
         .into_inner();
-    assert_eq!(rank.answers[0].target, "C12");
+    assert_eq!(rank.answers[0].target, "C1", "ties break by name");
+    assert_eq!(rank.answers[2].target, "C3");
     assert!(rank.answers.windows(2).all(|w| w[0].cost <= w[1].cost));
 
     // the next-best expressions, then the cursor expires
@@ -830,7 +831,7 @@ async fn refer_batch_rank_and_next_through_cursors() {
         .reg
         .refer(pb::ReferRequest {
             keep_cursor: true,
-            ..refer("human_0", "C1")
+            ..refer("human_0", "C2")
         })
         .await
         .unwrap()

@@ -239,9 +239,9 @@ pub async fn serve(
                 .max_encoding_message_size(max)
         };
     }
-    let incoming = tokio_stream::wrappers::TcpListenerStream::new(listener);
+    // Small requests and answers: without TCP_NODELAY each round trip waits for a delayed ACK.
+    let incoming = tonic::transport::server::TcpIncoming::from(listener).with_nodelay(Some(true));
     tonic::transport::Server::builder()
-        .tcp_nodelay(true)
         .layer(limits::size_errors_layer())
         .add_service(health_service)
         .add_service(reflection_v1)

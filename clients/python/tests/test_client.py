@@ -26,44 +26,51 @@ def test_bundled_agents(kb):
 
 
 def test_refer_returns_plain_objects(kb):
-    e = kb.refer("human_0", "C12")
+    e = kb.refer("human_0", "C4")
     assert e.success and e.cost == 2.0
     assert e.text == "the yellow cube"
     assert [str(t) for t in e.triples] == ["?0 isA Cube", "?0 hasColor yellow"]
-    assert [t.concrete() for t in e.triples] == ["C12 isA Cube", "C12 hasColor yellow"]
+    assert [t.concrete() for t in e.triples] == ["C4 isA Cube", "C4 hasColor yellow"]
     assert e.relations == 2 and e.version == kb.agent("human_0").version
 
 
 def test_overlay_is_a_planned_state_never_written(kb):
     before = kb.agent("human_0").version
-    moved = [add("C13", "isA", "Cube"), add("C13", "hasColor", "yellow"), add("C13", "isInArea", "area_red")]
-    assert not kb.refer("human_0", "C12", overlay=moved).success
-    e = kb.refer("human_0", "C12", overlay=moved + [replace("C12", "isInArea", ["area_black"])])
+    twin = [add("C13", "isA", "Cube"), add("C13", "hasColor", "yellow"), add("C13", "isInArea", "area_white")]
+    e = kb.refer("human_0", "C4", overlay=twin)
+    assert not e.success and e.distractors == ["C13"]
+    e = kb.refer("human_0", "C4", overlay=twin + [replace("C4", "isInArea", ["area_black"])])
     assert e.success and e.text == "the yellow cube in the black area"
     assert kb.agent("human_0").version == before
-    assert kb.refer("human_0", "C12").text == "the yellow cube"
-    # a dict is a shorthand for replace-values
-    e = kb.refer("human_0", "C7", overlay={("C12", "hasColor"): ["red"], ("C12", "isInArea"): ["area_black"]})
-    assert not e.success and e.distractors == ["C12"]
+    assert kb.refer("human_0", "C4").text == "the yellow cube"
+    # a dict is a shorthand for replace-values: C4 painted white with a 1, next to C7
+    e = kb.refer(
+        "human_0",
+        "C7",
+        overlay={("C4", "hasColor"): ["white"], ("C4", "hasDigit"): ["one"], ("C4", "isInArea"): ["area_black"]},
+    )
+    assert not e.success and e.distractors == ["C4"]
 
 
 def test_context_and_symbols(kb):
-    e = kb.refer("human_0", "C12", context=[("?0", "isInArea", "?1")], symbols={"?1": "area_red"})
+    e = kb.refer("human_0", "C12", context=[("?0", "isInArea", "?1")], symbols={"?1": "area_white"})
     assert e.success
     assert "isInArea" not in [t.predicate for t in e.triples]
+    assert e.text == "the blue cube with the digit 2"
 
 
 def test_batch_rank_and_next(kb):
-    b = kb.refer_batch("human_0", ["C12", "C3", {"target": "C1", "costs": {"hasColor": 5}}])
+    b = kb.refer_batch("human_0", ["C4", "C3", {"target": "C1", "costs": {"hasColor": 5}}])
     assert b.all_succeeded and len(b.answers) == 3
     assert b.total_cost == pytest.approx(sum(a.cost for a in b.answers))
-    assert "hasColor" not in [t.predicate for t in b.answers[2].triples]
-    ranked = kb.rank("human_0", ["C1", "C12", "C3"])
-    assert ranked[0].target == "C12"
-    first = kb.refer("human_0", "C1", keep_cursor=True)
+    assert b.answers[2].cost == 6.0, "per-target options: colour costs 5 for C1"
+    ranked = kb.rank("human_0", ["C3", "C4", "C1"])
+    assert [r.target for r in ranked] == ["C1", "C4", "C3"]
+    first = kb.refer("human_0", "C2", keep_cursor=True)
     assert first.cursor
     second = kb.next(first.cursor)
-    assert second.cost >= first.cost and [str(t) for t in second.triples] != [str(t) for t in first.triples]
+    assert second.success and second.cost >= first.cost
+    assert [str(t) for t in second.triples] != [str(t) for t in first.triples]
 
 
 def test_describe_and_query(kb):
@@ -73,27 +80,28 @@ def test_describe_and_query(kb):
     assert area[0].object == "area_red" and area[0].asserted
     r = kb.query("human_0", "SELECT ?c ?d WHERE { ?c :isInArea :area_red ; :hasDigit ?d } ORDER BY ?c")
     assert r.variables == ["c", "d"]
-    assert r.rows == [{"c": "C1", "d": "one"}, {"c": "C3", "d": "two"}]
+    assert r.rows == [{"c": "C10", "d": "two"}, {"c": "C2", "d": "one"}, {"c": "C3", "d": "two"}]
     r = kb.query("human_0", "SELECT (COUNT(?c) AS ?n) WHERE { ?c a :Cube }", format="json")
     assert r.rows == [{"n": 12}]
     assert json.loads(r.serialized)["results"]["bindings"][0]["n"]["value"] == "12"
-    assert kb.query("human_0", "ASK { :C12 :hasColor :yellow }").boolean is True
+    assert kb.query("human_0", "ASK { :C4 :hasColor :yellow }").boolean is True
     labels = kb.query("human_0", "SELECT ?l WHERE { :one rdfs:label ?l }").rows
     assert labels == [{"l": Literal("1", "", "en")}]
 
 
 def test_updates_versions_and_sparql_update(kb, scratch):
     v = kb.agent(scratch).version
-    v1 = kb.update(scratch, [replace("C12", "isInArea", ["area_black"])], expected_version=v)
+    v1 = kb.update(scratch, [replace("C1", "isInArea", ["area_black"])], expected_version=v)
     assert v1 == v + 1
     with pytest.raises(FailedPrecondition) as e:
-        kb.update(scratch, [remove("C12", "hasColor", "yellow")], expected_version=v)
+        kb.update(scratch, [remove("C1", "hasColor", "green")], expected_version=v)
     assert "expected" in e.value.message
-    v2 = kb.sparql_update(scratch, "INSERT DATA { :C12 :hasDigit :two }")
+    v2 = kb.sparql_update(scratch, "INSERT DATA { :C1 :hasDigit :two }")
     assert v2 == v1 + 1
-    diff = kb.diff(scratch, "human_0", entity="C12")
-    assert ("C12", "hasDigit", "two") in diff.only_in_first
-    assert ("C12", "isInArea", "area_red") in diff.only_in_second
+    diff = kb.diff(scratch, "human_0", entity="C1")
+    assert ("C1", "hasDigit", "two") in diff.only_in_first
+    assert ("C1", "isInArea", "area_red") in diff.only_in_second
+    assert (diff.first_version, diff.second_version) == (v2, kb.agent("human_0").version)
 
 
 def test_create_from_files_and_texts(kb):

@@ -32,27 +32,31 @@ def test_state_becomes_replace_values():
 def test_get_re_on_a_planned_state(kb, address):
     reg = REGHandler(address, soft_difference_cost=0)
     before = kb.agent("human_0").version
-    # C12 (yellow) is alone in its colour: one relation besides its type
-    a = reg.get_re("human_0", planner_state({"C12": "area_black"}), [], {"?0": "C12"}, "C12")
+    # C4 is the only yellow cube, wherever it is
+    a = reg.get_re("human_0", planner_state({"C4": "area_black"}), [], {"?0": "C4"}, "C4")
     assert a.success and a.cost == 2.0
     assert a.sparqlResult == ["?0 isA Cube", "?0 hasColor yellow"]
-    assert a.result == ["C12 isA Cube", "C12 hasColor yellow"]
+    assert a.result == ["C4 isA Cube", "C4 hasColor yellow"]
     assert a.ambiguous == [] and a.text == "the yellow cube"
-    # C7 (red, no digit, black area) and C12 painted red in the same area: the planned state
-    # makes C7 unreferable
+    # C12 planned next to C7 (white, digit 1, black area), painted white with a 1: C7 becomes
+    # unreferable
     state = planner_state({"C7": "area_black", "C12": "area_black"})
-    state.types["Cube"].append("hasColor")
-    state.hasColor = {"C7": ["red"], "C12": ["red"]}
+    state.types["Cube"] += ["hasColor", "hasDigit"]
+    state.hasColor = {"C7": ["white"], "C12": ["white"]}
+    state.hasDigit = {"C7": ["one"], "C12": ["one"]}
     a = reg.get_re("human_0", state, [], {}, "C7")
     assert not a.success and a.ambiguous == ["C12"]
-    # with a context: the human looks at the black area
-    a = reg.get_re("human_0", planner_state({"C12": "area_black"}), [("?0", "isInArea", "area_black")], {"?0": "C9"}, "C9")
-    assert a.success and "isInArea" not in " ".join(a.sparqlResult)
+    # with a context: the human looks at the black area, where C12 joins C6 (both blue)
+    a = reg.get_re(
+        "human_0", planner_state({"C12": "area_black"}), [("?0", "isInArea", "area_black")], {"?0": "C6"}, "C6"
+    )
+    assert a.success and a.text == "the blue cube with the digit 1"
+    assert "isInArea" not in " ".join(a.sparqlResult)
     assert kb.agent("human_0").version == before, "nothing written"
     reg.cleanup()
 
 
 def test_get_res_batches_targets(address):
     reg = REGHandler(address)
-    answers = reg.get_res("human_0", None, [], ["C12", "C3"])
+    answers = reg.get_res("human_0", None, [], ["C4", "C3"])
     assert [a.success for a in answers] == [True, True]
