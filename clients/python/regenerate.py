@@ -43,7 +43,6 @@ def generate(out_dir):
 
 
 if __name__ == "__main__":
-    import grpc_tools.protoc  # noqa: F401  (fail early with a clear ImportError)
     from importlib.metadata import version
 
     if version("grpcio-tools") != GRPCIO_TOOLS:

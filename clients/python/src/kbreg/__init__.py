@@ -8,30 +8,28 @@
 - `kbreg.v1`: the generated protobuf and gRPC stubs, for everything else.
 """
 
-from kbreg.client import (
+from kbreg.answers import (
     AgentInfo,
-    AlreadyExists,
     Batch,
-    Client,
-    DeadlineExceeded,
     Description,
     Diff,
     Expression,
     ExpressionTriple,
-    FailedPrecondition,
     Fact,
+    QueryResult,
+)
+from kbreg.client import Client, reg_options
+from kbreg.errors import (
+    AlreadyExists,
+    DeadlineExceeded,
+    FailedPrecondition,
     InvalidArgument,
     KbregError,
-    Literal,
     NotFound,
-    QueryResult,
     ResourceExhausted,
     Unavailable,
-    add,
-    reg_options,
-    remove,
-    replace,
 )
+from kbreg.values import Literal, add, remove, replace
 from kbreg.reg_handler import REGAnswer, REGHandler, state_overlay
 
 __all__ = [

@@ -20,7 +20,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Iterable, Mapping, Optional
 
-from kbreg.client import Client, Expression, replace
+from kbreg.answers import Expression
+from kbreg.client import Client
+from kbreg.values import replace
 
 
 @dataclass
