@@ -3,8 +3,8 @@
     from kbreg import Client, replace
 
     with Client("127.0.0.1:50051") as kb:
-        e = kb.refer("human_0", "C1", overlay=[replace("C2", "isInArea", ["area_white"])])
-        print(e.success, e.cost, e.text)          # True 3.0 "the red cube in the red area"
+        e = kb.refer("human_0", "C5", overlay=[replace("C2", "isInArea", ["area_white"])])
+        print(e.success, e.cost, e.text)          # True 3.0 "the red cube with the digit 2"
 
 Values: a `str` is an entity's local name; `int`, `float` and `bool` become typed literals;
 `Literal(value, datatype, language)` is any other literal. Triples are `(subject, predicate,
