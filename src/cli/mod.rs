@@ -5,6 +5,7 @@ mod console;
 mod convert;
 mod query;
 mod reg;
+mod serve;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -33,6 +34,8 @@ enum Command {
     ConvertGre3d3(convert::Gre3d3Args),
     /// Benchmarks on the bundled corpora: REG times, nodes, the SPARQL baseline, plots.
     Bench(bench::BenchArgs),
+    /// The gRPC service (kbreg.v1) with health and reflection, until Ctrl-C or SIGTERM.
+    Serve(serve::ServeArgs),
 }
 
 /// Files and the agent they load into, shared by several subcommands.
@@ -65,6 +68,7 @@ pub fn main() -> ExitCode {
         Command::Convert(args) => convert::run(args),
         Command::ConvertGre3d3(args) => convert::run_gre3d3(args),
         Command::Bench(args) => bench::run(args),
+        Command::Serve(args) => serve::run(args),
     };
     match result {
         Ok(code) => code,
