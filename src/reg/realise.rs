@@ -141,12 +141,7 @@ impl<'a> Reading<'a> {
         if let Some(l) = labels.first() {
             return l.to_string();
         }
-        let words = split_camel(&self.kb.name(p));
-        match words.first().map(String::as_str) {
-            Some("is") if words.len() > 1 => words[1..].join(" "),
-            Some("has") if words.len() > 1 => format!("with {}", words[1..].join(" ")),
-            _ => words.join(" "),
-        }
+        name_phrase(&self.kb.name(p))
     }
 
     fn object_text(&self, o: TermId, visited: &mut Vec<usize>) -> String {
@@ -198,6 +193,23 @@ impl<'a> Reading<'a> {
     }
 }
 
+/// The words of a property name: `isReachableBy` → "reachable by", `hasVolume` → "with
+/// volume", `containerHasIn` and `hasIn` → "containing".
+fn name_phrase(name: &str) -> String {
+    let words = split_camel(name);
+    // a domain noun before `has` (`containerHasIn`, `roomHasIn`) adds nothing
+    let words = match words.iter().position(|w| w == "has") {
+        Some(i) => &words[i..],
+        None => &words[..],
+    };
+    match words {
+        [has, rest @ ..] if has == "has" && rest == ["in"] => "containing".to_string(),
+        [has, rest @ ..] if has == "has" && !rest.is_empty() => format!("with {}", rest.join(" ")),
+        [is, rest @ ..] if is == "is" && !rest.is_empty() => rest.join(" "),
+        _ => words.join(" "),
+    }
+}
+
 /// `isReachableBy` → `["is", "reachable", "by"]`.
 fn split_camel(name: &str) -> Vec<String> {
     let mut words = Vec::new();
@@ -224,6 +236,16 @@ pub fn render(reading: &Reading<'_>) -> String {
 #[cfg(test)]
 mod tests {
     use super::split_camel;
+
+    #[test]
+    fn property_names_read_as_phrases() {
+        use super::name_phrase;
+        assert_eq!(name_phrase("isReachableBy"), "reachable by");
+        assert_eq!(name_phrase("hasVolume"), "with volume");
+        assert_eq!(name_phrase("containerHasIn"), "containing");
+        assert_eq!(name_phrase("isRightMost"), "right most");
+        assert_eq!(name_phrase("behind"), "behind");
+    }
 
     #[test]
     fn camel_case_splits() {
