@@ -198,50 +198,92 @@ impl<'a> Matcher<'a> {
         domains[from].and_with(&support)
     }
 
-    /// Backtracking over the pruned domains, keeping each value that is part of a solution.
+    /// Exact support on a cyclic reference: for each value not yet known to be in a solution,
+    /// look for one solution that uses it (each solution found marks all its values). Bounded:
+    /// past [`MAX_STEPS`] the arc-consistent domains are kept, which may only over-count
+    /// bindings — a reference is then never taken for unique when it is not.
     fn exact_support(&self, domains: &mut [Bits], binary: &[(usize, TermId, usize)]) {
         let n = domains.len();
         let mut supported: Vec<Bits> = vec![Bits::empty(self.index.len()); n];
         let mut assignment = vec![usize::MAX; n];
-        self.backtrack(0, domains, binary, &mut assignment, &mut supported);
+        let mut steps = 0usize;
+        for v in 0..n {
+            let values: Vec<usize> = domains[v].iter().collect();
+            for x in values {
+                if supported[v].get(x) {
+                    continue;
+                }
+                assignment.iter_mut().for_each(|a| *a = usize::MAX);
+                assignment[v] = x;
+                match self.solve(0, v, domains, binary, &mut assignment, &mut steps) {
+                    Some(true) => {
+                        for (w, y) in assignment.iter().enumerate() {
+                            supported[w].set(*y);
+                        }
+                    }
+                    Some(false) => {}
+                    None => return, // too long: keep the arc-consistent domains
+                }
+            }
+        }
         for (d, s) in domains.iter_mut().zip(supported) {
             *d = s;
         }
     }
 
-    fn backtrack(
+    /// Extends `assignment` (with `fixed` already set) to a solution; `None` when out of steps.
+    fn solve(
         &self,
         var: usize,
+        fixed: usize,
         domains: &[Bits],
         binary: &[(usize, TermId, usize)],
         assignment: &mut [usize],
-        supported: &mut [Bits],
-    ) {
+        steps: &mut usize,
+    ) -> Option<bool> {
         if var == domains.len() {
-            for (v, x) in assignment.iter().enumerate() {
-                supported[v].set(*x);
-            }
-            return;
+            return Some(true);
         }
-        for x in domains[var].iter() {
-            assignment[var] = x;
-            let consistent = binary.iter().all(|&(v, p, w)| {
-                if v > var || w > var {
+        let consistent = |assignment: &[usize], var: usize| {
+            binary.iter().all(|&(v, p, w)| {
+                let (a, b) = (assignment[v], assignment[w]);
+                if v > var && v != fixed
+                    || w > var && w != fixed
+                    || a == usize::MAX
+                    || b == usize::MAX
+                {
                     return true;
                 }
-                self.kb.holds(
-                    self.index.universe[assignment[v]],
-                    p,
-                    self.index.universe[assignment[w]],
-                )
-            });
-            if consistent {
-                self.backtrack(var + 1, domains, binary, assignment, supported);
+                self.kb
+                    .holds(self.index.universe[a], p, self.index.universe[b])
+            })
+        };
+        if var == fixed {
+            return if consistent(assignment, var) {
+                self.solve(var + 1, fixed, domains, binary, assignment, steps)
+            } else {
+                Some(false)
+            };
+        }
+        for x in domains[var].iter() {
+            *steps += 1;
+            if *steps > MAX_STEPS {
+                return None;
+            }
+            assignment[var] = x;
+            if consistent(assignment, var)
+                && self.solve(var + 1, fixed, domains, binary, assignment, steps)?
+            {
+                return Some(true);
             }
         }
         assignment[var] = usize::MAX;
+        Some(false)
     }
 }
+
+/// The work a cyclic goal test may do before settling for arc consistency.
+const MAX_STEPS: usize = 200_000;
 
 /// True when the undirected graph of binary patterns has no cycle (parallel edges count).
 fn is_forest(n: usize, edges: impl Iterator<Item = (usize, TermId, usize)>) -> bool {
