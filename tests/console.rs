@@ -88,3 +88,167 @@ fn updates_go_through_the_write_path() {
     assert!(out.contains("now at version 2"), "{out}");
     assert!(out.to_lowercase().contains("true"), "{out}");
 }
+
+// ------------------------------------------------------------ client mode
+
+/// A `kbreg serve` on the bundled sorting scene, killed on drop.
+struct Server {
+    child: std::process::Child,
+    addr: String,
+}
+
+impl Server {
+    fn start() -> Server {
+        use std::io::BufRead;
+        let mut child = Command::new(env!("CARGO_BIN_EXE_kbreg"))
+            .args(["serve", "--addr", "127.0.0.1:0"])
+            .env("RUST_LOG", "warn")
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .unwrap();
+        let mut line = String::new();
+        std::io::BufReader::new(child.stdout.take().unwrap())
+            .read_line(&mut line)
+            .unwrap();
+        let addr = line
+            .trim()
+            .strip_prefix("kbreg listening on ")
+            .unwrap()
+            .to_string();
+        Server { child, addr }
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn run_console(args: &[&str], script: &str) -> (bool, String, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_kbreg"))
+        .arg("console")
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(script.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Output with what legitimately differs between two processes blanked: agent versions
+/// (the server loads its files one by one) and REG timings.
+fn normalised(text: &str) -> String {
+    text.lines()
+        .map(|line| {
+            let mut line = line.to_string();
+            if let Some(i) = line.find("version ") {
+                let start = i + "version ".len();
+                let end = line[start..]
+                    .find(|c: char| !c.is_ascii_digit())
+                    .map_or(line.len(), |e| start + e);
+                line.replace_range(start..end, "N");
+            }
+            if let (Some(a), Some(b)) = (line.find(" nodes, "), line.find(" µs)")) {
+                line.replace_range(a + " nodes, ".len()..b, "T");
+            }
+            line
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+const SORTING_SCRIPT: &str = "fork plan\nuse plan\nremove C8 isInArea area_black\nadd C8 isInArea area_red\n\
+reg C2\nreg C8 context ?0 isInArea ?1 symbols ?1=area_red\ndiff robot plan C8\n\
+SELECT ?c ?a WHERE { ?c :isInArea ?a } ORDER BY ?c LIMIT 3;\nformat csv\n\
+SELECT ?c WHERE { ?c :hasColor :red } ORDER BY ?c;\nformat json\nASK { :C2 a :Cube };\nformat table\n\
+CONSTRUCT { :C2 :isInArea ?a } WHERE { :C2 :isInArea ?a };\nINSERT DATA { :C1 :isOnTopOf :C2 };\n\
+ASK { :C2 :isUnder :C1 };\ndescribe C1\ntime\n";
+
+#[test]
+fn client_mode_gives_the_embedded_output() {
+    let server = Server::start();
+    let (ok, remote, err) = run_console(&["--connect", &server.addr], SORTING_SCRIPT);
+    assert!(ok, "{err}");
+    let root = env!("CARGO_MANIFEST_DIR");
+    let files: Vec<String> = [
+        "ontologies/common/tabletop.ttl",
+        "ontologies/sorting/table.ttl",
+        "ontologies/sorting/scene.ttl",
+    ]
+    .iter()
+    .map(|f| format!("{root}/{f}"))
+    .collect();
+    let mut args = vec!["--load"];
+    args.extend(files.iter().map(String::as_str));
+    let (ok, embedded, err) = run_console(&args, SORTING_SCRIPT);
+    assert!(ok, "{err}");
+    // a description names the rules only in embedded mode (the API carries no proofs)
+    let cut = |s: &str| {
+        let n = normalised(s);
+        n[..n.find("C1 (agent").unwrap_or(n.len())].to_string()
+    };
+    assert_eq!(cut(&remote), cut(&embedded));
+    for expected in [
+        "forked `robot` into `plan`",
+        "\"the cube with the digit 1 in the red area\"  cost 3",
+        "+ C8 isInArea area_black",
+        "- C8 isInArea area_red",
+        "\"boolean\":true",
+        "3 rows",
+    ] {
+        assert!(remote.contains(expected), "{expected}: {remote}");
+    }
+    assert!(remote.contains("C1 (agent plan, version"), "{remote}");
+    assert!(remote.contains("→ isOnTopOf C2 (asserted)"), "{remote}");
+    assert!(
+        remote.contains("← isUnder C2 (direct, inferred)"),
+        "{remote}"
+    );
+    assert!(remote.contains("last command:"));
+    // the fork lives on in the server
+    let (ok, out, err) = run_console(&["--connect", &server.addr, "--agent", "plan"], "agents\n");
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("* plan") && out.contains("  robot") && out.contains("  human_0"),
+        "{out}"
+    );
+}
+
+#[test]
+fn client_mode_errors_keep_going_and_exit_non_zero() {
+    let server = Server::start();
+    let (ok, out, err) = run_console(
+        &["--connect", &server.addr],
+        "SELECT ?x WHERE { ?x a :Cube ;\nuse nobody\ndescribe nothing_here\nadd C1 isOnTop C2\nASK { :C1 a :Cube };\n",
+    );
+    assert!(!ok);
+    assert!(err.contains("error at 1:") && err.contains('^'), "{err}");
+    assert!(err.contains("unknown agent `nobody`"), "{err}");
+    assert!(err.contains("nothing_here"), "{err}");
+    assert!(err.contains("isOnTop"), "{err}");
+    assert!(err.contains("4 command(s) failed"), "{err}");
+    assert!(out.contains("true"), "the console kept going: {out}");
+    // no server there
+    drop(server);
+    let (ok, _, err) = run_console(&["--connect", "127.0.0.1:1"], "agents\n");
+    assert!(!ok);
+    assert!(
+        err.contains("cannot connect to kbreg serve at 127.0.0.1:1"),
+        "{err}"
+    );
+}

@@ -1,6 +1,8 @@
 //! `kbreg serve`: the gRPC service on a world of agents loaded from files (by default, the
-//! bundled cube-sorting scene with a `robot` and a `human_0` agent).
+//! bundled cube-sorting scene with a `robot` and a `human_0` agent), and with `--http` the
+//! SPARQL 1.1 Protocol endpoint on the same agents.
 
+use crate::http;
 use crate::service::{self, Config};
 use anyhow::Context;
 use kbreg::World;
@@ -30,9 +32,17 @@ pub struct ServeArgs {
     /// The most cursors open at once.
     #[arg(long, default_value_t = 10_000)]
     max_cursors: usize,
-    /// The largest request or answer, in MiB.
+    /// The largest request or answer, in MiB (an HTTP request body too).
     #[arg(long, default_value_t = 16)]
     max_message_mib: usize,
+    /// Also serve the SPARQL 1.1 Protocol over HTTP here (`127.0.0.1:0` picks a free port;
+    /// the bound address is printed as `kbreg http on ADDR`). Off unless given.
+    #[arg(long, value_name = "ADDR")]
+    http: Option<SocketAddr>,
+    /// Allow `--http` on an address other than loopback (the endpoint takes updates and has
+    /// no authentication).
+    #[arg(long, requires = "http")]
+    http_public: bool,
 }
 
 /// The bundled scene: (name, Turtle), loaded into `robot` and `human_0`.
@@ -127,6 +137,15 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
         max_cursors: args.max_cursors,
         max_message_bytes: args.max_message_mib.saturating_mul(1 << 20),
     };
+    if let Some(addr) = args.http
+        && !addr.ip().is_loopback()
+        && !args.http_public
+    {
+        anyhow::bail!(
+            "--http {addr} is not a loopback address: the endpoint takes updates and has no \
+             authentication; add --http-public to serve it beyond this machine"
+        );
+    }
     let world = world(&args)?;
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
@@ -135,15 +154,46 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
         let listener = tokio::net::TcpListener::bind(args.addr)
             .await
             .with_context(|| format!("cannot listen on {}", args.addr))?;
+        let http_listener = match args.http {
+            Some(a) => Some(
+                tokio::net::TcpListener::bind(a)
+                    .await
+                    .with_context(|| format!("cannot listen on {a} (--http)"))?,
+            ),
+            None => None,
+        };
         let addr = listener.local_addr()?;
         println!("kbreg listening on {addr}");
+        if let Some(l) = &http_listener {
+            println!("kbreg http on {}", l.local_addr()?);
+        }
         tracing::info!(%addr, agents = ?world.agent_names(), "serving kbreg.v1");
-        service::serve(
-            service::Core::new(world, config),
-            listener,
-            shutdown_signal(),
-        )
-        .await?;
+        let core = service::Core::new(world, config);
+        // one signal stops both servers
+        let (stop, stopped) = tokio::sync::watch::channel(false);
+        tokio::spawn(async move {
+            shutdown_signal().await;
+            let _ = stop.send(true);
+        });
+        let until_stopped = move || {
+            let mut stopped = stopped.clone();
+            async move {
+                let _ = stopped.wait_for(|s| *s).await;
+            }
+        };
+        let grpc = service::serve(core.clone(), listener, until_stopped());
+        let web = async {
+            match http_listener {
+                Some(l) => {
+                    tracing::info!(addr = %l.local_addr()?, "serving the SPARQL 1.1 Protocol");
+                    http::serve(core.clone(), l, until_stopped()).await
+                }
+                None => Ok(()),
+            }
+        };
+        tokio::try_join!(async { grpc.await.context("gRPC server") }, async {
+            web.await.context("HTTP server")
+        })?;
         tracing::info!("stopped");
         anyhow::Ok(ExitCode::SUCCESS)
     })

@@ -7,7 +7,7 @@
 //! it was computed on. Library errors become status codes in [`error`].
 
 mod agents;
-mod convert;
+pub mod convert;
 mod cursors;
 mod diff;
 mod error;
@@ -75,6 +75,16 @@ impl Core {
             cursors: cursors::Cursors::new(config.cursor_ttl, config.max_cursors),
             config,
         })
+    }
+
+    /// The agents, shared with the other adapters (the SPARQL Protocol endpoint).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The server settings.
+    pub fn config(&self) -> &Config {
+        &self.config
     }
 }
 

@@ -51,11 +51,37 @@ impl Embedded {
     }
 }
 
-fn fact_text(kb: &Snapshot, f: &Fact) -> String {
-    match f {
-        Fact::Relation(s, p, o) => format!("{} {} {}", kb.name(*s), kb.name(*p), kb.name(*o)),
-        Fact::Type(i, c) => format!("{} isA {}", kb.name(*i), kb.name(*c)),
+fn fact_text(kb: &Snapshot, f: &Fact) -> (String, String, String) {
+    let name = |id| kb.name(id).to_string();
+    match *f {
+        Fact::Relation(s, p, o) => (name(s), name(p), name(o)),
+        Fact::Type(i, c) => (name(i), "isA".to_string(), name(c)),
     }
+}
+
+/// A belief difference as the console prints it: the facts only `a` holds (`+`), then those
+/// only `b` holds (`-`), each sorted by subject, predicate and object (as the gRPC service
+/// sorts them), and the count.
+pub fn diff_text(
+    mut plus: Vec<(String, String, String)>,
+    mut minus: Vec<(String, String, String)>,
+    a: &str,
+    b: &str,
+) -> String {
+    plus.sort();
+    minus.sort();
+    let mut out = String::new();
+    for (sign, facts) in [('+', &plus), ('-', &minus)] {
+        for (s, p, o) in facts {
+            let _ = writeln!(out, "{sign} {s} {p} {o}");
+        }
+    }
+    let _ = writeln!(
+        out,
+        "{} differences ({a} +, {b} -)",
+        plus.len() + minus.len()
+    );
+    out
 }
 
 /// Describes an entity with, for each inferred fact, the rule and premises that give it.
@@ -139,14 +165,15 @@ impl Backend for Embedded {
         let id = entity
             .map(|e| ka.require(e).or_else(|_| kb.require(e)))
             .transpose()?;
-        let lines = diff(&ka, &kb, id);
-        let mut out = String::new();
-        for s in &lines {
-            let sign = if s.only_in_first { '+' } else { '-' };
-            writeln!(out, "{sign} {}", fact_text(&ka, &s.fact))?;
+        let (mut plus, mut minus) = (Vec::new(), Vec::new());
+        for s in diff(&ka, &kb, id) {
+            if s.only_in_first {
+                plus.push(fact_text(&ka, &s.fact));
+            } else {
+                minus.push(fact_text(&kb, &s.fact));
+            }
         }
-        writeln!(out, "{} differences ({a} +, {b} -)", lines.len())?;
-        Ok(out)
+        Ok(diff_text(plus, minus, a, b))
     }
 
     fn reg(&self, agent: &str, req: &RegRequest) -> Result<RegAnswer> {

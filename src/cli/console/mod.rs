@@ -1,14 +1,17 @@
 //! `kbreg console`: inspect what each agent believes, interactively or from a script.
 //!
-//! Embedded (`--load FILES`) or client (`--connect ADDR`) mode, the same commands. With stdin
+//! Embedded (`--load FILES`, [`Embedded`]) or client (`--connect ADDR`, [`Remote`]) mode,
+//! the same commands. With stdin
 //! not a terminal it reads commands and queries from stdin and exits non-zero if any failed.
 
 mod backend;
 mod commands;
 mod editor;
+mod remote;
 
 pub use backend::{Backend, Embedded};
 use commands::{Console, Outcome};
+pub use remote::Remote;
 use std::io::{BufRead, IsTerminal};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -16,16 +19,23 @@ use std::process::ExitCode;
 /// Arguments of `kbreg console`.
 #[derive(clap::Args, Debug)]
 pub struct ConsoleArgs {
+    /// A running `kbreg serve` (`HOST:PORT`): client mode, the same commands through its gRPC
+    /// API.
+    #[arg(long, value_name = "ADDR", conflicts_with_all = ["files", "agent_files"])]
+    connect: Option<String>,
     /// Ontology files or directories to load into the agent (embedded mode).
     #[arg(long = "load", short = 'l', num_args = 1..)]
     files: Vec<PathBuf>,
-    /// The agent the files load into, and the one the console starts on.
-    #[arg(long, default_value = "robot")]
-    agent: String,
+    /// The agent the files load into, and the one the console starts on (in client mode,
+    /// the server's first agent when it has no `robot`).
+    #[arg(long)]
+    agent: Option<String>,
     /// More agents: NAME=PATH (several allowed; PATH may be a directory).
     #[arg(long = "agent-file")]
     agent_files: Vec<String>,
 }
+
+const DEFAULT_AGENT: &str = "robot";
 
 /// Collects statements: a command is one line; SPARQL runs until `;` or an empty line.
 #[derive(Default)]
@@ -88,12 +98,12 @@ fn report(statement: &str, err: &anyhow::Error) {
     }
 }
 
-fn embedded(args: &ConsoleArgs) -> anyhow::Result<Embedded> {
+fn embedded(args: &ConsoleArgs, agent: &str) -> anyhow::Result<Embedded> {
     let world = kbreg::World::new();
     if args.files.is_empty() {
-        world.create_agent(&args.agent)?;
+        world.create_agent(agent)?;
     } else {
-        world.create_agent_from(&args.agent, &[], &args.files)?;
+        world.create_agent_from(agent, &[], &args.files)?;
     }
     for spec in &args.agent_files {
         let (name, path) = spec
@@ -104,10 +114,30 @@ fn embedded(args: &ConsoleArgs) -> anyhow::Result<Embedded> {
     Ok(Embedded::new(world))
 }
 
+/// The backend and the agent to start on.
+fn backend(args: &ConsoleArgs) -> anyhow::Result<(Box<dyn Backend>, String)> {
+    let Some(addr) = &args.connect else {
+        let agent = args.agent.as_deref().unwrap_or(DEFAULT_AGENT).to_string();
+        return Ok((Box::new(embedded(args, &agent)?), agent));
+    };
+    let remote = Remote::connect(addr)?;
+    let agents = remote.agents()?;
+    let agent = match &args.agent {
+        Some(a) if agents.contains(a) => a.clone(),
+        Some(a) => anyhow::bail!("the server at {addr} has no agent `{a}`"),
+        None if agents.iter().any(|a| a == DEFAULT_AGENT) => DEFAULT_AGENT.to_string(),
+        None => agents
+            .first()
+            .cloned()
+            .ok_or_else(|| anyhow::anyhow!("the server at {addr} has no agents"))?,
+    };
+    Ok((Box::new(remote), agent))
+}
+
 /// Runs `kbreg console`.
 pub fn run(args: ConsoleArgs) -> anyhow::Result<ExitCode> {
-    let backend: Box<dyn Backend> = Box::new(embedded(&args)?);
-    let mut console = Console::new(backend, args.agent.clone());
+    let (backend, agent) = backend(&args)?;
+    let mut console = Console::new(backend, agent);
     if std::io::stdin().is_terminal() {
         editor::interactive(&mut console)?;
         return Ok(ExitCode::SUCCESS);

@@ -1,0 +1,781 @@
+//! The SPARQL 1.1 Protocol endpoint end to end: `kbreg serve --http 127.0.0.1:0` driven by
+//! curl-like requests (hand-written HTTP/1.1 over a `TcpStream`: a request line, a few
+//! headers, `Connection: close`, read to the end — no client library needed for that), the
+//! W3C protocol cases that apply, content negotiation, the two-agent dataset, and updates
+//! seen across HTTP and gRPC.
+
+use percent_encoding::{NON_ALPHANUMERIC, utf8_percent_encode};
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::process::{Child, Command, Stdio};
+use std::time::Duration;
+
+#[allow(clippy::all, dead_code, missing_docs)]
+pub mod pb {
+    tonic::include_proto!("kbreg.v1");
+}
+
+/// A `kbreg serve --http` process, killed on drop.
+struct Server {
+    child: Child,
+    grpc: String,
+    http: String,
+}
+
+impl Server {
+    fn start(extra: &[&str]) -> Server {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_kbreg"))
+            .args(["serve", "--addr", "127.0.0.1:0", "--http", "127.0.0.1:0"])
+            .args(extra)
+            .env("RUST_LOG", "warn")
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .expect("kbreg serve starts");
+        let mut out = BufReader::new(child.stdout.take().expect("stdout"));
+        let mut line = |prefix: &str| {
+            let mut l = String::new();
+            out.read_line(&mut l)
+                .expect("the server prints its addresses");
+            l.trim()
+                .strip_prefix(prefix)
+                .unwrap_or_else(|| panic!("expected {prefix:?}, got {l:?}"))
+                .to_string()
+        };
+        let grpc = line("kbreg listening on ");
+        let http = line("kbreg http on ");
+        Server { child, grpc, http }
+    }
+
+    fn request(&self, method: &str, target: &str, headers: &[(&str, &str)], body: &[u8]) -> Reply {
+        request(&self.http, method, target, headers, body)
+    }
+
+    fn get(&self, target: &str, accept: Option<&str>) -> Reply {
+        let headers: Vec<(&str, &str)> = accept.map(|a| ("Accept", a)).into_iter().collect();
+        self.request("GET", target, &headers, b"")
+    }
+
+    fn post(&self, target: &str, content_type: &str, body: &str) -> Reply {
+        self.request(
+            "POST",
+            target,
+            &[("Content-Type", content_type)],
+            body.as_bytes(),
+        )
+    }
+
+    async fn channel(&self) -> tonic::transport::Channel {
+        tonic::transport::Channel::from_shared(format!("http://{}", self.grpc))
+            .unwrap()
+            .connect()
+            .await
+            .expect("connects")
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// An HTTP answer.
+#[derive(Debug)]
+struct Reply {
+    status: u16,
+    headers: Vec<(String, String)>,
+    body: String,
+}
+
+impl Reply {
+    fn header(&self, name: &str) -> Option<&str> {
+        self.headers
+            .iter()
+            .find(|(k, _)| k.eq_ignore_ascii_case(name))
+            .map(|(_, v)| v.as_str())
+    }
+
+    fn content_type(&self) -> &str {
+        self.header("content-type")
+            .unwrap_or("")
+            .split(';')
+            .next()
+            .unwrap_or("")
+    }
+
+    /// The boolean of a SPARQL JSON answer.
+    fn boolean(&self) -> bool {
+        assert_eq!(self.status, 200, "{self:?}");
+        assert_eq!(self.content_type(), "application/sparql-results+json");
+        match (
+            self.body.contains("\"boolean\":true"),
+            self.body.contains("\"boolean\":false"),
+        ) {
+            (true, false) => true,
+            (false, true) => false,
+            _ => panic!("not a boolean answer: {}", self.body),
+        }
+    }
+}
+
+fn request(addr: &str, method: &str, target: &str, headers: &[(&str, &str)], body: &[u8]) -> Reply {
+    let mut stream = TcpStream::connect(addr).expect("connects");
+    stream
+        .set_read_timeout(Some(Duration::from_secs(30)))
+        .unwrap();
+    let mut head = format!("{method} {target} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n");
+    for (k, v) in headers {
+        head.push_str(&format!("{k}: {v}\r\n"));
+    }
+    if !body.is_empty() || method == "POST" {
+        head.push_str(&format!("Content-Length: {}\r\n", body.len()));
+    }
+    head.push_str("\r\n");
+    stream.write_all(head.as_bytes()).unwrap();
+    stream.write_all(body).unwrap();
+    let mut raw = Vec::new();
+    stream.read_to_end(&mut raw).expect("reads the answer");
+    let text = String::from_utf8(raw).expect("a UTF-8 answer");
+    let (head, body) = text.split_once("\r\n\r\n").expect("a header block");
+    let mut lines = head.split("\r\n");
+    let status = lines
+        .next()
+        .and_then(|l| l.split_whitespace().nth(1))
+        .and_then(|s| s.parse().ok())
+        .expect("a status line");
+    let headers: Vec<(String, String)> = lines
+        .filter_map(|l| l.split_once(':'))
+        .map(|(k, v)| (k.trim().to_string(), v.trim().to_string()))
+        .collect();
+    let chunked = headers
+        .iter()
+        .any(|(k, v)| k.eq_ignore_ascii_case("transfer-encoding") && v.contains("chunked"));
+    let body = if chunked {
+        dechunk(body)
+    } else {
+        body.to_string()
+    };
+    Reply {
+        status,
+        headers,
+        body,
+    }
+}
+
+fn dechunk(mut body: &str) -> String {
+    let mut out = String::new();
+    while let Some((size, rest)) = body.split_once("\r\n") {
+        let n = usize::from_str_radix(size.trim(), 16).expect("a chunk size");
+        if n == 0 {
+            break;
+        }
+        out.push_str(&rest[..n]);
+        body = &rest[n + 2..];
+    }
+    out
+}
+
+fn enc(s: &str) -> String {
+    utf8_percent_encode(s, NON_ALPHANUMERIC).to_string()
+}
+
+fn query_url(endpoint: &str, query: &str) -> String {
+    format!("{endpoint}?query={}", enc(query))
+}
+
+const ROBOT: &str = "/agents/robot/sparql";
+const HUMAN: &str = "/agents/human_0/sparql";
+const KASEI_DATA0: &str = "http%3A%2F%2Fkasei.us%2F2009%2F09%2Fsparql%2Fdata%2Fdata0.rdf";
+
+// ------------------------------------------------------------ W3C protocol cases
+//
+// From the SPARQL 1.1 protocol tests' manifest (protocol/manifest.ttl), with `/sparql/`
+// replaced by an agent's endpoint. Verbatim unless a comment says what changed.
+
+#[test]
+fn w3c_query_via_get_form_post_and_direct_post() {
+    let s = Server::start(&[]);
+    // query_get
+    let r = s.get(
+        &format!("{ROBOT}?query=ASK%20%7B%7D&default-graph-uri={KASEI_DATA0}"),
+        None,
+    );
+    assert!(r.boolean());
+    // query_post_form
+    let r = s.post(
+        &format!("{ROBOT}?default-graph-uri={KASEI_DATA0}"),
+        "application/x-www-form-urlencoded",
+        "query=ASK%20%7B%7D",
+    );
+    assert!(r.boolean());
+    // query_post_direct
+    let r = s.post(ROBOT, "application/sparql-query", "ASK {}");
+    assert!(r.boolean());
+}
+
+#[test]
+fn w3c_content_types() {
+    let s = Server::start(&[]);
+    let at = format!("{ROBOT}?default-graph-uri={KASEI_DATA0}");
+    // query_content_type_select: one of XML, JSON, CSV, TSV
+    let r = s.post(&at, "application/sparql-query", "SELECT (1 AS ?value) {}");
+    assert_eq!(r.status, 200);
+    assert_eq!(r.content_type(), "application/sparql-results+json");
+    assert!(r.body.contains("\"value\""), "{}", r.body);
+    // query_content_type_ask: XML or JSON
+    let r = s.post(&at, "application/sparql-query", "ASK {}");
+    assert!(r.boolean());
+    // query_content_type_describe: an RDF format
+    let r = s.post(
+        &at,
+        "application/sparql-query",
+        "DESCRIBE <http://example.org/>",
+    );
+    assert_eq!((r.status, r.content_type()), (200, "text/turtle"), "{r:?}");
+    // query_content_type_construct, with absolute IRIs: kbreg gives queries no base IRI, so
+    // the manifest's `<s> <p>` is a syntax error here
+    let r = s.post(
+        &at,
+        "application/sparql-query",
+        "CONSTRUCT { <http://example.org/s> <http://example.org/p> 1 } WHERE {}",
+    );
+    assert_eq!((r.status, r.content_type()), (200, "text/turtle"), "{r:?}");
+    assert!(
+        r.body
+            .contains("<http://example.org/s> <http://example.org/p> 1"),
+        "{}",
+        r.body
+    );
+}
+
+/// The W3C data files: one triple each, `dataN.rdf a foaf:Document`.
+fn kasei_files() -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("kbreg-http-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for n in 1..=3 {
+        std::fs::write(
+            dir.join(format!("data{n}.nt")),
+            format!(
+                "<http://kasei.us/2009/09/sparql/data/data{n}.rdf> \
+                 <http://www.w3.org/1999/02/22-rdf-syntax-ns#type> \
+                 <http://xmlns.com/foaf/0.1/Document> .\n"
+            ),
+        )
+        .unwrap();
+    }
+    dir
+}
+
+#[test]
+fn w3c_dataset_cases_on_the_dataset_endpoint() {
+    // The manifest's graphs data1.rdf…data3.rdf are agents data1…data3 here (graph IRIs
+    // http://kbreg.org/agent/dataN), and the resource IRIs are kbreg's (the naming policy
+    // keeps local names: <…/data/data1.rdf> is `data1.rdf`).
+    let dir = kasei_files();
+    let agents: Vec<String> = (1..=3)
+        .map(|n| format!("data{n}={}", dir.join(format!("data{n}.nt")).display()))
+        .collect();
+    let mut args = Vec::new();
+    for a in &agents {
+        args.extend(["--agent", a.as_str()]);
+    }
+    let s = Server::start(&args);
+    let g = |n: u8| enc(&format!("http://kbreg.org/agent/data{n}"));
+    let doc = |n: u8| format!("<http://kbreg.org/onto#data{n}.rdf>");
+    let both_typed = format!("ASK {{ {} a ?type . {} a ?type . }}", doc(1), doc(2));
+    let in_named = format!(
+        "ASK {{ GRAPH ?g1 {{ {} a ?type }} GRAPH ?g2 {{ {} a ?type }} }}",
+        doc(1),
+        doc(2)
+    );
+    // query_dataset_default_graphs_get
+    let r = s.get(
+        &format!(
+            "/sparql?query={}&default-graph-uri={}&default-graph-uri={}",
+            enc(&both_typed),
+            g(1),
+            g(2)
+        ),
+        None,
+    );
+    assert!(r.boolean());
+    // without the default graphs, the dataset's default graph is empty
+    assert!(!s.get(&query_url("/sparql", &both_typed), None).boolean());
+    // query_dataset_default_graphs_post
+    let r = s.post(
+        &format!(
+            "/sparql?default-graph-uri={}&default-graph-uri={}",
+            g(1),
+            g(2)
+        ),
+        "application/sparql-query",
+        &both_typed,
+    );
+    assert!(r.boolean());
+    // query_dataset_named_graphs_post and _get
+    let at = format!("/sparql?named-graph-uri={}&named-graph-uri={}", g(1), g(2));
+    assert!(s.post(&at, "application/sparql-query", &in_named).boolean());
+    let r = s.get(&format!("{at}&query={}", enc(&in_named)), None);
+    assert!(r.boolean());
+    // query_dataset_full
+    let full = format!(
+        "ASK {{\n  {} a ?type\n  GRAPH ?g1 {{ {} a ?type }}\n  GRAPH ?g2 {{ {} a ?type }}\n}}",
+        doc(3),
+        doc(1),
+        doc(2)
+    );
+    let r = s.post(
+        &format!(
+            "/sparql?default-graph-uri={}&named-graph-uri={}&named-graph-uri={}",
+            g(3),
+            g(1),
+            g(2)
+        ),
+        "application/sparql-query",
+        &full,
+    );
+    assert!(r.boolean());
+    // query_multiple_dataset: the protocol's dataset wins over the query's FROM
+    let from = format!(
+        "ASK FROM <http://kbreg.org/agent/data3> {{ GRAPH ?g1 {{ {} a ?type }} GRAPH ?g2 {{ {} a ?type }} }}",
+        doc(1),
+        doc(2)
+    );
+    assert!(s.post(&at, "application/sparql-query", &from).boolean());
+    // with the protocol naming only data1, GRAPH ?g2 finds no data2
+    let only_one = format!("/sparql?named-graph-uri={}", g(1));
+    assert!(
+        !s.post(&only_one, "application/sparql-query", &in_named)
+            .boolean()
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn w3c_updates_by_form_and_directly() {
+    let s = Server::start(&[]);
+    // update_post_form and update_post_direct, with INSERT DATA for the manifest's CLEAR ALL
+    // (kbreg updates an agent's own graph with INSERT/DELETE only; CLEAR is refused, below)
+    let r = s.post(
+        ROBOT,
+        "application/x-www-form-urlencoded",
+        &format!("update={}", enc("INSERT DATA { :C1 :isOnTopOf :C2 }")),
+    );
+    assert_eq!(r.status, 200, "{r:?}");
+    let v1: u64 = r.header("kbreg-version").unwrap().parse().unwrap();
+    let r = s.post(
+        ROBOT,
+        "application/sparql-update",
+        "INSERT DATA { :C3 :isOnTopOf :C4 }",
+    );
+    assert_eq!(r.status, 200, "{r:?}");
+    assert_eq!(r.header("kbreg-version"), Some(&*(v1 + 1).to_string()));
+    // the reasoner ran: the inverse is there
+    let r = s.get(
+        &query_url(ROBOT, "ASK { :C2 :isUnder :C1 . :C4 :isUnder :C3 }"),
+        None,
+    );
+    assert!(r.boolean());
+    // the manifest's own update, verbatim: refused as unsupported, with a 400
+    let r = s.post(
+        ROBOT,
+        "application/x-www-form-urlencoded",
+        "update=CLEAR+ALL",
+    );
+    assert_eq!(r.status, 400);
+    assert!(r.body.contains("unsupported SPARQL: CLEAR"), "{}", r.body);
+    // update_dataset_*: using-graph-uri is refused (an update reads the agent's own graph)
+    let r = s.post(
+        &format!("{ROBOT}?using-graph-uri={KASEI_DATA0}"),
+        "application/sparql-update",
+        "INSERT DATA { :C5 :isOnTopOf :C6 }",
+    );
+    assert_eq!(r.status, 400);
+    assert!(r.body.contains("using-graph-uri"), "{}", r.body);
+}
+
+#[test]
+fn w3c_bad_requests() {
+    let s = Server::start(&[]);
+    let status = |r: Reply| r.status;
+    // bad_query_method
+    let r = s.request(
+        "PUT",
+        &format!("{ROBOT}?query=ASK%20%7B%7D&default-graph-uri={KASEI_DATA0}"),
+        &[("Content-Type", "application/x-www-form-urlencoded")],
+        b"",
+    );
+    assert_eq!(r.status, 405);
+    assert_eq!(r.header("allow"), Some("GET,HEAD,POST"));
+    // bad_multiple_queries
+    let r = s.get(
+        &format!("{ROBOT}?query=ASK%20%7B%7D&query=SELECT%20%2A%20%7B%7D"),
+        None,
+    );
+    assert_eq!(status(r), 400);
+    // bad_query_wrong_media_type, bad_query_missing_form_type, bad_query_missing_direct_type
+    assert_eq!(status(s.post(ROBOT, "text/plain", "ASK {}")), 415);
+    assert_eq!(
+        status(s.request("POST", ROBOT, &[], b"query=ASK%20%7B%7D")),
+        415
+    );
+    assert_eq!(status(s.request("POST", ROBOT, &[], b"ASK {}")), 415);
+    // bad_query_non_utf8 and bad_update_non_utf8
+    let utf16: Vec<u8> = "ASK {}".encode_utf16().flat_map(u16::to_le_bytes).collect();
+    let r = s.request(
+        "POST",
+        ROBOT,
+        &[("Content-Type", "application/sparql-query; charset=UTF-16")],
+        &utf16,
+    );
+    assert_eq!(status(r), 415);
+    let utf16: Vec<u8> = "CLEAR NAMED"
+        .encode_utf16()
+        .flat_map(u16::to_le_bytes)
+        .collect();
+    let r = s.request(
+        "POST",
+        ROBOT,
+        &[("Content-Type", "application/sparql-update; charset=UTF-16")],
+        &utf16,
+    );
+    assert_eq!(status(r), 415);
+    // bad_query_syntax: the parser's message, with the position
+    let r = s.get(&format!("{ROBOT}?query=ASK%20%7B"), None);
+    assert_eq!(r.status, 400);
+    assert!(
+        r.body.starts_with("SPARQL syntax error: error at 1:"),
+        "{}",
+        r.body
+    );
+    // bad_update_get
+    assert_eq!(
+        status(s.get(&format!("{ROBOT}?update=CLEAR%20ALL"), None)),
+        400
+    );
+    // bad_multiple_updates
+    let form = "application/x-www-form-urlencoded";
+    let r = s.post(ROBOT, form, "update=CLEAR%20NAMED&update=CLEAR%20DEFAULT");
+    assert_eq!(status(r), 400);
+    // bad_update_wrong_media_type, bad_update_missing_form_type
+    assert_eq!(status(s.post(ROBOT, "text/plain", "CLEAR NAMED")), 415);
+    assert_eq!(
+        status(s.request("POST", ROBOT, &[], b"update=CLEAR%20NAMED")),
+        415
+    );
+    // bad_update_syntax
+    let r = s.post(ROBOT, form, "update=CLEAR%20XYZ");
+    assert_eq!(r.status, 400);
+    assert!(
+        r.body.starts_with("SPARQL syntax error: error at 1:"),
+        "{}",
+        r.body
+    );
+    // bad_update_dataset_conflict
+    let r = s.post(
+        &format!("{ROBOT}?using-named-graph-uri=http%3A%2F%2Fexample%2Fpeople"),
+        "application/sparql-update",
+        "PREFIX foaf:  <http://xmlns.com/foaf/0.1/>\nWITH <http://example/addresses>\n\
+         DELETE { ?person foaf:givenName 'Bill' }\nINSERT { ?person foaf:givenName 'William' }\n\
+         WHERE {\n    ?person foaf:givenName 'Bill'\n}",
+    );
+    assert_eq!(status(r), 400);
+}
+
+// ------------------------------------------------------------ content negotiation
+
+#[test]
+fn content_negotiation_of_every_format() {
+    let s = Server::start(&[]);
+    let select = query_url(
+        ROBOT,
+        "SELECT ?c WHERE { ?c :isInArea :area_red } ORDER BY ?c LIMIT 2",
+    );
+    let cases = [
+        (None, "application/sparql-results+json", "\"bindings\""),
+        (
+            Some("*/*"),
+            "application/sparql-results+json",
+            "\"bindings\"",
+        ),
+        (
+            Some("application/sparql-results+xml"),
+            "application/sparql-results+xml",
+            "<sparql",
+        ),
+        (Some("application/json"), "application/json", "\"bindings\""),
+        (
+            Some("text/csv"),
+            "text/csv",
+            "c\r\nhttp://kbreg.org/onto#C1",
+        ),
+        (
+            Some("text/tab-separated-values"),
+            "text/tab-separated-values",
+            "?c\n<http://kbreg.org/onto#C1>",
+        ),
+        (Some("text/plain"), "text/plain", "2 rows"),
+        (
+            Some("text/csv;q=0.5, application/sparql-results+xml;q=0.9"),
+            "application/sparql-results+xml",
+            "<sparql",
+        ),
+    ];
+    for (accept, media_type, content) in cases {
+        let r = s.get(&select, accept);
+        assert_eq!(r.status, 200, "{accept:?}: {r:?}");
+        assert_eq!(r.content_type(), media_type, "{accept:?}");
+        assert!(r.body.contains(content), "{accept:?}: {}", r.body);
+        assert_eq!(r.header("vary"), Some("accept"));
+    }
+    let construct = query_url(
+        ROBOT,
+        "CONSTRUCT { :C1 ?p ?o } WHERE { :C1 ?p ?o . FILTER(?p = :isInArea) }",
+    );
+    let r = s.get(&construct, None);
+    assert_eq!(r.content_type(), "text/turtle");
+    assert!(r.body.contains(":C1 :isInArea :area_red"), "{}", r.body);
+    let r = s.get(&construct, Some("application/n-triples"));
+    assert_eq!(r.content_type(), "application/n-triples");
+    assert!(
+        r.body
+            .contains("<http://kbreg.org/onto#C1> <http://kbreg.org/onto#isInArea> <http://kbreg.org/onto#area_red> ."),
+        "{}",
+        r.body
+    );
+    let r = s.get(&construct, Some("application/turtle,text/turtle"));
+    assert_eq!(r.content_type(), "application/turtle");
+    // 406 when nothing on offer is acceptable
+    let r = s.get(&select, Some("text/turtle"));
+    assert_eq!(r.status, 406);
+    assert!(
+        r.body.contains("application/sparql-results+json"),
+        "{}",
+        r.body
+    );
+    let r = s.get(&construct, Some("application/sparql-results+json"));
+    assert_eq!(r.status, 406);
+    assert!(r.body.contains("text/turtle"), "{}", r.body);
+    // a version header on agent answers
+    let r = s.get(&select, None);
+    assert!(r.header("kbreg-version").is_some());
+}
+
+// ------------------------------------------------------------ the dataset of agents
+
+#[test]
+fn the_dataset_compares_two_agents_and_sees_forks() {
+    let s = Server::start(&[]);
+    // the human does not see C8 move to the red area
+    let r = s.post(
+        ROBOT,
+        "application/sparql-update",
+        "DELETE DATA { :C8 :isInArea :area_black } ; INSERT DATA { :C8 :isInArea :area_red }",
+    );
+    assert_eq!(r.status, 200, "{r:?}");
+    let differ = "SELECT ?c ?robot ?human WHERE {
+        GRAPH <http://kbreg.org/agent/robot> { ?c :isInArea ?robot }
+        GRAPH <http://kbreg.org/agent/human_0> { ?c :isInArea ?human }
+        FILTER(?robot != ?human) }";
+    let r = s.get(&query_url("/sparql", differ), Some("text/csv"));
+    assert_eq!(r.status, 200, "{r:?}");
+    assert_eq!(
+        r.body,
+        "c,robot,human\r\nhttp://kbreg.org/onto#C8,http://kbreg.org/onto#area_red,http://kbreg.org/onto#area_black\r\n"
+    );
+    // GRAPH ?g ranges over the agents
+    let r = s.post(
+        "/sparql",
+        "application/x-www-form-urlencoded",
+        &format!(
+            "query={}",
+            enc("SELECT ?g WHERE { GRAPH ?g { :C8 :isInArea :area_black } }")
+        ),
+    );
+    assert!(
+        r.body.contains("http://kbreg.org/agent/human_0"),
+        "{}",
+        r.body
+    );
+    assert!(
+        !r.body.contains("http://kbreg.org/agent/robot"),
+        "{}",
+        r.body
+    );
+    // updates at the dataset endpoint are refused
+    let r = s.post(
+        "/sparql",
+        "application/sparql-update",
+        "INSERT DATA { :C1 :isOnTopOf :C2 }",
+    );
+    assert_eq!(r.status, 403);
+    assert!(r.body.contains("/agents/NAME/sparql"), "{}", r.body);
+}
+
+#[tokio::test]
+async fn a_fork_made_through_grpc_is_a_named_graph() {
+    let s = Server::start(&[]);
+    let mut agents = pb::agents_client::AgentsClient::new(s.channel().await);
+    agents
+        .create_agent(pb::CreateAgentRequest {
+            name: "plan".into(),
+            fork_of: "human_0".into(),
+            ..Default::default()
+        })
+        .await
+        .unwrap();
+    let http = s.http.clone();
+    let r = tokio::task::spawn_blocking(move || {
+        request(
+            &http,
+            "GET",
+            &query_url(
+                "/sparql",
+                "SELECT ?g WHERE { GRAPH ?g { :C1 a :Cube } } ORDER BY ?g",
+            ),
+            &[("Accept", "text/csv")],
+            b"",
+        )
+    })
+    .await
+    .unwrap();
+    assert_eq!(
+        r.body,
+        "g\r\nhttp://kbreg.org/agent/human_0\r\nhttp://kbreg.org/agent/plan\r\nhttp://kbreg.org/agent/robot\r\n"
+    );
+    // and has its own endpoint
+    let http = s.http.clone();
+    let r = tokio::task::spawn_blocking(move || {
+        request(
+            &http,
+            "GET",
+            &query_url("/agents/plan/sparql", "ASK { :C1 a :Cube }"),
+            &[],
+            b"",
+        )
+    })
+    .await
+    .unwrap();
+    assert!(r.boolean());
+}
+
+#[test]
+fn unknown_agents_and_paths_are_404() {
+    let s = Server::start(&[]);
+    let r = s.get(&query_url("/agents/nobody/sparql", "ASK {}"), None);
+    assert_eq!(r.status, 404);
+    assert_eq!(r.body, "unknown agent `nobody`\n");
+    let r = s.post(
+        "/agents/nobody/sparql",
+        "application/sparql-update",
+        "INSERT DATA {}",
+    );
+    assert_eq!(r.status, 404);
+    let r = s.get("/agents/robot", None);
+    assert_eq!(r.status, 404);
+    assert!(r.body.contains("/agents/NAME/sparql"), "{}", r.body);
+    // the index lists the endpoints
+    let r = s.get("/", None);
+    assert!(r.body.contains("/agents/human_0/sparql"), "{}", r.body);
+    // a refused change is a 400 naming the triple
+    let r = s.post(
+        HUMAN,
+        "application/sparql-update",
+        "INSERT DATA { :C1 :noSuchProperty :C2 }",
+    );
+    assert_eq!(r.status, 400, "{r:?}");
+    assert!(r.body.contains("noSuchProperty"), "{}", r.body);
+}
+
+// ------------------------------------------------------------ HTTP and gRPC see each other
+
+#[tokio::test]
+async fn updates_over_http_are_seen_by_grpc_and_the_reverse() {
+    let s = Server::start(&[]);
+    let ch = s.channel().await;
+    let mut sparql = pb::sparql_client::SparqlClient::new(ch.clone());
+    let mut facts = pb::facts_client::FactsClient::new(ch);
+    let http = s.http.clone();
+    let post = move |body: &'static str| {
+        let http = http.clone();
+        async move {
+            tokio::task::spawn_blocking(move || {
+                request(
+                    &http,
+                    "POST",
+                    HUMAN,
+                    &[("Content-Type", "application/sparql-update")],
+                    body.as_bytes(),
+                )
+            })
+            .await
+            .unwrap()
+        }
+    };
+    // HTTP → gRPC
+    let r = post("INSERT DATA { :C1 :isOnTopOf :C2 }").await;
+    assert_eq!(r.status, 200, "{r:?}");
+    let version: u64 = r.header("kbreg-version").unwrap().parse().unwrap();
+    let ask = |q: &str| pb::QueryRequest {
+        agent: "human_0".into(),
+        query: q.into(),
+        ..Default::default()
+    };
+    let a = sparql
+        .query(ask("ASK { :C2 :isUnder :C1 }"))
+        .await
+        .unwrap()
+        .into_inner();
+    assert_eq!(a.version, version);
+    assert_eq!(a.result, Some(pb::query_response::Result::Boolean(true)));
+    // gRPC → HTTP
+    let change = pb::Change {
+        kind: Some(pb::change::Kind::Add(pb::Triple {
+            subject: "C3".into(),
+            predicate: "isOnTopOf".into(),
+            object: Some(pb::Value {
+                kind: Some(pb::value::Kind::Entity("C4".into())),
+            }),
+        })),
+    };
+    let v = facts
+        .update(pb::UpdateRequest {
+            agent: "human_0".into(),
+            changes: vec![change],
+            expected_version: Some(version),
+        })
+        .await
+        .unwrap()
+        .into_inner()
+        .version;
+    let http = s.http.clone();
+    let r = tokio::task::spawn_blocking(move || {
+        request(
+            &http,
+            "GET",
+            &query_url(HUMAN, "ASK { :C4 :isUnder :C3 }"),
+            &[],
+            b"",
+        )
+    })
+    .await
+    .unwrap();
+    assert!(r.boolean());
+    assert_eq!(r.header("kbreg-version"), Some(&*v.to_string()));
+}
+
+#[test]
+fn a_public_address_needs_http_public() {
+    let out = Command::new(env!("CARGO_BIN_EXE_kbreg"))
+        .args(["serve", "--addr", "127.0.0.1:0", "--http", "0.0.0.0:0"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--http-public"), "{err}");
+    assert!(out.stdout.is_empty(), "nothing was served");
+}
