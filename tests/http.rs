@@ -546,7 +546,9 @@ fn content_negotiation_of_every_format() {
         r.body
     );
     let r = s.get(&construct, Some("application/turtle,text/turtle"));
-    assert_eq!(r.content_type(), "application/turtle");
+    assert_eq!(r.content_type(), "text/turtle");
+    let r = s.get(&construct, Some("application/x-turtle"));
+    assert_eq!(r.content_type(), "application/x-turtle");
     // 406 when nothing on offer is acceptable
     let r = s.get(&select, Some("text/turtle"));
     assert_eq!(r.status, 406);

@@ -5,8 +5,9 @@
 //! aligned table (`text/plain`); for ASK, the same (CSV/TSV write `true`/`false`); for
 //! CONSTRUCT and DESCRIBE, Turtle, N-Triples and the table. Without an `Accept` header (or
 //! with `*/*`) the first is chosen. Among the acceptable ones the highest `q` wins, then the
-//! most specific media range, then the client's order, then ours; the answer names the media
-//! type that matched (`application/json` when that is what was asked).
+//! most specific media range, then the client's order, then ours; the answer names the format
+//! by its first media type that fits as well as any (`application/json` when only that was
+//! asked, `text/turtle` for `application/turtle, text/turtle`).
 
 use kbreg::sparql::{QueryOutcome, ResultFormat};
 
@@ -105,29 +106,42 @@ pub fn choose(
         return Some((format, types[0]));
     };
     let ranges = ranges(accept);
+    // the most specific range decides the q of a media type
+    let fit = |media_type: &str| {
+        ranges
+            .iter()
+            .enumerate()
+            .filter_map(|(i, r)| matches(r, media_type).map(|s| (i, r.q, s)))
+            .max_by_key(|(_, _, s)| *s)
+            .filter(|(_, q, _)| *q > 0.0)
+    };
     let mut best: Option<(Score, ResultFormat, &'static str)> = None;
     for (ours, (format, types)) in offers.iter().enumerate() {
-        for media_type in types.iter() {
-            // the most specific range decides the q of a media type
-            let Some((client, range, specificity)) = ranges
-                .iter()
-                .enumerate()
-                .filter_map(|(i, r)| matches(r, media_type).map(|s| (i, r, s)))
-                .max_by_key(|(_, _, s)| *s)
-            else {
-                continue;
-            };
-            if range.q <= 0.0 {
-                continue;
-            }
-            let score = (range.q, specificity, -(client as i64), -(ours as i64));
-            let better = best
-                .as_ref()
-                .is_none_or(|(b, _, _)| score.partial_cmp(b) == Some(std::cmp::Ordering::Greater));
-            if better {
-                // the first name of a format matching as well as an alias is the one kept
-                best = Some((score, *format, *media_type));
-            }
+        let fits: Vec<(&'static str, (usize, f32, u8))> = types
+            .iter()
+            .filter_map(|t| fit(t).map(|f| (*t, f)))
+            .collect();
+        // a format scores as its best-fitting name…
+        let Some(score) = fits
+            .iter()
+            .map(|(_, (client, q, s))| (*q, *s, -(*client as i64), -(ours as i64)))
+            .max_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal))
+        else {
+            continue;
+        };
+        // …and answers with its first name fitting as well (`text/turtle` before the
+        // `application/turtle` a client may list first)
+        let Some((name, _)) = fits
+            .iter()
+            .find(|(_, (_, q, s))| (*q, *s) == (score.0, score.1))
+        else {
+            continue;
+        };
+        if best
+            .as_ref()
+            .is_none_or(|(b, _, _)| score.partial_cmp(b) == Some(std::cmp::Ordering::Greater))
+        {
+            best = Some((score, *format, name));
         }
     }
     best.map(|(_, f, t)| (f, t))
@@ -199,7 +213,7 @@ mod tests {
         );
         assert_eq!(
             choose(Some("application/turtle,text/turtle"), &graph()),
-            Some((ResultFormat::Turtle, "application/turtle"))
+            Some((ResultFormat::Turtle, "text/turtle"))
         );
         assert_eq!(
             choose(Some("application/json"), &select()),
