@@ -134,7 +134,8 @@ fn request(addr: &str, method: &str, target: &str, headers: &[(&str, &str)], bod
     }
     head.push_str("\r\n");
     stream.write_all(head.as_bytes()).unwrap();
-    stream.write_all(body).unwrap();
+    // a server refusing the body (413) may answer and close before reading all of it
+    let _ = stream.write_all(body);
     let mut raw = Vec::new();
     stream.read_to_end(&mut raw).expect("reads the answer");
     let text = String::from_utf8(raw).expect("a UTF-8 answer");
@@ -766,6 +767,18 @@ async fn updates_over_http_are_seen_by_grpc_and_the_reverse() {
     .unwrap();
     assert!(r.boolean());
     assert_eq!(r.header("kbreg-version"), Some(&*v.to_string()));
+}
+
+#[test]
+fn head_requests_and_the_body_limit() {
+    let s = Server::start(&["--max-message-mib", "1"]);
+    let r = s.request("HEAD", &query_url(ROBOT, "ASK {}"), &[], b"");
+    assert_eq!(r.status, 200);
+    assert_eq!(r.content_type(), "application/sparql-results+json");
+    assert!(r.body.is_empty());
+    let big = format!("ASK {{}}{}", " ".repeat((1 << 20) + 1024));
+    let r = s.post(ROBOT, "application/sparql-query", &big);
+    assert_eq!(r.status, 413, "{r:?}");
 }
 
 #[test]

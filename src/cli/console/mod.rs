@@ -8,6 +8,7 @@ mod backend;
 mod commands;
 mod editor;
 mod remote;
+mod wire;
 
 pub use backend::{Backend, Embedded};
 use commands::{Console, Outcome};

@@ -6,14 +6,12 @@
 //! description says whether a fact is inferred, not by which rule (the API has no proofs).
 
 use super::backend::{Backend, diff_text};
-use crate::service::convert::literal_pb;
+use super::wire::{answer, change_pb, format_pb, options_pb, outcome, triple_text, value_text};
 use crate::service::pb;
 use anyhow::{Context, Result, anyhow};
-use kbreg::reg::{ExprTriple, Expression, RegAnswer, RegRequest};
-use kbreg::sparql::{self, QueryOutcome, ResultFormat};
-use kbreg::vocab::normalize_datatype;
-use kbreg::{Change, Triple, Value};
-use oxrdf::{BlankNode, Literal, NamedNode, NamedOrBlankNode, Term};
+use kbreg::Change;
+use kbreg::reg::{RegAnswer, RegRequest};
+use kbreg::sparql::{self, ResultFormat};
 use pb::agents_client::AgentsClient;
 use pb::belief_diff_client::BeliefDiffClient;
 use pb::facts_client::FactsClient;
@@ -87,168 +85,6 @@ impl Remote {
 
     fn sparql_client(&self) -> SparqlClient<Channel> {
         SparqlClient::new(self.channel.clone())
-    }
-}
-
-fn value_pb(v: &Value) -> pb::Value {
-    let kind = match v {
-        Value::Entity(e) => pb::value::Kind::Entity(e.clone()),
-        Value::Literal(l) => pb::value::Kind::Literal(literal_pb(l)),
-    };
-    pb::Value { kind: Some(kind) }
-}
-
-fn triple_pb(t: &Triple) -> pb::Triple {
-    pb::Triple {
-        subject: t.subject.clone(),
-        predicate: t.predicate.clone(),
-        object: Some(value_pb(&t.object)),
-    }
-}
-
-fn change_pb(c: &Change) -> pb::Change {
-    use pb::change::Kind;
-    let kind = match c {
-        Change::Add(t) => Kind::Add(triple_pb(t)),
-        Change::Remove(t) => Kind::Remove(triple_pb(t)),
-        Change::Replace {
-            subject,
-            predicate,
-            values,
-        } => Kind::Replace(pb::ReplaceValues {
-            subject: subject.clone(),
-            predicate: predicate.clone(),
-            values: values.iter().map(value_pb).collect(),
-        }),
-    };
-    pb::Change { kind: Some(kind) }
-}
-
-fn options_pb(r: &RegRequest) -> pb::RegOptions {
-    pb::RegOptions {
-        context: r.context.iter().map(triple_pb).collect(),
-        symbols: r.symbols.clone().into_iter().collect(),
-        usable_properties: r.usable.clone(),
-        unusable_properties: r.costs.unusable.clone(),
-        property_costs: r.costs.property_costs.clone().into_iter().collect(),
-        typing_cost: Some(r.costs.typing),
-        soft_difference_cost: Some(r.costs.soft_extra),
-        complete: r.complete,
-        language: r.language.clone().unwrap_or_default(),
-        max_nodes: r.budget.max_nodes.map(|n| n as u64),
-        lifted: r.lifted,
-    }
-}
-
-fn answer(a: pb::RegAnswer, version: u64) -> RegAnswer {
-    let triples = a
-        .triples
-        .into_iter()
-        .map(|t| ExprTriple {
-            concrete: [t.subject_entity, t.predicate.clone(), t.object_entity],
-            pattern: [t.subject, t.predicate, t.object],
-        })
-        .collect();
-    RegAnswer {
-        target: a.target,
-        success: a.success,
-        expression: Expression {
-            cost: a.cost,
-            triples,
-            entities: a.entities.into_iter().collect(),
-            text: a.text,
-            distractors: a.distractors,
-        },
-        nodes: usize::try_from(a.nodes).unwrap_or(usize::MAX),
-        budget_exhausted: a.budget_exhausted,
-        version,
-        named: a.named,
-    }
-}
-
-/// The text of an object: an entity's name or a literal's lexical form (as embedded mode
-/// prints them).
-fn value_text(v: Option<&pb::Value>) -> String {
-    match v.and_then(|v| v.kind.as_ref()) {
-        Some(pb::value::Kind::Entity(e)) => e.clone(),
-        Some(pb::value::Kind::Literal(l)) => l.value.clone(),
-        None => String::new(),
-    }
-}
-
-fn triple_text(t: &pb::Triple) -> (String, String, String) {
-    (
-        t.subject.clone(),
-        t.predicate.clone(),
-        value_text(t.object.as_ref()),
-    )
-}
-
-fn term(t: Option<&pb::Term>) -> Result<Option<Term>> {
-    use pb::term::Kind;
-    Ok(match t.and_then(|t| t.kind.as_ref()) {
-        None => None,
-        Some(Kind::Iri(i)) => Some(NamedNode::new(i.as_str())?.into()),
-        Some(Kind::BlankNode(b)) => Some(BlankNode::new(b.as_str())?.into()),
-        Some(Kind::Literal(l)) => Some(
-            if !l.language.is_empty() {
-                Literal::new_language_tagged_literal(&l.value, &l.language)?
-            } else if l.datatype.is_empty() {
-                Literal::new_simple_literal(&l.value)
-            } else {
-                let dt = NamedNode::new(normalize_datatype(&l.datatype))?;
-                Literal::new_typed_literal(&l.value, dt)
-            }
-            .into(),
-        ),
-    })
-}
-
-/// The typed answer of a query, back as the library's outcome (for the table).
-fn outcome(r: pb::QueryResponse) -> Result<QueryOutcome> {
-    use pb::query_response::Result as R;
-    match r.result.context("the server sent no result")? {
-        R::Boolean(b) => Ok(QueryOutcome::Boolean(b)),
-        R::Solutions(s) => {
-            let rows = s
-                .rows
-                .iter()
-                .map(|row| row.values.iter().map(|v| term(Some(v))).collect())
-                .collect::<Result<_>>()?;
-            Ok(QueryOutcome::Solutions {
-                variables: s.variables,
-                rows,
-            })
-        }
-        R::Graph(g) => {
-            let mut triples = Vec::with_capacity(g.triples.len());
-            for t in &g.triples {
-                let s = match term(t.subject.as_ref())? {
-                    Some(Term::NamedNode(n)) => NamedOrBlankNode::from(n),
-                    Some(Term::BlankNode(b)) => NamedOrBlankNode::from(b),
-                    _ => anyhow::bail!("a triple's subject is not an IRI or a blank node"),
-                };
-                let Some(Term::NamedNode(p)) = term(t.predicate.as_ref())? else {
-                    anyhow::bail!("a triple's predicate is not an IRI");
-                };
-                let o = term(t.object.as_ref())?.context("a triple without an object")?;
-                triples.push(oxrdf::Triple::new(s, p, o));
-            }
-            Ok(QueryOutcome::Graph(triples))
-        }
-    }
-}
-
-fn format_pb(f: ResultFormat) -> pb::ResultFormat {
-    use pb::ResultFormat as F;
-    match f {
-        ResultFormat::Json => F::Json,
-        ResultFormat::Xml => F::Xml,
-        ResultFormat::Csv => F::Csv,
-        ResultFormat::Tsv => F::Tsv,
-        ResultFormat::Turtle => F::Turtle,
-        ResultFormat::NTriples => F::NTriples,
-        ResultFormat::Table => F::Unspecified,
     }
 }
 
