@@ -3,6 +3,7 @@
 
 use super::bits::Bits;
 use super::matcher::{Pred, Slot};
+use super::pairs::{Cand, Row};
 use crate::kb::snapshot::Snapshot;
 use crate::vocab::TermId;
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -62,6 +63,8 @@ pub struct RegIndex {
     classes: Memo<TermId, Arc<[TermId]>>,
     unary: Memo<(Pred, Slot, bool), Arc<Bits>>,
     default_costs: OnceLock<Arc<FxHashMap<TermId, f64>>>,
+    pair_cands: Memo<TermId, Arc<[Cand]>>,
+    pair_rows: Memo<(TermId, TermId), Row>,
 }
 
 impl RegIndex {
@@ -116,7 +119,19 @@ impl RegIndex {
             classes: Memo::new(),
             unary: Memo::new(),
             default_costs: OnceLock::new(),
+            pair_cands: Memo::new(),
+            pair_rows: Memo::new(),
         }
+    }
+
+    /// The candidates of an entity under the default costs (memoised).
+    pub(crate) fn pair_cands(&self, a: TermId, make: impl FnOnce() -> Arc<[Cand]>) -> Arc<[Cand]> {
+        self.pair_cands.get_or(a, make)
+    }
+
+    /// The row of a pair under the default costs (memoised).
+    pub(crate) fn pair_row(&self, ab: (TermId, TermId), make: impl FnOnce() -> Row) -> Row {
+        self.pair_rows.get_or(ab, make)
     }
 
     /// Every property cost 1: the cost map of a request with the default profile.

@@ -24,36 +24,15 @@ pub(crate) struct Cand {
     pub landmark: bool,
 }
 
-/// A row: where its entries (candidate index, cost against b) lie in the arena.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Row {
-    start: u32,
-    len: u32,
-}
+/// The candidates of `a` that `b` lacks: (candidate index, cost against b).
+pub(crate) type Row = Arc<[(u16, f64)]>;
 
-impl Row {
-    /// True when b lacks none of a's candidates: nothing tells them apart.
-    pub fn is_empty(&self) -> bool {
-        self.len == 0
-    }
-}
-
-/// Per-search memo of candidates and rows (rows live in one arena: no allocation per pair).
-#[derive(Debug)]
+/// Per-search memo of candidates and rows, in front of the snapshot-wide memo that requests
+/// with the default costs share (the rows depend on the costs, not only on the beliefs).
+#[derive(Debug, Default)]
 pub(crate) struct Differences {
     cands: FxHashMap<TermId, Arc<[Cand]>>,
     rows: FxHashMap<(TermId, TermId), Row>,
-    arena: Vec<(u16, f64)>,
-}
-
-impl Default for Differences {
-    fn default() -> Self {
-        Differences {
-            cands: FxHashMap::with_capacity_and_hasher(8, Default::default()),
-            rows: FxHashMap::with_capacity_and_hasher(64, Default::default()),
-            arena: Vec::with_capacity(256),
-        }
-    }
 }
 
 impl Differences {
@@ -68,30 +47,14 @@ impl Differences {
         if let Some(c) = self.cands.get(&a) {
             return c.clone();
         }
-        let profile = index.profile(kb, a);
-        let mut out = Vec::with_capacity(profile.len() + 4);
-        for entry in profile.iter().filter(|e| e.direct || problem.lifted) {
-            let Some(&cost) = problem.property_cost.get(&entry.p) else {
-                continue;
-            };
-            for o in entry.values.iter() {
-                out.push(Cand {
-                    p: entry.p,
-                    o: *o,
-                    cost,
-                    landmark: kb.is_individual(*o) && !index.is_nameable(*o),
-                });
-            }
-        }
-        let out: Arc<[Cand]> = out.into();
-        self.cands.insert(a, out.clone());
-        out
-    }
-
-    /// The entries of a row: (candidate index, cost against b).
-    #[inline]
-    pub fn entries(&self, row: Row) -> &[(u16, f64)] {
-        &self.arena[row.start as usize..(row.start + row.len) as usize]
+        let make = || compute_cands(kb, index, problem, a);
+        let c = if problem.default_costs {
+            index.pair_cands(a, make)
+        } else {
+            make()
+        };
+        self.cands.insert(a, c.clone());
+        c
     }
 
     /// The row of the pair (a, b).
@@ -104,35 +67,59 @@ impl Differences {
         b: TermId,
     ) -> Row {
         if let Some(r) = self.rows.get(&(a, b)) {
-            return *r;
+            return r.clone();
         }
         let cands = self.cands(kb, index, problem, a);
-        // both sorted by (property, value): one merge, no lookups
-        let bout = &kb.entity(b).out;
-        let start = self.arena.len() as u32;
-        let out = &mut self.arena;
-        let mut j = 0;
-        for (i, c) in cands.iter().enumerate() {
-            while j < bout.len() && (bout[j].p, bout[j].o) < (c.p, c.o) {
-                j += 1;
-            }
-            let here = bout.get(j).is_some_and(|e| e.p == c.p);
-            if here && bout[j].o == c.o {
-                continue;
-            }
-            let hard = here || (j > 0 && bout[j - 1].p == c.p);
-            let cost = if hard {
-                c.cost
-            } else {
-                c.cost + problem.soft_extra
-            };
-            out.push((i as u16, cost));
-        }
-        let row = Row {
-            start,
-            len: self.arena.len() as u32 - start,
+        let make = || compute_row(kb, problem, &cands, b);
+        let r = if problem.default_costs {
+            index.pair_row((a, b), make)
+        } else {
+            make()
         };
-        self.rows.insert((a, b), row);
-        row
+        self.rows.insert((a, b), r.clone());
+        r
     }
+}
+
+fn compute_cands(kb: &Snapshot, index: &RegIndex, problem: &Problem, a: TermId) -> Arc<[Cand]> {
+    let profile = index.profile(kb, a);
+    let mut out = Vec::with_capacity(profile.len() + 4);
+    for entry in profile.iter().filter(|e| e.direct || problem.lifted) {
+        let Some(&cost) = problem.property_cost.get(&entry.p) else {
+            continue;
+        };
+        for o in entry.values.iter() {
+            out.push(Cand {
+                p: entry.p,
+                o: *o,
+                cost,
+                landmark: kb.is_individual(*o) && !index.is_nameable(*o),
+            });
+        }
+    }
+    out.into()
+}
+
+/// Both sorted by (property, value): one merge, no lookups.
+fn compute_row(kb: &Snapshot, problem: &Problem, cands: &[Cand], b: TermId) -> Row {
+    let bout = &kb.entity(b).out;
+    let mut out = Vec::new();
+    let mut j = 0;
+    for (i, c) in cands.iter().enumerate() {
+        while j < bout.len() && (bout[j].p, bout[j].o) < (c.p, c.o) {
+            j += 1;
+        }
+        let here = bout.get(j).is_some_and(|e| e.p == c.p);
+        if here && bout[j].o == c.o {
+            continue;
+        }
+        let hard = here || (j > 0 && bout[j - 1].p == c.p);
+        let cost = if hard {
+            c.cost
+        } else {
+            c.cost + problem.soft_extra
+        };
+        out.push((i as u16, cost));
+    }
+    out.into()
 }

@@ -111,6 +111,9 @@ pub struct Problem {
     pub complete: bool,
     /// Lifted properties allowed.
     pub lifted: bool,
+    /// Every cost at its default and the direct reading: pair rows can be shared across
+    /// requests on the same snapshot.
+    pub default_costs: bool,
     /// How goal tests are run.
     pub goal_test: GoalTest,
     /// Budget.
@@ -196,6 +199,10 @@ impl Problem {
             soft_extra: req.costs.soft_extra,
             complete: req.complete,
             lifted: req.lifted,
+            default_costs: default_profile
+                && req.costs.soft_extra == 1.0
+                && req.costs.typing == 1.0
+                && !req.lifted,
             goal_test: req.goal_test,
             budget: req.budget,
             min_step,

@@ -504,7 +504,7 @@ impl Search {
                 .pairs
                 .row(&self.kb, &self.index, &self.problem, target, b);
             let mut best = if others { step } else { f64::INFINITY };
-            for &(i, cost) in self.pairs.entries(row) {
+            for &(i, cost) in row.iter() {
                 let c = &cands[i as usize];
                 let extra = if c.landmark && !vars.contains(&c.o) {
                     typing
@@ -589,7 +589,7 @@ impl Search {
                     continue;
                 }
                 let row = self.pairs.row(&self.kb, &self.index, &self.problem, e, b);
-                for &(i, cost) in self.pairs.entries(row) {
+                for &(i, cost) in row.iter() {
                     let slot = &mut best[i as usize];
                     *slot = slot.min(cost);
                 }
