@@ -395,3 +395,24 @@ fn one_engine_never_mixes_two_agents_at_the_same_version() {
             .named
     );
 }
+
+#[test]
+fn shared_rows_never_leak_into_requests_with_other_costs() {
+    let w = World::new();
+    let kb = w
+        .create_agent_from("robot", &[], &apartment())
+        .unwrap()
+        .snapshot();
+    let shared = RegEngine::new();
+    let mut custom = RegRequest::new("room_B_book_10");
+    custom.costs.soft_extra = 5.0;
+    custom.costs.property_costs.insert("hasColor".into(), 3.0);
+    let first = shared
+        .refer(&kb, &RegRequest::new("room_B_book_10"))
+        .unwrap();
+    assert_eq!(first.cost(), 3.0, "the large book: a soft difference");
+    let after = shared.refer(&kb, &custom).unwrap();
+    let fresh = RegEngine::new().refer(&kb, &custom).unwrap();
+    assert_eq!(after, fresh);
+    assert_ne!(after.cost(), first.cost());
+}
