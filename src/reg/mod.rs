@@ -12,6 +12,7 @@ pub mod matcher;
 mod pairs;
 pub mod problem;
 pub mod realise;
+mod scratch;
 pub mod search;
 pub mod sparql_goal;
 

@@ -36,6 +36,12 @@ pub(crate) struct Differences {
 }
 
 impl Differences {
+    /// Forgets every entry, keeping the tables' capacity.
+    pub fn clear(&mut self) {
+        self.cands.clear();
+        self.rows.clear();
+    }
+
     /// The candidates of an entity.
     pub fn cands(
         &mut self,

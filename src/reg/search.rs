@@ -14,6 +14,7 @@ use super::matcher::{LocalBits, Matcher, Pattern, Pred, Slot};
 use super::pairs::Differences;
 use super::problem::{GoalTest, Problem, RegRequest};
 use super::realise::{self, Reading};
+use super::scratch::Buffers;
 use super::{ExprTriple, Expression, RegAnswer, RegError};
 use crate::kb::snapshot::Snapshot;
 use crate::vocab::TermId;
@@ -33,7 +34,7 @@ pub(crate) struct Key {
 }
 
 #[derive(Debug)]
-struct Node {
+pub(crate) struct Node {
     parent: u32,
     triple: u32,
     g: f64,
@@ -64,7 +65,7 @@ struct Eval {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Entry {
+pub(crate) struct Entry {
     f: f64,
     g: f64,
     /// The target's remaining distractors (0 while the node is not evaluated).
@@ -135,6 +136,25 @@ pub struct Search {
     started: Instant,
 }
 
+impl Drop for Search {
+    fn drop(&mut self) {
+        use std::mem::take;
+        Buffers {
+            keys: take(&mut self.keys),
+            key_ids: take(&mut self.key_ids),
+            nodes: take(&mut self.nodes),
+            by_set: take(&mut self.by_set),
+            sets: take(&mut self.sets),
+            heap: take(&mut self.heap),
+            scratch: take(&mut self.scratch),
+            best: take(&mut self.best),
+            pairs: take(&mut self.pairs),
+            local_bits: take(&mut self.local_bits),
+        }
+        .give();
+    }
+}
+
 impl std::fmt::Debug for Search {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "Search({} nodes)", self.nodes.len())
@@ -151,26 +171,26 @@ impl Search {
         let problem = Problem::compile(&kb, &index, req)?;
         let named_pending = index.is_nameable(problem.target);
         let hopeless = Bits::empty(index.len());
+        let b = Buffers::take();
         let mut s = Search {
             kb,
             index,
             problem,
-            // sized for a typical search, to spare the allocator the first doublings
-            keys: Vec::with_capacity(32),
-            key_ids: FxHashMap::with_capacity_and_hasher(32, Default::default()),
-            nodes: Vec::with_capacity(32),
-            by_set: FxHashMap::with_capacity_and_hasher(32, Default::default()),
-            sets: Vec::with_capacity(128),
-            heap: BinaryHeap::with_capacity(32),
+            keys: b.keys,
+            key_ids: b.key_ids,
+            nodes: b.nodes,
+            by_set: b.by_set,
+            sets: b.sets,
+            heap: b.heap,
             seq: 0,
             expanded: 0,
             returned: Vec::new(),
             best_partial: None,
-            scratch: Vec::with_capacity(32),
+            scratch: b.scratch,
             hopeless,
-            pairs: Differences::default(),
-            local_bits: LocalBits::default(),
-            best: Vec::with_capacity(32),
+            pairs: b.pairs,
+            local_bits: b.local_bits,
+            best: b.best,
             named_pending,
             budget_exhausted: false,
             started: Instant::now(),
