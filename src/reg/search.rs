@@ -133,7 +133,6 @@ pub struct Search {
     best: Vec<f64>,
     named_pending: bool,
     budget_exhausted: bool,
-    started: Instant,
 }
 
 impl Drop for Search {
@@ -193,7 +192,6 @@ impl Search {
             best: b.best,
             named_pending,
             budget_exhausted: false,
-            started: Instant::now(),
         };
         s.push_node(ROOT, ROOT, 0.0, &[]);
         Ok(s)
@@ -751,7 +749,6 @@ impl Search {
             .map(|x| self.kb.name(x).to_string())
             .collect();
         let text = realise::render(&reading);
-        let _ = self.started;
         RegAnswer {
             target: self.kb.name(self.problem.target).to_string(),
             success,
