@@ -57,8 +57,8 @@ struct Eval {
     unary: Vec<Bits>,
     /// Exact projections.
     proj: Vec<Bits>,
-    /// Variables still to be typed, in order.
-    pending: Vec<usize>,
+    /// The first variable still to be typed.
+    pending: Option<usize>,
     goal: bool,
     /// Admissible estimate of the cost still needed (infinite: no goal below).
     h: f64,
@@ -252,7 +252,11 @@ impl Search {
         self.seq += 1;
         let n = &self.nodes[node as usize];
         let g = n.g;
-        let left = n.eval.as_ref().map_or(0, |e| e.proj[0].count() as u32);
+        let left = n
+            .eval
+            .as_ref()
+            .and_then(|e| e.proj.first().or(e.unary.first()))
+            .map_or(0, |p| p.count() as u32);
         self.heap.push(Reverse(Entry {
             f,
             g,
@@ -294,8 +298,8 @@ impl Search {
             if self.nodes[id].eval.is_none() {
                 self.evaluate(id);
                 let eval = self.nodes[id].eval.as_ref().expect("evaluated");
-                let success = eval.proj[0].count() == 1;
                 if eval.goal {
+                    let success = eval.proj[0].count() == 1;
                     if self.is_superset_of_returned(id) {
                         self.nodes[id].closed = true;
                         continue;
@@ -426,13 +430,19 @@ impl Search {
             }
         };
         let ctx_vars = self.problem.var_entities.len();
-        let pending: Vec<usize> = (0..vars.len())
-            .filter(|v| (*v == 0 || *v >= ctx_vars) && !is_typed(&patterns, *v))
-            .collect();
-        let mut proj = unary.clone();
+        let mut untyped =
+            (0..vars.len()).filter(|v| (*v == 0 || *v >= ctx_vars) && !is_typed(&patterns, *v));
+        let pending = untyped.next();
+        let pending_count = pending.map_or(0, |_| 1 + untyped.count());
+        // the projections are only needed once every variable is typed
+        let mut proj = if pending.is_none() {
+            unary.clone()
+        } else {
+            Vec::new()
+        };
         let mut goal = false;
-        let mut h = pending.len() as f64 * self.problem.typing_cost;
-        if pending.is_empty() {
+        let mut h = pending_count as f64 * self.problem.typing_cost;
+        if pending.is_none() {
             match self.problem.goal_test {
                 GoalTest::Index => matcher.project(&mut proj, &patterns),
                 GoalTest::Sparql => {
@@ -548,7 +558,7 @@ impl Search {
             .expect("evaluated before expansion");
         let mut children = std::mem::take(&mut self.scratch);
         children.clear();
-        if let Some(&v) = eval.pending.first() {
+        if let Some(v) = eval.pending {
             let e = eval.vars[v];
             for c in self.index.typing_classes(&self.kb, e).iter() {
                 let k = self.key_id(Key {
