@@ -57,15 +57,10 @@ fn synthetic(world: &World, name: &str, facts: usize) -> std::sync::Arc<kbreg::A
 fn main() {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../shared/corpora/sarthou_apartment/ontology");
-    let files: Vec<PathBuf> = [
-        "expe_ontology.owl",
-        "living_room.owl",
-        "office.owl",
-        "bedroom.owl",
-    ]
-    .iter()
-    .map(|f| dir.join(f))
-    .collect();
+    let files: Vec<PathBuf> = kbreg::corpus::APARTMENT_FILES
+        .iter()
+        .map(|f| dir.join(f))
+        .collect();
     let load = time(20, || {
         let w = World::new();
         w.create_agent_from("robot", &[], &files).unwrap();

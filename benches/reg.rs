@@ -9,15 +9,10 @@ use std::time::{Duration, Instant};
 fn main() {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../shared/corpora/sarthou_apartment/ontology");
-    let files: Vec<PathBuf> = [
-        "expe_ontology.owl",
-        "living_room.owl",
-        "office.owl",
-        "bedroom.owl",
-    ]
-    .iter()
-    .map(|f| dir.join(f))
-    .collect();
+    let files: Vec<PathBuf> = kbreg::corpus::APARTMENT_FILES
+        .iter()
+        .map(|f| dir.join(f))
+        .collect();
     let w = World::new();
     let a = w.create_agent_from("robot", &[], &files).unwrap();
     let kb = a.snapshot();

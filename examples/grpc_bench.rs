@@ -118,15 +118,10 @@ async fn load_apartment(channel: Channel) -> Result<(), tonic::Status> {
         .join("../shared/corpora/sarthou_apartment/ontology")
         .canonicalize()
         .map_err(|e| tonic::Status::not_found(format!("the apartment corpus: {e}")))?;
-    let paths = [
-        "expe_ontology.owl",
-        "living_room.owl",
-        "office.owl",
-        "bedroom.owl",
-    ]
-    .iter()
-    .map(|f| dir.join(f).display().to_string())
-    .collect();
+    let paths = kbreg::corpus::APARTMENT_FILES
+        .iter()
+        .map(|f| dir.join(f).display().to_string())
+        .collect();
     let r = agents
         .create_agent(pb::CreateAgentRequest {
             name: AGENT.into(),

@@ -23,15 +23,10 @@ fn shared(path: &str) -> PathBuf {
 }
 
 fn apartment_owl() -> Vec<PathBuf> {
-    [
-        "expe_ontology.owl",
-        "living_room.owl",
-        "office.owl",
-        "bedroom.owl",
-    ]
-    .iter()
-    .map(|f| shared("sarthou_apartment/ontology").join(f))
-    .collect()
+    kbreg::corpus::APARTMENT_FILES
+        .iter()
+        .map(|f| shared("sarthou_apartment/ontology").join(f))
+        .collect()
 }
 
 fn apartment_ttl() -> Vec<PathBuf> {

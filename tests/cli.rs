@@ -6,15 +6,10 @@ use std::process::Command;
 fn apartment() -> Vec<String> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../shared/corpora/sarthou_apartment/ontology");
-    [
-        "expe_ontology.owl",
-        "living_room.owl",
-        "office.owl",
-        "bedroom.owl",
-    ]
-    .iter()
-    .map(|f| dir.join(f).display().to_string())
-    .collect()
+    kbreg::corpus::APARTMENT_FILES
+        .iter()
+        .map(|f| dir.join(f).display().to_string())
+        .collect()
 }
 
 fn kbreg(args: &[&str]) -> (bool, String, String) {

@@ -9,15 +9,10 @@ fn corpora() -> PathBuf {
 
 fn apartment() -> Vec<PathBuf> {
     let dir = corpora().join("sarthou_apartment/ontology");
-    [
-        "expe_ontology.owl",
-        "living_room.owl",
-        "office.owl",
-        "bedroom.owl",
-    ]
-    .iter()
-    .map(|f| dir.join(f))
-    .collect()
+    kbreg::corpus::APARTMENT_FILES
+        .iter()
+        .map(|f| dir.join(f))
+        .collect()
 }
 
 fn owl_files(dir: &Path, out: &mut Vec<PathBuf>) {

@@ -259,15 +259,10 @@ fn costs_usable_properties_and_budgets() {
 
 fn apartment() -> Vec<PathBuf> {
     let dir = root().join("../shared/corpora/sarthou_apartment/ontology");
-    [
-        "expe_ontology.owl",
-        "living_room.owl",
-        "office.owl",
-        "bedroom.owl",
-    ]
-    .iter()
-    .map(|f| dir.join(f))
-    .collect()
+    kbreg::corpus::APARTMENT_FILES
+        .iter()
+        .map(|f| dir.join(f))
+        .collect()
 }
 
 fn refer_all(files: &[PathBuf], class: &str) -> Vec<RegAnswer> {

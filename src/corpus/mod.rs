@@ -10,6 +10,15 @@
 //!
 //! Nothing here is on a request path; the CLI adapters in the binary render the results.
 
+/// The four files of the RO-MAN 2020 apartment under `sarthou_apartment/ontology/`, in load
+/// order (the TBox first): what the tests, benchmarks and examples load.
+pub const APARTMENT_FILES: [&str; 4] = [
+    "expe_ontology.owl",
+    "living_room.owl",
+    "office.owl",
+    "bedroom.owl",
+];
+
 pub mod export;
 pub mod gre3d3;
 pub mod measure;
