@@ -30,15 +30,21 @@ fn main() {
         .collect();
     let runs = 200;
     if let Ok(only) = std::env::var("KBREG_BENCH_ONLY") {
-        // profiling aid: one target, many times
-        let req = RegRequest::new(only.as_str());
+        // profiling aid: one target (or `all` of them), many times
+        let chosen = if only == "all" {
+            reqs.clone()
+        } else {
+            vec![RegRequest::new(only.as_str())]
+        };
         let t = Instant::now();
         let iters: usize = std::env::var("KBREG_BENCH_ITERS")
             .ok()
             .and_then(|v| v.parse().ok())
             .unwrap_or(100_000);
         for _ in 0..iters {
-            std::hint::black_box(engine.refer(&kb, &req).unwrap());
+            for req in &chosen {
+                std::hint::black_box(engine.refer(&kb, req).unwrap());
+            }
         }
         println!(
             "{only}: {:.2} µs",

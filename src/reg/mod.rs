@@ -7,6 +7,7 @@
 //! snapshot) and [`RegEngine::rank`] (candidates by cost).
 
 pub mod bits;
+mod evals;
 pub mod index;
 pub mod matcher;
 mod pairs;

@@ -2,6 +2,7 @@
 //! asks thousands of questions, and most of a small search's cost would otherwise be growing
 //! and freeing the same vectors and maps.
 
+use super::evals::Arenas;
 use super::matcher::LocalBits;
 use super::pairs::Differences;
 use super::search::{Entry, Key, Node};
@@ -23,6 +24,7 @@ pub(crate) struct Buffers {
     pub best: Vec<f64>,
     pub pairs: Differences,
     pub local_bits: LocalBits,
+    pub arenas: Arenas,
 }
 
 const KEEP: usize = 4;
@@ -60,6 +62,7 @@ impl Buffers {
         self.best.clear();
         self.pairs.clear();
         self.local_bits.get_mut().clear();
+        self.arenas.clear();
         // a search that grew very large does not pin its memory
         if self.nodes.capacity() > 4096 || self.sets.capacity() > 65536 {
             return;

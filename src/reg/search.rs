@@ -9,6 +9,7 @@
 //! deterministic for a given knowledge base.
 
 use super::bits::Bits;
+use super::evals::{Arenas, Eval, Span};
 use super::index::RegIndex;
 use super::matcher::{LocalBits, Matcher, Pattern, Pred, Slot};
 use super::pairs::Differences;
@@ -45,23 +46,6 @@ pub(crate) struct Node {
     next_same: u32,
     closed: bool,
     eval: Option<Eval>,
-}
-
-#[derive(Debug)]
-struct Eval {
-    /// Entity of each variable.
-    vars: Vec<TermId>,
-    /// The reference as patterns: the context, then the chosen triples in path order.
-    patterns: Vec<Pattern>,
-    /// Unary domains of each variable (kept for the children's incremental match).
-    unary: Vec<Bits>,
-    /// Exact projections.
-    proj: Vec<Bits>,
-    /// The first variable still to be typed.
-    pending: Option<usize>,
-    goal: bool,
-    /// Admissible estimate of the cost still needed (infinite: no goal below).
-    h: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -102,6 +86,30 @@ fn set_hash(set: &[u32]) -> u64 {
     h.finish()
 }
 
+fn pattern(k: Key, vars: &[TermId]) -> Pattern {
+    let slot = |e: TermId| match vars.iter().position(|v| *v == e) {
+        Some(i) => Slot::Var(i),
+        None => Slot::Const(e),
+    };
+    match k.p {
+        None => Pattern {
+            s: slot(k.s),
+            p: Pred::Type(k.o),
+            o: Slot::Const(k.o),
+        },
+        Some(p) => Pattern {
+            s: slot(k.s),
+            p: Pred::Prop(p),
+            o: slot(k.o),
+        },
+    }
+}
+
+/// True when an entity becomes a variable (a landmark) rather than a constant.
+fn is_variable_entity(kb: &Snapshot, index: &RegIndex, e: TermId) -> bool {
+    kb.is_individual(e) && !index.is_nameable(e)
+}
+
 fn is_typed(patterns: &[Pattern], v: usize) -> bool {
     patterns
         .iter()
@@ -130,6 +138,7 @@ pub struct Search {
     hopeless: Bits,
     pairs: Differences,
     local_bits: LocalBits,
+    arenas: Arenas,
     best: Vec<f64>,
     named_pending: bool,
     budget_exhausted: bool,
@@ -149,6 +158,7 @@ impl Drop for Search {
             best: take(&mut self.best),
             pairs: take(&mut self.pairs),
             local_bits: take(&mut self.local_bits),
+            arenas: take(&mut self.arenas),
         }
         .give();
     }
@@ -189,6 +199,7 @@ impl Search {
             hopeless,
             pairs: b.pairs,
             local_bits: b.local_bits,
+            arenas: b.arenas,
             best: b.best,
             named_pending,
             budget_exhausted: false,
@@ -252,11 +263,13 @@ impl Search {
         self.seq += 1;
         let n = &self.nodes[node as usize];
         let g = n.g;
-        let left = n
-            .eval
-            .as_ref()
-            .and_then(|e| e.proj.first().or(e.unary.first()))
-            .map_or(0, |p| p.count() as u32);
+        let left = n.eval.map_or(0, |e| {
+            let first = if e.proj.len() > 0 { e.proj } else { e.unary };
+            self.arenas
+                .bits(first)
+                .first()
+                .map_or(0, |p| p.count() as u32)
+        });
         self.heap.push(Reverse(Entry {
             f,
             g,
@@ -297,9 +310,9 @@ impl Search {
             }
             if self.nodes[id].eval.is_none() {
                 self.evaluate(id);
-                let eval = self.nodes[id].eval.as_ref().expect("evaluated");
+                let eval = self.nodes[id].eval.expect("evaluated");
                 if eval.goal {
-                    let success = eval.proj[0].count() == 1;
+                    let success = self.arenas.bits(eval.proj)[0].count() == 1;
                     if self.is_superset_of_returned(id) {
                         self.nodes[id].closed = true;
                         continue;
@@ -330,7 +343,7 @@ impl Search {
     }
 
     fn heuristic(&self, id: usize) -> f64 {
-        self.nodes[id].eval.as_ref().map_or(0.0, |e| e.h)
+        self.nodes[id].eval.map_or(0.0, |e| e.h)
     }
 
     fn is_superset_of_returned(&self, id: usize) -> bool {
@@ -355,10 +368,6 @@ impl Search {
         out
     }
 
-    fn is_variable_entity(&self, e: TermId) -> bool {
-        self.kb.is_individual(e) && !self.index.is_nameable(e)
-    }
-
     /// Variables of a node: the context's, then each landmark in order of introduction.
     fn variables(&self, path: &[u32]) -> Vec<TermId> {
         let mut vars: Vec<TermId> = self
@@ -369,119 +378,133 @@ impl Search {
             .collect();
         for t in path {
             let k = self.keys[*t as usize];
-            if k.p.is_some() && self.is_variable_entity(k.o) && !vars.contains(&k.o) {
+            if k.p.is_some()
+                && is_variable_entity(&self.kb, &self.index, k.o)
+                && !vars.contains(&k.o)
+            {
                 vars.push(k.o);
             }
         }
         vars
     }
 
-    fn pattern(&self, k: Key, vars: &[TermId]) -> Pattern {
-        let slot = |e: TermId| match vars.iter().position(|v| *v == e) {
-            Some(i) => Slot::Var(i),
-            None => Slot::Const(e),
+    fn evaluate(&mut self, id: usize) {
+        let (vars, patterns, unary) = self.reference(id);
+        let a = &self.arenas;
+        let ctx_vars = self.problem.var_entities.len();
+        let pats = a.patterns(patterns);
+        let mut untyped =
+            (0..vars.len()).filter(|v| (*v == 0 || *v >= ctx_vars) && !is_typed(pats, *v));
+        let pending = untyped.next();
+        let pending_count = pending.map_or(0, |_| 1 + untyped.count());
+        let mut eval = Eval {
+            vars,
+            patterns,
+            unary,
+            proj: Span::default(),
+            pending,
+            goal: false,
+            h: pending_count as f64 * self.problem.typing_cost,
         };
-        match k.p {
-            None => Pattern {
-                s: slot(k.s),
-                p: Pred::Type(k.o),
-                o: Slot::Const(k.o),
-            },
-            Some(p) => Pattern {
-                s: slot(k.s),
-                p: Pred::Prop(p),
-                o: slot(k.o),
-            },
+        // the projections are only needed once every variable is typed
+        if pending.is_none() {
+            self.project(&mut eval);
+            self.conclude(id, &mut eval, ctx_vars);
         }
+        self.nodes[id].eval = Some(eval);
     }
 
-    fn evaluate(&mut self, id: usize) {
+    /// The reference of a node in the arenas: its variables, its patterns and their unary
+    /// domains. Incremental: the parent's, plus the one new triple.
+    fn reference(&mut self, id: usize) -> (Span, Span, Span) {
         let parent = self.nodes[id].parent;
         let matcher = Matcher::with_local(&self.kb, &self.index, &self.local_bits);
-        // Incremental: the parent's reference and unary domains, plus the one new triple.
-        let (vars, patterns, unary) = match self
-            .nodes
-            .get(parent as usize)
-            .and_then(|p| p.eval.as_ref())
-        {
+        let a = &mut self.arenas;
+        let full = Bits::full(self.index.len());
+        match self.nodes.get(parent as usize).and_then(|p| p.eval) {
             Some(pe) => {
-                let mut vars = pe.vars.clone();
                 let k = self.keys[self.nodes[id].triple as usize];
-                if k.p.is_some() && self.is_variable_entity(k.o) && !vars.contains(&k.o) {
-                    vars.push(k.o);
-                }
-                let mut patterns = pe.patterns.clone();
-                patterns.push(self.pattern(k, &vars));
-                let mut unary = pe.unary.clone();
-                unary.resize(vars.len(), Bits::full(self.index.len()));
-                matcher.apply_unary(patterns.last().expect("one pattern"), &mut unary);
+                let landmark = k.p.is_some()
+                    && is_variable_entity(&self.kb, &self.index, k.o)
+                    && !a.vars(pe.vars).contains(&k.o);
+                let vars = a.copy_vars(pe.vars, landmark.then_some(k.o));
+                let new = pattern(k, a.vars(vars));
+                let patterns = a.copy_patterns(pe.patterns, [new]);
+                let unary = a.copy_bits(pe.unary, vars.len(), &full);
+                matcher.apply_unary(&new, a.bits_mut(unary));
                 (vars, patterns, unary)
             }
             None => {
                 let path = self.path(id);
                 let vars = self.variables(&path);
-                let mut patterns: Vec<Pattern> = self.problem.context.clone();
-                patterns.extend(
-                    path.iter()
-                        .map(|t| self.pattern(self.keys[*t as usize], &vars)),
-                );
-                let unary = matcher.unary_domains(vars.len(), &patterns);
-                (vars, patterns, unary)
-            }
-        };
-        let ctx_vars = self.problem.var_entities.len();
-        let mut untyped =
-            (0..vars.len()).filter(|v| (*v == 0 || *v >= ctx_vars) && !is_typed(&patterns, *v));
-        let pending = untyped.next();
-        let pending_count = pending.map_or(0, |_| 1 + untyped.count());
-        // the projections are only needed once every variable is typed
-        let mut proj = if pending.is_none() {
-            unary.clone()
-        } else {
-            Vec::new()
-        };
-        let mut goal = false;
-        let mut h = pending_count as f64 * self.problem.typing_cost;
-        if pending.is_none() {
-            match self.problem.goal_test {
-                GoalTest::Index => matcher.project(&mut proj, &patterns),
-                GoalTest::Sparql => {
-                    proj = super::sparql_goal::project(&self.kb, &self.index, vars.len(), &patterns)
-                }
-            }
-            let target_ok = self
-                .index
-                .dense(self.problem.target)
-                .is_some_and(|d| proj[0].get(d));
-            if target_ok {
-                self.mark_hopeless(&vars, &proj, ctx_vars);
-            }
-            let mut open = proj[0].clone();
-            open.and_not(&self.hopeless);
-            goal = target_ok
-                && open.count() == 1
-                && (!self.problem.complete || proj.iter().skip(1).all(|d| d.count() <= 1));
-            let distractors = proj[0].count().saturating_sub(target_ok as usize);
-            let g = self.nodes[id].g;
-            let better = self
-                .best_partial
-                .is_none_or(|(d, c, _)| (distractors, g) < (d, c));
-            if better && target_ok {
-                self.best_partial = Some((distractors, g, id as u32));
-            }
-            if !goal {
-                h = self.lower_bound(&vars, &proj, ctx_vars);
+                let a = &mut self.arenas;
+                let chosen: Vec<Pattern> = path
+                    .iter()
+                    .map(|t| pattern(self.keys[*t as usize], &vars))
+                    .collect();
+                let vars_span = a.push_vars(vars);
+                let context =
+                    a.copy_patterns(Span::default(), self.problem.context.iter().copied());
+                let patterns = a.copy_patterns(context, chosen);
+                let domains = matcher.unary_domains(vars_span.len(), a.patterns(patterns));
+                let unary = a.push_bits(domains);
+                (vars_span, patterns, unary)
             }
         }
-        self.nodes[id].eval = Some(Eval {
-            vars,
-            patterns,
-            unary,
-            proj,
-            pending,
-            goal,
-            h,
-        });
+    }
+
+    /// The exact projections of a typed node's reference, by the request's goal test.
+    fn project(&mut self, eval: &mut Eval) {
+        let a = &mut self.arenas;
+        let full = Bits::full(self.index.len());
+        eval.proj = a.copy_bits(eval.unary, eval.vars.len(), &full);
+        match self.problem.goal_test {
+            GoalTest::Index => {
+                let matcher = Matcher::with_local(&self.kb, &self.index, &self.local_bits);
+                let (patterns, proj) = a.patterns_and_bits(eval.patterns, eval.proj);
+                matcher.project(proj, patterns);
+            }
+            GoalTest::Sparql => {
+                let proj = super::sparql_goal::project(
+                    &self.kb,
+                    &self.index,
+                    eval.vars.len(),
+                    a.patterns(eval.patterns),
+                );
+                a.bits_mut(eval.proj).clone_from_slice(&proj);
+            }
+        }
+    }
+
+    /// Goal or not, the best partial so far, and the bound on the cost still needed.
+    fn conclude(&mut self, id: usize, eval: &mut Eval, ctx_vars: usize) {
+        let arenas = std::mem::take(&mut self.arenas);
+        let vars = arenas.vars(eval.vars);
+        let proj = arenas.bits(eval.proj);
+        let target_ok = self
+            .index
+            .dense(self.problem.target)
+            .is_some_and(|d| proj[0].get(d));
+        if target_ok {
+            self.mark_hopeless(vars, proj, ctx_vars);
+        }
+        let mut open = proj[0].clone();
+        open.and_not(&self.hopeless);
+        eval.goal = target_ok
+            && open.count() == 1
+            && (!self.problem.complete || proj.iter().skip(1).all(|d| d.count() <= 1));
+        let distractors = proj[0].count().saturating_sub(target_ok as usize);
+        let g = self.nodes[id].g;
+        let better = self
+            .best_partial
+            .is_none_or(|(d, c, _)| (distractors, g) < (d, c));
+        if better && target_ok {
+            self.best_partial = Some((distractors, g, id as u32));
+        }
+        if !eval.goal {
+            eval.h = self.lower_bound(vars, proj, ctx_vars);
+        }
+        self.arenas = arenas;
     }
 
     /// Records the target's distractors that no usable difference separates from it (only
@@ -552,14 +575,11 @@ impl Search {
     fn expand(&mut self, id: usize) {
         self.nodes[id].closed = true;
         self.expanded += 1;
-        let eval = self.nodes[id]
-            .eval
-            .take()
-            .expect("evaluated before expansion");
+        let eval = self.nodes[id].eval.expect("evaluated before expansion");
         let mut children = std::mem::take(&mut self.scratch);
         children.clear();
         if let Some(v) = eval.pending {
-            let e = eval.vars[v];
+            let e = self.arenas.vars(eval.vars)[v];
             for c in self.index.typing_classes(&self.kb, e).iter() {
                 let k = self.key_id(Key {
                     s: e,
@@ -598,13 +618,14 @@ impl Search {
             }
         }
         self.scratch = children;
-        self.nodes[id].eval = Some(eval);
     }
 
     fn differences(&mut self, id: usize, eval: &Eval, children: &mut Vec<(u32, f64)>) {
         let mut best = std::mem::take(&mut self.best);
-        for (v, proj) in eval.proj.iter().enumerate() {
-            let e = eval.vars[v];
+        let arenas = std::mem::take(&mut self.arenas);
+        let vars = arenas.vars(eval.vars);
+        for (v, proj) in arenas.bits(eval.proj).iter().enumerate() {
+            let e = vars[v];
             if e.0 == u32::MAX {
                 continue;
             }
@@ -639,6 +660,7 @@ impl Search {
             }
         }
         self.best = best;
+        self.arenas = arenas;
     }
 
     fn inverse_present(&self, s: TermId, p: TermId, o: TermId, set: &[u32]) -> bool {
@@ -710,19 +732,14 @@ impl Search {
 
     fn answer(&mut self, id: usize, success: bool) -> RegAnswer {
         let path = self.path(id);
-        let eval = self.nodes[id].eval.as_ref().expect("evaluated");
+        let eval = self.nodes[id].eval.expect("evaluated");
+        let vars = self.arenas.vars(eval.vars);
+        let proj = self.arenas.bits(eval.proj);
         let keys: Vec<Key> = path.iter().map(|t| self.keys[*t as usize]).collect();
-        let reading = Reading::new(
-            &self.kb,
-            &self.index,
-            &self.problem,
-            &keys,
-            &eval.vars,
-            &eval.proj,
-        );
+        let reading = Reading::new(&self.kb, &self.index, &self.problem, &keys, vars, proj);
         let names = reading.var_names();
         let name_of = |e: TermId| -> String {
-            match eval.vars.iter().position(|v| *v == e) {
+            match vars.iter().position(|v| *v == e) {
                 Some(i) => names[i].clone(),
                 None => self.kb.name(e).to_string(),
             }
@@ -745,14 +762,13 @@ impl Search {
                 }
             })
             .collect();
-        let entities = eval
-            .vars
+        let entities = vars
             .iter()
             .enumerate()
             .filter(|(_, e)| e.0 != u32::MAX)
             .map(|(i, e)| (names[i].clone(), self.kb.name(*e).to_string()))
             .collect();
-        let distractors = eval.proj[0]
+        let distractors = proj[0]
             .iter()
             .map(|x| self.index.universe[x])
             .filter(|x| *x != self.problem.target)
