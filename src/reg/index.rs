@@ -24,6 +24,10 @@ pub struct ProfileEntry {
     pub direct: bool,
 }
 
+/// The neighbours of every individual through one property in one direction, by dense
+/// index, each filled on first use (see [`RegIndex::neighbours`]).
+pub type Neighbours = Arc<[OnceLock<Bits>]>;
+
 /// A memo table shared by the searches on one snapshot.
 #[derive(Debug)]
 struct Memo<K, V>(RwLock<FxHashMap<K, V>>);
@@ -62,6 +66,7 @@ pub struct RegIndex {
     profiles: Memo<TermId, Profile>,
     classes: Memo<TermId, Arc<[TermId]>>,
     unary: Memo<(Pred, Slot, bool), Arc<Bits>>,
+    neighbours: Memo<(TermId, bool), Neighbours>,
     default_costs: OnceLock<Arc<FxHashMap<TermId, f64>>>,
     pair_cands: Memo<TermId, Arc<[Cand]>>,
     pair_rows: Memo<(TermId, TermId), Row>,
@@ -118,6 +123,7 @@ impl RegIndex {
             profiles: Memo::new(),
             classes: Memo::new(),
             unary: Memo::new(),
+            neighbours: Memo::new(),
             default_costs: OnceLock::new(),
             pair_cands: Memo::new(),
             pair_rows: Memo::new(),
@@ -215,6 +221,37 @@ impl RegIndex {
                 (Pred::Prop(p), Slot::Const(c), false) => self.bits_of(kb.objects(c, p)),
                 _ => Bits::empty(self.len()),
             })
+        })
+    }
+
+    /// The neighbour table of property `p`: forward, entry `y` will hold the subjects of
+    /// (p, y); backward, the objects of (y, p). Entries are computed by
+    /// [`RegIndex::neighbour_bits`] when first needed, so a table costs nothing for the
+    /// individuals a search never reaches (an overlay's index is built for one request).
+    pub fn neighbours(&self, p: TermId, forward: bool) -> Neighbours {
+        self.neighbours.get_or((p, forward), || {
+            (0..self.len()).map(|_| OnceLock::new()).collect()
+        })
+    }
+
+    /// Entry `y` (a dense index) of the neighbour table of `p` taken from
+    /// [`RegIndex::neighbours`].
+    #[inline]
+    pub fn neighbour_bits<'t>(
+        &self,
+        kb: &Snapshot,
+        table: &'t Neighbours,
+        p: TermId,
+        y: usize,
+        forward: bool,
+    ) -> &'t Bits {
+        table[y].get_or_init(|| {
+            let e = self.universe[y];
+            if forward {
+                self.bits_of(kb.subjects(p, e))
+            } else {
+                self.bits_of(kb.objects(e, p))
+            }
         })
     }
 

@@ -6,7 +6,7 @@
 //! backtracking over the (already pruned) domains.
 
 use super::bits::Bits;
-use super::index::RegIndex;
+use super::index::{Neighbours, RegIndex};
 use crate::kb::snapshot::Snapshot;
 use crate::vocab::TermId;
 use rustc_hash::FxHashMap;
@@ -42,8 +42,21 @@ pub struct Pattern {
     pub o: Slot,
 }
 
-/// A search-local front for the index's memo of unary bitsets (no lock, no refcount).
-pub type LocalBits = RefCell<FxHashMap<(Pred, Slot, bool), Arc<Bits>>>;
+/// A search-local front for the index's memos of unary bitsets and neighbour tables (no
+/// lock, no refcount once fetched).
+#[derive(Debug, Default)]
+pub struct LocalBits {
+    unary: RefCell<FxHashMap<(Pred, Slot, bool), Arc<Bits>>>,
+    neighbours: RefCell<FxHashMap<(TermId, bool), Neighbours>>,
+}
+
+impl LocalBits {
+    /// Forgets what was fetched (for the next search, on another snapshot maybe).
+    pub fn clear(&mut self) {
+        self.unary.get_mut().clear();
+        self.neighbours.get_mut().clear();
+    }
+}
 
 /// Matches references on one snapshot (unary bitsets are memoised in the REG index).
 pub struct Matcher<'a> {
@@ -77,13 +90,29 @@ impl<'a> Matcher<'a> {
         let Some(local) = self.local else {
             return f(&self.index.unary_bits(self.kb, key));
         };
-        if let Some(b) = local.borrow().get(&key) {
+        if let Some(b) = local.unary.borrow().get(&key) {
             return f(b);
         }
         let b = self.index.unary_bits(self.kb, key);
         let r = f(&b);
-        local.borrow_mut().insert(key, b);
+        local.unary.borrow_mut().insert(key, b);
         r
+    }
+
+    /// The neighbour table of a property in one direction (see [`RegIndex::neighbours`]).
+    fn neighbours(&self, p: TermId, forward: bool) -> Neighbours {
+        let Some(local) = self.local else {
+            return self.index.neighbours(p, forward);
+        };
+        if let Some(t) = local.neighbours.borrow().get(&(p, forward)) {
+            return t.clone();
+        }
+        let t = self.index.neighbours(p, forward);
+        local
+            .neighbours
+            .borrow_mut()
+            .insert((p, forward), t.clone());
+        t
     }
 
     /// The REG index.
@@ -188,12 +217,11 @@ impl<'a> Matcher<'a> {
     /// other, as the union of the other side's (memoised) neighbour bitsets.
     fn revise(&self, domains: &mut [Bits], v: usize, p: TermId, w: usize, forward: bool) -> bool {
         let (from, to) = if forward { (v, w) } else { (w, v) };
+        let table = self.neighbours(p, forward);
         let mut support = Bits::empty(self.index.len());
         for y in domains[to].iter() {
-            let e = self.index.universe[y];
-            // forward: subjects of (p, e); backward: objects of (e, p)
-            let key = (Pred::Prop(p), Slot::Const(e), forward);
-            self.with_bits(key, |b| support.or_with(b));
+            // forward: subjects of (p, y); backward: objects of (y, p)
+            support.or_with(self.index.neighbour_bits(self.kb, &table, p, y, forward));
         }
         domains[from].and_with(&support)
     }

@@ -61,7 +61,7 @@ impl Buffers {
         self.scratch.clear();
         self.best.clear();
         self.pairs.clear();
-        self.local_bits.get_mut().clear();
+        self.local_bits.clear();
         self.arenas.clear();
         // a search that grew very large does not pin its memory
         if self.nodes.capacity() > 4096 || self.sets.capacity() > 65536 {
