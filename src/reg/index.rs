@@ -4,6 +4,7 @@
 use super::bits::Bits;
 use super::matcher::{Pred, Slot};
 use super::pairs::{Cand, Row};
+use super::realise::PropertyWords;
 use crate::kb::snapshot::Snapshot;
 use crate::vocab::TermId;
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -67,6 +68,7 @@ pub struct RegIndex {
     classes: Memo<TermId, Arc<[TermId]>>,
     unary: Memo<(Pred, Slot, bool), Arc<Bits>>,
     neighbours: Memo<(TermId, bool), Neighbours>,
+    words: Memo<TermId, Arc<PropertyWords>>,
     default_costs: OnceLock<Arc<FxHashMap<TermId, f64>>>,
     pair_cands: Memo<TermId, Arc<[Cand]>>,
     pair_rows: Memo<(TermId, TermId), Row>,
@@ -124,6 +126,7 @@ impl RegIndex {
             classes: Memo::new(),
             unary: Memo::new(),
             neighbours: Memo::new(),
+            words: Memo::new(),
             default_costs: OnceLock::new(),
             pair_cands: Memo::new(),
             pair_rows: Memo::new(),
@@ -253,6 +256,12 @@ impl RegIndex {
                 self.bits_of(kb.objects(e, p))
             }
         })
+    }
+
+    /// How a property is said in the index's language (memoised).
+    pub fn words(&self, kb: &Snapshot, p: TermId) -> Arc<PropertyWords> {
+        self.words
+            .get_or(p, || Arc::new(PropertyWords::of(kb, p, &self.language)))
     }
 
     /// Number of individuals.

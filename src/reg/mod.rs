@@ -6,6 +6,7 @@
 //! then the next-best ones, for replanning), [`RegEngine::batch`] (several targets on one
 //! snapshot) and [`RegEngine::rank`] (candidates by cost).
 
+mod answer;
 pub mod bits;
 mod evals;
 pub mod index;

@@ -8,6 +8,7 @@ use super::search::Key;
 use crate::kb::snapshot::Snapshot;
 use crate::reg::matcher::{Pred, Slot};
 use crate::vocab::TermId;
+use std::sync::Arc;
 
 /// An expression prepared for reading.
 pub struct Reading<'a> {
@@ -79,13 +80,13 @@ impl<'a> Reading<'a> {
     }
 
     /// Variable names: the context's as given, then `?n` for landmarks in reading order.
-    pub(crate) fn var_names(&self) -> Vec<String> {
+    pub(crate) fn var_names(&self, order: &[Key]) -> Vec<String> {
         let given = &self.problem.var_names;
         let mut names: Vec<String> = (0..self.vars.len())
             .map(|i| given.get(i).cloned().unwrap_or_default())
             .collect();
         let mut next = given.len();
-        for k in self.order() {
+        for k in order {
             if let Some(w) = self.var_of(k.o)
                 && names[w].is_empty()
             {
@@ -101,7 +102,9 @@ impl<'a> Reading<'a> {
         names
     }
 
-    fn noun(&self, v: usize) -> String {
+    /// The noun of a variable: the label of its class (chosen or from the context), else
+    /// "one".
+    fn noun(&self, v: usize) -> &'a str {
         let e = self.vars[v];
         let typed = self
             .keys
@@ -117,79 +120,91 @@ impl<'a> Reading<'a> {
         typed
             .or_else(from_context)
             .and_then(|c| self.index.usable_classes.get(&c))
-            .map(|l| l.to_string())
-            .unwrap_or_else(|| "one".to_string())
+            .map_or("one", |l| l)
     }
 
-    fn is_adjective(&self, k: &Key) -> bool {
-        let Some(p) = k.p else { return false };
-        self.var_of(k.o).is_none()
-            && self.index.is_nameable(k.o)
-            && self.kb.label_in(p, &self.index.language).is_none()
-            && self.kb.name(p).starts_with("has")
-    }
-
-    /// A property's words: its label, else the label of its nearest labelled
-    /// super-property, else its name split (`isReachableBy` → "reachable by",
-    /// `hasVolume` → "with volume").
-    fn phrase(&self, p: TermId) -> String {
-        let lang = &self.index.language;
-        let labels = self
-            .kb
-            .schema()
-            .nearest_property_values(p, |q| self.kb.label_in(q, lang));
-        if let Some(l) = labels.first() {
-            return l.to_string();
+    /// The label of a value said as an adjective ("blue" for `hasColor blue`).
+    fn adjective(&self, k: &Key) -> Option<&'a str> {
+        let p = k.p?;
+        if self.var_of(k.o).is_some() || !self.index.words(self.kb, p).adjective {
+            return None;
         }
-        name_phrase(&self.kb.name(p))
+        self.index.nameable.get(&k.o).map(|l| &**l)
     }
 
-    fn object_text(&self, o: TermId, visited: &mut Vec<usize>) -> String {
+    fn write_object(&self, o: TermId, visited: &mut Vec<usize>, out: &mut String) {
         if let Some(w) = self.var_of(o) {
-            return self.noun_phrase(w, visited);
+            return self.write_noun_phrase(w, visited, out);
         }
-        if let Some(l) = self.index.nameable.get(&o) {
-            return l.to_string();
+        match self.index.nameable.get(&o) {
+            Some(l) => out.push_str(l),
+            None => out.push_str(&self.kb.name(o)),
         }
-        self.kb.name(o).to_string()
     }
 
-    /// The noun phrase of a variable.
-    fn noun_phrase(&self, v: usize, visited: &mut Vec<usize>) -> String {
-        let det = if self.proj.get(v).is_some_and(|d| d.count() == 1) {
-            "the"
-        } else {
-            "a"
-        };
+    /// Writes the noun phrase of a variable: determiner, adjectives in the order the search
+    /// chose them (the most telling first), noun, then each relation and its object.
+    fn write_noun_phrase(&self, v: usize, visited: &mut Vec<usize>, out: &mut String) {
+        let unique = self.proj.get(v).is_some_and(|d| d.count() == 1);
+        let noun = self.noun(v);
         if visited.contains(&v) {
-            return format!("{det} {}", self.noun(v));
+            out.push_str(if unique { "the " } else { "a " });
+            out.push_str(noun);
+            return;
         }
         visited.push(v);
         let e = self.vars[v];
-        let own: Vec<&Key> = self.order_of(e);
-        // in the order the search chose them: the most telling first
-        let adjectives = own
-            .iter()
-            .filter(|k| self.is_adjective(k))
-            .filter_map(|k| self.index.nameable.get(&k.o).map(|l| l.to_string()));
-        let mut words: Vec<String> = adjectives.collect();
-        words.push(self.noun(v));
-        let vowel = words[0].starts_with(['a', 'e', 'i', 'o', 'u']);
-        let det = if det == "a" && vowel { "an" } else { det };
-        words.insert(0, det.to_string());
-        for k in own
-            .iter()
-            .filter(|k| k.p.is_some() && !self.is_adjective(k))
-        {
-            let p = k.p.expect("relation");
-            words.push(self.phrase(p));
-            words.push(self.object_text(k.o, visited));
+        let own = || self.keys.iter().filter(move |k| k.s == e);
+        let first = own().find_map(|k| self.adjective(k)).unwrap_or(noun);
+        out.push_str(
+            match (unique, first.starts_with(['a', 'e', 'i', 'o', 'u'])) {
+                (true, _) => "the",
+                (false, true) => "an",
+                (false, false) => "a",
+            },
+        );
+        for adjective in own().filter_map(|k| self.adjective(k)) {
+            out.push(' ');
+            out.push_str(adjective);
         }
-        words.join(" ")
+        out.push(' ');
+        out.push_str(noun);
+        for k in own().filter(|k| k.p.is_some() && self.adjective(k).is_none()) {
+            let p = k.p.expect("relation");
+            out.push(' ');
+            out.push_str(&self.index.words(self.kb, p).phrase);
+            out.push(' ');
+            self.write_object(k.o, visited, out);
+        }
     }
+}
 
-    fn order_of(&self, e: TermId) -> Vec<&Key> {
-        self.keys.iter().filter(|k| k.s == e).collect()
+/// How a property is said: its phrase, and whether its values read as adjectives.
+#[derive(Debug, Clone)]
+pub struct PropertyWords {
+    /// Its label, else the label of its nearest labelled super-property, else its name split
+    /// (`isReachableBy` → "reachable by", `hasVolume` → "with volume").
+    pub phrase: Arc<str>,
+    /// An unlabelled `has…` property (`hasColor`): its nameable values are said before the
+    /// noun ("the blue cup").
+    pub adjective: bool,
+}
+
+impl PropertyWords {
+    /// The words of a property in a language.
+    pub fn of(kb: &Snapshot, p: TermId, lang: &str) -> PropertyWords {
+        let name = kb.name(p);
+        let labels = kb
+            .schema()
+            .nearest_property_values(p, |q| kb.label_in(q, lang));
+        let phrase = match labels.first() {
+            Some(l) => (*l).into(),
+            None => name_phrase(&name).into(),
+        };
+        PropertyWords {
+            phrase,
+            adjective: kb.label_in(p, lang).is_none() && name.starts_with("has"),
+        }
     }
 }
 
@@ -230,7 +245,9 @@ fn split_camel(name: &str) -> Vec<String> {
 
 /// The English rendering of an expression.
 pub fn render(reading: &Reading<'_>) -> String {
-    reading.noun_phrase(0, &mut Vec::new())
+    let mut out = String::with_capacity(64);
+    reading.write_noun_phrase(0, &mut Vec::new(), &mut out);
+    out
 }
 
 #[cfg(test)]

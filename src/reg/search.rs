@@ -8,20 +8,20 @@
 //! justification. Ties break on (cost, number of triples, order of generation), which is
 //! deterministic for a given knowledge base.
 
+use super::answer::{self, Found};
 use super::bits::Bits;
 use super::evals::{Arenas, Eval, Span};
 use super::index::RegIndex;
 use super::matcher::{LocalBits, Matcher, Pattern, Pred, Slot};
 use super::pairs::Differences;
 use super::problem::{GoalTest, Problem, RegRequest};
-use super::realise::{self, Reading};
 use super::scratch::Buffers;
-use super::{ExprTriple, Expression, RegAnswer, RegError};
+use super::{RegAnswer, RegError};
 use crate::kb::snapshot::Snapshot;
 use crate::vocab::TermId;
 use rustc_hash::FxHashMap;
 use std::cmp::{Ordering, Reverse};
-use std::collections::{BTreeMap, BinaryHeap};
+use std::collections::BinaryHeap;
 use std::hash::{Hash, Hasher};
 use std::sync::Arc;
 use std::time::Instant;
@@ -682,113 +682,40 @@ impl Search {
     }
 
     fn named_answer(&self) -> RegAnswer {
-        let target = self.problem.target;
-        let label = self
-            .index
-            .nameable
-            .get(&target)
-            .map(|l| l.to_string())
-            .unwrap_or_default();
-        RegAnswer {
-            target: self.kb.name(target).to_string(),
-            success: true,
-            expression: Expression {
-                cost: 0.0,
-                triples: Vec::new(),
-                entities: BTreeMap::from([("?0".to_string(), self.kb.name(target).to_string())]),
-                text: label,
-                distractors: Vec::new(),
-            },
-            nodes: 0,
-            budget_exhausted: false,
-            version: self.kb.version(),
-            named: true,
-        }
+        answer::named(&self.kb, &self.index, self.problem.target)
     }
 
     fn failure(&mut self) -> RegAnswer {
         match self.best_partial {
             Some((_, _, id)) => self.answer(id as usize, false),
-            None => {
-                let target = self.kb.name(self.problem.target).to_string();
-                RegAnswer {
-                    target: target.clone(),
-                    success: false,
-                    expression: Expression {
-                        cost: 0.0,
-                        triples: Vec::new(),
-                        entities: BTreeMap::from([("?0".to_string(), target)]),
-                        text: String::new(),
-                        distractors: Vec::new(),
-                    },
-                    nodes: self.expanded,
-                    budget_exhausted: self.budget_exhausted,
-                    version: self.kb.version(),
-                    named: false,
-                }
-            }
+            None => answer::nothing(
+                &self.kb,
+                self.problem.target,
+                self.expanded,
+                self.budget_exhausted,
+            ),
         }
     }
 
     fn answer(&mut self, id: usize, success: bool) -> RegAnswer {
-        let path = self.path(id);
+        let keys: Vec<Key> = self
+            .path(id)
+            .iter()
+            .map(|t| self.keys[*t as usize])
+            .collect();
         let eval = self.nodes[id].eval.expect("evaluated");
-        let vars = self.arenas.vars(eval.vars);
-        let proj = self.arenas.bits(eval.proj);
-        let keys: Vec<Key> = path.iter().map(|t| self.keys[*t as usize]).collect();
-        let reading = Reading::new(&self.kb, &self.index, &self.problem, &keys, vars, proj);
-        let names = reading.var_names();
-        let name_of = |e: TermId| -> String {
-            match vars.iter().position(|v| *v == e) {
-                Some(i) => names[i].clone(),
-                None => self.kb.name(e).to_string(),
-            }
-        };
-        let triples = reading
-            .order()
-            .into_iter()
-            .map(|k| {
-                let p = match k.p {
-                    None => "isA".to_string(),
-                    Some(p) => self.kb.name(p).to_string(),
-                };
-                ExprTriple {
-                    pattern: [name_of(k.s), p.clone(), name_of(k.o)],
-                    concrete: [
-                        self.kb.name(k.s).to_string(),
-                        p,
-                        self.kb.name(k.o).to_string(),
-                    ],
-                }
-            })
-            .collect();
-        let entities = vars
-            .iter()
-            .enumerate()
-            .filter(|(_, e)| e.0 != u32::MAX)
-            .map(|(i, e)| (names[i].clone(), self.kb.name(*e).to_string()))
-            .collect();
-        let distractors = proj[0]
-            .iter()
-            .map(|x| self.index.universe[x])
-            .filter(|x| *x != self.problem.target)
-            .map(|x| self.kb.name(x).to_string())
-            .collect();
-        let text = realise::render(&reading);
-        RegAnswer {
-            target: self.kb.name(self.problem.target).to_string(),
+        Found {
+            kb: &self.kb,
+            index: &self.index,
+            problem: &self.problem,
+            keys: &keys,
+            vars: self.arenas.vars(eval.vars),
+            proj: self.arenas.bits(eval.proj),
+            cost: self.nodes[id].g,
             success,
-            expression: Expression {
-                cost: self.nodes[id].g,
-                triples,
-                entities,
-                text,
-                distractors,
-            },
             nodes: self.expanded,
             budget_exhausted: self.budget_exhausted,
-            version: self.kb.version(),
-            named: false,
         }
+        .answer()
     }
 }

@@ -1,0 +1,135 @@
+//! From a search's result to the answer a caller reads: the triples in reading order (with
+//! variables and with entities), the variables' entities, the remaining distractors and the
+//! English text.
+
+use super::bits::Bits;
+use super::index::RegIndex;
+use super::problem::Problem;
+use super::realise::{self, Reading};
+use super::search::Key;
+use super::{ExprTriple, Expression, RegAnswer};
+use crate::kb::snapshot::Snapshot;
+use crate::vocab::TermId;
+use std::collections::BTreeMap;
+
+/// A node the search returns, with what is needed to read it.
+pub(crate) struct Found<'a> {
+    pub kb: &'a Snapshot,
+    pub index: &'a RegIndex,
+    pub problem: &'a Problem,
+    /// The chosen triples in path order.
+    pub keys: &'a [Key],
+    /// Entity of each variable.
+    pub vars: &'a [TermId],
+    /// Bindings of each variable.
+    pub proj: &'a [Bits],
+    pub cost: f64,
+    pub success: bool,
+    pub nodes: usize,
+    pub budget_exhausted: bool,
+}
+
+fn name(kb: &Snapshot, e: TermId) -> String {
+    String::from(&*kb.name(e))
+}
+
+impl Found<'_> {
+    /// The answer for this node.
+    pub fn answer(&self) -> RegAnswer {
+        let (kb, vars) = (self.kb, self.vars);
+        let reading = Reading::new(kb, self.index, self.problem, self.keys, vars, self.proj);
+        let order = reading.order();
+        let names = reading.var_names(&order);
+        let name_of = |e: TermId| match vars.iter().position(|v| *v == e) {
+            Some(i) => names[i].clone(),
+            None => name(kb, e),
+        };
+        let triples = order
+            .iter()
+            .map(|k| {
+                let p = match k.p {
+                    None => String::from("isA"),
+                    Some(p) => name(kb, p),
+                };
+                ExprTriple {
+                    pattern: [name_of(k.s), p.clone(), name_of(k.o)],
+                    concrete: [name(kb, k.s), p, name(kb, k.o)],
+                }
+            })
+            .collect();
+        let entities = vars
+            .iter()
+            .zip(&names)
+            .filter(|(e, _)| e.0 != u32::MAX)
+            .map(|(e, n)| (n.clone(), name(kb, *e)))
+            .collect();
+        let target = self.problem.target;
+        let distractors = self.proj[0]
+            .iter()
+            .map(|x| self.index.universe[x])
+            .filter(|x| *x != target)
+            .map(|x| name(kb, x))
+            .collect();
+        RegAnswer {
+            target: name(kb, target),
+            success: self.success,
+            expression: Expression {
+                cost: self.cost,
+                triples,
+                entities,
+                text: realise::render(&reading),
+                distractors,
+            },
+            nodes: self.nodes,
+            budget_exhausted: self.budget_exhausted,
+            version: kb.version(),
+            named: false,
+        }
+    }
+}
+
+/// The answer for a target that has a label of its own: success at cost 0, said by its label.
+pub(crate) fn named(kb: &Snapshot, index: &RegIndex, target: TermId) -> RegAnswer {
+    let label = index
+        .nameable
+        .get(&target)
+        .map(|l| String::from(&**l))
+        .unwrap_or_default();
+    RegAnswer {
+        named: true,
+        success: true,
+        expression: Expression {
+            text: label,
+            ..empty(kb, target)
+        },
+        ..nothing(kb, target, 0, false)
+    }
+}
+
+/// A failure with no expression at all (no node ever matched the target).
+pub(crate) fn nothing(
+    kb: &Snapshot,
+    target: TermId,
+    nodes: usize,
+    budget_exhausted: bool,
+) -> RegAnswer {
+    RegAnswer {
+        target: name(kb, target),
+        success: false,
+        expression: empty(kb, target),
+        nodes,
+        budget_exhausted,
+        version: kb.version(),
+        named: false,
+    }
+}
+
+fn empty(kb: &Snapshot, target: TermId) -> Expression {
+    Expression {
+        cost: 0.0,
+        triples: Vec::new(),
+        entities: BTreeMap::from([(String::from("?0"), name(kb, target))]),
+        text: String::new(),
+        distractors: Vec::new(),
+    }
+}
