@@ -2,8 +2,9 @@
 //! individuals its bitsets use, which individuals are nameable and which classes are usable.
 
 use super::bits::Bits;
+use super::lazy::LazyTable;
 use super::matcher::{Pred, Slot};
-use super::pairs::{Cand, Row};
+use super::pairs::PairTable;
 use super::realise::PropertyWords;
 use crate::kb::snapshot::Snapshot;
 use crate::vocab::TermId;
@@ -27,7 +28,7 @@ pub struct ProfileEntry {
 
 /// The neighbours of every individual through one property in one direction, by dense
 /// index, each filled on first use (see [`RegIndex::neighbours`]).
-pub type Neighbours = Arc<[OnceLock<Bits>]>;
+pub type Neighbours = Arc<LazyTable<Bits>>;
 
 /// A memo table shared by the searches on one snapshot.
 #[derive(Debug)]
@@ -70,8 +71,7 @@ pub struct RegIndex {
     neighbours: Memo<(TermId, bool), Neighbours>,
     words: Memo<TermId, Arc<PropertyWords>>,
     default_costs: OnceLock<Arc<FxHashMap<TermId, f64>>>,
-    pair_cands: Memo<TermId, Arc<[Cand]>>,
-    pair_rows: Memo<(TermId, TermId), Row>,
+    pair_tables: Memo<TermId, Arc<PairTable>>,
 }
 
 impl RegIndex {
@@ -128,19 +128,17 @@ impl RegIndex {
             neighbours: Memo::new(),
             words: Memo::new(),
             default_costs: OnceLock::new(),
-            pair_cands: Memo::new(),
-            pair_rows: Memo::new(),
+            pair_tables: Memo::new(),
         }
     }
 
-    /// The candidates of an entity under the default costs (memoised).
-    pub(crate) fn pair_cands(&self, a: TermId, make: impl FnOnce() -> Arc<[Cand]>) -> Arc<[Cand]> {
-        self.pair_cands.get_or(a, make)
-    }
-
-    /// The row of a pair under the default costs (memoised).
-    pub(crate) fn pair_row(&self, ab: (TermId, TermId), make: impl FnOnce() -> Row) -> Row {
-        self.pair_rows.get_or(ab, make)
+    /// The pair table of an entity under the default costs (memoised).
+    pub(crate) fn pair_table(
+        &self,
+        a: TermId,
+        make: impl FnOnce() -> Arc<PairTable>,
+    ) -> Arc<PairTable> {
+        self.pair_tables.get_or(a, make)
     }
 
     /// Every property cost 1: the cost map of a request with the default profile.
@@ -232,9 +230,8 @@ impl RegIndex {
     /// [`RegIndex::neighbour_bits`] when first needed, so a table costs nothing for the
     /// individuals a search never reaches (an overlay's index is built for one request).
     pub fn neighbours(&self, p: TermId, forward: bool) -> Neighbours {
-        self.neighbours.get_or((p, forward), || {
-            (0..self.len()).map(|_| OnceLock::new()).collect()
-        })
+        self.neighbours
+            .get_or((p, forward), || Arc::new(LazyTable::new(self.len())))
     }
 
     /// Entry `y` (a dense index) of the neighbour table of `p` taken from
@@ -248,7 +245,7 @@ impl RegIndex {
         y: usize,
         forward: bool,
     ) -> &'t Bits {
-        table[y].get_or_init(|| {
+        table.get_or_init(y, || {
             let e = self.universe[y];
             if forward {
                 self.bits_of(kb.subjects(p, e))

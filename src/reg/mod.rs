@@ -10,6 +10,7 @@ mod answer;
 pub mod bits;
 mod evals;
 pub mod index;
+pub mod lazy;
 pub mod matcher;
 mod pairs;
 pub mod problem;

@@ -5,10 +5,10 @@
 //! soft one (b has no p at all).
 
 use super::index::RegIndex;
+use super::lazy::LazyTable;
 use super::problem::Problem;
 use crate::kb::snapshot::Snapshot;
 use crate::vocab::TermId;
-use rustc_hash::FxHashMap;
 use std::sync::Arc;
 
 /// A triple `(a p o)` the entity could be described by.
@@ -25,21 +25,60 @@ pub(crate) struct Cand {
 }
 
 /// The candidates of `a` that `b` lacks: (candidate index, cost against b).
-pub(crate) type Row = Arc<[(u16, f64)]>;
+pub(crate) type Row = Box<[(u16, f64)]>;
 
-/// Per-search memo of candidates and rows, in front of the snapshot-wide memo that requests
-/// with the default costs share (the rows depend on the costs, not only on the beliefs).
+/// Everything about one entity `a`: its candidates, and its row against each individual `b`
+/// (by dense index), each row computed when first needed.
+#[derive(Debug)]
+pub(crate) struct PairTable {
+    pub cands: Arc<[Cand]>,
+    rows: LazyTable<Row>,
+}
+
+impl PairTable {
+    fn new(kb: &Snapshot, index: &RegIndex, problem: &Problem, a: TermId) -> PairTable {
+        PairTable {
+            cands: compute_cands(kb, index, problem, a),
+            rows: LazyTable::new(index.len()),
+        }
+    }
+}
+
+/// Per-search front of the pair tables: those of the snapshot-wide memo when the request has
+/// the default costs (the rows depend on the costs, not only on the beliefs), else the
+/// search's own.
 #[derive(Debug, Default)]
 pub(crate) struct Differences {
-    cands: FxHashMap<TermId, Arc<[Cand]>>,
-    rows: FxHashMap<(TermId, TermId), Row>,
+    tables: Vec<(TermId, Arc<PairTable>)>,
 }
 
 impl Differences {
-    /// Forgets every entry, keeping the tables' capacity.
+    /// Forgets every entry, keeping the capacity.
     pub fn clear(&mut self) {
-        self.cands.clear();
-        self.rows.clear();
+        self.tables.clear();
+    }
+
+    fn table(
+        &mut self,
+        kb: &Snapshot,
+        index: &RegIndex,
+        problem: &Problem,
+        a: TermId,
+    ) -> &Arc<PairTable> {
+        let at = match self.tables.iter().position(|(e, _)| *e == a) {
+            Some(at) => at,
+            None => {
+                let make = || Arc::new(PairTable::new(kb, index, problem, a));
+                let t = if problem.default_costs {
+                    index.pair_table(a, make)
+                } else {
+                    make()
+                };
+                self.tables.push((a, t));
+                self.tables.len() - 1
+            }
+        };
+        &self.tables[at].1
     }
 
     /// The candidates of an entity.
@@ -50,40 +89,21 @@ impl Differences {
         problem: &Problem,
         a: TermId,
     ) -> Arc<[Cand]> {
-        if let Some(c) = self.cands.get(&a) {
-            return c.clone();
-        }
-        let make = || compute_cands(kb, index, problem, a);
-        let c = if problem.default_costs {
-            index.pair_cands(a, make)
-        } else {
-            make()
-        };
-        self.cands.insert(a, c.clone());
-        c
+        self.table(kb, index, problem, a).cands.clone()
     }
 
-    /// The row of the pair (a, b).
+    /// The row of the pair (a, b), `b` by dense index.
     pub fn row(
         &mut self,
         kb: &Snapshot,
         index: &RegIndex,
         problem: &Problem,
         a: TermId,
-        b: TermId,
-    ) -> Row {
-        if let Some(r) = self.rows.get(&(a, b)) {
-            return r.clone();
-        }
-        let cands = self.cands(kb, index, problem, a);
-        let make = || compute_row(kb, problem, &cands, b);
-        let r = if problem.default_costs {
-            index.pair_row((a, b), make)
-        } else {
-            make()
-        };
-        self.rows.insert((a, b), r.clone());
-        r
+        b: usize,
+    ) -> &[(u16, f64)] {
+        let t = self.table(kb, index, problem, a);
+        t.rows
+            .get_or_init(b, || compute_row(kb, problem, &t.cands, index.universe[b]))
     }
 }
 

@@ -521,7 +521,7 @@ impl Search {
             }
             if self
                 .pairs
-                .row(&self.kb, &self.index, &self.problem, target, b)
+                .row(&self.kb, &self.index, &self.problem, target, x)
                 .is_empty()
             {
                 self.hopeless.set(x);
@@ -553,7 +553,7 @@ impl Search {
             }
             let row = self
                 .pairs
-                .row(&self.kb, &self.index, &self.problem, target, b);
+                .row(&self.kb, &self.index, &self.problem, target, x);
             let mut best = if others { step } else { f64::INFINITY };
             for &(i, cost) in row.iter() {
                 let c = &cands[i as usize];
@@ -637,7 +637,7 @@ impl Search {
                 if b == e {
                     continue;
                 }
-                let row = self.pairs.row(&self.kb, &self.index, &self.problem, e, b);
+                let row = self.pairs.row(&self.kb, &self.index, &self.problem, e, x);
                 for &(i, cost) in row.iter() {
                     let slot = &mut best[i as usize];
                     *slot = slot.min(cost);
