@@ -193,16 +193,7 @@ impl<'a> Matcher<'a> {
         if binary().next().is_none() {
             return;
         }
-        loop {
-            let mut changed = false;
-            for (v, p, w) in binary() {
-                changed |= self.revise(domains, v, p, w, true);
-                changed |= self.revise(domains, v, p, w, false);
-            }
-            if !changed {
-                break;
-            }
-        }
+        self.arc_consistency(domains, binary);
         if domains.iter().any(|d| d.is_empty()) {
             domains.iter_mut().for_each(Bits::clear_all);
             return;
@@ -213,10 +204,90 @@ impl<'a> Matcher<'a> {
         }
     }
 
+    /// Arc consistency (AC-3) over the binary patterns: each pattern is two arcs (narrow the
+    /// subject by the object, and the object by the subject); an arc is revised again only
+    /// when the domain it reads has changed since, and never because of its own reverse.
+    fn arc_consistency<I>(&self, domains: &mut [Bits], binary: impl Fn() -> I)
+    where
+        I: Iterator<Item = (usize, TermId, usize)>,
+    {
+        let mut edges = [(0usize, TermId(0), 0usize); MAX_ARC_EDGES];
+        let mut n = 0;
+        for e in binary() {
+            if n == MAX_ARC_EDGES {
+                return self.sweep_to_fixpoint(domains, binary);
+            }
+            edges[n] = e;
+            n += 1;
+        }
+        let edges = &edges[..n];
+        // arc 2i narrows edge i's subject by its object, arc 2i+1 its object by its subject
+        let mut queue: u64 = if n == 32 {
+            u64::MAX
+        } else {
+            (1 << (2 * n)) - 1
+        };
+        while queue != 0 {
+            let arc = queue.trailing_zeros() as usize;
+            queue &= queue - 1;
+            let (v, p, w) = edges[arc / 2];
+            let forward = arc % 2 == 0;
+            if !self.revise(domains, v, p, w, forward) {
+                continue;
+            }
+            let changed = if forward { v } else { w };
+            if domains[changed].is_empty() {
+                return;
+            }
+            for (i, &(s, _, o)) in edges.iter().enumerate() {
+                // the arcs that read the changed domain, but not this arc's reverse
+                if o == changed && 2 * i != arc ^ 1 {
+                    queue |= 1 << (2 * i);
+                }
+                if s == changed && 2 * i + 1 != arc ^ 1 {
+                    queue |= 1 << (2 * i + 1);
+                }
+            }
+        }
+    }
+
+    /// Arc consistency by revising every arc until nothing changes (for references with more
+    /// binary patterns than the worklist holds).
+    fn sweep_to_fixpoint<I>(&self, domains: &mut [Bits], binary: impl Fn() -> I)
+    where
+        I: Iterator<Item = (usize, TermId, usize)>,
+    {
+        loop {
+            let mut changed = false;
+            for (v, p, w) in binary() {
+                changed |= self.revise(domains, v, p, w, true);
+                changed |= self.revise(domains, v, p, w, false);
+            }
+            if !changed {
+                break;
+            }
+        }
+    }
+
     /// Semi-join of the pattern (v p w): keeps in one side only what has a neighbour on the
-    /// other, as the union of the other side's (memoised) neighbour bitsets.
+    /// other. From the smaller side: when the side to narrow is the smaller one, each of its
+    /// values is tested against the other side; else the other side's neighbours are united.
     fn revise(&self, domains: &mut [Bits], v: usize, p: TermId, w: usize, forward: bool) -> bool {
         let (from, to) = if forward { (v, w) } else { (w, v) };
+        if domains[from].count() <= domains[to].count() {
+            // forward: x is a subject, kept if one of its objects of (x, p) is in `to`
+            let table = self.neighbours(p, !forward);
+            let values = domains[from].clone();
+            let mut changed = false;
+            for x in values.iter() {
+                let bits = self.index.neighbour_bits(self.kb, &table, p, x, !forward);
+                if !bits.intersects(&domains[to]) {
+                    domains[from].clear(x);
+                    changed = true;
+                }
+            }
+            return changed;
+        }
         let table = self.neighbours(p, forward);
         let mut support = Bits::empty(self.index.len());
         for y in domains[to].iter() {
@@ -309,6 +380,9 @@ impl<'a> Matcher<'a> {
         Some(false)
     }
 }
+
+/// Binary patterns the arc-consistency worklist holds (two arcs each, in a 64-bit mask).
+const MAX_ARC_EDGES: usize = 32;
 
 /// The work a cyclic goal test may do before settling for arc consistency.
 const MAX_STEPS: usize = 200_000;
