@@ -231,7 +231,7 @@ impl<'a> Matcher<'a> {
             let arc = queue.trailing_zeros() as usize;
             queue &= queue - 1;
             let (v, p, w) = edges[arc / 2];
-            let forward = arc % 2 == 0;
+            let forward = arc.is_multiple_of(2);
             if !self.revise(domains, v, p, w, forward) {
                 continue;
             }
