@@ -330,7 +330,9 @@ impl Summary {
             p75_us: percentile(&times, 0.75),
             p90_us: percentile(&times, 0.9),
             max_us: *times.last().unwrap_or(&0.0),
-            max_target: slowest.map(|r| r.answer.target.clone()).unwrap_or_default(),
+            max_target: slowest
+                .map(|r| r.answer.target.to_string())
+                .unwrap_or_default(),
             mean_us: total / n,
             total_us: total,
             mean_nodes: nodes as f64 / n,

@@ -4,13 +4,14 @@
 
 use super::bits::Bits;
 use super::index::RegIndex;
-use super::problem::Problem;
+use super::problem::{Problem, variable};
 use super::realise::{self, Reading};
 use super::search::Key;
 use super::{ExprTriple, Expression, RegAnswer};
 use crate::kb::snapshot::Snapshot;
-use crate::vocab::TermId;
+use crate::vocab::{Name, TermId};
 use std::collections::BTreeMap;
+use std::sync::LazyLock;
 
 /// A node the search returns, with what is needed to read it.
 pub(crate) struct Found<'a> {
@@ -29,8 +30,14 @@ pub(crate) struct Found<'a> {
     pub budget_exhausted: bool,
 }
 
-fn name(kb: &Snapshot, e: TermId) -> String {
-    String::from(&*kb.name(e))
+fn name(kb: &Snapshot, e: TermId) -> Name {
+    Name::from(kb.name(e))
+}
+
+/// The predicate of typing triples.
+fn is_a() -> Name {
+    static IS_A: LazyLock<Name> = LazyLock::new(|| Name::from("isA"));
+    IS_A.clone()
 }
 
 impl Found<'_> {
@@ -48,7 +55,7 @@ impl Found<'_> {
             .iter()
             .map(|k| {
                 let p = match k.p {
-                    None => String::from("isA"),
+                    None => is_a(),
                     Some(p) => name(kb, p),
                 };
                 ExprTriple {
@@ -128,7 +135,7 @@ fn empty(kb: &Snapshot, target: TermId) -> Expression {
     Expression {
         cost: 0.0,
         triples: Vec::new(),
-        entities: BTreeMap::from([(String::from("?0"), name(kb, target))]),
+        entities: BTreeMap::from([(variable(0), name(kb, target))]),
         text: String::new(),
         distractors: Vec::new(),
     }

@@ -21,6 +21,7 @@ pub mod sparql_goal;
 
 use crate::kb::KbError;
 use crate::kb::snapshot::Snapshot;
+pub use crate::vocab::Name;
 pub use index::RegIndex;
 pub use problem::{Budget, CostProfile, GoalTest, RegRequest};
 pub use search::Search;
@@ -42,9 +43,9 @@ pub enum RegError {
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
 pub struct ExprTriple {
     /// `[subject, property, object]` with variables; `isA` for types.
-    pub pattern: [String; 3],
+    pub pattern: [Name; 3],
     /// The same with the entities the variables stand for.
-    pub concrete: [String; 3],
+    pub concrete: [Name; 3],
 }
 
 /// A (possibly partial) referring expression.
@@ -56,18 +57,18 @@ pub struct Expression {
     /// introduces it.
     pub triples: Vec<ExprTriple>,
     /// Variable → entity.
-    pub entities: BTreeMap<String, String>,
+    pub entities: BTreeMap<Name, Name>,
     /// English rendering.
     pub text: String,
     /// The target's remaining distractors (empty for a success).
-    pub distractors: Vec<String>,
+    pub distractors: Vec<Name>,
 }
 
 /// The answer to a REG request.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct RegAnswer {
     /// The target.
-    pub target: String,
+    pub target: Name,
     /// True when the expression refers to the target alone (and is complete if asked).
     pub success: bool,
     /// The expression (on failure: the best partial one, fewest distractors then cheapest).

@@ -5,6 +5,7 @@ use super::index::RegIndex;
 use super::matcher::{Pattern, Pred, Slot};
 use crate::kb::change::{Triple, Value};
 use crate::kb::snapshot::Snapshot;
+use crate::vocab::Name;
 use crate::vocab::{Named, TermId, Vocab, classify};
 use rustc_hash::FxHashMap;
 use std::collections::BTreeMap;
@@ -100,7 +101,7 @@ pub struct Problem {
     /// Entity of each context variable (index = variable number; `None` for gaps).
     pub var_entities: Vec<Option<TermId>>,
     /// Variable names as given, by index.
-    pub var_names: Vec<String>,
+    pub var_names: Vec<Option<Name>>,
     /// Cost of each usable property (absent: unusable).
     pub property_cost: Arc<FxHashMap<TermId, f64>>,
     /// Typing cost.
@@ -166,7 +167,7 @@ impl Problem {
             Arc::new(property_costs(kb, req)?)
         };
         let mut var_entities: Vec<Option<TermId>> = vec![Some(target)];
-        let mut var_names = vec!["?0".to_string()];
+        let mut var_names = vec![Some(variable(0))];
         for (var, entity) in &req.symbols {
             let i = var_index(var)
                 .ok_or_else(|| invalid(format!("symbol `{var}` is not a variable like ?1")))?;
@@ -179,10 +180,10 @@ impl Problem {
             }
             if i >= var_entities.len() {
                 var_entities.resize(i + 1, None);
-                var_names.resize(i + 1, String::new());
+                var_names.resize(i + 1, None);
             }
             var_entities[i] = Some(id);
-            var_names[i] = var.clone();
+            var_names[i] = Some(var.as_str().into());
         }
         let mut context = Vec::new();
         for t in &req.context {
@@ -316,4 +317,14 @@ fn compile_context(
         p: Pred::Prop(p),
         o,
     })
+}
+
+/// The name of variable `i` (`?0`, `?1`…), shared for the first few.
+pub(crate) fn variable(i: usize) -> Name {
+    static FIRST: std::sync::LazyLock<Vec<Name>> =
+        std::sync::LazyLock::new(|| (0..32).map(|i| Name::from(format!("?{i}"))).collect());
+    match FIRST.get(i) {
+        Some(n) => n.clone(),
+        None => Name::from(format!("?{i}")),
+    }
 }

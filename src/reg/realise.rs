@@ -3,11 +3,11 @@
 
 use super::bits::Bits;
 use super::index::RegIndex;
-use super::problem::Problem;
+use super::problem::{Problem, variable};
 use super::search::Key;
 use crate::kb::snapshot::Snapshot;
 use crate::reg::matcher::{Pred, Slot};
-use crate::vocab::TermId;
+use crate::vocab::{Name, TermId};
 use std::sync::Arc;
 
 /// An expression prepared for reading.
@@ -80,26 +80,25 @@ impl<'a> Reading<'a> {
     }
 
     /// Variable names: the context's as given, then `?n` for landmarks in reading order.
-    pub(crate) fn var_names(&self, order: &[Key]) -> Vec<String> {
+    pub(crate) fn var_names(&self, order: &[Key]) -> Vec<Name> {
         let given = &self.problem.var_names;
-        let mut names: Vec<String> = (0..self.vars.len())
-            .map(|i| given.get(i).cloned().unwrap_or_default())
+        let mut names: Vec<Option<Name>> = (0..self.vars.len())
+            .map(|i| given.get(i).cloned().flatten())
             .collect();
         let mut next = given.len();
         for k in order {
             if let Some(w) = self.var_of(k.o)
-                && names[w].is_empty()
+                && names[w].is_none()
             {
-                names[w] = format!("?{next}");
+                names[w] = Some(variable(next));
                 next += 1;
             }
         }
-        for (i, n) in names.iter_mut().enumerate() {
-            if n.is_empty() {
-                *n = format!("?{i}");
-            }
-        }
         names
+            .into_iter()
+            .enumerate()
+            .map(|(i, n)| n.unwrap_or_else(|| variable(i)))
+            .collect()
     }
 
     /// The noun of a variable: the label of its class (chosen or from the context), else

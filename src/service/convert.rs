@@ -167,30 +167,33 @@ pub fn entity_pb(name: &str) -> Option<pb::Value> {
 pub fn answer_pb(a: &RegAnswer) -> pb::RegAnswer {
     let e = &a.expression;
     pb::RegAnswer {
-        target: a.target.clone(),
+        target: a.target.as_str().to_owned(),
         success: a.success,
         cost: e.cost,
         triples: e
             .triples
             .iter()
             .map(|t| pb::ExpressionTriple {
-                subject: t.pattern[0].clone(),
-                predicate: t.pattern[1].clone(),
-                object: t.pattern[2].clone(),
-                subject_entity: t.concrete[0].clone(),
-                object_entity: t.concrete[2].clone(),
+                subject: t.pattern[0].as_str().to_owned(),
+                predicate: t.pattern[1].as_str().to_owned(),
+                object: t.pattern[2].as_str().to_owned(),
+                subject_entity: t.concrete[0].as_str().to_owned(),
+                object_entity: t.concrete[2].as_str().to_owned(),
             })
             .collect(),
         entities: e
             .entities
             .iter()
-            .map(|(k, v)| (k.clone(), v.clone()))
+            .map(|(k, v)| (k.as_str().to_owned(), v.as_str().to_owned()))
             .collect(),
         text: e.text.clone(),
         distractors: if a.success {
             Vec::new()
         } else {
-            e.distractors.clone()
+            e.distractors
+                .iter()
+                .map(|d| d.as_str().to_owned())
+                .collect()
         },
         nodes: a.nodes as u64,
         budget_exhausted: a.budget_exhausted,

@@ -207,7 +207,7 @@ fn measure_rows(
 fn bars(rows: &[Measured]) -> Vec<Bar> {
     rows.iter()
         .map(|r| Bar {
-            label: r.answer.target.clone(),
+            label: r.answer.target.to_string(),
             micros: r.time.micros(),
             length: r.length(),
             success: r.answer.success,
@@ -305,7 +305,9 @@ fn run_apartment(ctx: &Ctx) -> anyhow::Result<Outcome> {
         );
     }
     md.push_str("\n<details><summary>Every object</summary>\n\n");
-    md.push_str(&report::targets_table(&rows, &|r| r.answer.target.clone()));
+    md.push_str(&report::targets_table(&rows, &|r| {
+        r.answer.target.to_string()
+    }));
     md.push_str("\n</details>\n");
     Ok(Outcome {
         markdown: md,
@@ -533,7 +535,9 @@ fn run_scalise(ctx: &Ctx) -> anyhow::Result<Outcome> {
         );
     }
     md.push('\n');
-    md.push_str(&report::targets_table(&rows, &|r| r.answer.target.clone()));
+    md.push_str(&report::targets_table(&rows, &|r| {
+        r.answer.target.to_string()
+    }));
     Ok(Outcome {
         markdown: md,
         json: summary_json(&rows, &s),

@@ -3,7 +3,7 @@
 use crate::service::convert::literal_pb;
 use crate::service::pb;
 use anyhow::{Context, Result};
-use kbreg::reg::{ExprTriple, Expression, RegAnswer, RegRequest};
+use kbreg::reg::{ExprTriple, Expression, Name, RegAnswer, RegRequest};
 use kbreg::sparql::{QueryOutcome, ResultFormat};
 use kbreg::vocab::normalize_datatype;
 use kbreg::{Change, Triple, Value};
@@ -68,20 +68,27 @@ pub fn answer(a: pb::RegAnswer, version: u64) -> RegAnswer {
     let triples = a
         .triples
         .into_iter()
-        .map(|t| ExprTriple {
-            concrete: [t.subject_entity, t.predicate.clone(), t.object_entity],
-            pattern: [t.subject, t.predicate, t.object],
+        .map(|t| {
+            let p = Name::from(t.predicate);
+            ExprTriple {
+                concrete: [t.subject_entity.into(), p.clone(), t.object_entity.into()],
+                pattern: [t.subject.into(), p, t.object.into()],
+            }
         })
         .collect();
     RegAnswer {
-        target: a.target,
+        target: a.target.into(),
         success: a.success,
         expression: Expression {
             cost: a.cost,
             triples,
-            entities: a.entities.into_iter().collect(),
+            entities: a
+                .entities
+                .into_iter()
+                .map(|(v, e)| (v.into(), e.into()))
+                .collect(),
             text: a.text,
-            distractors: a.distractors,
+            distractors: a.distractors.into_iter().map(Name::from).collect(),
         },
         nodes: usize::try_from(a.nodes).unwrap_or(usize::MAX),
         budget_exhausted: a.budget_exhausted,
