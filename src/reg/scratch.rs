@@ -21,6 +21,7 @@ pub(crate) struct Buffers {
     pub sets: Vec<u32>,
     pub heap: BinaryHeap<Reverse<Entry>>,
     pub scratch: Vec<(u32, f64)>,
+    pub child_set: Vec<u32>,
     pub best: Vec<f64>,
     pub pairs: Differences,
     pub local_bits: LocalBits,
@@ -59,6 +60,7 @@ impl Buffers {
         self.sets.clear();
         self.heap.clear();
         self.scratch.clear();
+        self.child_set.clear();
         self.best.clear();
         self.pairs.clear();
         self.local_bits.clear();

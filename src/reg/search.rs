@@ -132,6 +132,8 @@ pub struct Search {
     returned: Vec<Box<[u32]>>,
     best_partial: Option<(usize, f64, u32)>,
     scratch: Vec<(u32, f64)>,
+    /// The set of the child being generated.
+    child_set: Vec<u32>,
     /// Distractors of the target that no reference can rule out (no usable difference): once
     /// one is known, success is impossible and the search looks for the cheapest reference
     /// that rules out all the others (the best partial).
@@ -142,6 +144,9 @@ pub struct Search {
     best: Vec<f64>,
     named_pending: bool,
     budget_exhausted: bool,
+    /// False: a plain uniform-cost search (the heuristic only prunes dead ends), the
+    /// reference the tests hold the guided search to.
+    guided: bool,
 }
 
 impl Drop for Search {
@@ -155,6 +160,7 @@ impl Drop for Search {
             sets: take(&mut self.sets),
             heap: take(&mut self.heap),
             scratch: take(&mut self.scratch),
+            child_set: take(&mut self.child_set),
             best: take(&mut self.best),
             pairs: take(&mut self.pairs),
             local_bits: take(&mut self.local_bits),
@@ -196,6 +202,7 @@ impl Search {
             returned: Vec::new(),
             best_partial: None,
             scratch: b.scratch,
+            child_set: b.child_set,
             hopeless,
             pairs: b.pairs,
             local_bits: b.local_bits,
@@ -203,8 +210,9 @@ impl Search {
             best: b.best,
             named_pending,
             budget_exhausted: false,
+            guided: true,
         };
-        s.push_node(ROOT, ROOT, 0.0, &[]);
+        s.push_node(ROOT, ROOT, 0.0, 0.0, &[], set_hash(&[]));
         Ok(s)
     }
 
@@ -222,9 +230,10 @@ impl Search {
         self.budget_exhausted = false;
     }
 
-    fn push_node(&mut self, parent: u32, triple: u32, g: f64, set: &[u32]) {
+    /// A new node for `set` (whose hash is `hash`), queued at `f`.
+    fn push_node(&mut self, parent: u32, triple: u32, g: f64, f: f64, set: &[u32], hash: u64) {
         let id = self.nodes.len() as u32;
-        let next_same = self.by_set.insert(set_hash(set), id).unwrap_or(ROOT);
+        let next_same = self.by_set.insert(hash, id).unwrap_or(ROOT);
         let set_start = self.sets.len() as u32;
         self.sets.extend_from_slice(set);
         self.nodes.push(Node {
@@ -237,7 +246,7 @@ impl Search {
             closed: false,
             eval: None,
         });
-        self.push_entry(id, g, set.len() as u32);
+        self.push_entry(id, f, set.len() as u32);
     }
 
     /// The sorted triple ids of a node.
@@ -247,9 +256,9 @@ impl Search {
         &self.sets[n.set_start as usize..(n.set_start + n.set_len) as usize]
     }
 
-    /// The node whose set is `set`, if any.
-    fn find_set(&self, set: &[u32]) -> Option<u32> {
-        let mut cur = *self.by_set.get(&set_hash(set))?;
+    /// The node whose set is `set` (whose hash is `hash`), if any.
+    fn find_set(&self, set: &[u32], hash: u64) -> Option<u32> {
+        let mut cur = *self.by_set.get(&hash)?;
         while cur != ROOT {
             if self.set_of(cur as usize) == set {
                 return Some(cur);
@@ -326,9 +335,11 @@ impl Search {
                     self.nodes[id].closed = true;
                     continue;
                 }
-                if h > 0.0 {
+                // queued again at its own estimate, unless the parent's already covered it
+                let f = self.nodes[id].g + h;
+                if f > entry.f {
                     let len = self.nodes[id].set_len;
-                    self.push_entry(entry.node, self.nodes[id].g + h, len);
+                    self.push_entry(entry.node, f, len);
                     continue;
                 }
             }
@@ -503,6 +514,9 @@ impl Search {
         }
         if !eval.goal {
             eval.h = self.lower_bound(vars, proj, ctx_vars);
+            if !self.guided && eval.h.is_finite() {
+                eval.h = 0.0;
+            }
         }
         self.arenas = arenas;
     }
@@ -531,9 +545,11 @@ impl Search {
 
     /// An admissible bound on the cost still needed by a complete, non-goal node: every
     /// remaining distractor b of the target must be ruled out, either by a new triple on the
-    /// target that b lacks (its cost, plus a typing when its object becomes a landmark) or, if
-    /// the reference has other variables, by refining them (at least the cheapest step).
-    /// Infinite when some distractor can never be ruled out from here.
+    /// target that b lacks, or, if the reference has other variables, by refining them (at
+    /// least the cheapest step). A new triple costs at least C(p) — its cheapest
+    /// justification may be a hard difference with another distractor where b's is soft —
+    /// plus a typing when its object becomes a landmark. Infinite when some distractor can
+    /// never be ruled out from here.
     fn lower_bound(&mut self, vars: &[TermId], proj: &[Bits], ctx_vars: usize) -> f64 {
         let step = self.problem.min_step;
         if self.problem.complete && proj.iter().skip(1).any(|d| d.count() > 1) {
@@ -555,14 +571,14 @@ impl Search {
                 .pairs
                 .row(&self.kb, &self.index, &self.problem, target, x);
             let mut best = if others { step } else { f64::INFINITY };
-            for &(i, cost) in row.iter() {
+            for &(i, _) in row.iter() {
                 let c = &cands[i as usize];
                 let extra = if c.landmark && !vars.contains(&c.o) {
                     typing
                 } else {
                     0.0
                 };
-                best = best.min(cost + extra);
+                best = best.min(c.cost + extra);
             }
             if best.is_infinite() {
                 return f64::INFINITY;
@@ -595,14 +611,17 @@ impl Search {
         children.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
         children.dedup_by_key(|c| c.0);
         let g = self.nodes[id].g;
-        let mut set: Vec<u32> = Vec::with_capacity(self.nodes[id].set_len as usize + 1);
+        // a goal below a child is below this node: it costs at least this node's estimate
+        let f = g + eval.h;
+        let mut set = std::mem::take(&mut self.child_set);
         for &(t, cost) in &children {
             set.clear();
             set.extend_from_slice(self.set_of(id));
             let at = set.binary_search(&t).unwrap_or_else(|i| i);
             set.insert(at, t);
             let child_g = g + cost;
-            match self.find_set(&set) {
+            let hash = set_hash(&set);
+            match self.find_set(&set, hash) {
                 Some(existing) => {
                     let n = &mut self.nodes[existing as usize];
                     if !n.closed && child_g < n.g {
@@ -611,12 +630,13 @@ impl Search {
                         n.triple = t;
                         n.eval = None;
                         let len = n.set_len;
-                        self.push_entry(existing, child_g, len);
+                        self.push_entry(existing, child_g.max(f), len);
                     }
                 }
-                None => self.push_node(id as u32, t, child_g, &set),
+                None => self.push_node(id as u32, t, child_g, child_g.max(f), &set, hash),
             }
         }
+        self.child_set = set;
         self.scratch = children;
     }
 
@@ -717,5 +737,47 @@ impl Search {
             budget_exhausted: self.budget_exhausted,
         }
         .answer()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::World;
+    use crate::reg::{RegEngine, RegRequest};
+
+    /// The heuristic never overestimates: on every apartment object, with the default costs
+    /// and with soft differences made dearer than hard ones, the guided search finds the cost
+    /// of the plain uniform-cost search (room_B_chair_1 is a case where a bound taken from a
+    /// soft difference overestimates, and the cheapest expression is lost).
+    #[test]
+    fn guided_search_finds_the_plain_ucs_cost() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("ontologies/apartment");
+        let w = World::new();
+        let agent = w.create_agent_from("robot", &[], &[dir]).unwrap();
+        let kb = agent.snapshot();
+        let engine = RegEngine::new();
+        let object = kb.find("Object").unwrap();
+        let mut checked = 0;
+        for extra in [1.0, 2.5] {
+            for t in kb.instances(object).iter() {
+                let mut req = RegRequest::new(&*kb.name(*t));
+                req.costs.soft_extra = extra;
+                let guided = engine.refer(&kb, &req).unwrap();
+                let mut plain = engine.cursor(kb.clone(), &req).unwrap();
+                plain.guided = false;
+                let plain = plain.next_answer();
+                assert_eq!(guided.success, plain.success, "{}", guided.target);
+                assert_eq!(
+                    guided.cost(),
+                    plain.cost(),
+                    "{}: {:?} against {:?}",
+                    guided.target,
+                    guided.expression.text,
+                    plain.expression.text
+                );
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 2 * 77);
     }
 }
