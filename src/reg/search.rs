@@ -20,7 +20,7 @@ use super::{RegAnswer, RegError};
 use crate::kb::snapshot::Snapshot;
 use crate::vocab::TermId;
 use rustc_hash::FxHashMap;
-use std::cmp::{Ordering, Reverse};
+use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::hash::{Hash, Hasher};
 use std::sync::Arc;
@@ -48,33 +48,35 @@ pub(crate) struct Node {
     eval: Option<Eval>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A queue entry, its order packed into integers (costs are non-negative, so their bit
+/// patterns order as the numbers do): the estimate f, then — on equal estimates — the node
+/// further along (larger g: it is nearer a goal), then the one with fewer distractors left,
+/// then the smaller reference, then generation order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub(crate) struct Entry {
-    f: f64,
-    g: f64,
-    /// The target's remaining distractors (0 while the node is not evaluated).
-    left: u32,
-    len: u32,
-    seq: u64,
+    /// f's bits, then g's bits inverted.
+    costs: u128,
+    /// The target's remaining distractors (0 while the node is not evaluated), then the
+    /// number of triples.
+    sizes: u64,
+    seq: u32,
     node: u32,
 }
 
-impl Eq for Entry {}
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
+impl Entry {
+    fn new(f: f64, g: f64, left: u32, len: u32, seq: u32, node: u32) -> Entry {
+        debug_assert!(f >= 0.0 && g >= 0.0, "costs are positive");
+        Entry {
+            costs: (u128::from(f.to_bits()) << 64) | u128::from(!g.to_bits()),
+            sizes: (u64::from(left) << 32) | u64::from(len),
+            seq,
+            node,
+        }
     }
-}
-impl Ord for Entry {
-    fn cmp(&self, other: &Self) -> Ordering {
-        // equal estimates: the node further along first (it is nearer a goal), then the one
-        // with fewer distractors left, then the smaller reference, then generation order
-        self.f
-            .total_cmp(&other.f)
-            .then(other.g.total_cmp(&self.g))
-            .then(self.left.cmp(&other.left))
-            .then(self.len.cmp(&other.len))
-            .then(self.seq.cmp(&other.seq))
+
+    /// The estimate f.
+    fn f(&self) -> f64 {
+        f64::from_bits((self.costs >> 64) as u64)
     }
 }
 
@@ -127,7 +129,7 @@ pub struct Search {
     by_set: FxHashMap<u64, u32>,
     sets: Vec<u32>,
     heap: BinaryHeap<Reverse<Entry>>,
-    seq: u64,
+    seq: u32,
     expanded: usize,
     returned: Vec<Box<[u32]>>,
     best_partial: Option<(usize, f64, u32)>,
@@ -279,14 +281,8 @@ impl Search {
                 .first()
                 .map_or(0, |p| p.count() as u32)
         });
-        self.heap.push(Reverse(Entry {
-            f,
-            g,
-            left,
-            len,
-            seq: self.seq,
-            node,
-        }));
+        self.heap
+            .push(Reverse(Entry::new(f, g, left, len, self.seq, node)));
     }
 
     fn key_id(&mut self, k: Key) -> u32 {
@@ -314,7 +310,7 @@ impl Search {
         }
         while let Some(Reverse(entry)) = self.heap.pop() {
             let id = entry.node as usize;
-            if self.nodes[id].closed || entry.f < self.nodes[id].g {
+            if self.nodes[id].closed || entry.f() < self.nodes[id].g {
                 continue;
             }
             if self.nodes[id].eval.is_none() {
@@ -337,7 +333,7 @@ impl Search {
                 }
                 // queued again at its own estimate, unless the parent's already covered it
                 let f = self.nodes[id].g + h;
-                if f > entry.f {
+                if f > entry.f() {
                     let len = self.nodes[id].set_len;
                     self.push_entry(entry.node, f, len);
                     continue;
