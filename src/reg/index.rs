@@ -52,6 +52,9 @@ impl<K: std::hash::Hash + Eq, V: Clone> Memo<K, V> {
     }
 }
 
+/// The cost of every property under the default profile.
+pub const DEFAULT_PROPERTY_COST: f64 = 1.0;
+
 /// Per-snapshot REG data.
 #[derive(Debug)]
 pub struct RegIndex {
@@ -144,7 +147,10 @@ impl RegIndex {
     /// Every property cost 1: the cost map of a request with the default profile.
     pub fn default_costs(&self, kb: &Snapshot) -> Arc<FxHashMap<TermId, f64>> {
         self.default_costs
-            .get_or_init(|| Arc::new(kb.schema().properties().map(|(p, _)| (p, 1.0)).collect()))
+            .get_or_init(|| {
+                let all = kb.schema().properties();
+                Arc::new(all.map(|(p, _)| (p, DEFAULT_PROPERTY_COST)).collect())
+            })
             .clone()
     }
 

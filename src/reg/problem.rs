@@ -1,7 +1,7 @@
 //! A REG request and its compiled, validated form.
 
 use super::RegError;
-use super::index::RegIndex;
+use super::index::{DEFAULT_PROPERTY_COST, RegIndex};
 use super::matcher::{Pattern, Pred, Slot};
 use crate::kb::change::{Triple, Value};
 use crate::kb::snapshot::Snapshot;
@@ -189,7 +189,12 @@ impl Problem {
         for t in &req.context {
             context.push(compile_context(kb, t, &var_entities)?);
         }
-        let min_step = property_cost.values().copied().fold(typing_cost, f64::min);
+        let cheapest_property = if default_profile {
+            (!property_cost.is_empty()).then_some(DEFAULT_PROPERTY_COST)
+        } else {
+            property_cost.values().copied().reduce(f64::min)
+        };
+        let min_step = cheapest_property.map_or(typing_cost, |c| c.min(typing_cost));
         Ok(Problem {
             target,
             context,

@@ -286,12 +286,11 @@ impl Search {
     }
 
     fn key_id(&mut self, k: Key) -> u32 {
-        if let Some(id) = self.key_ids.get(&k) {
-            return *id;
+        let next = self.keys.len() as u32;
+        let id = *self.key_ids.entry(k).or_insert(next);
+        if id == next {
+            self.keys.push(k);
         }
-        let id = self.keys.len() as u32;
-        self.keys.push(k);
-        self.key_ids.insert(k, id);
         id
     }
 
