@@ -58,6 +58,7 @@ impl Differences {
         self.tables.clear();
     }
 
+    #[inline]
     fn table(
         &mut self,
         kb: &Snapshot,
@@ -65,8 +66,28 @@ impl Differences {
         problem: &Problem,
         a: TermId,
     ) -> &Arc<PairTable> {
-        let at = match self.tables.iter().position(|(e, _)| *e == a) {
-            Some(at) => at,
+        // most calls ask for the entity of the previous one
+        let at = match self.tables.last() {
+            Some((e, _)) if *e == a => self.tables.len() - 1,
+            _ => self.find_or_add(kb, index, problem, a),
+        };
+        &self.tables[at].1
+    }
+
+    /// The position of `a`'s table, moved last (where [`Differences::table`] looks first).
+    #[cold]
+    fn find_or_add(
+        &mut self,
+        kb: &Snapshot,
+        index: &RegIndex,
+        problem: &Problem,
+        a: TermId,
+    ) -> usize {
+        match self.tables.iter().position(|(e, _)| *e == a) {
+            Some(at) => {
+                let t = self.tables.remove(at);
+                self.tables.push(t);
+            }
             None => {
                 let make = || Arc::new(PairTable::new(kb, index, problem, a));
                 let t = if problem.default_costs {
@@ -75,10 +96,9 @@ impl Differences {
                     make()
                 };
                 self.tables.push((a, t));
-                self.tables.len() - 1
             }
-        };
-        &self.tables[at].1
+        }
+        self.tables.len() - 1
     }
 
     /// The candidates of an entity.
@@ -93,6 +113,7 @@ impl Differences {
     }
 
     /// The row of the pair (a, b), `b` by dense index.
+    #[inline]
     pub fn row(
         &mut self,
         kb: &Snapshot,
