@@ -131,11 +131,4 @@ impl Arenas {
         }
         span_at(start, len)
     }
-
-    /// New bitsets at the end of the arena.
-    pub fn push_bits(&mut self, bits: impl IntoIterator<Item = Bits>) -> Span {
-        let start = self.bits.len();
-        self.bits.extend(bits);
-        span_at(start, self.bits.len() - start)
-    }
 }

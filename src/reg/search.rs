@@ -374,26 +374,6 @@ impl Search {
         out
     }
 
-    /// Variables of a node: the context's, then each landmark in order of introduction.
-    fn variables(&self, path: &[u32]) -> Vec<TermId> {
-        let mut vars: Vec<TermId> = self
-            .problem
-            .var_entities
-            .iter()
-            .map(|v| v.unwrap_or(TermId(u32::MAX)))
-            .collect();
-        for t in path {
-            let k = self.keys[*t as usize];
-            if k.p.is_some()
-                && is_variable_entity(&self.kb, &self.index, k.o)
-                && !vars.contains(&k.o)
-            {
-                vars.push(k.o);
-            }
-        }
-        vars
-    }
-
     fn evaluate(&mut self, id: usize) {
         let (vars, patterns, unary) = self.reference(id);
         let a = &self.arenas;
@@ -441,20 +421,22 @@ impl Search {
                 (vars, patterns, unary)
             }
             None => {
-                let path = self.path(id);
-                let vars = self.variables(&path);
-                let a = &mut self.arenas;
-                let chosen: Vec<Pattern> = path
-                    .iter()
-                    .map(|t| pattern(self.keys[*t as usize], &vars))
-                    .collect();
-                let vars_span = a.push_vars(vars);
-                let context =
+                // the root (every other node's parent was evaluated before it was expanded):
+                // the context's variables and patterns
+                debug_assert_eq!(parent, ROOT);
+                let vars = a.push_vars(
+                    self.problem
+                        .var_entities
+                        .iter()
+                        .map(|v| v.unwrap_or(TermId(u32::MAX))),
+                );
+                let patterns =
                     a.copy_patterns(Span::default(), self.problem.context.iter().copied());
-                let patterns = a.copy_patterns(context, chosen);
-                let domains = matcher.unary_domains(vars_span.len(), a.patterns(patterns));
-                let unary = a.push_bits(domains);
-                (vars_span, patterns, unary)
+                let unary = a.copy_bits(Span::default(), vars.len(), &full);
+                for pat in &self.problem.context {
+                    matcher.apply_unary(pat, a.bits_mut(unary));
+                }
+                (vars, patterns, unary)
             }
         }
     }
