@@ -236,6 +236,19 @@ pub struct Interner {
     inner: RwLock<InternerInner>,
 }
 
+/// Reads names from an [`Interner`] under one lock.
+pub struct NameReader<'a>(std::sync::RwLockReadGuard<'a, InternerInner>);
+
+impl NameReader<'_> {
+    /// The local name of an id (for a literal, its lexical form).
+    pub fn display(&self, id: TermId) -> Arc<str> {
+        match &self.0.terms[id.index()] {
+            TermData::Name(n) => n.clone(),
+            TermData::Literal(l) => l.value.clone(),
+        }
+    }
+}
+
 #[derive(Default)]
 struct InternerInner {
     terms: Vec<TermData>,
@@ -310,10 +323,12 @@ impl Interner {
 
     /// The local name of an id (for a literal, its lexical form).
     pub fn display(&self, id: TermId) -> Arc<str> {
-        match &self.read().terms[id.index()] {
-            TermData::Name(n) => n.clone(),
-            TermData::Literal(l) => l.value.clone(),
-        }
+        self.names().display(id)
+    }
+
+    /// A view for reading many names under one lock (writers wait while it lives).
+    pub fn names(&self) -> NameReader<'_> {
+        NameReader(self.read())
     }
 
     /// True when the id is a literal.

@@ -9,7 +9,7 @@ use super::realise::{self, Reading};
 use super::search::Key;
 use super::{ExprTriple, Expression, RegAnswer};
 use crate::kb::snapshot::Snapshot;
-use crate::vocab::{Name, TermId};
+use crate::vocab::{Name, NameReader, TermId};
 use std::collections::BTreeMap;
 use std::sync::LazyLock;
 
@@ -34,6 +34,15 @@ fn name(kb: &Snapshot, e: TermId) -> Name {
     Name::from(kb.name(e))
 }
 
+/// The names of the answer's entities, read under one lock of the interner.
+struct Names<'a>(NameReader<'a>);
+
+impl Names<'_> {
+    fn of(&self, e: TermId) -> Name {
+        Name::from(self.0.display(e))
+    }
+}
+
 /// The predicate of typing triples.
 fn is_a() -> Name {
     static IS_A: LazyLock<Name> = LazyLock::new(|| Name::from("isA"));
@@ -47,20 +56,22 @@ impl Found<'_> {
         let reading = Reading::new(kb, self.index, self.problem, self.keys, vars, self.proj);
         let order = reading.order();
         let names = reading.var_names(&order);
+        let text = realise::render(&reading);
+        let entity = Names(kb.terms().names());
         let name_of = |e: TermId| match vars.iter().position(|v| *v == e) {
             Some(i) => names[i].clone(),
-            None => name(kb, e),
+            None => entity.of(e),
         };
         let triples = order
             .iter()
             .map(|k| {
                 let p = match k.p {
                     None => is_a(),
-                    Some(p) => name(kb, p),
+                    Some(p) => entity.of(p),
                 };
                 ExprTriple {
                     pattern: [name_of(k.s), p.clone(), name_of(k.o)],
-                    concrete: [name(kb, k.s), p, name(kb, k.o)],
+                    concrete: [entity.of(k.s), p, entity.of(k.o)],
                 }
             })
             .collect();
@@ -68,23 +79,23 @@ impl Found<'_> {
             .iter()
             .zip(&names)
             .filter(|(e, _)| e.0 != u32::MAX)
-            .map(|(e, n)| (n.clone(), name(kb, *e)))
+            .map(|(e, n)| (n.clone(), entity.of(*e)))
             .collect();
         let target = self.problem.target;
         let distractors = self.proj[0]
             .iter()
             .map(|x| self.index.universe[x])
             .filter(|x| *x != target)
-            .map(|x| name(kb, x))
+            .map(|x| entity.of(x))
             .collect();
         RegAnswer {
-            target: name(kb, target),
+            target: entity.of(target),
             success: self.success,
             expression: Expression {
                 cost: self.cost,
                 triples,
                 entities,
-                text: realise::render(&reading),
+                text,
                 distractors,
             },
             nodes: self.nodes,

@@ -99,20 +99,20 @@ impl<'a> Matcher<'a> {
         r
     }
 
-    /// The neighbour table of a property in one direction (see [`RegIndex::neighbours`]).
-    fn neighbours(&self, p: TermId, forward: bool) -> Neighbours {
+    /// Applies `f` to the neighbour table of a property in one direction (see
+    /// [`RegIndex::neighbours`]).
+    #[inline]
+    fn with_neighbours<R>(&self, p: TermId, forward: bool, f: impl FnOnce(&Neighbours) -> R) -> R {
         let Some(local) = self.local else {
-            return self.index.neighbours(p, forward);
+            return f(&self.index.neighbours(p, forward));
         };
         if let Some(t) = local.neighbours.borrow().get(&(p, forward)) {
-            return t.clone();
+            return f(t);
         }
         let t = self.index.neighbours(p, forward);
-        local
-            .neighbours
-            .borrow_mut()
-            .insert((p, forward), t.clone());
-        t
+        let r = f(&t);
+        local.neighbours.borrow_mut().insert((p, forward), t);
+        r
     }
 
     /// The REG index.
@@ -276,24 +276,26 @@ impl<'a> Matcher<'a> {
         let (from, to) = if forward { (v, w) } else { (w, v) };
         if domains[from].count() <= domains[to].count() {
             // forward: x is a subject, kept if one of its objects of (x, p) is in `to`
-            let table = self.neighbours(p, !forward);
-            let values = domains[from].clone();
-            let mut changed = false;
-            for x in values.iter() {
-                let bits = self.index.neighbour_bits(self.kb, &table, p, x, !forward);
-                if !bits.intersects(&domains[to]) {
-                    domains[from].clear(x);
-                    changed = true;
+            return self.with_neighbours(p, !forward, |table| {
+                let values = domains[from].clone();
+                let mut changed = false;
+                for x in values.iter() {
+                    let bits = self.index.neighbour_bits(self.kb, table, p, x, !forward);
+                    if !bits.intersects(&domains[to]) {
+                        domains[from].clear(x);
+                        changed = true;
+                    }
                 }
-            }
-            return changed;
+                changed
+            });
         }
-        let table = self.neighbours(p, forward);
         let mut support = Bits::empty(self.index.len());
-        for y in domains[to].iter() {
-            // forward: subjects of (p, y); backward: objects of (y, p)
-            support.or_with(self.index.neighbour_bits(self.kb, &table, p, y, forward));
-        }
+        self.with_neighbours(p, forward, |table| {
+            for y in domains[to].iter() {
+                // forward: subjects of (p, y); backward: objects of (y, p)
+                support.or_with(self.index.neighbour_bits(self.kb, table, p, y, forward));
+            }
+        });
         domains[from].and_with(&support)
     }
 

@@ -36,6 +36,20 @@ pub(crate) struct PairTable {
 }
 
 impl PairTable {
+    /// The row of the pair (a, b), `b` by dense index.
+    #[inline]
+    pub fn row(
+        &self,
+        kb: &Snapshot,
+        index: &RegIndex,
+        problem: &Problem,
+        b: usize,
+    ) -> &[(u16, f64)] {
+        self.rows.get_or_init(b, || {
+            compute_row(kb, problem, &self.cands, index.universe[b])
+        })
+    }
+
     fn new(kb: &Snapshot, index: &RegIndex, problem: &Problem, a: TermId) -> PairTable {
         PairTable {
             cands: compute_cands(kb, index, problem, a),
@@ -58,14 +72,15 @@ impl Differences {
         self.tables.clear();
     }
 
+    /// The table of an entity.
     #[inline]
-    fn table(
+    pub fn table(
         &mut self,
         kb: &Snapshot,
         index: &RegIndex,
         problem: &Problem,
         a: TermId,
-    ) -> &Arc<PairTable> {
+    ) -> &PairTable {
         // most calls ask for the entity of the previous one
         let at = match self.tables.last() {
             Some((e, _)) if *e == a => self.tables.len() - 1,
@@ -99,32 +114,6 @@ impl Differences {
             }
         }
         self.tables.len() - 1
-    }
-
-    /// The candidates of an entity.
-    pub fn cands(
-        &mut self,
-        kb: &Snapshot,
-        index: &RegIndex,
-        problem: &Problem,
-        a: TermId,
-    ) -> Arc<[Cand]> {
-        self.table(kb, index, problem, a).cands.clone()
-    }
-
-    /// The row of the pair (a, b), `b` by dense index.
-    #[inline]
-    pub fn row(
-        &mut self,
-        kb: &Snapshot,
-        index: &RegIndex,
-        problem: &Problem,
-        a: TermId,
-        b: usize,
-    ) -> &[(u16, f64)] {
-        let t = self.table(kb, index, problem, a);
-        t.rows
-            .get_or_init(b, || compute_row(kb, problem, &t.cands, index.universe[b]))
     }
 }
 

@@ -21,6 +21,8 @@ pub struct Reading<'a> {
     vars: &'a [TermId],
     /// Bindings of each variable.
     proj: &'a [Bits],
+    /// For each key, the adjective it is said as, if it is one.
+    adjectives: Vec<Option<&'a str>>,
 }
 
 impl<'a> Reading<'a> {
@@ -33,14 +35,17 @@ impl<'a> Reading<'a> {
         vars: &'a [TermId],
         proj: &'a [Bits],
     ) -> Reading<'a> {
-        Reading {
+        let mut reading = Reading {
             kb,
             index,
             problem,
             keys,
             vars,
             proj,
-        }
+            adjectives: Vec::new(),
+        };
+        reading.adjectives = keys.iter().map(|k| reading.adjective(k)).collect();
+        reading
     }
 
     fn var_of(&self, e: TermId) -> Option<usize> {
@@ -153,8 +158,13 @@ impl<'a> Reading<'a> {
         }
         visited.push(v);
         let e = self.vars[v];
-        let own = || self.keys.iter().filter(move |k| k.s == e);
-        let first = own().find_map(|k| self.adjective(k)).unwrap_or(noun);
+        let own = || {
+            self.keys
+                .iter()
+                .zip(&self.adjectives)
+                .filter(move |(k, _)| k.s == e)
+        };
+        let first = own().find_map(|(_, a)| *a).unwrap_or(noun);
         out.push_str(
             match (unique, first.starts_with(['a', 'e', 'i', 'o', 'u'])) {
                 (true, _) => "the",
@@ -162,13 +172,13 @@ impl<'a> Reading<'a> {
                 (false, false) => "a",
             },
         );
-        for adjective in own().filter_map(|k| self.adjective(k)) {
+        for adjective in own().filter_map(|(_, a)| *a) {
             out.push(' ');
             out.push_str(adjective);
         }
         out.push(' ');
         out.push_str(noun);
-        for k in own().filter(|k| k.p.is_some() && self.adjective(k).is_none()) {
+        for (k, _) in own().filter(|(k, a)| k.p.is_some() && a.is_none()) {
             let p = k.p.expect("relation");
             out.push(' ');
             out.push_str(&self.index.words(self.kb, p).phrase);

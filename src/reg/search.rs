@@ -505,16 +505,13 @@ impl Search {
             return;
         }
         let target = self.problem.target;
+        let (kb, index, problem) = (&*self.kb, &*self.index, &self.problem);
+        let table = self.pairs.table(kb, index, problem, target);
         for x in proj[0].iter() {
-            let b = self.index.universe[x];
-            if b == target || self.hopeless.get(x) {
+            if index.universe[x] == target || self.hopeless.get(x) {
                 continue;
             }
-            if self
-                .pairs
-                .row(&self.kb, &self.index, &self.problem, target, x)
-                .is_empty()
-            {
+            if table.row(kb, index, problem, x).is_empty() {
                 self.hopeless.set(x);
             }
         }
@@ -534,19 +531,16 @@ impl Search {
         }
         let others = vars.len() > 1 || ctx_vars > 1;
         let target = self.problem.target;
-        let cands = self
-            .pairs
-            .cands(&self.kb, &self.index, &self.problem, target);
-        let typing = self.problem.typing_cost;
+        let (kb, index, problem) = (&*self.kb, &*self.index, &self.problem);
+        let table = self.pairs.table(kb, index, problem, target);
+        let cands = &table.cands;
+        let typing = problem.typing_cost;
         let mut bound: f64 = step;
         for x in proj[0].iter() {
-            let b = self.index.universe[x];
-            if b == target || self.hopeless.get(x) {
+            if index.universe[x] == target || self.hopeless.get(x) {
                 continue;
             }
-            let row = self
-                .pairs
-                .row(&self.kb, &self.index, &self.problem, target, x);
+            let row = table.row(kb, index, problem, x);
             let mut best = if others { step } else { f64::INFINITY };
             for &(i, _) in row.iter() {
                 let c = &cands[i as usize];
@@ -620,21 +614,23 @@ impl Search {
     fn differences(&mut self, id: usize, eval: &Eval, children: &mut Vec<(u32, f64)>) {
         let mut best = std::mem::take(&mut self.best);
         let arenas = std::mem::take(&mut self.arenas);
+        let mut pairs = std::mem::take(&mut self.pairs);
         let vars = arenas.vars(eval.vars);
         for (v, proj) in arenas.bits(eval.proj).iter().enumerate() {
             let e = vars[v];
             if e.0 == u32::MAX {
                 continue;
             }
-            let cands = self.pairs.cands(&self.kb, &self.index, &self.problem, e);
+            let (kb, index, problem) = (&*self.kb, &*self.index, &self.problem);
+            let table = pairs.table(kb, index, problem, e);
+            let cands = &table.cands;
             best.clear();
             best.resize(cands.len(), f64::INFINITY);
             for x in proj.iter() {
-                let b = self.index.universe[x];
-                if b == e {
+                if index.universe[x] == e {
                     continue;
                 }
-                let row = self.pairs.row(&self.kb, &self.index, &self.problem, e, x);
+                let row = table.row(kb, index, problem, x);
                 for &(i, cost) in row.iter() {
                     let slot = &mut best[i as usize];
                     *slot = slot.min(cost);
@@ -658,6 +654,7 @@ impl Search {
         }
         self.best = best;
         self.arenas = arenas;
+        self.pairs = pairs;
     }
 
     fn inverse_present(&self, s: TermId, p: TermId, o: TermId, set: &[u32]) -> bool {
