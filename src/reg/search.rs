@@ -5,10 +5,11 @@
 //! its cheapest cost). Transitions: typing first (most specific usable class of an untyped
 //! variable), then hard and soft differences between each entity of the node and each of its
 //! remaining distractors. A triple several distractors justify costs its cheapest
-//! justification. Ties break on (cost, number of triples, order of generation), which is
+//! justification. A node is evaluated (goal test, estimate) when first popped, then queued
+//! again at its own estimate; its children are queued at max(g, its estimate). Ties break on
+//! (estimate, larger g, fewer distractors left, fewer triples, generation order), which is
 //! deterministic for a given knowledge base.
 
-use super::answer::{self, Found};
 use super::bits::Bits;
 use super::evals::{Arenas, Eval, Span};
 use super::index::RegIndex;
