@@ -10,6 +10,7 @@
 //! (estimate, larger g, fewer distractors left, fewer triples, generation order), which is
 //! deterministic for a given knowledge base.
 
+use super::answer::{self, Found};
 use super::bits::Bits;
 use super::evals::{Arenas, Eval, Span};
 use super::index::RegIndex;
