@@ -48,6 +48,9 @@ pub struct Pattern {
 pub struct LocalBits {
     unary: RefCell<FxHashMap<(Pred, Slot, bool), Arc<Bits>>>,
     neighbours: RefCell<FxHashMap<(TermId, bool), Neighbours>>,
+    /// Semi-join supports already computed: (property, direction, domain) → the union of
+    /// the domain's neighbours. A search meets the same domains in node after node.
+    supports: RefCell<FxHashMap<(TermId, bool, Bits), Bits>>,
 }
 
 impl LocalBits {
@@ -55,6 +58,7 @@ impl LocalBits {
     pub fn clear(&mut self) {
         self.unary.get_mut().clear();
         self.neighbours.get_mut().clear();
+        self.supports.get_mut().clear();
     }
 }
 
@@ -270,33 +274,34 @@ impl<'a> Matcher<'a> {
     }
 
     /// Semi-join of the pattern (v p w): keeps in one side only what has a neighbour on the
-    /// other. From the smaller side: when the side to narrow is the smaller one, each of its
-    /// values is tested against the other side; else the other side's neighbours are united.
+    /// other, i.e. what is in the union of the other side's neighbours (its *support*,
+    /// memoised per search by domain).
     fn revise(&self, domains: &mut [Bits], v: usize, p: TermId, w: usize, forward: bool) -> bool {
         let (from, to) = if forward { (v, w) } else { (w, v) };
-        if domains[from].count() <= domains[to].count() {
-            // forward: x is a subject, kept if one of its objects of (x, p) is in `to`
-            return self.with_neighbours(p, !forward, |table| {
-                let values = domains[from].clone();
-                let mut changed = false;
-                for x in values.iter() {
-                    let bits = self.index.neighbour_bits(self.kb, table, p, x, !forward);
-                    if !bits.intersects(&domains[to]) {
-                        domains[from].clear(x);
-                        changed = true;
-                    }
-                }
-                changed
-            });
+        let Some(local) = self.local else {
+            let support = self.support(p, forward, &domains[to]);
+            return domains[from].and_with(&support);
+        };
+        let key = (p, forward, domains[to].clone());
+        if let Some(support) = local.supports.borrow().get(&key) {
+            return domains[from].and_with(support);
         }
+        let support = self.support(p, forward, &key.2);
+        let changed = domains[from].and_with(&support);
+        local.supports.borrow_mut().insert(key, support);
+        changed
+    }
+
+    /// The union of the neighbours of `domain` through `p`: forward, the subjects of (p, y)
+    /// for y in it; backward, the objects of (y, p).
+    fn support(&self, p: TermId, forward: bool, domain: &Bits) -> Bits {
         let mut support = Bits::empty(self.index.len());
         self.with_neighbours(p, forward, |table| {
-            for y in domains[to].iter() {
-                // forward: subjects of (p, y); backward: objects of (y, p)
+            for y in domain.iter() {
                 support.or_with(self.index.neighbour_bits(self.kb, table, p, y, forward));
             }
         });
-        domains[from].and_with(&support)
+        support
     }
 
     /// Exact support on a cyclic reference: for each value not yet known to be in a solution,
