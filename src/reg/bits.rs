@@ -90,15 +90,6 @@ impl Bits {
         }
     }
 
-    /// True when something is in both.
-    #[inline]
-    pub fn intersects(&self, other: &Bits) -> bool {
-        self.words()
-            .iter()
-            .zip(other.words())
-            .any(|(a, b)| *a & *b != 0)
-    }
-
     /// Removes what is in `other`.
     #[inline]
     pub fn and_not(&mut self, other: &Bits) {
@@ -159,7 +150,6 @@ mod tests {
             let mut c = full.clone();
             assert!(c.and_with(&b));
             assert_eq!(c, b);
-            assert!(c.intersects(&b) && !Bits::empty(n).intersects(&b));
             b.clear(64);
             assert!(!b.get(64));
             b.clear_all();
