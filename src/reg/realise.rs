@@ -55,8 +55,8 @@ impl<'a> Reading<'a> {
     /// The triples in reading order: the target's first (its type first), each landmark's
     /// right after the triple that introduces it; then those of other context variables.
     pub(crate) fn order(&self) -> Vec<Key> {
-        let mut out = Vec::new();
-        let mut visited = vec![false; self.vars.len()];
+        let mut out = Vec::with_capacity(self.keys.len());
+        let mut visited = Bits::empty(self.vars.len());
         self.visit(0, &mut visited, &mut out);
         for v in 1..self.vars.len() {
             self.visit(v, &mut visited, &mut out);
@@ -64,11 +64,11 @@ impl<'a> Reading<'a> {
         out
     }
 
-    fn visit(&self, v: usize, visited: &mut [bool], out: &mut Vec<Key>) {
-        if visited[v] {
+    fn visit(&self, v: usize, visited: &mut Bits, out: &mut Vec<Key>) {
+        if visited.get(v) {
             return;
         }
-        visited[v] = true;
+        visited.set(v);
         let e = self.vars[v];
         let mine = |typing: bool| {
             self.keys
@@ -136,7 +136,7 @@ impl<'a> Reading<'a> {
         self.index.nameable.get(&k.o).map(|l| &**l)
     }
 
-    fn write_object(&self, o: TermId, visited: &mut Vec<usize>, out: &mut String) {
+    fn write_object(&self, o: TermId, visited: &mut Bits, out: &mut String) {
         if let Some(w) = self.var_of(o) {
             return self.write_noun_phrase(w, visited, out);
         }
@@ -148,15 +148,15 @@ impl<'a> Reading<'a> {
 
     /// Writes the noun phrase of a variable: determiner, adjectives in the order the search
     /// chose them (the most telling first), noun, then each relation and its object.
-    fn write_noun_phrase(&self, v: usize, visited: &mut Vec<usize>, out: &mut String) {
+    fn write_noun_phrase(&self, v: usize, visited: &mut Bits, out: &mut String) {
         let unique = self.proj.get(v).is_some_and(|d| d.count() == 1);
         let noun = self.noun(v);
-        if visited.contains(&v) {
+        if visited.get(v) {
             out.push_str(if unique { "the " } else { "a " });
             out.push_str(noun);
             return;
         }
-        visited.push(v);
+        visited.set(v);
         let e = self.vars[v];
         let own = || {
             self.keys
@@ -255,7 +255,7 @@ fn split_camel(name: &str) -> Vec<String> {
 /// The English rendering of an expression.
 pub fn render(reading: &Reading<'_>) -> String {
     let mut out = String::with_capacity(64);
-    reading.write_noun_phrase(0, &mut Vec::new(), &mut out);
+    reading.write_noun_phrase(0, &mut Bits::empty(reading.vars.len()), &mut out);
     out
 }
 

@@ -362,13 +362,13 @@ impl Search {
     }
 
     /// The chosen triples of a node in path order (root first).
-    fn path(&self, id: usize) -> Vec<u32> {
-        let mut out = Vec::new();
+    fn path(&self, id: usize) -> Vec<Key> {
+        let mut out = Vec::with_capacity(self.nodes[id].set_len as usize);
         let mut cur = id as u32;
         while cur != ROOT {
             let n = &self.nodes[cur as usize];
             if n.triple != ROOT {
-                out.push(n.triple);
+                out.push(self.keys[n.triple as usize]);
             }
             cur = n.parent;
         }
@@ -694,11 +694,7 @@ impl Search {
     }
 
     fn answer(&mut self, id: usize, success: bool) -> RegAnswer {
-        let keys: Vec<Key> = self
-            .path(id)
-            .iter()
-            .map(|t| self.keys[*t as usize])
-            .collect();
+        let keys = self.path(id);
         let eval = self.nodes[id].eval.expect("evaluated");
         Found {
             kb: &self.kb,
