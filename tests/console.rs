@@ -5,23 +5,9 @@ use std::process::{Command, Stdio};
 
 fn console(script: &str) -> (bool, String, String) {
     let root = env!("CARGO_MANIFEST_DIR");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_kbreg"))
-        .args(["console", "--load"])
-        .arg(format!("{root}/ontologies/common/tabletop.ttl"))
-        .arg(format!("{root}/ontologies/examples/pens_and_cups.ttl"))
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // a console that exits early (no server to connect to) closes its stdin: not an error here
-    let _ = child.stdin.take().unwrap().write_all(script.as_bytes());
-    let out = child.wait_with_output().unwrap();
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    let tabletop = format!("{root}/ontologies/common/tabletop.ttl");
+    let pens = format!("{root}/ontologies/examples/pens_and_cups.ttl");
+    run_console(&["--load", &tabletop, &pens], script)
 }
 
 #[test]

@@ -5,50 +5,27 @@
 //! seen across HTTP and gRPC.
 
 use percent_encoding::{NON_ALPHANUMERIC, utf8_percent_encode};
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{Read, Write};
 use std::net::TcpStream;
-use std::process::{Child, Command, Stdio};
+use std::process::{Command, Stdio};
 use std::time::Duration;
+
+mod support;
+use support::Server;
 
 #[allow(clippy::all, dead_code, missing_docs)]
 pub mod pb {
     tonic::include_proto!("kbreg.v1");
 }
 
-/// A `kbreg serve --http` process, killed on drop.
-struct Server {
-    child: Child,
-    grpc: String,
-    http: String,
+/// The SPARQL endpoint's address of a server started with it.
+fn http_addr(s: &Server) -> &str {
+    s.http.as_deref().expect("started with --http")
 }
 
 impl Server {
-    fn start(extra: &[&str]) -> Server {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_kbreg"))
-            .args(["serve", "--addr", "127.0.0.1:0", "--http", "127.0.0.1:0"])
-            .args(extra)
-            .env("RUST_LOG", "warn")
-            .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
-            .spawn()
-            .expect("kbreg serve starts");
-        let mut out = BufReader::new(child.stdout.take().expect("stdout"));
-        let mut line = |prefix: &str| {
-            let mut l = String::new();
-            out.read_line(&mut l)
-                .expect("the server prints its addresses");
-            l.trim()
-                .strip_prefix(prefix)
-                .unwrap_or_else(|| panic!("expected {prefix:?}, got {l:?}"))
-                .to_string()
-        };
-        let grpc = line("kbreg listening on ");
-        let http = line("kbreg http on ");
-        Server { child, grpc, http }
-    }
-
     fn request(&self, method: &str, target: &str, headers: &[(&str, &str)], body: &[u8]) -> Reply {
-        request(&self.http, method, target, headers, body)
+        request(http_addr(self), method, target, headers, body)
     }
 
     fn get(&self, target: &str, accept: Option<&str>) -> Reply {
@@ -63,21 +40,6 @@ impl Server {
             &[("Content-Type", content_type)],
             body.as_bytes(),
         )
-    }
-
-    async fn channel(&self) -> tonic::transport::Channel {
-        tonic::transport::Channel::from_shared(format!("http://{}", self.grpc))
-            .unwrap()
-            .connect()
-            .await
-            .expect("connects")
-    }
-}
-
-impl Drop for Server {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
     }
 }
 
@@ -197,7 +159,7 @@ const KASEI_DATA0: &str = "http%3A%2F%2Fkasei.us%2F2009%2F09%2Fsparql%2Fdata%2Fd
 
 #[test]
 fn w3c_query_via_get_form_post_and_direct_post() {
-    let s = Server::start(&[]);
+    let s = Server::start_with_http(&[]);
     // query_get
     let r = s.get(
         &format!("{ROBOT}?query=ASK%20%7B%7D&default-graph-uri={KASEI_DATA0}"),
@@ -218,7 +180,7 @@ fn w3c_query_via_get_form_post_and_direct_post() {
 
 #[test]
 fn w3c_content_types() {
-    let s = Server::start(&[]);
+    let s = Server::start_with_http(&[]);
     let at = format!("{ROBOT}?default-graph-uri={KASEI_DATA0}");
     // query_content_type_select: one of XML, JSON, CSV, TSV
     let r = s.post(&at, "application/sparql-query", "SELECT (1 AS ?value) {}");
@@ -282,7 +244,7 @@ fn w3c_dataset_cases_on_the_dataset_endpoint() {
     for a in &agents {
         args.extend(["--agent", a.as_str()]);
     }
-    let s = Server::start(&args);
+    let s = Server::start_with_http(&args);
     let g = |n: u8| enc(&format!("http://kbreg.org/agent/data{n}"));
     let doc = |n: u8| format!("<http://kbreg.org/onto#data{n}.rdf>");
     let both_typed = format!("ASK {{ {} a ?type . {} a ?type . }}", doc(1), doc(2));
@@ -356,7 +318,7 @@ fn w3c_dataset_cases_on_the_dataset_endpoint() {
 
 #[test]
 fn w3c_updates_by_form_and_directly() {
-    let s = Server::start(&[]);
+    let s = Server::start_with_http(&[]);
     // update_post_form and update_post_direct, with INSERT DATA for the manifest's CLEAR ALL
     // (kbreg updates an agent's own graph with INSERT/DELETE only; CLEAR is refused, below)
     let r = s.post(
@@ -399,7 +361,7 @@ fn w3c_updates_by_form_and_directly() {
 
 #[test]
 fn w3c_bad_requests() {
-    let s = Server::start(&[]);
+    let s = Server::start_with_http(&[]);
     let status = |r: Reply| r.status;
     // bad_query_method
     let r = s.request(
@@ -489,7 +451,7 @@ fn w3c_bad_requests() {
 
 #[test]
 fn content_negotiation_of_every_format() {
-    let s = Server::start(&[]);
+    let s = Server::start_with_http(&[]);
     let select = query_url(
         ROBOT,
         "SELECT ?c WHERE { ?c :isInArea :area_red } ORDER BY ?c LIMIT 2",
@@ -570,7 +532,7 @@ fn content_negotiation_of_every_format() {
 
 #[test]
 fn the_dataset_compares_two_agents_and_sees_forks() {
-    let s = Server::start(&[]);
+    let s = Server::start_with_http(&[]);
     // the human does not see C8 move to the red area
     let r = s.post(
         ROBOT,
@@ -619,7 +581,7 @@ fn the_dataset_compares_two_agents_and_sees_forks() {
 
 #[tokio::test]
 async fn a_fork_made_through_grpc_is_a_named_graph() {
-    let s = Server::start(&[]);
+    let s = Server::start_with_http(&[]);
     let mut agents = pb::agents_client::AgentsClient::new(s.channel().await);
     agents
         .create_agent(pb::CreateAgentRequest {
@@ -629,7 +591,7 @@ async fn a_fork_made_through_grpc_is_a_named_graph() {
         })
         .await
         .unwrap();
-    let http = s.http.clone();
+    let http = http_addr(&s).to_string();
     let r = tokio::task::spawn_blocking(move || {
         request(
             &http,
@@ -649,7 +611,7 @@ async fn a_fork_made_through_grpc_is_a_named_graph() {
         "g\r\nhttp://kbreg.org/agent/human_0\r\nhttp://kbreg.org/agent/plan\r\nhttp://kbreg.org/agent/robot\r\n"
     );
     // and has its own endpoint
-    let http = s.http.clone();
+    let http = http_addr(&s).to_string();
     let r = tokio::task::spawn_blocking(move || {
         request(
             &http,
@@ -666,7 +628,7 @@ async fn a_fork_made_through_grpc_is_a_named_graph() {
 
 #[test]
 fn unknown_agents_and_paths_are_404() {
-    let s = Server::start(&[]);
+    let s = Server::start_with_http(&[]);
     let r = s.get(&query_url("/agents/nobody/sparql", "ASK {}"), None);
     assert_eq!(r.status, 404);
     assert_eq!(r.body, "unknown agent `nobody`\n");
@@ -696,11 +658,11 @@ fn unknown_agents_and_paths_are_404() {
 
 #[tokio::test]
 async fn updates_over_http_are_seen_by_grpc_and_the_reverse() {
-    let s = Server::start(&[]);
+    let s = Server::start_with_http(&[]);
     let ch = s.channel().await;
     let mut sparql = pb::sparql_client::SparqlClient::new(ch.clone());
     let mut facts = pb::facts_client::FactsClient::new(ch);
-    let http = s.http.clone();
+    let http = http_addr(&s).to_string();
     let post = move |body: &'static str| {
         let http = http.clone();
         async move {
@@ -753,7 +715,7 @@ async fn updates_over_http_are_seen_by_grpc_and_the_reverse() {
         .unwrap()
         .into_inner()
         .version;
-    let http = s.http.clone();
+    let http = http_addr(&s).to_string();
     let r = tokio::task::spawn_blocking(move || {
         request(
             &http,
@@ -771,7 +733,7 @@ async fn updates_over_http_are_seen_by_grpc_and_the_reverse() {
 
 #[test]
 fn head_requests_and_the_body_limit() {
-    let s = Server::start(&["--max-message-mib", "1"]);
+    let s = Server::start_with_http(&["--max-message-mib", "1"]);
     let r = s.request("HEAD", &query_url(ROBOT, "ASK {}"), &[], b"");
     assert_eq!(r.status, 200);
     assert_eq!(r.content_type(), "application/sparql-results+json");

@@ -1,10 +1,10 @@
 //! The gRPC service end to end: the `kbreg serve` binary on a free loopback port, driven by the
 //! generated tonic clients.
 
-use std::io::{BufRead, BufReader};
 use std::path::PathBuf;
-use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
+mod support;
+use support::Server;
 use tonic::transport::Channel;
 use tonic::{Code, Request};
 
@@ -18,50 +18,6 @@ use pb::belief_diff_client::BeliefDiffClient;
 use pb::facts_client::FactsClient;
 use pb::reg_client::RegClient;
 use pb::sparql_client::SparqlClient;
-
-/// A `kbreg serve` process, killed on drop.
-struct Server {
-    child: Child,
-    addr: String,
-}
-
-impl Server {
-    fn start(extra: &[&str]) -> Server {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_kbreg"))
-            .args(["serve", "--addr", "127.0.0.1:0"])
-            .args(extra)
-            .env("RUST_LOG", "warn")
-            .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
-            .spawn()
-            .expect("kbreg serve starts");
-        let mut line = String::new();
-        BufReader::new(child.stdout.take().expect("stdout"))
-            .read_line(&mut line)
-            .expect("the server prints its address");
-        let addr = line
-            .trim()
-            .strip_prefix("kbreg listening on ")
-            .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
-            .to_string();
-        Server { child, addr }
-    }
-
-    async fn channel(&self) -> Channel {
-        Channel::from_shared(format!("http://{}", self.addr))
-            .unwrap()
-            .connect()
-            .await
-            .expect("connects")
-    }
-}
-
-impl Drop for Server {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-}
 
 struct Clients {
     agents: AgentsClient<Channel>,

@@ -174,6 +174,14 @@ fn instances(kb: &Snapshot, class: &str) -> anyhow::Result<Vec<String>> {
     Ok(names)
 }
 
+/// A default request for each target.
+fn requests(targets: &[String]) -> Vec<RegRequest> {
+    targets
+        .iter()
+        .map(|t| RegRequest::new(t.as_str()))
+        .collect()
+}
+
 fn natural_key(s: &str) -> (String, u64, String) {
     let digits = s.len() - s.trim_end_matches(|c: char| c.is_ascii_digit()).len();
     let (stem, num) = s.split_at(s.len() - digits);
@@ -241,11 +249,7 @@ fn check(met: bool) -> &'static str {
 fn run_apartment(ctx: &Ctx) -> anyhow::Result<Outcome> {
     let files = apartment_files(&ctx.ontologies);
     let (_w, kb) = load("robot", &files)?;
-    let targets = instances(&kb, "Object")?;
-    let reqs: Vec<RegRequest> = targets
-        .iter()
-        .map(|t| RegRequest::new(t.as_str()))
-        .collect();
+    let reqs = requests(&instances(&kb, "Object")?);
     let rows = measure_rows(ctx, "apartment", &kb, &reqs)?;
     let s = Summary::of(&rows);
     let mut md = String::new();
@@ -257,7 +261,7 @@ fn run_apartment(ctx: &Ctx) -> anyhow::Result<Outcome> {
          default costs (every property and typing 1).\n",
         kb.asserted_count(),
         kb.visible_count(),
-        targets.len()
+        reqs.len()
     );
     md.push_str(&report::summary_table(&s));
     md.push('\n');
@@ -498,11 +502,7 @@ fn run_gre3d3(ctx: &Ctx) -> anyhow::Result<Outcome> {
 fn run_scalise(ctx: &Ctx) -> anyhow::Result<Outcome> {
     let files = scalise_files(&ctx.ontologies);
     let (_w, kb) = load("robot", &files)?;
-    let targets = instances(&kb, "Cube")?;
-    let reqs: Vec<RegRequest> = targets
-        .iter()
-        .map(|t| RegRequest::new(t.as_str()))
-        .collect();
+    let reqs = requests(&instances(&kb, "Cube")?);
     let rows = measure_rows(ctx, "scalise", &kb, &reqs)?;
     let s = Summary::of(&rows);
     let failed: Vec<&Measured> = rows.iter().filter(|r| !r.answer.success).collect();
@@ -517,7 +517,7 @@ fn run_scalise(ctx: &Ctx) -> anyhow::Result<Outcome> {
          PROVENANCE.md): REG for each of the {} cubes, default costs. **{} of {} referable** \
          (thesis: 10 of 15, the same cubes as Li et al.'s graph-based algorithm, 29.4× faster on \
          average than it; we cannot run that algorithm here).\n",
-        targets.len(),
+        reqs.len(),
         s.successes,
         s.targets
     );
@@ -592,11 +592,7 @@ fn run_scaling(ctx: &Ctx) -> anyhow::Result<Outcome> {
             t.sort();
             t[1]
         };
-        let targets = synth::targets(&objects, k);
-        let reqs: Vec<RegRequest> = targets
-            .iter()
-            .map(|t| RegRequest::new(t.as_str()))
-            .collect();
+        let reqs = requests(&synth::targets(&objects, k));
         let mut sized = ctx.clone();
         sized.settings.baseline &= k <= ctx.baseline_max_scale;
         let rows = measure_rows(&sized, &format!("scaling ×{k}"), &kb, &reqs)?;
