@@ -14,10 +14,7 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 use tonic::transport::Channel;
 
-#[allow(clippy::all, dead_code, missing_docs)]
-mod pb {
-    tonic::include_proto!("kbreg.v1");
-}
+use kbreg_server::pb;
 
 use pb::agents_client::AgentsClient;
 use pb::reg_client::RegClient;
@@ -67,6 +64,8 @@ fn args() -> Args {
 
 fn percentiles(mut us: Vec<f64>) -> (f64, f64, usize) {
     us.sort_by(f64::total_cmp);
+    // q ∈ [0, 1]: the index is in range (and a float-to-integer cast saturates)
+    #[allow(clippy::cast_possible_truncation)]
     let at = |q: f64| us[((us.len() as f64 - 1.0) * q).round() as usize];
     (at(0.5), at(0.99), us.len())
 }
@@ -115,10 +114,10 @@ async fn load_apartment(channel: Channel) -> Result<(), tonic::Status> {
         .delete_agent(pb::DeleteAgentRequest { name: AGENT.into() })
         .await;
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/corpora/sarthou_apartment/ontology")
+        .join("corpora/sarthou_apartment/ontology")
         .canonicalize()
         .map_err(|e| tonic::Status::not_found(format!("the apartment corpus: {e}")))?;
-    let paths = kbreg::corpus::APARTMENT_FILES
+    let paths = kbreg_core::corpus::APARTMENT_FILES
         .iter()
         .map(|f| dir.join(f).display().to_string())
         .collect();

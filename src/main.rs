@@ -1,8 +1,7 @@
-//! The `kbreg` command: a thin adapter over the library.
+//! The `kbreg` command: a thin adapter over the core library (`kbreg-core`) and the network
+//! adapters (`kbreg-server`).
 
 mod cli;
-mod http;
-mod service;
 
 fn main() -> std::process::ExitCode {
     cli::main()

@@ -4,9 +4,8 @@ use std::path::PathBuf;
 use std::process::Command;
 
 fn apartment() -> Vec<String> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/corpora/sarthou_apartment/ontology");
-    kbreg::corpus::APARTMENT_FILES
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("corpora/sarthou_apartment/ontology");
+    kbreg_core::corpus::APARTMENT_FILES
         .iter()
         .map(|f| dir.join(f).display().to_string())
         .collect()
@@ -142,4 +141,48 @@ fn reg_with_context_and_symbols() {
         v["triples"],
         serde_json::json!([["?0", "isA", "Pen"], ["?1", "hasColor", "blue"]])
     );
+}
+
+#[test]
+fn the_bench_command_writes_markdown_json_and_plots() {
+    let dir = std::env::temp_dir().join(format!("kbreg-bench-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let json = dir.join("gre3d3.json");
+    let svg = dir.join("gre3d3.svg");
+    let out = Command::new(env!("CARGO_BIN_EXE_kbreg"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["bench", "gre3d3", "--baseline", "sparql", "--warmup", "1"])
+        .args([
+            "--min-runs",
+            "1",
+            "--max-runs",
+            "1",
+            "--no-progress",
+            "--json",
+        ])
+        .arg(&json)
+        .arg("--plot")
+        .arg(&svg)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("Machine: "));
+    assert!(stdout.contains("## GRE3D3"));
+    assert!(stdout.contains("mean Dice"));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let scenes = v["corpora"]["gre3d3"]["scenes"].as_array().unwrap();
+    assert_eq!(scenes.len(), 20);
+    assert!(scenes.iter().all(|s| s["baseline"]["runs"] == 1));
+    assert_eq!(v["corpora"]["gre3d3"]["human"]["descriptions"], 630);
+    let svg_text = std::fs::read_to_string(&svg).unwrap();
+    assert!(svg_text.starts_with("<svg") && svg_text.matches("<title>").count() == 20);
+    let png = std::fs::read(svg.with_extension("png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    std::fs::remove_dir_all(&dir).unwrap();
 }

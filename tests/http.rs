@@ -13,10 +13,7 @@ use std::time::Duration;
 mod support;
 use support::Server;
 
-#[allow(clippy::all, dead_code, missing_docs)]
-pub mod pb {
-    tonic::include_proto!("kbreg.v1");
-}
+use kbreg_server::pb;
 
 /// The SPARQL endpoint's address of a server started with it.
 fn http_addr(s: &Server) -> &str {

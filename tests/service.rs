@@ -8,10 +8,7 @@ use support::Server;
 use tonic::transport::Channel;
 use tonic::{Code, Request};
 
-#[allow(clippy::all, dead_code, missing_docs)]
-pub mod pb {
-    tonic::include_proto!("kbreg.v1");
-}
+use kbreg_server::pb;
 
 use pb::agents_client::AgentsClient;
 use pb::belief_diff_client::BeliefDiffClient;

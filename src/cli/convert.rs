@@ -2,7 +2,7 @@
 //! annotation → one ontology per scene).
 
 use super::LoadArgs;
-use kbreg::corpus::{export, gre3d3};
+use kbreg_core::corpus::{export, gre3d3};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -31,7 +31,7 @@ fn command_line() -> String {
 
 /// Runs `kbreg convert`.
 pub fn run(args: ConvertArgs) -> anyhow::Result<ExitCode> {
-    let world = kbreg::World::new();
+    let world = kbreg_core::World::new();
     let full = world.create_agent_from(&args.load.agent, &args.base, &args.load.files)?;
     let base = if args.base.is_empty() {
         None
@@ -97,7 +97,7 @@ pub fn run_gre3d3(args: Gre3d3Args) -> anyhow::Result<ExitCode> {
     let written = gre3d3::write_scenes(&scenes, &source, &args.out).map_err(anyhow::Error::msg)?;
     // Check that every file loads and its target is known.
     for s in &scenes {
-        let w = kbreg::World::new();
+        let w = kbreg_core::World::new();
         let a = w.create_agent_from(
             "check",
             &[],

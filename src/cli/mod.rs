@@ -51,8 +51,8 @@ pub struct LoadArgs {
 
 impl LoadArgs {
     /// A world with one agent holding the files.
-    pub fn world(&self) -> anyhow::Result<(kbreg::World, std::sync::Arc<kbreg::Agent>)> {
-        let world = kbreg::World::new();
+    pub fn world(&self) -> anyhow::Result<(kbreg_core::World, std::sync::Arc<kbreg_core::Agent>)> {
+        let world = kbreg_core::World::new();
         let agent = world.create_agent_from(&self.agent, &[], &self.files)?;
         Ok((world, agent))
     }

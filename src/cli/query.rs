@@ -1,7 +1,7 @@
 //! `kbreg query`: SPARQL 1.1 on one agent's beliefs.
 
 use super::LoadArgs;
-use kbreg::sparql::{self, ResultFormat};
+use kbreg_core::sparql::{self, ResultFormat};
 use std::process::ExitCode;
 use std::time::Instant;
 

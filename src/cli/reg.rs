@@ -1,8 +1,8 @@
 //! `kbreg reg`: referring expressions from the command line, as text or JSON lines.
 
 use super::LoadArgs;
-use kbreg::reg::{Budget, RegAnswer, RegEngine, RegRequest};
-use kbreg::{Snapshot, Triple};
+use kbreg_core::reg::{Budget, RegAnswer, RegEngine, RegRequest};
+use kbreg_core::{Snapshot, Triple};
 use std::process::ExitCode;
 use std::sync::Arc;
 use std::time::Instant;

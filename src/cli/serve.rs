@@ -2,10 +2,10 @@
 //! bundled cube-sorting scene with a `robot` and a `human_0` agent), and with `--http` the
 //! SPARQL 1.1 Protocol endpoint on the same agents.
 
-use crate::http;
-use crate::service::{self, Config};
 use anyhow::Context;
-use kbreg::World;
+use kbreg_core::World;
+use kbreg_server::http;
+use kbreg_server::service::{self, Config};
 use std::io::IsTerminal;
 use std::net::SocketAddr;
 use std::path::PathBuf;

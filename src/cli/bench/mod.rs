@@ -8,11 +8,11 @@ mod progress;
 mod report;
 
 use anyhow::Context as _;
-use kbreg::corpus::gre3d3;
-use kbreg::corpus::measure::{self, Measured, Settings, Summary};
-use kbreg::corpus::synth;
-use kbreg::reg::{RegEngine, RegIndex, RegRequest};
-use kbreg::{Snapshot, World};
+use kbreg_core::corpus::gre3d3;
+use kbreg_core::corpus::measure::{self, Measured, Settings, Summary};
+use kbreg_core::corpus::synth;
+use kbreg_core::reg::{RegEngine, RegIndex, RegRequest};
+use kbreg_core::{Snapshot, World};
 use machine::Machine;
 use plot::Bar;
 use progress::Progress;
@@ -136,7 +136,7 @@ fn locate_gold(given: Option<&Path>) -> Option<PathBuf> {
     if let Some(p) = given {
         return Some(p.to_path_buf());
     }
-    let p = source_tree().join("../shared/corpora/gre3d3/gre3d3_gold.jsonl");
+    let p = source_tree().join("corpora/gre3d3/gre3d3_gold.jsonl");
     p.is_file().then_some(p)
 }
 
@@ -611,7 +611,7 @@ fn run_scaling(ctx: &Ctx) -> anyhow::Result<Outcome> {
     let mut md = String::new();
     let _ = writeln!(md, "## Scaling: synthetic apartments\n");
     md.push_str(
-        "The bundled apartment with its rooms replicated k times (`kbreg::corpus::synth`): in replica r ≥ 1 \
+        "The bundled apartment with its rooms replicated k times (`kbreg_core::corpus::synth`): in replica r ≥ 1 \
          every room individual is copied with its types and relations, its colour shifted r places in the \
          rooms' palette and its labels numbered (\"living room 2\"), so that references stay non-trivial. \
          Targets: the 77 objects, object i taken from replica 37·i mod k. Load and index times are for the \

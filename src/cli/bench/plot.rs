@@ -5,6 +5,10 @@
 //! hand, and a PNG through a tiny rasteriser (axis-aligned rectangles and a 3×5 pixel font,
 //! scaled) encoded by the `png` crate. No plotting crate: the figure is twenty shapes.
 
+// Pixel arithmetic: coordinates are small floats rounded to pixels of an image of a few
+// hundred pixels a side, so every float-to-integer cast is in range (and Rust's casts saturate).
+#![allow(clippy::cast_possible_truncation)]
+
 use std::fmt::Write as _;
 
 /// One bar.

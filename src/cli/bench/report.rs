@@ -1,6 +1,6 @@
 //! Markdown and JSON renderings of measured targets.
 
-use kbreg::corpus::measure::{Measured, Summary};
+use kbreg_core::corpus::measure::{Measured, Summary};
 use std::fmt::Write as _;
 
 /// A time in microseconds, readably: `3.41 µs`, `357.2 µs`, `4.33 ms`, `1.20 s`.

@@ -1,12 +1,12 @@
 //! What the console talks to: an in-process world (`--load`), or a running `kbreg serve`.
 
 use anyhow::Result;
-use kbreg::kb::describe::describe;
-use kbreg::kb::diff::{Fact, diff};
-use kbreg::reason::explain::{explain_fact, explain_type};
-use kbreg::reg::{RegAnswer, RegEngine, RegRequest};
-use kbreg::sparql::{self, ResultFormat};
-use kbreg::{Change, Snapshot, World};
+use kbreg_core::kb::describe::describe;
+use kbreg_core::kb::diff::{Fact, diff};
+use kbreg_core::reason::explain::{explain_fact, explain_type};
+use kbreg_core::reg::{RegAnswer, RegEngine, RegRequest};
+use kbreg_core::sparql::{self, ResultFormat};
+use kbreg_core::{Change, Snapshot, World};
 use std::fmt::Write as _;
 
 /// The operations the console needs, whatever serves them.

@@ -2,9 +2,9 @@
 
 use super::backend::Backend;
 use anyhow::{Context, Result, anyhow, bail};
-use kbreg::reg::RegRequest;
-use kbreg::sparql::ResultFormat;
-use kbreg::{Change, Triple};
+use kbreg_core::reg::RegRequest;
+use kbreg_core::sparql::ResultFormat;
+use kbreg_core::{Change, Triple};
 use std::time::{Duration, Instant};
 
 /// The console's command words, for help and completion.

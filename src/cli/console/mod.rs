@@ -100,7 +100,7 @@ fn report(statement: &str, err: &anyhow::Error) {
 }
 
 fn embedded(args: &ConsoleArgs, agent: &str) -> anyhow::Result<Embedded> {
-    let world = kbreg::World::new();
+    let world = kbreg_core::World::new();
     if args.files.is_empty() {
         world.create_agent(agent)?;
     } else {

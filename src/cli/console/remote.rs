@@ -7,11 +7,11 @@
 
 use super::backend::{Backend, diff_text};
 use super::wire::{answer, change_pb, format_pb, options_pb, outcome, triple_text, value_text};
-use crate::service::pb;
 use anyhow::{Context, Result, anyhow};
-use kbreg::Change;
-use kbreg::reg::{RegAnswer, RegRequest};
-use kbreg::sparql::{self, ResultFormat};
+use kbreg_core::Change;
+use kbreg_core::reg::{RegAnswer, RegRequest};
+use kbreg_core::sparql::{self, ResultFormat};
+use kbreg_server::service::pb;
 use pb::agents_client::AgentsClient;
 use pb::belief_diff_client::BeliefDiffClient;
 use pb::facts_client::FactsClient;

@@ -1,12 +1,12 @@
 //! Console values ↔ gRPC messages, for the client mode ([`super::remote`]).
 
-use crate::service::convert::literal_pb;
-use crate::service::pb;
 use anyhow::{Context, Result};
-use kbreg::reg::{ExprTriple, Expression, Name, RegAnswer, RegRequest};
-use kbreg::sparql::{QueryOutcome, ResultFormat};
-use kbreg::vocab::normalize_datatype;
-use kbreg::{Change, Triple, Value};
+use kbreg_core::reg::{ExprTriple, Expression, Name, RegAnswer, RegRequest};
+use kbreg_core::sparql::{QueryOutcome, ResultFormat};
+use kbreg_core::vocab::normalize_datatype;
+use kbreg_core::{Change, Triple, Value};
+use kbreg_server::service::convert::literal_pb;
+use kbreg_server::service::pb;
 use oxrdf::{BlankNode, Literal, NamedNode, NamedOrBlankNode, Term};
 
 /// An object as a message.

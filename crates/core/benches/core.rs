@@ -1,0 +1,113 @@
+//! Knowledge-core figures: load time of the apartment, fork and overlay cost at 1k, 10k and
+//! 100k asserted facts, incremental add/remove. Prints medians; run with `cargo bench --bench core`.
+
+use kbreg_core::{Change, Triple, World};
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+fn median(mut v: Vec<Duration>) -> Duration {
+    v.sort();
+    v[v.len() / 2]
+}
+
+fn time(runs: usize, mut f: impl FnMut()) -> Duration {
+    f();
+    median(
+        (0..runs)
+            .map(|_| {
+                let t = Instant::now();
+                f();
+                t.elapsed()
+            })
+            .collect(),
+    )
+}
+
+const SCHEMA: &str = r#"
+@prefix : <http://kbreg.org/onto#> .
+@prefix owl: <http://www.w3.org/2002/07/owl#> .
+@prefix rdfs: <http://www.w3.org/2000/01/rdf-schema#> .
+:Object a owl:Class . :Cube rdfs:subClassOf :Object .
+:isOnTopOf a owl:ObjectProperty ; owl:inverseOf :isUnder . :isUnder a owl:ObjectProperty .
+:hasColor a owl:ObjectProperty . :isNextTo a owl:ObjectProperty, owl:SymmetricProperty .
+"#;
+
+fn synthetic(world: &World, name: &str, facts: usize) -> std::sync::Arc<kbreg_core::Agent> {
+    let a = world.create_agent(name).unwrap();
+    a.load_text(SCHEMA, "ttl", "schema.ttl").unwrap();
+    let n = facts / 3;
+    let mut changes = Vec::with_capacity(facts);
+    for i in 0..n {
+        changes.push(Change::Add(Triple::new(format!("c{i}"), "isA", "Cube")));
+        changes.push(Change::Add(Triple::new(
+            format!("c{i}"),
+            "isOnTopOf",
+            format!("c{}", (i * 7 + 1) % n),
+        )));
+        changes.push(Change::Add(Triple::new(
+            format!("c{i}"),
+            "hasColor",
+            format!("colour{}", i % 5),
+        )));
+    }
+    a.apply(&changes).unwrap();
+    a
+}
+
+fn main() {
+    let dir = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../corpora/sarthou_apartment/ontology"
+    ));
+    let files: Vec<PathBuf> = kbreg_core::corpus::APARTMENT_FILES
+        .iter()
+        .map(|f| dir.join(f))
+        .collect();
+    let load = time(20, || {
+        let w = World::new();
+        w.create_agent_from("robot", &[], &files).unwrap();
+    });
+    let w = World::new();
+    let a = w.create_agent_from("robot", &[], &files).unwrap();
+    let kb = a.snapshot();
+    println!(
+        "apartment: load of 4 files {load:?} ({} asserted, {} visible facts)",
+        kb.asserted_count(),
+        kb.visible_count()
+    );
+    for size in [1_000, 10_000, 100_000] {
+        let world = World::new();
+        let build = Instant::now();
+        let agent = synthetic(&world, "base", size);
+        let build = build.elapsed();
+        let kb = agent.snapshot();
+        let mut k = 0;
+        let fork = time(50, || {
+            k += 1;
+            world.fork("base", &format!("f{k}")).unwrap();
+        });
+        let delta = [
+            Change::Replace {
+                subject: "c1".into(),
+                predicate: "isOnTopOf".into(),
+                values: vec![kbreg_core::Value::entity("c2")],
+            },
+            Change::Add(Triple::new("c3", "isNextTo", "c4")),
+        ];
+        let overlay = time(200, || {
+            kb.overlay(&delta).unwrap();
+        });
+        let write = time(50, || {
+            agent
+                .apply(&[Change::Add(Triple::new("c5", "isNextTo", "c6"))])
+                .unwrap();
+            agent
+                .apply(&[Change::Remove(Triple::new("c5", "isNextTo", "c6"))])
+                .unwrap();
+        });
+        println!(
+            "{size:>7} asserted statements ({} visible relation facts): build {build:?}, fork {fork:?}, overlay(2 changes) {overlay:?}, add+remove {write:?}",
+            kb.visible_count()
+        );
+    }
+}

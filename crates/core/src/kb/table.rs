@@ -1,0 +1,107 @@
+//! A persistent, copy-on-write table indexed by [`TermId`]: the structure that makes forks
+//! and overlays cheap.
+//!
+//! Two levels: a vector of shared chunks of 64 shared records. Cloning a table copies one
+//! pointer per chunk; changing a record copies that record and its chunk, nothing else.
+
+use crate::vocab::TermId;
+use std::sync::Arc;
+
+const CHUNK_BITS: usize = 6;
+const CHUNK: usize = 1 << CHUNK_BITS;
+
+type Chunk<T> = [Option<Arc<T>>; CHUNK];
+
+/// A copy-on-write map from dense ids to records.
+#[derive(Debug)]
+pub struct Table<T> {
+    chunks: Vec<Option<Arc<Chunk<T>>>>,
+}
+
+impl<T> Clone for Table<T> {
+    fn clone(&self) -> Self {
+        Table {
+            chunks: self.chunks.clone(),
+        }
+    }
+}
+
+impl<T> Default for Table<T> {
+    fn default() -> Self {
+        Table { chunks: Vec::new() }
+    }
+}
+
+impl<T: Clone + Default> Table<T> {
+    /// The record of an id, if any.
+    #[inline]
+    pub fn get(&self, id: TermId) -> Option<&T> {
+        let i = id.index();
+        self.chunks
+            .get(i >> CHUNK_BITS)?
+            .as_ref()?
+            .get(i & (CHUNK - 1))?
+            .as_deref()
+    }
+
+    /// The record of an id for writing, created empty when absent. Copies on write.
+    pub fn get_mut(&mut self, id: TermId) -> &mut T {
+        let i = id.index();
+        let c = i >> CHUNK_BITS;
+        if self.chunks.len() <= c {
+            self.chunks.resize_with(c + 1, || None);
+        }
+        let chunk = self.chunks[c].get_or_insert_with(|| Arc::new(std::array::from_fn(|_| None)));
+        let slot = &mut Arc::make_mut(chunk)[i & (CHUNK - 1)];
+        Arc::make_mut(slot.get_or_insert_with(|| Arc::new(T::default())))
+    }
+
+    /// Every (id, record), in id order.
+    pub fn iter(&self) -> impl Iterator<Item = (TermId, &T)> + '_ {
+        self.chunks.iter().enumerate().flat_map(|(c, chunk)| {
+            chunk.iter().flat_map(move |chunk| {
+                chunk.iter().enumerate().filter_map(move |(j, slot)| {
+                    slot.as_deref()
+                        .map(|r| (TermId::from_index((c << CHUNK_BITS) | j), r))
+                })
+            })
+        })
+    }
+
+    /// True when two tables share the record of `id` (no copy happened since a clone).
+    pub fn shares(&self, other: &Table<T>, id: TermId) -> bool {
+        let i = id.index();
+        let get = |t: &Table<T>| {
+            t.chunks
+                .get(i >> CHUNK_BITS)
+                .and_then(|c| c.as_ref())
+                .and_then(|c| c[i & (CHUNK - 1)].clone())
+        };
+        match (get(self), get(other)) {
+            (Some(a), Some(b)) => Arc::ptr_eq(&a, &b),
+            (None, None) => true,
+            _ => false,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn copy_on_write_keeps_the_original() {
+        let mut a: Table<Vec<u32>> = Table::default();
+        a.get_mut(TermId(3)).push(1);
+        a.get_mut(TermId(700)).push(2);
+        let mut b = a.clone();
+        b.get_mut(TermId(3)).push(9);
+        assert_eq!(a.get(TermId(3)), Some(&vec![1]));
+        assert_eq!(b.get(TermId(3)), Some(&vec![1, 9]));
+        assert!(a.shares(&b, TermId(700)));
+        assert!(!a.shares(&b, TermId(3)));
+        assert_eq!(a.get(TermId(4)), None);
+        let ids: Vec<u32> = b.iter().map(|(i, _)| i.0).collect();
+        assert_eq!(ids, vec![3, 700]);
+    }
+}

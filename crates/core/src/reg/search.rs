@@ -1,0 +1,770 @@
+//! The uniform-cost search over references (A* with an admissible heuristic, evaluated
+//! lazily), resumable for the next-best expression.
+//!
+//! A node is a *set* of chosen triples (two orders of the same additions are one node, kept at
+//! its cheapest cost). Transitions: typing first (most specific usable class of an untyped
+//! variable), then hard and soft differences between each entity of the node and each of its
+//! remaining distractors. A triple several distractors justify costs its cheapest
+//! justification. A node is evaluated (goal test, estimate) when first popped, then queued
+//! again at its own estimate; its children are queued at max(g, its estimate). Ties break on
+//! (estimate, larger g, fewer distractors left, fewer triples, generation order), which is
+//! deterministic for a given knowledge base.
+
+use super::answer::{self, Found};
+use super::bits::Bits;
+use super::evals::{Arenas, Eval, Span};
+use super::index::RegIndex;
+use super::matcher::{LocalBits, Matcher, Pattern, Pred, Slot};
+use super::pairs::Differences;
+use super::problem::{GoalTest, Problem, RegRequest};
+use super::scratch::Buffers;
+use super::{RegAnswer, RegError};
+use crate::kb::snapshot::Snapshot;
+use crate::num::u32_of;
+use crate::vocab::TermId;
+use rustc_hash::FxHashMap;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::hash::{Hash, Hasher};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// A chosen triple: subject, property (`None` for `isA`), object (the class for `isA`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub(crate) struct Key {
+    pub s: TermId,
+    pub p: Option<TermId>,
+    pub o: TermId,
+}
+
+#[derive(Debug)]
+pub(crate) struct Node {
+    parent: u32,
+    triple: u32,
+    g: f64,
+    /// Where the node's sorted set of triple ids lies in the set arena.
+    set_start: u32,
+    set_len: u32,
+    /// Next node whose set has the same hash.
+    next_same: u32,
+    closed: bool,
+    eval: Option<Eval>,
+}
+
+/// A queue entry, its order packed into integers (costs are non-negative, so their bit
+/// patterns order as the numbers do): the estimate f, then — on equal estimates — the node
+/// further along (larger g: it is nearer a goal), then the one with fewer distractors left,
+/// then the smaller reference, then generation order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) struct Entry {
+    /// f's bits, then g's bits inverted.
+    costs: u128,
+    /// The target's remaining distractors (0 while the node is not evaluated), then the
+    /// number of triples.
+    sizes: u64,
+    seq: u32,
+    node: u32,
+}
+
+impl Entry {
+    fn new(f: f64, g: f64, left: u32, len: u32, seq: u32, node: u32) -> Entry {
+        debug_assert!(f >= 0.0 && g >= 0.0, "costs are positive");
+        Entry {
+            costs: (u128::from(f.to_bits()) << 64) | u128::from(!g.to_bits()),
+            sizes: (u64::from(left) << 32) | u64::from(len),
+            seq,
+            node,
+        }
+    }
+
+    /// The estimate f.
+    fn f(&self) -> f64 {
+        f64::from_bits((self.costs >> 64) as u64)
+    }
+}
+
+const ROOT: u32 = u32::MAX;
+/// Node ids and set offsets are `u32`: a search stops (budget exhausted) well before either
+/// arena reaches 2^32 entries, whatever its budget says.
+const ARENA_LIMIT: usize = 1 << 31;
+
+fn set_hash(set: &[u32]) -> u64 {
+    let mut h = rustc_hash::FxHasher::default();
+    set.hash(&mut h);
+    h.finish()
+}
+
+fn pattern(k: Key, vars: &[TermId]) -> Pattern {
+    let slot = |e: TermId| match vars.iter().position(|v| *v == e) {
+        Some(i) => Slot::Var(i),
+        None => Slot::Const(e),
+    };
+    match k.p {
+        None => Pattern {
+            s: slot(k.s),
+            p: Pred::Type(k.o),
+            o: Slot::Const(k.o),
+        },
+        Some(p) => Pattern {
+            s: slot(k.s),
+            p: Pred::Prop(p),
+            o: slot(k.o),
+        },
+    }
+}
+
+/// True when an entity becomes a variable (a landmark) rather than a constant.
+fn is_variable_entity(kb: &Snapshot, index: &RegIndex, e: TermId) -> bool {
+    kb.is_individual(e) && !index.is_nameable(e)
+}
+
+fn is_typed(patterns: &[Pattern], v: usize) -> bool {
+    patterns
+        .iter()
+        .any(|p| p.s == Slot::Var(v) && matches!(p.p, Pred::Type(_)))
+}
+
+/// A resumable REG search on one snapshot.
+pub struct Search {
+    kb: Arc<Snapshot>,
+    index: Arc<RegIndex>,
+    problem: Problem,
+    keys: Vec<Key>,
+    key_ids: FxHashMap<Key, u32>,
+    nodes: Vec<Node>,
+    by_set: FxHashMap<u64, u32>,
+    sets: Vec<u32>,
+    heap: BinaryHeap<Reverse<Entry>>,
+    seq: u32,
+    expanded: usize,
+    returned: Vec<Box<[u32]>>,
+    best_partial: Option<(usize, f64, u32)>,
+    scratch: Vec<(u32, f64)>,
+    /// The set of the child being generated.
+    child_set: Vec<u32>,
+    /// Distractors of the target that no reference can rule out (no usable difference): once
+    /// one is known, success is impossible and the search looks for the cheapest reference
+    /// that rules out all the others (the best partial).
+    hopeless: Bits,
+    pairs: Differences,
+    local_bits: LocalBits,
+    arenas: Arenas,
+    best: Vec<f64>,
+    named_pending: bool,
+    budget_exhausted: bool,
+    /// False: a plain uniform-cost search (the heuristic only prunes dead ends), the
+    /// reference the tests hold the guided search to.
+    guided: bool,
+}
+
+impl Drop for Search {
+    fn drop(&mut self) {
+        use std::mem::take;
+        Buffers {
+            keys: take(&mut self.keys),
+            key_ids: take(&mut self.key_ids),
+            nodes: take(&mut self.nodes),
+            by_set: take(&mut self.by_set),
+            sets: take(&mut self.sets),
+            heap: take(&mut self.heap),
+            scratch: take(&mut self.scratch),
+            child_set: take(&mut self.child_set),
+            best: take(&mut self.best),
+            pairs: take(&mut self.pairs),
+            local_bits: take(&mut self.local_bits),
+            arenas: take(&mut self.arenas),
+        }
+        .give();
+    }
+}
+
+impl std::fmt::Debug for Search {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Search({} nodes)", self.nodes.len())
+    }
+}
+
+impl Search {
+    /// Prepares a search (validates the request).
+    pub fn new(
+        kb: Arc<Snapshot>,
+        index: Arc<RegIndex>,
+        req: &RegRequest,
+    ) -> Result<Search, RegError> {
+        let problem = Problem::compile(&kb, &index, req)?;
+        let named_pending = index.is_nameable(problem.target);
+        let hopeless = Bits::empty(index.len());
+        let b = Buffers::take();
+        let mut s = Search {
+            kb,
+            index,
+            problem,
+            keys: b.keys,
+            key_ids: b.key_ids,
+            nodes: b.nodes,
+            by_set: b.by_set,
+            sets: b.sets,
+            heap: b.heap,
+            seq: 0,
+            expanded: 0,
+            returned: Vec::new(),
+            best_partial: None,
+            scratch: b.scratch,
+            child_set: b.child_set,
+            hopeless,
+            pairs: b.pairs,
+            local_bits: b.local_bits,
+            arenas: b.arenas,
+            best: b.best,
+            named_pending,
+            budget_exhausted: false,
+            guided: true,
+        };
+        s.push_node(ROOT, ROOT, 0.0, 0.0, &[], set_hash(&[]));
+        Ok(s)
+    }
+
+    /// Nodes expanded so far.
+    pub fn nodes_expanded(&self) -> usize {
+        self.expanded
+    }
+
+    /// Replaces the budget for the following calls of [`Search::next_answer`] and clears the
+    /// budget-exhausted mark: a cursor resumed by a later request runs under that request's
+    /// deadline. `max_nodes` counts every node the search has expanded, so pass
+    /// `nodes_expanded() + n` to allow `n` more.
+    pub fn set_budget(&mut self, budget: super::Budget) {
+        self.problem.budget = budget;
+        self.budget_exhausted = false;
+    }
+
+    /// A new node for `set` (whose hash is `hash`), queued at `f`.
+    fn push_node(&mut self, parent: u32, triple: u32, g: f64, f: f64, set: &[u32], hash: u64) {
+        let id = u32_of(self.nodes.len(), "search nodes");
+        let next_same = self.by_set.insert(hash, id).unwrap_or(ROOT);
+        let set_start = u32_of(self.sets.len(), "search sets");
+        self.sets.extend_from_slice(set);
+        self.nodes.push(Node {
+            parent,
+            triple,
+            g,
+            set_start,
+            set_len: u32_of(set.len(), "triples of a node"),
+            next_same,
+            closed: false,
+            eval: None,
+        });
+        self.push_entry(id, f, u32_of(set.len(), "triples of a node"));
+    }
+
+    /// The sorted triple ids of a node.
+    #[inline]
+    fn set_of(&self, id: usize) -> &[u32] {
+        let n = &self.nodes[id];
+        &self.sets[n.set_start as usize..(n.set_start + n.set_len) as usize]
+    }
+
+    /// The node whose set is `set` (whose hash is `hash`), if any.
+    fn find_set(&self, set: &[u32], hash: u64) -> Option<u32> {
+        let mut cur = *self.by_set.get(&hash)?;
+        while cur != ROOT {
+            if self.set_of(cur as usize) == set {
+                return Some(cur);
+            }
+            cur = self.nodes[cur as usize].next_same;
+        }
+        None
+    }
+
+    fn push_entry(&mut self, node: u32, f: f64, len: u32) {
+        self.seq += 1;
+        let n = &self.nodes[node as usize];
+        let g = n.g;
+        let left = n.eval.map_or(0, |e| {
+            let first = if e.proj.len() > 0 { e.proj } else { e.unary };
+            self.arenas
+                .bits(first)
+                .first()
+                .map_or(0, |p| u32_of(p.count(), "distractors"))
+        });
+        self.heap
+            .push(Reverse(Entry::new(f, g, left, len, self.seq, node)));
+    }
+
+    fn key_id(&mut self, k: Key) -> u32 {
+        let next = u32_of(self.keys.len(), "triple keys");
+        let id = *self.key_ids.entry(k).or_insert(next);
+        if id == next {
+            self.keys.push(k);
+        }
+        id
+    }
+
+    fn out_of_budget(&self) -> bool {
+        let b = &self.problem.budget;
+        b.max_nodes.is_some_and(|m| self.expanded >= m)
+            || b.deadline.is_some_and(|d| Instant::now() >= d)
+            || self.nodes.len().max(self.sets.len()) >= ARENA_LIMIT
+    }
+
+    /// The next answer: the optimal expression first, then the next-best different ones
+    /// (never a superset of one already returned). A failure when none is left.
+    pub fn next_answer(&mut self) -> RegAnswer {
+        if self.named_pending {
+            self.named_pending = false;
+            return self.named_answer();
+        }
+        while let Some(Reverse(entry)) = self.heap.pop() {
+            let id = entry.node as usize;
+            if self.nodes[id].closed || entry.f() < self.nodes[id].g {
+                continue;
+            }
+            if self.nodes[id].eval.is_none() {
+                self.evaluate(id);
+                let eval = self.nodes[id].eval.expect("evaluated");
+                if eval.goal {
+                    let success = self.arenas.bits(eval.proj)[0].count() == 1;
+                    if self.is_superset_of_returned(id) {
+                        self.nodes[id].closed = true;
+                        continue;
+                    }
+                    self.nodes[id].closed = true;
+                    self.returned.push(self.set_of(id).into());
+                    return self.answer(id, success);
+                }
+                let h = self.heuristic(id);
+                if h.is_infinite() {
+                    self.nodes[id].closed = true;
+                    continue;
+                }
+                // queued again at its own estimate, unless the parent's already covered it
+                let f = self.nodes[id].g + h;
+                if f > entry.f() {
+                    let len = self.nodes[id].set_len;
+                    self.push_entry(entry.node, f, len);
+                    continue;
+                }
+            }
+            if self.out_of_budget() {
+                self.budget_exhausted = true;
+                self.heap.push(Reverse(entry));
+                break;
+            }
+            self.expand(id);
+        }
+        self.failure()
+    }
+
+    fn heuristic(&self, id: usize) -> f64 {
+        self.nodes[id].eval.map_or(0.0, |e| e.h)
+    }
+
+    fn is_superset_of_returned(&self, id: usize) -> bool {
+        let set = self.set_of(id);
+        self.returned
+            .iter()
+            .any(|r| r.iter().all(|t| set.binary_search(t).is_ok()))
+    }
+
+    /// The chosen triples of a node in path order (root first).
+    fn path(&self, id: usize) -> Vec<Key> {
+        let mut out = Vec::with_capacity(self.nodes[id].set_len as usize);
+        let mut cur = u32_of(id, "search nodes");
+        while cur != ROOT {
+            let n = &self.nodes[cur as usize];
+            if n.triple != ROOT {
+                out.push(self.keys[n.triple as usize]);
+            }
+            cur = n.parent;
+        }
+        out.reverse();
+        out
+    }
+
+    fn evaluate(&mut self, id: usize) {
+        let (vars, patterns, unary) = self.reference(id);
+        let a = &self.arenas;
+        let ctx_vars = self.problem.var_entities.len();
+        let pats = a.patterns(patterns);
+        let mut untyped =
+            (0..vars.len()).filter(|v| (*v == 0 || *v >= ctx_vars) && !is_typed(pats, *v));
+        let pending = untyped.next();
+        let pending_count = pending.map_or(0, |_| 1 + untyped.count());
+        let mut eval = Eval {
+            vars,
+            patterns,
+            unary,
+            proj: Span::default(),
+            pending,
+            goal: false,
+            h: pending_count as f64 * self.problem.typing_cost,
+        };
+        // the projections are only needed once every variable is typed
+        if pending.is_none() {
+            self.project(&mut eval);
+            self.conclude(id, &mut eval, ctx_vars);
+        }
+        self.nodes[id].eval = Some(eval);
+    }
+
+    /// The reference of a node in the arenas: its variables, its patterns and their unary
+    /// domains. Incremental: the parent's, plus the one new triple.
+    fn reference(&mut self, id: usize) -> (Span, Span, Span) {
+        let parent = self.nodes[id].parent;
+        let matcher = Matcher::with_local(&self.kb, &self.index, &self.local_bits);
+        let a = &mut self.arenas;
+        let full = Bits::full(self.index.len());
+        match self.nodes.get(parent as usize).and_then(|p| p.eval) {
+            Some(pe) => {
+                let k = self.keys[self.nodes[id].triple as usize];
+                let landmark = k.p.is_some()
+                    && is_variable_entity(&self.kb, &self.index, k.o)
+                    && !a.vars(pe.vars).contains(&k.o);
+                let vars = a.copy_vars(pe.vars, landmark.then_some(k.o));
+                let new = pattern(k, a.vars(vars));
+                let patterns = a.copy_patterns(pe.patterns, [new]);
+                let unary = a.copy_bits(pe.unary, vars.len(), &full);
+                matcher.apply_unary(&new, a.bits_mut(unary));
+                (vars, patterns, unary)
+            }
+            None => {
+                // the root (every other node's parent was evaluated before it was expanded):
+                // the context's variables and patterns
+                debug_assert_eq!(parent, ROOT);
+                let vars = a.push_vars(
+                    self.problem
+                        .var_entities
+                        .iter()
+                        .map(|v| v.unwrap_or(TermId(u32::MAX))),
+                );
+                let patterns =
+                    a.copy_patterns(Span::default(), self.problem.context.iter().copied());
+                let unary = a.copy_bits(Span::default(), vars.len(), &full);
+                for pat in &self.problem.context {
+                    matcher.apply_unary(pat, a.bits_mut(unary));
+                }
+                (vars, patterns, unary)
+            }
+        }
+    }
+
+    /// The exact projections of a typed node's reference, by the request's goal test.
+    fn project(&mut self, eval: &mut Eval) {
+        let a = &mut self.arenas;
+        let full = Bits::full(self.index.len());
+        eval.proj = a.copy_bits(eval.unary, eval.vars.len(), &full);
+        match self.problem.goal_test {
+            GoalTest::Index => {
+                let matcher = Matcher::with_local(&self.kb, &self.index, &self.local_bits);
+                let (patterns, proj) = a.patterns_and_bits(eval.patterns, eval.proj);
+                matcher.project(proj, patterns);
+            }
+            GoalTest::Sparql => {
+                let proj = super::sparql_goal::project(
+                    &self.kb,
+                    &self.index,
+                    eval.vars.len(),
+                    a.patterns(eval.patterns),
+                );
+                a.bits_mut(eval.proj).clone_from_slice(&proj);
+            }
+        }
+    }
+
+    /// Goal or not, the best partial so far, and the bound on the cost still needed.
+    fn conclude(&mut self, id: usize, eval: &mut Eval, ctx_vars: usize) {
+        let arenas = std::mem::take(&mut self.arenas);
+        let vars = arenas.vars(eval.vars);
+        let proj = arenas.bits(eval.proj);
+        let target_ok = self
+            .index
+            .dense(self.problem.target)
+            .is_some_and(|d| proj[0].get(d));
+        if target_ok {
+            self.mark_hopeless(vars, proj, ctx_vars);
+        }
+        let mut open = proj[0].clone();
+        open.and_not(&self.hopeless);
+        eval.goal = target_ok
+            && open.count() == 1
+            && (!self.problem.complete || proj.iter().skip(1).all(|d| d.count() <= 1));
+        let distractors = proj[0].count().saturating_sub(target_ok as usize);
+        let g = self.nodes[id].g;
+        let better = self
+            .best_partial
+            .is_none_or(|(d, c, _)| (distractors, g) < (d, c));
+        if better && target_ok {
+            self.best_partial = Some((distractors, g, u32_of(id, "search nodes")));
+        }
+        if !eval.goal {
+            eval.h = self.lower_bound(vars, proj, ctx_vars);
+            if !self.guided && eval.h.is_finite() {
+                eval.h = 0.0;
+            }
+        }
+        self.arenas = arenas;
+    }
+
+    /// Records the target's distractors that no usable difference separates from it (only
+    /// meaningful while the reference has no other variable: then nothing else could).
+    fn mark_hopeless(&mut self, vars: &[TermId], proj: &[Bits], ctx_vars: usize) {
+        if vars.len() > 1 || ctx_vars > 1 {
+            return;
+        }
+        let target = self.problem.target;
+        let (kb, index, problem) = (&*self.kb, &*self.index, &self.problem);
+        let table = self.pairs.table(kb, index, problem, target);
+        for x in proj[0].iter() {
+            if index.universe[x] == target || self.hopeless.get(x) {
+                continue;
+            }
+            if table.row(kb, index, problem, x).is_empty() {
+                self.hopeless.set(x);
+            }
+        }
+    }
+
+    /// An admissible bound on the cost still needed by a complete, non-goal node: every
+    /// remaining distractor b of the target must be ruled out, either by a new triple on the
+    /// target that b lacks, or, if the reference has other variables, by refining them (at
+    /// least the cheapest step). A new triple costs at least C(p) — its cheapest
+    /// justification may be a hard difference with another distractor where b's is soft —
+    /// plus a typing when its object becomes a landmark. Infinite when some distractor can
+    /// never be ruled out from here.
+    fn lower_bound(&mut self, vars: &[TermId], proj: &[Bits], ctx_vars: usize) -> f64 {
+        let step = self.problem.min_step;
+        if self.problem.complete && proj.iter().skip(1).any(|d| d.count() > 1) {
+            return step;
+        }
+        let others = vars.len() > 1 || ctx_vars > 1;
+        let target = self.problem.target;
+        let (kb, index, problem) = (&*self.kb, &*self.index, &self.problem);
+        let table = self.pairs.table(kb, index, problem, target);
+        let cands = &table.cands;
+        let typing = problem.typing_cost;
+        let mut bound: f64 = step;
+        for x in proj[0].iter() {
+            if index.universe[x] == target || self.hopeless.get(x) {
+                continue;
+            }
+            let row = table.row(kb, index, problem, x);
+            let mut best = if others { step } else { f64::INFINITY };
+            for &(i, _) in row.iter() {
+                let c = &cands[i as usize];
+                let extra = if c.landmark && !vars.contains(&c.o) {
+                    typing
+                } else {
+                    0.0
+                };
+                best = best.min(c.cost + extra);
+            }
+            if best.is_infinite() {
+                return f64::INFINITY;
+            }
+            bound = bound.max(best);
+        }
+        bound
+    }
+
+    fn expand(&mut self, id: usize) {
+        self.nodes[id].closed = true;
+        self.expanded += 1;
+        let eval = self.nodes[id].eval.expect("evaluated before expansion");
+        let mut children = std::mem::take(&mut self.scratch);
+        children.clear();
+        if let Some(v) = eval.pending {
+            let e = self.arenas.vars(eval.vars)[v];
+            for c in self.index.typing_classes(&self.kb, e).iter() {
+                let k = self.key_id(Key {
+                    s: e,
+                    p: None,
+                    o: *c,
+                });
+                children.push((k, self.problem.typing_cost));
+            }
+        } else {
+            self.differences(id, &eval, &mut children);
+        }
+        // a triple several distractors justify costs its cheapest justification
+        children.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        children.dedup_by_key(|c| c.0);
+        let g = self.nodes[id].g;
+        // a goal below a child is below this node: it costs at least this node's estimate
+        let f = g + eval.h;
+        let mut set = std::mem::take(&mut self.child_set);
+        for &(t, cost) in &children {
+            set.clear();
+            set.extend_from_slice(self.set_of(id));
+            let at = set.binary_search(&t).unwrap_or_else(|i| i);
+            set.insert(at, t);
+            let child_g = g + cost;
+            let hash = set_hash(&set);
+            match self.find_set(&set, hash) {
+                Some(existing) => {
+                    let n = &mut self.nodes[existing as usize];
+                    if !n.closed && child_g < n.g {
+                        n.g = child_g;
+                        n.parent = u32_of(id, "search nodes");
+                        n.triple = t;
+                        n.eval = None;
+                        let len = n.set_len;
+                        self.push_entry(existing, child_g.max(f), len);
+                    }
+                }
+                None => self.push_node(
+                    u32_of(id, "search nodes"),
+                    t,
+                    child_g,
+                    child_g.max(f),
+                    &set,
+                    hash,
+                ),
+            }
+        }
+        self.child_set = set;
+        self.scratch = children;
+    }
+
+    fn differences(&mut self, id: usize, eval: &Eval, children: &mut Vec<(u32, f64)>) {
+        let mut best = std::mem::take(&mut self.best);
+        let arenas = std::mem::take(&mut self.arenas);
+        let mut pairs = std::mem::take(&mut self.pairs);
+        let vars = arenas.vars(eval.vars);
+        for (v, proj) in arenas.bits(eval.proj).iter().enumerate() {
+            let e = vars[v];
+            if e.0 == u32::MAX {
+                continue;
+            }
+            let (kb, index, problem) = (&*self.kb, &*self.index, &self.problem);
+            let table = pairs.table(kb, index, problem, e);
+            let cands = &table.cands;
+            best.clear();
+            best.resize(cands.len(), f64::INFINITY);
+            for x in proj.iter() {
+                if index.universe[x] == e {
+                    continue;
+                }
+                let row = table.row(kb, index, problem, x);
+                for &(i, cost) in row.iter() {
+                    let slot = &mut best[i as usize];
+                    *slot = slot.min(cost);
+                }
+            }
+            for (c, cost) in cands.iter().zip(&best) {
+                if cost.is_infinite() {
+                    continue;
+                }
+                let k = self.key_id(Key {
+                    s: e,
+                    p: Some(c.p),
+                    o: c.o,
+                });
+                let set = self.set_of(id);
+                if set.binary_search(&k).is_ok() || self.inverse_present(e, c.p, c.o, set) {
+                    continue;
+                }
+                children.push((k, *cost));
+            }
+        }
+        self.best = best;
+        self.arenas = arenas;
+        self.pairs = pairs;
+    }
+
+    fn inverse_present(&self, s: TermId, p: TermId, o: TermId, set: &[u32]) -> bool {
+        let Some(info) = self.kb.schema().property(p) else {
+            return false;
+        };
+        info.inverses
+            .iter()
+            .chain(&info.effective_inverses)
+            .any(|q| {
+                self.key_ids
+                    .get(&Key {
+                        s: o,
+                        p: Some(*q),
+                        o: s,
+                    })
+                    .is_some_and(|k| set.binary_search(k).is_ok())
+            })
+    }
+
+    fn named_answer(&self) -> RegAnswer {
+        answer::named(&self.kb, &self.index, self.problem.target)
+    }
+
+    fn failure(&mut self) -> RegAnswer {
+        match self.best_partial {
+            Some((_, _, id)) => self.answer(id as usize, false),
+            None => answer::nothing(
+                &self.kb,
+                self.problem.target,
+                self.expanded,
+                self.budget_exhausted,
+            ),
+        }
+    }
+
+    fn answer(&mut self, id: usize, success: bool) -> RegAnswer {
+        let keys = self.path(id);
+        let eval = self.nodes[id].eval.expect("evaluated");
+        Found {
+            kb: &self.kb,
+            index: &self.index,
+            problem: &self.problem,
+            keys: &keys,
+            vars: self.arenas.vars(eval.vars),
+            proj: self.arenas.bits(eval.proj),
+            cost: self.nodes[id].g,
+            success,
+            nodes: self.expanded,
+            budget_exhausted: self.budget_exhausted,
+        }
+        .answer()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::World;
+    use crate::reg::{RegEngine, RegRequest};
+
+    /// The heuristic never overestimates: on every apartment object, with the default costs
+    /// and with soft differences made dearer than hard ones, the guided search finds the cost
+    /// of the plain uniform-cost search (room_B_chair_1 is a case where a bound taken from a
+    /// soft difference overestimates, and the cheapest expression is lost).
+    #[test]
+    fn guided_search_finds_the_plain_ucs_cost() {
+        let dir = std::path::PathBuf::from(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../ontologies/apartment"
+        ));
+        let w = World::new();
+        let agent = w.create_agent_from("robot", &[], &[dir]).unwrap();
+        let kb = agent.snapshot();
+        let engine = RegEngine::new();
+        let object = kb.find("Object").unwrap();
+        let mut checked = 0;
+        for extra in [1.0, 2.5] {
+            for t in kb.instances(object).iter() {
+                let mut req = RegRequest::new(&*kb.name(*t));
+                req.costs.soft_extra = extra;
+                let guided = engine.refer(&kb, &req).unwrap();
+                let mut plain = engine.cursor(kb.clone(), &req).unwrap();
+                plain.guided = false;
+                let plain = plain.next_answer();
+                assert_eq!(guided.success, plain.success, "{}", guided.target);
+                assert_eq!(
+                    guided.cost(),
+                    plain.cost(),
+                    "{}: {:?} against {:?}",
+                    guided.target,
+                    guided.expression.text,
+                    plain.expression.text
+                );
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 2 * 77);
+    }
+}

@@ -1,0 +1,33 @@
+//! Compiles the gRPC API (`proto/kbreg/v1/*.proto`) without a system `protoc`: protox parses
+//! the files into a descriptor set, kept encoded for server reflection, and tonic-prost-build
+//! generates the messages, servers and clients from it.
+
+use prost::Message;
+use std::path::PathBuf;
+
+/// The API's root, shared with the Python client's stubs: the workspace's `proto/`.
+const PROTO_ROOT: &str = "../../proto";
+const PROTOS: &[&str] = &[
+    "kbreg/v1/types.proto",
+    "kbreg/v1/agents.proto",
+    "kbreg/v1/facts.proto",
+    "kbreg/v1/sparql.proto",
+    "kbreg/v1/diff.proto",
+    "kbreg/v1/reg.proto",
+];
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    println!("cargo:rerun-if-changed={PROTO_ROOT}");
+    let files: Vec<String> = PROTOS.iter().map(|p| format!("{PROTO_ROOT}/{p}")).collect();
+    for f in &files {
+        println!("cargo:rerun-if-changed={f}");
+    }
+    let fds = protox::compile(&files, [PROTO_ROOT])?;
+    let out = PathBuf::from(std::env::var("OUT_DIR")?);
+    std::fs::write(out.join("kbreg_descriptor.bin"), fds.encode_to_vec())?;
+    tonic_prost_build::configure()
+        .build_server(true)
+        .build_client(true)
+        .compile_fds(fds)?;
+    Ok(())
+}

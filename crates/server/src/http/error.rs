@@ -1,0 +1,108 @@
+//! Protocol errors: an HTTP status and a plain-text message (the parser's, for a malformed
+//! query or update).
+//!
+//! | cause | status |
+//! |---|---|
+//! | malformed query or update (the parser's message, with its position), unsupported SPARQL, bad parameters, bad graph IRI, a refused change | 400 |
+//! | the dataset endpoint asked to update | 403 |
+//! | unknown agent, unknown path | 404 |
+//! | a method the endpoint does not take | 405 |
+//! | no acceptable result format | 406 |
+//! | a version conflict, an agent name taken | 409 |
+//! | a body over the size limit | 413 |
+//! | a missing or wrong `Content-Type`, a charset other than UTF-8 | 415 |
+//! | a bug (a panic in the library) | 500 |
+
+use axum::http::{StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use kbreg_core::KbError;
+use kbreg_core::sparql::SparqlError;
+
+/// A request the endpoint cannot answer, and why.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Problem {
+    /// The status to answer with.
+    pub status: StatusCode,
+    /// What went wrong, for people.
+    pub message: String,
+}
+
+impl Problem {
+    /// A problem with a status.
+    pub fn new(status: StatusCode, message: impl Into<String>) -> Problem {
+        Problem {
+            status,
+            message: message.into(),
+        }
+    }
+
+    /// 400 Bad Request.
+    pub fn bad_request(message: impl Into<String>) -> Problem {
+        Problem::new(StatusCode::BAD_REQUEST, message)
+    }
+
+    /// 415 Unsupported Media Type.
+    pub fn media_type(message: impl Into<String>) -> Problem {
+        Problem::new(StatusCode::UNSUPPORTED_MEDIA_TYPE, message)
+    }
+}
+
+impl From<KbError> for Problem {
+    fn from(e: KbError) -> Problem {
+        let status = match &e {
+            KbError::UnknownAgent(_) | KbError::UnknownEntity { .. } => StatusCode::NOT_FOUND,
+            KbError::AgentExists(_) | KbError::VersionConflict { .. } => StatusCode::CONFLICT,
+            KbError::BadAgentName(_) | KbError::BadStatement { .. } | KbError::Load { .. } => {
+                StatusCode::BAD_REQUEST
+            }
+        };
+        Problem::new(status, e.to_string())
+    }
+}
+
+impl From<SparqlError> for Problem {
+    fn from(e: SparqlError) -> Problem {
+        match e {
+            SparqlError::Kb(k) => k.into(),
+            other => Problem::bad_request(other.to_string()),
+        }
+    }
+}
+
+impl IntoResponse for Problem {
+    fn into_response(self) -> Response {
+        let mut body = self.message;
+        body.push('\n');
+        (
+            self.status,
+            [(header::CONTENT_TYPE, "text/plain; charset=utf-8")],
+            body,
+        )
+            .into_response()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn library_errors_become_statuses() {
+        let p: Problem = KbError::UnknownAgent("nobody".into()).into();
+        assert_eq!(p.status, StatusCode::NOT_FOUND);
+        assert_eq!(p.message, "unknown agent `nobody`");
+        let p: Problem = SparqlError::Syntax {
+            message: "error at 1:5: expected {".into(),
+        }
+        .into();
+        assert_eq!(p.status, StatusCode::BAD_REQUEST);
+        assert!(p.message.contains("error at 1:5"), "{}", p.message);
+        let p: Problem = SparqlError::Kb(KbError::VersionConflict {
+            agent: "a".into(),
+            expected: 1,
+            actual: 2,
+        })
+        .into();
+        assert_eq!(p.status, StatusCode::CONFLICT);
+    }
+}

@@ -1,0 +1,243 @@
+//! The SPARQL 1.1 Protocol endpoint (`kbreg serve --http ADDR`): every standard RDF tool can
+//! query the agents' beliefs over HTTP.
+//!
+//! - `/agents/{name}/sparql` — one agent: its beliefs (inferred facts included) are the
+//!   default graph, also named `http://kbreg.org/agent/{name}`; queries by `GET` or `POST`,
+//!   updates by `POST` through the library's write path (`kbreg_core::sparql::update`, reasoning
+//!   kept consistent, one new version per request);
+//! - `/sparql` — the dataset: every agent (forks included) is a named graph
+//!   `http://kbreg.org/agent/{name}` and the default graph is empty (name graphs with `GRAPH`,
+//!   `FROM` or `default-graph-uri`); read-only, an update there is 403.
+//!
+//! The endpoint serves the gRPC service's [`Core`](crate::service::Core): an update through
+//! one is seen by the other. Requests are read by [`protocol`], result formats chosen by
+//! [`negotiate`], errors answered by [`error`]. The library's work runs on tokio's blocking
+//! pool; a panic there is a 500, never a dropped connection.
+
+mod error;
+mod negotiate;
+mod protocol;
+
+use crate::service::Shared;
+use axum::Router;
+use axum::body::Bytes;
+use axum::extract::{DefaultBodyLimit, Path, State};
+use axum::http::{HeaderMap, HeaderValue, Method, StatusCode, Uri, header};
+use axum::response::{IntoResponse, Response};
+use axum::routing::get;
+use error::Problem;
+use kbreg_core::Snapshot;
+use kbreg_core::sparql::{self, QueryOutcome, agent_graph_iri};
+use protocol::Operation;
+use std::future::Future;
+use std::sync::Arc;
+use tokio::net::TcpListener;
+
+/// The routes over the shared state.
+pub fn router(core: Shared) -> Router {
+    let limit = core.config().max_message_bytes;
+    let sparql = || {
+        get(endpoint)
+            .post(endpoint)
+            .fallback(|method: Method| async move {
+                Problem::new(
+                    StatusCode::METHOD_NOT_ALLOWED,
+                    format!("{method} is not a SPARQL Protocol method here: use GET or POST"),
+                )
+            })
+    };
+    Router::new()
+        .route("/", get(index))
+        .route("/sparql", sparql())
+        .route("/agents/{name}/sparql", sparql())
+        .fallback(|uri: Uri| async move {
+            Problem::new(
+                StatusCode::NOT_FOUND,
+                format!("no such endpoint {uri}: use /sparql or /agents/NAME/sparql"),
+            )
+        })
+        .layer(DefaultBodyLimit::max(limit))
+        .with_state(core)
+}
+
+/// Serves the endpoint on `listener` until `shutdown` resolves.
+pub async fn serve(
+    core: Shared,
+    listener: TcpListener,
+    shutdown: impl Future<Output = ()> + Send + 'static,
+) -> std::io::Result<()> {
+    use axum::serve::ListenerExt;
+    // small answers: without TCP_NODELAY a keep-alive client waits for a delayed ACK
+    let listener = listener.tap_io(|tcp| {
+        let _ = tcp.set_nodelay(true);
+    });
+    axum::serve(listener, router(core))
+        .with_graceful_shutdown(shutdown)
+        .await
+}
+
+async fn index(State(core): State<Shared>) -> String {
+    let mut text = String::from(
+        "kbreg SPARQL 1.1 Protocol endpoint\n\n/sparql  every agent as a named graph \
+         (read-only)\n",
+    );
+    for name in core.world().agent_names() {
+        text.push_str(&format!(
+            "/agents/{name}/sparql  graph <{}>\n",
+            agent_graph_iri(&name)
+        ));
+    }
+    text
+}
+
+/// `/sparql` (no agent) and `/agents/{name}/sparql`.
+async fn endpoint(
+    State(core): State<Shared>,
+    agent: Option<Path<String>>,
+    method: Method,
+    uri: Uri,
+    headers: HeaderMap,
+    body: Bytes,
+) -> Response {
+    let agent = agent.map(|Path(name)| name);
+    if let Some(name) = &agent
+        && let Err(e) = core.world().agent(name)
+    {
+        return Problem::from(e).into_response();
+    }
+    let op = match protocol::operation(&method, uri.query(), &headers, &body) {
+        Ok(op) => op,
+        Err(p) => return p.into_response(),
+    };
+    let accept = headers
+        .get(header::ACCEPT)
+        .and_then(|v| v.to_str().ok())
+        .map(str::to_string);
+    let work = move || match agent {
+        Some(name) => on_agent(&core, &name, op, accept.as_deref()),
+        None => on_dataset(&core, op, accept.as_deref()),
+    };
+    match tokio::task::spawn_blocking(work).await {
+        Ok(Ok(response)) => response,
+        Ok(Err(problem)) => problem.into_response(),
+        Err(e) => {
+            let what = if e.is_panic() {
+                "panicked"
+            } else {
+                "was cancelled"
+            };
+            tracing::error!("an HTTP request {what}: {e}");
+            Problem::new(
+                StatusCode::INTERNAL_SERVER_ERROR,
+                format!("internal error: the request {what} (a bug, logged by the server)"),
+            )
+            .into_response()
+        }
+    }
+}
+
+/// A request on one agent (on the blocking pool).
+fn on_agent(
+    core: &Shared,
+    name: &str,
+    op: Operation,
+    accept: Option<&str>,
+) -> Result<Response, Problem> {
+    let agent = core.world().agent(name)?;
+    match op {
+        Operation::Query {
+            text,
+            default_graphs,
+            named_graphs,
+        } => {
+            let kb = agent.snapshot();
+            let named = [(agent_graph_iri(name), &*kb)];
+            let outcome =
+                sparql::query_graphs(Some(&kb), &named, &text, &default_graphs, &named_graphs)?;
+            let mut response = answer(&outcome, accept)?;
+            set_version(&mut response, kb.version());
+            Ok(response)
+        }
+        Operation::Update { text, using_graphs } => {
+            if !using_graphs.is_empty() {
+                return Err(Problem::bad_request(
+                    "using-graph-uri / using-named-graph-uri are not supported: an update \
+                     reads and writes the agent's own graph",
+                ));
+            }
+            let version = sparql::update(&agent, &text)?;
+            tracing::debug!(agent = name, version, "sparql update over http");
+            let mut response = format!("agent `{name}` at version {version}\n").into_response();
+            set_version(&mut response, version);
+            Ok(response)
+        }
+    }
+}
+
+/// A request on the dataset of every agent (on the blocking pool).
+fn on_dataset(core: &Shared, op: Operation, accept: Option<&str>) -> Result<Response, Problem> {
+    let Operation::Query {
+        text,
+        default_graphs,
+        named_graphs,
+    } = op
+    else {
+        return Err(Problem::new(
+            StatusCode::FORBIDDEN,
+            "the dataset endpoint /sparql is read-only: send an update to \
+             /agents/NAME/sparql, where it changes that agent",
+        ));
+    };
+    let world = core.world();
+    // an agent deleted between the listing and the lookup is left out
+    let snapshots: Vec<(String, Arc<Snapshot>)> = world
+        .agent_names()
+        .into_iter()
+        .filter_map(|n| Some((agent_graph_iri(&n), world.agent(&n).ok()?.snapshot())))
+        .collect();
+    let named: Vec<(String, &Snapshot)> =
+        snapshots.iter().map(|(g, s)| (g.clone(), &**s)).collect();
+    let outcome = sparql::query_graphs(None, &named, &text, &default_graphs, &named_graphs)?;
+    answer(&outcome, accept)
+}
+
+/// The outcome in the format the `Accept` header picks.
+fn answer(outcome: &QueryOutcome, accept: Option<&str>) -> Result<Response, Problem> {
+    let Some((format, media_type)) = negotiate::choose(accept, outcome) else {
+        return Err(Problem::new(
+            StatusCode::NOT_ACCEPTABLE,
+            format!(
+                "nothing acceptable in `Accept: {}`: this result is offered as {}",
+                accept.unwrap_or(""),
+                negotiate::on_offer(outcome)
+            ),
+        ));
+    };
+    let mut body = Vec::new();
+    sparql::write_results(outcome, format, &mut body).map_err(|e| {
+        Problem::new(
+            StatusCode::INTERNAL_SERVER_ERROR,
+            format!("cannot write the result as {format}: {e}"),
+        )
+    })?;
+    let content_type = if media_type.starts_with("text/") {
+        format!("{media_type}; charset=utf-8")
+    } else {
+        media_type.to_string()
+    };
+    Ok((
+        [
+            (header::CONTENT_TYPE, content_type),
+            (header::VARY, "accept".to_string()),
+        ],
+        body,
+    )
+        .into_response())
+}
+
+/// Names the agent version a response was computed on (`kbreg-version`).
+fn set_version(response: &mut Response, version: u64) {
+    response
+        .headers_mut()
+        .insert("kbreg-version", HeaderValue::from(version));
+}

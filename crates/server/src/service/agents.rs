@@ -1,0 +1,195 @@
+//! `kbreg.v1.Agents`: create (empty, from files and documents, or as a fork), delete, list,
+//! describe and load.
+
+use super::convert::agent_info;
+use super::error::{self, invalid};
+use super::pb::{self, agents_server::Agents};
+use super::{Core, Deadline, Shared, handle};
+use kbreg_core::kb::write::{Edit, Strictness};
+use kbreg_core::load::{self, LoadReport};
+use kbreg_core::vocab::Interner;
+use std::path::{Path, PathBuf};
+use tonic::{Request, Response, Status};
+
+/// The Agents service.
+pub struct Service(pub Shared);
+
+/// Reads server-side paths and inline documents into one batch of edits.
+fn read_sources(
+    terms: &Interner,
+    paths: &[String],
+    documents: &[pb::Document],
+) -> Result<(Vec<Edit>, pb::LoadSummary), Status> {
+    let paths: Vec<PathBuf> = paths.iter().map(PathBuf::from).collect();
+    let (mut edits, report) =
+        load::read_files(terms, &paths).map_err(|e| error::at("paths", error::kb(e)))?;
+    let mut summary = summary(report);
+    for (i, doc) in documents.iter().enumerate() {
+        let field = format!("documents[{i}]");
+        let format = match doc.format.trim() {
+            "" => Path::new(&doc.name)
+                .extension()
+                .and_then(|e| e.to_str())
+                .unwrap_or_default()
+                .to_string(),
+            f => f.to_string(),
+        };
+        if format.is_empty() {
+            return Err(invalid(
+                &format!("{field}.format"),
+                "is empty and the name has no extension (use ttl, nt or owl)",
+            ));
+        }
+        let name = if doc.name.is_empty() {
+            field.clone()
+        } else {
+            doc.name.clone()
+        };
+        let (more, report) = load::read_text(terms, &doc.content, &format, &name)
+            .map_err(|e| error::at(&field, error::kb(e)))?;
+        edits.extend(more);
+        summary.sources.push(name);
+        summary.statements += report.statements as u64;
+        for (k, n) in report.ignored {
+            *summary.ignored.entry(k).or_default() += n as u64;
+        }
+    }
+    Ok((edits, summary))
+}
+
+fn summary(r: LoadReport) -> pb::LoadSummary {
+    pb::LoadSummary {
+        sources: r.files.iter().map(|f| f.display().to_string()).collect(),
+        statements: r.statements as u64,
+        ignored: r.ignored.into_iter().map(|(k, n)| (k, n as u64)).collect(),
+    }
+}
+
+fn required(name: &str, field: &str) -> Result<String, Status> {
+    if name.trim().is_empty() {
+        Err(invalid(field, "is empty"))
+    } else {
+        Ok(name.trim().to_string())
+    }
+}
+
+fn create(
+    core: &Core,
+    r: pb::CreateAgentRequest,
+    _: Option<Deadline>,
+) -> Result<pb::CreateAgentResponse, Status> {
+    let name = required(&r.name, "name")?;
+    let world = &core.world;
+    if !r.fork_of.is_empty() {
+        if !r.paths.is_empty() || !r.documents.is_empty() {
+            return Err(invalid("fork_of", "excludes paths and documents"));
+        }
+        let agent = world.fork(&r.fork_of, &name).map_err(error::kb)?;
+        tracing::info!(agent = %name, fork_of = %r.fork_of, "agent forked");
+        return Ok(pb::CreateAgentResponse {
+            agent: Some(agent_info(&agent)),
+            loaded: Some(pb::LoadSummary::default()),
+        });
+    }
+    let (edits, loaded) = read_sources(world.terms(), &r.paths, &r.documents)?;
+    let agent = world.create_agent(&name).map_err(error::kb)?;
+    if !edits.is_empty()
+        && let Err(e) = agent.apply_edits(edits, Strictness::Lenient)
+    {
+        // Nothing half-made stays behind.
+        let _ = world.delete_agent(&name);
+        return Err(error::kb(e));
+    }
+    tracing::info!(agent = %name, version = agent.version(), "agent created");
+    Ok(pb::CreateAgentResponse {
+        agent: Some(agent_info(&agent)),
+        loaded: Some(loaded),
+    })
+}
+
+fn delete(
+    core: &Core,
+    r: pb::DeleteAgentRequest,
+    _: Option<Deadline>,
+) -> Result<pb::DeleteAgentResponse, Status> {
+    let name = required(&r.name, "name")?;
+    core.world.delete_agent(&name).map_err(error::kb)?;
+    tracing::info!(agent = %name, "agent deleted");
+    Ok(pb::DeleteAgentResponse {})
+}
+
+fn list(
+    core: &Core,
+    _: pb::ListAgentsRequest,
+    _: Option<Deadline>,
+) -> Result<pb::ListAgentsResponse, Status> {
+    let world = &core.world;
+    let agents = world
+        .agent_names()
+        .iter()
+        .filter_map(|n| world.agent(n).ok())
+        .map(|a| agent_info(&a))
+        .collect();
+    Ok(pb::ListAgentsResponse { agents })
+}
+
+fn get(core: &Core, r: pb::GetAgentRequest, _: Option<Deadline>) -> Result<pb::AgentInfo, Status> {
+    let name = required(&r.name, "name")?;
+    let agent = core.world.agent(&name).map_err(error::kb)?;
+    Ok(agent_info(&agent))
+}
+
+fn load_into(
+    core: &Core,
+    r: pb::LoadRequest,
+    _: Option<Deadline>,
+) -> Result<pb::LoadResponse, Status> {
+    let agent = core.world.agent(&r.agent).map_err(error::kb)?;
+    let (edits, loaded) = read_sources(core.world.terms(), &r.paths, &r.documents)?;
+    let version = agent
+        .apply_edits(edits, Strictness::Lenient)
+        .map_err(error::kb)?;
+    tracing::info!(agent = %r.agent, version, sources = loaded.sources.len(), "loaded");
+    Ok(pb::LoadResponse {
+        agent: Some(agent_info(&agent)),
+        loaded: Some(loaded),
+    })
+}
+
+#[tonic::async_trait]
+impl Agents for Service {
+    async fn create_agent(
+        &self,
+        request: Request<pb::CreateAgentRequest>,
+    ) -> Result<Response<pb::CreateAgentResponse>, Status> {
+        handle(&self.0, request, create).await
+    }
+
+    async fn delete_agent(
+        &self,
+        request: Request<pb::DeleteAgentRequest>,
+    ) -> Result<Response<pb::DeleteAgentResponse>, Status> {
+        handle(&self.0, request, delete).await
+    }
+
+    async fn list_agents(
+        &self,
+        request: Request<pb::ListAgentsRequest>,
+    ) -> Result<Response<pb::ListAgentsResponse>, Status> {
+        handle(&self.0, request, list).await
+    }
+
+    async fn get_agent(
+        &self,
+        request: Request<pb::GetAgentRequest>,
+    ) -> Result<Response<pb::AgentInfo>, Status> {
+        handle(&self.0, request, get).await
+    }
+
+    async fn load(
+        &self,
+        request: Request<pb::LoadRequest>,
+    ) -> Result<Response<pb::LoadResponse>, Status> {
+        handle(&self.0, request, load_into).await
+    }
+}

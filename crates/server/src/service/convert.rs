@@ -1,0 +1,270 @@
+//! Protocol messages ↔ library types. A decoding error is an `INVALID_ARGUMENT` naming the
+//! field by its path in the request (`options.context[2].predicate`).
+
+use super::error::invalid;
+use super::pb;
+use kbreg_core::reg::{Budget, RegAnswer, RegRequest};
+use kbreg_core::vocab::{Literal, RDF, TermData, XSD, normalize_datatype};
+use kbreg_core::{Agent, Change, Snapshot, TermId, Triple, Value};
+use std::time::Instant;
+use tonic::Status;
+
+/// A required string field.
+fn required<'a>(s: &'a str, field: &str) -> Result<&'a str, Status> {
+    if s.trim().is_empty() {
+        Err(invalid(field, "is empty"))
+    } else {
+        Ok(s.trim())
+    }
+}
+
+/// A literal.
+pub fn literal(l: &pb::Literal) -> Literal {
+    if !l.language.is_empty() {
+        return Literal {
+            value: l.value.as_str().into(),
+            datatype: format!("{RDF}langString").into(),
+            lang: Some(l.language.to_lowercase().into()),
+        };
+    }
+    match l.datatype.trim() {
+        "" => Literal::string(&l.value),
+        dt => Literal::typed(&l.value, &normalize_datatype(dt)),
+    }
+}
+
+/// The object of a triple.
+pub fn value(v: Option<&pb::Value>, field: &str) -> Result<Value, Status> {
+    match v.and_then(|v| v.kind.as_ref()) {
+        None => Err(invalid(field, "is missing (set `entity` or `literal`)")),
+        Some(pb::value::Kind::Entity(e)) => {
+            Ok(Value::entity(required(e, &format!("{field}.entity"))?))
+        }
+        Some(pb::value::Kind::Literal(l)) => Ok(Value::Literal(literal(l))),
+    }
+}
+
+/// A triple.
+pub fn triple(t: &pb::Triple, field: &str) -> Result<Triple, Status> {
+    Ok(Triple::with_value(
+        required(&t.subject, &format!("{field}.subject"))?,
+        required(&t.predicate, &format!("{field}.predicate"))?,
+        value(t.object.as_ref(), &format!("{field}.object"))?,
+    ))
+}
+
+/// One change of a batch.
+pub fn change(c: &pb::Change, field: &str) -> Result<Change, Status> {
+    use pb::change::Kind;
+    match &c.kind {
+        None => Err(invalid(
+            field,
+            "is empty (set `add`, `remove` or `replace`)",
+        )),
+        Some(Kind::Add(t)) => Ok(Change::Add(triple(t, &format!("{field}.add"))?)),
+        Some(Kind::Remove(t)) => Ok(Change::Remove(triple(t, &format!("{field}.remove"))?)),
+        Some(Kind::Replace(r)) => {
+            let f = format!("{field}.replace");
+            let values = r
+                .values
+                .iter()
+                .enumerate()
+                .map(|(i, v)| value(Some(v), &format!("{f}.values[{i}]")))
+                .collect::<Result<_, _>>()?;
+            Ok(Change::Replace {
+                subject: required(&r.subject, &format!("{f}.subject"))?.to_string(),
+                predicate: required(&r.predicate, &format!("{f}.predicate"))?.to_string(),
+                values,
+            })
+        }
+    }
+}
+
+/// A batch of changes sent as `field`.
+pub fn changes(cs: &[pb::Change], field: &str) -> Result<Vec<Change>, Status> {
+    cs.iter()
+        .enumerate()
+        .map(|(i, c)| change(c, &format!("{field}[{i}]")))
+        .collect()
+}
+
+/// A REG request for `target` with the options sent as `field` (absent: the defaults), the
+/// search bounded by `deadline`.
+pub fn reg_request(
+    target: &str,
+    options: Option<&pb::RegOptions>,
+    field: &str,
+    deadline: Option<Instant>,
+) -> Result<RegRequest, Status> {
+    let mut req = RegRequest::new(target);
+    req.budget = Budget {
+        max_nodes: None,
+        deadline,
+    };
+    let Some(o) = options else {
+        return Ok(req);
+    };
+    for (i, t) in o.context.iter().enumerate() {
+        req.context
+            .push(triple(t, &format!("{field}.context[{i}]"))?);
+    }
+    for (var, entity) in &o.symbols {
+        let entity = required(entity, &format!("{field}.symbols[{var}]"))?;
+        req.symbols.insert(var.clone(), entity.to_string());
+    }
+    req.usable = o.usable_properties.clone();
+    req.costs.unusable = o.unusable_properties.clone();
+    req.costs.property_costs = o
+        .property_costs
+        .iter()
+        .map(|(p, c)| (p.clone(), *c))
+        .collect();
+    req.costs.typing = o.typing_cost.unwrap_or(req.costs.typing);
+    req.costs.soft_extra = o.soft_difference_cost.unwrap_or(req.costs.soft_extra);
+    req.complete = o.complete;
+    req.language = Some(o.language.clone()).filter(|l| !l.is_empty());
+    req.budget.max_nodes = o
+        .max_nodes
+        .map(|n| usize::try_from(n).unwrap_or(usize::MAX));
+    req.lifted = o.lifted;
+    Ok(req)
+}
+
+/// A literal, as sent back.
+pub fn literal_pb(l: &Literal) -> pb::Literal {
+    let datatype = l
+        .datatype
+        .strip_prefix(XSD)
+        .map_or_else(|| l.datatype.to_string(), |local| format!("xsd:{local}"));
+    pb::Literal {
+        value: l.value.to_string(),
+        datatype: if l.lang.is_some() {
+            String::new()
+        } else {
+            datatype
+        },
+        language: l.lang.as_deref().unwrap_or_default().to_string(),
+    }
+}
+
+/// A term of a snapshot as a value: its local name, or the literal.
+pub fn value_pb(kb: &Snapshot, id: TermId) -> pb::Value {
+    let kind = match kb.terms().get(id) {
+        TermData::Literal(l) => pb::value::Kind::Literal(literal_pb(&l)),
+        TermData::Name(n) => pb::value::Kind::Entity(n.to_string()),
+    };
+    pb::Value { kind: Some(kind) }
+}
+
+/// An entity object, as sent back.
+pub fn entity_pb(name: &str) -> Option<pb::Value> {
+    Some(pb::Value {
+        kind: Some(pb::value::Kind::Entity(name.to_string())),
+    })
+}
+
+/// A REG answer.
+pub fn answer_pb(a: &RegAnswer) -> pb::RegAnswer {
+    let e = &a.expression;
+    pb::RegAnswer {
+        target: a.target.as_str().to_owned(),
+        success: a.success,
+        cost: e.cost,
+        triples: e
+            .triples
+            .iter()
+            .map(|t| pb::ExpressionTriple {
+                subject: t.pattern[0].as_str().to_owned(),
+                predicate: t.pattern[1].as_str().to_owned(),
+                object: t.pattern[2].as_str().to_owned(),
+                subject_entity: t.concrete[0].as_str().to_owned(),
+                object_entity: t.concrete[2].as_str().to_owned(),
+            })
+            .collect(),
+        entities: e
+            .entities
+            .iter()
+            .map(|(k, v)| (k.as_str().to_owned(), v.as_str().to_owned()))
+            .collect(),
+        text: e.text.clone(),
+        distractors: if a.success {
+            Vec::new()
+        } else {
+            e.distractors
+                .iter()
+                .map(|d| d.as_str().to_owned())
+                .collect()
+        },
+        nodes: a.nodes as u64,
+        budget_exhausted: a.budget_exhausted,
+        named: a.named,
+    }
+}
+
+/// What an agent is, now.
+pub fn agent_info(agent: &Agent) -> pb::AgentInfo {
+    let snap = agent.snapshot();
+    pb::AgentInfo {
+        name: agent.name().to_string(),
+        version: snap.version(),
+        asserted_facts: snap.asserted_count() as u64,
+        visible_facts: snap.visible_count() as u64,
+        language: snap.language().to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lit(value: &str, datatype: &str, language: &str) -> pb::Literal {
+        pb::Literal {
+            value: value.into(),
+            datatype: datatype.into(),
+            language: language.into(),
+        }
+    }
+
+    #[test]
+    fn literals_normalise_their_datatype() {
+        assert_eq!(
+            literal(&lit("5", "xsd:int", "")),
+            Literal::typed("5", &format!("{XSD}int"))
+        );
+        assert_eq!(
+            literal(&lit("5", &format!("{XSD}int"), "")),
+            Literal::typed("5", &format!("{XSD}int"))
+        );
+        assert_eq!(literal(&lit("a", "", "")), Literal::string("a"));
+        assert_eq!(literal(&lit("a", "", "EN")).lang.as_deref(), Some("en"));
+        let back = literal_pb(&literal(&lit("5", "int", "")));
+        assert_eq!(back.datatype, "xsd:int");
+    }
+
+    #[test]
+    fn errors_name_the_field() {
+        let c = pb::Change {
+            kind: Some(pb::change::Kind::Add(pb::Triple {
+                subject: "a".into(),
+                predicate: " ".into(),
+                object: entity_pb("b"),
+            })),
+        };
+        let e = changes(&[c.clone(), c], "overlay.changes").unwrap_err();
+        assert_eq!(e.code(), tonic::Code::InvalidArgument);
+        assert_eq!(e.message(), "overlay.changes[0].add.predicate: is empty");
+        let o = pb::RegOptions {
+            context: vec![pb::Triple {
+                subject: "?0".into(),
+                predicate: "isOnTopOf".into(),
+                object: None,
+            }],
+            ..Default::default()
+        };
+        let e = reg_request("x", Some(&o), "options", None).unwrap_err();
+        assert_eq!(
+            e.message(),
+            "options.context[0].object: is missing (set `entity` or `literal`)"
+        );
+    }
+}

@@ -1,0 +1,95 @@
+//! Library errors as gRPC status codes. Every message names the bad field or entity.
+//!
+//! | library error | code |
+//! |---|---|
+//! | unknown agent, unknown entity | `NOT_FOUND` |
+//! | agent name taken | `ALREADY_EXISTS` |
+//! | version conflict | `FAILED_PRECONDITION` |
+//! | bad name, bad statement, unreadable document, malformed REG or SPARQL request | `INVALID_ARGUMENT` |
+//!
+//! `DEADLINE_EXCEEDED` comes from [`super::run`], `RESOURCE_EXHAUSTED` from the size limits
+//! ([`super::limits`]) and the cursor table, `INTERNAL` from a caught panic.
+
+use kbreg_core::KbError;
+use kbreg_core::reg::RegError;
+use kbreg_core::sparql::SparqlError;
+use tonic::{Code, Status};
+
+/// A knowledge-base error.
+pub fn kb(e: KbError) -> Status {
+    let code = match &e {
+        KbError::UnknownAgent(_) | KbError::UnknownEntity { .. } => Code::NotFound,
+        KbError::AgentExists(_) => Code::AlreadyExists,
+        KbError::VersionConflict { .. } => Code::FailedPrecondition,
+        KbError::BadAgentName(_) | KbError::BadStatement { .. } | KbError::Load { .. } => {
+            Code::InvalidArgument
+        }
+    };
+    Status::new(code, e.to_string())
+}
+
+/// A knowledge-base error from a batch of changes sent as `field` (`changes`,
+/// `overlay.changes`): the library's `change #3` becomes `changes[3]`.
+pub fn batch(e: KbError, field: &str) -> Status {
+    match e {
+        KbError::BadStatement { origin, message } => {
+            let at = match origin.strip_prefix("change #") {
+                Some(i) => format!("{field}[{i}]"),
+                None => format!("{field}: {origin}"),
+            };
+            invalid(&at, &message)
+        }
+        other => kb(other),
+    }
+}
+
+/// A REG error.
+pub fn reg(e: RegError) -> Status {
+    match e {
+        RegError::Kb(k) => kb(k),
+        RegError::Invalid(m) => Status::invalid_argument(m),
+    }
+}
+
+/// A SPARQL error.
+pub fn sparql(e: SparqlError) -> Status {
+    match e {
+        SparqlError::Kb(k) => kb(k),
+        other => Status::invalid_argument(other.to_string()),
+    }
+}
+
+/// An invalid field.
+pub fn invalid(field: &str, message: &str) -> Status {
+    Status::invalid_argument(format!("{field}: {message}"))
+}
+
+/// The same status, its message prefixed by the field it concerns.
+pub fn at(field: &str, s: Status) -> Status {
+    Status::new(s.code(), format!("{field}: {}", s.message()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn batch_errors_name_the_element() {
+        let e = KbError::BadStatement {
+            origin: "change #2".into(),
+            message: "unknown property `isOnTop`".into(),
+        };
+        let s = batch(e, "overlay.changes");
+        assert_eq!(s.code(), Code::InvalidArgument);
+        assert_eq!(
+            s.message(),
+            "overlay.changes[2]: unknown property `isOnTop`"
+        );
+        let s = kb(KbError::VersionConflict {
+            agent: "a".into(),
+            expected: 1,
+            actual: 2,
+        });
+        assert_eq!(s.code(), Code::FailedPrecondition);
+    }
+}

@@ -1,0 +1,281 @@
+//! The gRPC service (`kbreg.v1`, see `proto/kbreg/v1/`): a thin adapter from the API to the
+//! library, one file per service.
+//!
+//! Every call decodes its request ([`convert`]), takes the agent's current snapshot (with the
+//! overlay applied, when there is one: [`view`]), does the library work on the blocking pool
+//! ([`run`]: within the call's deadline, panics caught) and encodes the answer with the version
+//! it was computed on. Library errors become status codes in [`error`].
+
+mod agents;
+pub mod convert;
+mod cursors;
+mod diff;
+mod error;
+mod facts;
+mod limits;
+mod reg;
+mod sparql;
+
+use kbreg_core::reg::RegEngine;
+use kbreg_core::{Snapshot, World};
+use std::future::Future;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+use tokio::net::TcpListener;
+use tonic::{Request, Status};
+
+/// The generated messages, servers and clients of `kbreg.v1`.
+#[allow(missing_docs, dead_code, clippy::all, clippy::pedantic)]
+pub mod pb {
+    tonic::include_proto!("kbreg.v1");
+
+    /// The encoded descriptor set of `kbreg.v1`, for server reflection.
+    pub const FILE_DESCRIPTOR_SET: &[u8] =
+        include_bytes!(concat!(env!("OUT_DIR"), "/kbreg_descriptor.bin"));
+}
+
+/// Server settings.
+#[derive(Debug, Clone)]
+pub struct Config {
+    /// How long a REG cursor lives after its last use.
+    pub cursor_ttl: Duration,
+    /// How many cursors may be open at once.
+    pub max_cursors: usize,
+    /// The largest request or answer, in bytes.
+    pub max_message_bytes: usize,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            cursor_ttl: Duration::from_secs(60),
+            max_cursors: 10_000,
+            max_message_bytes: 16 << 20,
+        }
+    }
+}
+
+/// What every service shares: the agents, the REG engine (and its index cache), the cursors.
+pub struct Core {
+    world: World,
+    engine: RegEngine,
+    cursors: cursors::Cursors,
+    config: Config,
+}
+
+/// The shared state, as the services hold it.
+pub type Shared = Arc<Core>;
+
+impl Core {
+    /// The state of a server over `world`.
+    pub fn new(world: World, config: Config) -> Shared {
+        Arc::new(Core {
+            world,
+            engine: RegEngine::new(),
+            cursors: cursors::Cursors::new(config.cursor_ttl, config.max_cursors),
+            config,
+        })
+    }
+
+    /// The agents, shared with the other adapters (the SPARQL Protocol endpoint).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The server settings.
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+}
+
+/// When a call must be answered, from its `grpc-timeout` header.
+#[derive(Debug, Clone, Copy)]
+pub struct Deadline {
+    /// The search stops here (80% of the timeout), leaving time to send the partial answer.
+    pub search: Instant,
+    /// The call gives up with DEADLINE_EXCEEDED here (90%), before tonic cancels it.
+    pub reply: Instant,
+    /// The timeout the client gave.
+    pub timeout: Duration,
+}
+
+impl Deadline {
+    /// The deadline of a request, if its client set one.
+    pub fn of<T>(req: &Request<T>) -> Option<Deadline> {
+        let text = req.metadata().get("grpc-timeout")?.to_str().ok()?;
+        let timeout = parse_timeout(text)?;
+        let now = Instant::now();
+        Some(Deadline {
+            search: now + timeout.mul_f64(0.8),
+            reply: now + timeout.mul_f64(0.9),
+            timeout,
+        })
+    }
+}
+
+/// Parses a `grpc-timeout` value: at most 8 digits and a unit (`H M S m u n`).
+fn parse_timeout(text: &str) -> Option<Duration> {
+    let unit = text.chars().last()?;
+    let digits = &text[..text.len() - unit.len_utf8()];
+    if digits.is_empty() || digits.len() > 8 {
+        return None;
+    }
+    let n: u64 = digits.parse().ok()?;
+    Some(match unit {
+        'H' => Duration::from_secs(n * 3600),
+        'M' => Duration::from_secs(n * 60),
+        'S' => Duration::from_secs(n),
+        'm' => Duration::from_millis(n),
+        'u' => Duration::from_micros(n),
+        'n' => Duration::from_nanos(n),
+        _ => return None,
+    })
+}
+
+/// Runs a call's work on the blocking pool (the library is synchronous and CPU-bound), gives
+/// up with DEADLINE_EXCEEDED when the call's deadline is reached, and turns a panic into
+/// INTERNAL instead of letting it reach the connection.
+pub async fn run<T: Send + 'static>(
+    deadline: Option<Deadline>,
+    work: impl FnOnce() -> Result<T, Status> + Send + 'static,
+) -> Result<T, Status> {
+    let task = tokio::task::spawn_blocking(work);
+    let joined = match deadline {
+        None => task.await,
+        Some(d) => match tokio::time::timeout_at(d.reply.into(), task).await {
+            Ok(joined) => joined,
+            Err(_) => {
+                return Err(Status::deadline_exceeded(format!(
+                    "the call's deadline ({} ms) ran out before the answer was ready",
+                    d.timeout.as_millis()
+                )));
+            }
+        },
+    };
+    joined.unwrap_or_else(|e| {
+        let what = if e.is_panic() { "panicked" } else { "was cancelled" };
+        tracing::error!("a request {what}: {e}");
+        Err(Status::internal(format!(
+            "internal error: the request {what} (a bug, logged by the server; the server is still up)"
+        )))
+    })
+}
+
+/// Handles a call: `work` runs on the blocking pool (see [`run`]) with the shared state, the
+/// request and the call's deadline.
+pub async fn handle<Q, A>(
+    core: &Shared,
+    request: Request<Q>,
+    work: fn(&Core, Q, Option<Deadline>) -> Result<A, Status>,
+) -> Result<tonic::Response<A>, Status>
+where
+    Q: Send + 'static,
+    A: Send + 'static,
+{
+    let core = Arc::clone(core);
+    let deadline = Deadline::of(&request);
+    let req = request.into_inner();
+    run(deadline, move || work(&core, req, deadline))
+        .await
+        .map(tonic::Response::new)
+}
+
+/// The state a read call reads: the agent's current snapshot, checked against the expected
+/// version, with the overlay (a planner's hypothetical changes) applied to a private copy.
+pub fn view(
+    core: &Core,
+    agent: &str,
+    overlay: Option<&pb::Overlay>,
+    expected_version: Option<u64>,
+    overlay_field: &str,
+) -> Result<Arc<Snapshot>, Status> {
+    let agent = core.world.agent(agent).map_err(error::kb)?;
+    let snap = agent.snapshot();
+    if let Some(expected) = expected_version
+        && expected != snap.version()
+    {
+        return Err(error::kb(kbreg_core::KbError::VersionConflict {
+            agent: agent.name().to_string(),
+            expected,
+            actual: snap.version(),
+        }));
+    }
+    match overlay {
+        Some(o) if !o.changes.is_empty() => {
+            let field = format!("{overlay_field}.changes");
+            let changes = convert::changes(&o.changes, &field)?;
+            let hypothetical = snap
+                .overlay(&changes)
+                .map_err(|e| error::batch(e, &field))?;
+            Ok(Arc::new(hypothetical))
+        }
+        _ => Ok(snap),
+    }
+}
+
+/// Serves every service, with health and reflection, on `listener` until `shutdown` resolves.
+pub async fn serve(
+    core: Shared,
+    listener: TcpListener,
+    shutdown: impl Future<Output = ()> + Send,
+) -> Result<(), tonic::transport::Error> {
+    use pb::{
+        agents_server::AgentsServer, belief_diff_server::BeliefDiffServer,
+        facts_server::FactsServer, reg_server::RegServer, sparql_server::SparqlServer,
+    };
+    let max = core.config.max_message_bytes;
+    let (health, health_service) = tonic_health::server::health_reporter();
+    health.set_serving::<AgentsServer<agents::Service>>().await;
+    health.set_serving::<FactsServer<facts::Service>>().await;
+    health.set_serving::<SparqlServer<sparql::Service>>().await;
+    health
+        .set_serving::<BeliefDiffServer<diff::Service>>()
+        .await;
+    health.set_serving::<RegServer<reg::Service>>().await;
+    let reflection = |b: tonic_reflection::server::Builder<'static>| {
+        b.register_encoded_file_descriptor_set(pb::FILE_DESCRIPTOR_SET)
+            .register_encoded_file_descriptor_set(tonic_health::pb::FILE_DESCRIPTOR_SET)
+    };
+    let reflection_v1 = reflection(tonic_reflection::server::Builder::configure())
+        .build_v1()
+        .expect("the bundled descriptor sets are valid");
+    let reflection_v1alpha = reflection(tonic_reflection::server::Builder::configure())
+        .build_v1alpha()
+        .expect("the bundled descriptor sets are valid");
+    macro_rules! limited {
+        ($server:ident, $service:expr) => {
+            $server::new($service)
+                .max_decoding_message_size(max)
+                .max_encoding_message_size(max)
+        };
+    }
+    // Small requests and answers: without TCP_NODELAY each round trip waits for a delayed ACK.
+    let incoming = tonic::transport::server::TcpIncoming::from(listener).with_nodelay(Some(true));
+    tonic::transport::Server::builder()
+        .layer(limits::size_errors_layer())
+        .add_service(health_service)
+        .add_service(reflection_v1)
+        .add_service(reflection_v1alpha)
+        .add_service(limited!(AgentsServer, agents::Service(core.clone())))
+        .add_service(limited!(FactsServer, facts::Service(core.clone())))
+        .add_service(limited!(SparqlServer, sparql::Service(core.clone())))
+        .add_service(limited!(BeliefDiffServer, diff::Service(core.clone())))
+        .add_service(limited!(RegServer, reg::Service(core.clone())))
+        .serve_with_incoming_shutdown(incoming, shutdown)
+        .await
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_timeout;
+    use std::time::Duration;
+
+    #[test]
+    fn grpc_timeouts_parse() {
+        assert_eq!(parse_timeout("250m"), Some(Duration::from_millis(250)));
+        assert_eq!(parse_timeout("3S"), Some(Duration::from_secs(3)));
+        assert_eq!(parse_timeout("999999999n"), None);
+        assert_eq!(parse_timeout("m"), None);
+        assert_eq!(parse_timeout("5x"), None);
+    }
+}

@@ -1,0 +1,231 @@
+//! `kbreg.v1.Reg`: refer, refer-batch, rank and next (through expiring cursors), on an agent
+//! or an overlay, each search bounded by the call's deadline.
+
+use super::convert::{answer_pb, reg_request};
+use super::error::{self, invalid};
+use super::pb::{self, reg_server::Reg};
+use super::{Core, Deadline, Shared, handle, view};
+use kbreg_core::Snapshot;
+use kbreg_core::reg::problem::Problem;
+use kbreg_core::reg::{Budget, RegError, RegRequest};
+use std::sync::Arc;
+use tonic::{Request, Response, Status};
+
+/// The Reg service.
+pub struct Service(pub Shared);
+
+/// A request for `target` sent as `field`, with its options sent as `options_field`; the
+/// target must be known to the hearer.
+fn request(
+    kb: &Snapshot,
+    target: &str,
+    field: &str,
+    options: Option<&pb::RegOptions>,
+    options_field: &str,
+    deadline: Option<Deadline>,
+) -> Result<RegRequest, Status> {
+    let target = target.trim();
+    if target.is_empty() {
+        return Err(invalid(field, "is empty"));
+    }
+    kb.require(target)
+        .map_err(|e| error::at(field, error::kb(e)))?;
+    reg_request(target, options, options_field, deadline.map(|d| d.search))
+}
+
+/// The error of a batch, attributed to the request that caused it (`targets[3]: …`).
+fn locate(kb: &Snapshot, reqs: &[RegRequest], e: RegError, field: &str) -> Status {
+    // only on the error path: a fresh index is fine
+    let index = kbreg_core::reg::RegIndex::build(kb, kb.language());
+    reqs.iter()
+        .enumerate()
+        .find_map(|(i, r)| {
+            Problem::compile(kb, &index, r)
+                .err()
+                .map(|e| error::at(&format!("{field}[{i}]"), error::reg(e)))
+        })
+        .unwrap_or_else(|| error::reg(e))
+}
+
+fn refer(
+    core: &Core,
+    r: pb::ReferRequest,
+    deadline: Option<Deadline>,
+) -> Result<pb::ReferResponse, Status> {
+    let kb = view(
+        core,
+        &r.agent,
+        r.overlay.as_ref(),
+        r.expected_version,
+        "overlay",
+    )?;
+    let req = request(
+        &kb,
+        &r.target,
+        "target",
+        r.options.as_ref(),
+        "options",
+        deadline,
+    )?;
+    let mut search = core
+        .engine
+        .cursor(Arc::clone(&kb), &req)
+        .map_err(|e| error::at("options", error::reg(e)))?;
+    let answer = answer_pb(&search.next_answer());
+    let (cursor, cursor_ttl_ms) = if r.keep_cursor {
+        let ttl = millis(core.cursors.ttl());
+        (core.cursors.open(search, kb.version())?, ttl)
+    } else {
+        (String::new(), 0)
+    };
+    Ok(pb::ReferResponse {
+        version: kb.version(),
+        answer: Some(answer),
+        cursor,
+        cursor_ttl_ms,
+    })
+}
+
+fn batch(
+    core: &Core,
+    r: pb::ReferBatchRequest,
+    deadline: Option<Deadline>,
+) -> Result<pb::ReferBatchResponse, Status> {
+    let kb = view(
+        core,
+        &r.agent,
+        r.overlay.as_ref(),
+        r.expected_version,
+        "overlay",
+    )?;
+    let reqs = r
+        .targets
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            let field = format!("targets[{i}]");
+            let (options, options_field) = match &t.options {
+                Some(o) => (Some(o), format!("{field}.options")),
+                None => (r.defaults.as_ref(), "defaults".to_string()),
+            };
+            let target_field = format!("{field}.target");
+            request(
+                &kb,
+                &t.target,
+                &target_field,
+                options,
+                &options_field,
+                deadline,
+            )
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let (answers, total_cost) = core
+        .engine
+        .batch(&kb, &reqs)
+        .map_err(|e| locate(&kb, &reqs, e, "targets"))?;
+    Ok(pb::ReferBatchResponse {
+        version: kb.version(),
+        all_succeeded: answers.iter().all(|a| a.success),
+        answers: answers.iter().map(answer_pb).collect(),
+        total_cost,
+    })
+}
+
+fn rank(
+    core: &Core,
+    r: pb::RankRequest,
+    deadline: Option<Deadline>,
+) -> Result<pb::RankResponse, Status> {
+    let kb = view(
+        core,
+        &r.agent,
+        r.overlay.as_ref(),
+        r.expected_version,
+        "overlay",
+    )?;
+    let reqs = r
+        .candidates
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let field = format!("candidates[{i}]");
+            request(&kb, c, &field, r.options.as_ref(), "options", deadline)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let answers = core
+        .engine
+        .rank(&kb, &reqs)
+        .map_err(|e| locate(&kb, &reqs, e, "candidates"))?;
+    Ok(pb::RankResponse {
+        version: kb.version(),
+        answers: answers.iter().map(answer_pb).collect(),
+    })
+}
+
+fn next(
+    core: &Core,
+    r: pb::NextRequest,
+    deadline: Option<Deadline>,
+) -> Result<pb::ReferResponse, Status> {
+    if r.cursor.trim().is_empty() {
+        return Err(invalid("cursor", "is empty"));
+    }
+    let (search, version) = core.cursors.resume(r.cursor.trim())?;
+    let mut search = search.lock().map_err(|_| {
+        Status::failed_precondition(
+            "cursor: an earlier call on this cursor failed; send the Refer again",
+        )
+    })?;
+    let max_nodes = r.max_nodes.map(|n| {
+        search
+            .nodes_expanded()
+            .saturating_add(usize::try_from(n).unwrap_or(usize::MAX))
+    });
+    search.set_budget(Budget {
+        max_nodes,
+        deadline: deadline.map(|d| d.search),
+    });
+    let answer = answer_pb(&search.next_answer());
+    Ok(pb::ReferResponse {
+        version,
+        answer: Some(answer),
+        cursor: r.cursor,
+        cursor_ttl_ms: millis(core.cursors.ttl()),
+    })
+}
+
+#[tonic::async_trait]
+impl Reg for Service {
+    async fn refer(
+        &self,
+        request: Request<pb::ReferRequest>,
+    ) -> Result<Response<pb::ReferResponse>, Status> {
+        handle(&self.0, request, refer).await
+    }
+
+    async fn refer_batch(
+        &self,
+        request: Request<pb::ReferBatchRequest>,
+    ) -> Result<Response<pb::ReferBatchResponse>, Status> {
+        handle(&self.0, request, batch).await
+    }
+
+    async fn rank(
+        &self,
+        request: Request<pb::RankRequest>,
+    ) -> Result<Response<pb::RankResponse>, Status> {
+        handle(&self.0, request, rank).await
+    }
+
+    async fn next(
+        &self,
+        request: Request<pb::NextRequest>,
+    ) -> Result<Response<pb::ReferResponse>, Status> {
+        handle(&self.0, request, next).await
+    }
+}
+
+/// A duration in whole milliseconds, saturating (a TTL of 584 million years is "forever").
+fn millis(d: std::time::Duration) -> u64 {
+    u64::try_from(d.as_millis()).unwrap_or(u64::MAX)
+}
