@@ -284,7 +284,7 @@ impl Interner {
     }
 
     fn read(&self) -> std::sync::RwLockReadGuard<'_, InternerInner> {
-        self.inner.read().unwrap_or_else(|e| e.into_inner())
+        crate::sync::read(&self.inner)
     }
 
     /// Interns a term, returning its id.
@@ -292,7 +292,7 @@ impl Interner {
         if let Some(id) = self.read().index.get(&data) {
             return *id;
         }
-        let mut w = self.inner.write().unwrap_or_else(|e| e.into_inner());
+        let mut w = crate::sync::write(&self.inner);
         if let Some(id) = w.index.get(&data) {
             return *id;
         }

@@ -82,7 +82,7 @@ fn names(kb: &Snapshot, q: &str) -> Vec<String> {
     let mut v: Vec<String> = select(kb, q)
         .into_iter()
         .map(|r| match &r[0] {
-            Some(t) => sparql::results::display_term(t),
+            Some(t) => sparql::display_term(t),
             None => "-".into(),
         })
         .collect();
@@ -565,10 +565,10 @@ fn a_bad_update_changes_nothing_and_names_the_culprit() {
     assert!(!ask(&a.snapshot(), "ASK { :cube_9 ?p ?o }"));
 
     let err = update(&a, "INSERT DATA { :a :isOnTopOf }").unwrap_err();
-    let SparqlError::Syntax { message } = &err else {
+    let SparqlError::Syntax(syntax) = &err else {
         panic!("{err:?}")
     };
-    assert!(message.contains("error at 1:"), "{message}");
+    assert!(syntax.to_string().contains("error at 1:"), "{syntax}");
     let err = query(&a.snapshot(), "SELECT ?x WHERE { ?x a :Cup").unwrap_err();
     assert!(err.to_string().contains("error at 1:"), "{err}");
 
@@ -682,7 +682,7 @@ fn named_graphs_compare_beliefs() {
     let stranger = agent_in(&other, "robot");
     let s = stranger.snapshot();
     let err = query_graphs(Some(&s), &named, any, &[], &[]).unwrap_err();
-    assert!(matches!(err, SparqlError::Evaluation(_)), "{err:?}");
+    assert!(matches!(err, SparqlError::Dataset(_)), "{err:?}");
 }
 
 // ---------------------------------------------------------------- formats

@@ -219,7 +219,7 @@ impl Backend for Remote {
         let Ok(info) = self.call(self.agents_client().get_agent(get)) else {
             return Vec::new();
         };
-        let mut cache = self.names.lock().unwrap_or_else(|e| e.into_inner());
+        let mut cache = kbreg_core::sync::lock(&self.names);
         if let Some((a, v, names)) = cache.as_ref()
             && a == agent
             && *v == info.version

@@ -6,8 +6,8 @@ pub mod describe;
 pub mod diff;
 pub mod schema;
 pub mod snapshot;
-pub mod table;
-pub mod write;
+pub(crate) mod table;
+pub(crate) mod write;
 
 use crate::load;
 use change::Change;
@@ -15,9 +15,9 @@ use snapshot::{OverlayOrigin, Snapshot};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex, RwLock};
-use write::{Edit, Strictness};
 
 pub use crate::vocab::{Interner, TermId};
+pub use write::{Edit, Origin, Stmt, Strictness};
 
 /// What can go wrong in the knowledge base. Every message names the culprit.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -34,8 +34,8 @@ pub enum KbError {
     /// An element of a batch is wrong; nothing of the batch was applied.
     #[error("{origin}: {message}")]
     BadStatement {
-        /// Which element (`change #2`, `file.owl:42`).
-        origin: String,
+        /// Which element: a change of a batch by position, or a file and line.
+        origin: write::Origin,
         /// What is wrong with it.
         message: String,
     },
@@ -93,10 +93,7 @@ impl Agent {
 
     /// The current snapshot: a consistent view that later writes do not change.
     pub fn snapshot(&self) -> Arc<Snapshot> {
-        self.current
-            .read()
-            .unwrap_or_else(|e| e.into_inner())
-            .clone()
+        crate::sync::read(&self.current).clone()
     }
 
     /// The current version.
@@ -155,7 +152,7 @@ impl Agent {
         &self,
         build: impl FnOnce(&Snapshot) -> Result<Snapshot, E>,
     ) -> Result<u64, E> {
-        let _w = self.writer.lock().unwrap_or_else(|e| e.into_inner());
+        let _w = crate::sync::lock(&self.writer);
         let base = self.snapshot();
         let mut next = build(&base)?;
         if next.version == base.version {
@@ -169,7 +166,7 @@ impl Agent {
 
     /// Sets the working language (for labels and realisation).
     pub fn set_language(&self, lang: &str) {
-        let _w = self.writer.lock().unwrap_or_else(|e| e.into_inner());
+        let _w = crate::sync::lock(&self.writer);
         let mut next = (*self.snapshot()).clone();
         next.language = lang.into();
         next.version += 1;
@@ -183,7 +180,7 @@ impl Agent {
         strictness: Strictness,
         edits: impl FnOnce(&Snapshot) -> Result<Vec<Edit>, KbError>,
     ) -> Result<u64, KbError> {
-        let _w = self.writer.lock().unwrap_or_else(|e| e.into_inner());
+        let _w = crate::sync::lock(&self.writer);
         let base = self.snapshot();
         if let Some(expected) = expected
             && expected != base.version
@@ -204,7 +201,7 @@ impl Agent {
     }
 
     fn publish(&self, next: Snapshot) {
-        *self.current.write().unwrap_or_else(|e| e.into_inner()) = Arc::new(next);
+        *crate::sync::write(&self.current) = Arc::new(next);
     }
 }
 
@@ -271,7 +268,7 @@ impl World {
         if !valid_name(&name) {
             return Err(KbError::BadAgentName(name));
         }
-        let mut agents = self.agents.write().unwrap_or_else(|e| e.into_inner());
+        let mut agents = crate::sync::write(&self.agents);
         if agents.contains_key(&name) {
             return Err(KbError::AgentExists(name));
         }
@@ -297,9 +294,7 @@ impl World {
 
     /// The agent of that name.
     pub fn agent(&self, name: &str) -> Result<Arc<Agent>, KbError> {
-        self.agents
-            .read()
-            .unwrap_or_else(|e| e.into_inner())
+        crate::sync::read(&self.agents)
             .get(name)
             .cloned()
             .ok_or_else(|| KbError::UnknownAgent(name.to_string()))
@@ -307,19 +302,12 @@ impl World {
 
     /// Names of all agents, sorted.
     pub fn agent_names(&self) -> Vec<String> {
-        self.agents
-            .read()
-            .unwrap_or_else(|e| e.into_inner())
-            .keys()
-            .cloned()
-            .collect()
+        crate::sync::read(&self.agents).keys().cloned().collect()
     }
 
     /// Deletes an agent (snapshots already handed out stay valid).
     pub fn delete_agent(&self, name: &str) -> Result<(), KbError> {
-        self.agents
-            .write()
-            .unwrap_or_else(|e| e.into_inner())
+        crate::sync::write(&self.agents)
             .remove(name)
             .map(|_| ())
             .ok_or_else(|| KbError::UnknownAgent(name.to_string()))

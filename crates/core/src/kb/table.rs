@@ -56,19 +56,8 @@ impl<T: Clone + Default> Table<T> {
         Arc::make_mut(slot.get_or_insert_with(|| Arc::new(T::default())))
     }
 
-    /// Every (id, record), in id order.
-    pub fn iter(&self) -> impl Iterator<Item = (TermId, &T)> + '_ {
-        self.chunks.iter().enumerate().flat_map(|(c, chunk)| {
-            chunk.iter().flat_map(move |chunk| {
-                chunk.iter().enumerate().filter_map(move |(j, slot)| {
-                    slot.as_deref()
-                        .map(|r| (TermId::from_index((c << CHUNK_BITS) | j), r))
-                })
-            })
-        })
-    }
-
     /// True when two tables share the record of `id` (no copy happened since a clone).
+    #[cfg(test)]
     pub fn shares(&self, other: &Table<T>, id: TermId) -> bool {
         let i = id.index();
         let get = |t: &Table<T>| {
@@ -82,6 +71,18 @@ impl<T: Clone + Default> Table<T> {
             (None, None) => true,
             _ => false,
         }
+    }
+
+    /// Every (id, record), in id order.
+    pub fn iter(&self) -> impl Iterator<Item = (TermId, &T)> + '_ {
+        self.chunks.iter().enumerate().flat_map(|(c, chunk)| {
+            chunk.iter().flat_map(move |chunk| {
+                chunk.iter().enumerate().filter_map(move |(j, slot)| {
+                    slot.as_deref()
+                        .map(|r| (TermId::from_index((c << CHUNK_BITS) | j), r))
+                })
+            })
+        })
     }
 }
 

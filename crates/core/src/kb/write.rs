@@ -6,7 +6,7 @@
 use super::KbError;
 use super::change::{Change, Triple, Value};
 use super::schema::{PropertyKind, Schema, SchemaAxioms};
-use super::snapshot::{ANY_DIRECT, ASSERTED, Label, Snapshot};
+use super::snapshot::{ASSERTED, Label, Snapshot};
 use crate::reason;
 use crate::vocab::{Named, TermId, Vocab, classify};
 use rustc_hash::FxHashMap;
@@ -94,7 +94,7 @@ pub enum Strictness {
 
 fn bad(origin: &Origin, message: impl Into<String>) -> KbError {
     KbError::BadStatement {
-        origin: origin.to_string(),
+        origin: origin.clone(),
         message: message.into(),
     }
 }
@@ -461,9 +461,4 @@ fn check_abox(
         _ => {}
     }
     Ok(())
-}
-
-/// True when the fact is direct (see [`ANY_DIRECT`]).
-pub fn is_direct(kb: &Snapshot, s: TermId, p: TermId, o: TermId) -> bool {
-    kb.fact_flags(s, p, o) & ANY_DIRECT != 0
 }

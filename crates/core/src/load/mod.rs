@@ -2,8 +2,8 @@
 //! Ontologenius-flavoured dialect), each statement mapped by the naming policy of
 //! [`crate::vocab`] to a [`Stmt`].
 
-pub mod raw;
-pub mod rdfxml;
+pub(crate) mod raw;
+pub(crate) mod rdfxml;
 
 use crate::kb::KbError;
 use crate::kb::change::ontologenius_literal;

@@ -40,14 +40,11 @@ impl<K: std::hash::Hash + Eq, V: Clone> Memo<K, V> {
     }
 
     fn get_or(&self, k: K, make: impl FnOnce() -> V) -> V {
-        if let Some(v) = self.0.read().unwrap_or_else(|e| e.into_inner()).get(&k) {
+        if let Some(v) = crate::sync::read(&self.0).get(&k) {
             return v.clone();
         }
         let v = make();
-        self.0
-            .write()
-            .unwrap_or_else(|e| e.into_inner())
-            .insert(k, v.clone());
+        crate::sync::write(&self.0).insert(k, v.clone());
         v
     }
 }

@@ -6,18 +6,19 @@
 //! then the next-best ones, for replanning), [`RegEngine::batch`] (several targets on one
 //! snapshot) and [`RegEngine::rank`] (candidates by cost).
 
-mod answer;
-pub mod bits;
-mod evals;
-pub mod index;
-pub mod lazy;
+pub(crate) mod answer;
+pub(crate) mod bits;
+pub(crate) mod evals;
+pub(crate) mod index;
+pub(crate) mod lazy;
+#[doc(hidden)]
 pub mod matcher;
-mod pairs;
-pub mod problem;
-pub mod realise;
-mod scratch;
-pub mod search;
-pub mod sparql_goal;
+pub(crate) mod pairs;
+pub(crate) mod problem;
+pub(crate) mod realise;
+pub(crate) mod scratch;
+pub(crate) mod search;
+pub(crate) mod sparql_goal;
 
 use crate::kb::KbError;
 use crate::kb::snapshot::Snapshot;
@@ -37,6 +38,17 @@ pub enum RegError {
     /// The request is malformed; the message names the bad part.
     #[error("{0}")]
     Invalid(String),
+}
+
+/// An invalid element of a [`RegEngine::batch`] or [`RegEngine::rank`] request: nothing was
+/// answered.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("request #{index}: {error}")]
+pub struct BatchError {
+    /// The position of the failing request (0-based).
+    pub index: usize,
+    /// What is wrong with it.
+    pub error: RegError,
 }
 
 /// One triple of an expression: with variables (`?0`, `?1`…) and with concrete ids.
@@ -116,7 +128,7 @@ impl RegEngine {
         if kb.overlay_origin().is_some() {
             return Arc::new(RegIndex::build(kb, language));
         }
-        let mut cache = self.cache.lock().unwrap_or_else(|e| e.into_inner());
+        let mut cache = crate::sync::lock(&self.cache);
         let hit = cache
             .iter()
             .position(|(k, _)| k.stamp == kb.stamp() && *k.language == *language);
@@ -161,10 +173,14 @@ impl RegEngine {
         &self,
         kb: &Arc<Snapshot>,
         reqs: &[RegRequest],
-    ) -> Result<(Vec<RegAnswer>, f64), RegError> {
+    ) -> Result<(Vec<RegAnswer>, f64), BatchError> {
         let answers = reqs
             .iter()
-            .map(|r| self.refer(kb, r))
+            .enumerate()
+            .map(|(index, r)| {
+                self.refer(kb, r)
+                    .map_err(|error| BatchError { index, error })
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let total = answers.iter().map(RegAnswer::cost).sum();
         Ok((answers, total))
@@ -175,7 +191,7 @@ impl RegEngine {
         &self,
         kb: &Arc<Snapshot>,
         reqs: &[RegRequest],
-    ) -> Result<Vec<RegAnswer>, RegError> {
+    ) -> Result<Vec<RegAnswer>, BatchError> {
         let (mut answers, _) = self.batch(kb, reqs)?;
         answers.sort_by(|a, b| {
             (!a.success, a.cost())

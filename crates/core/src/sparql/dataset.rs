@@ -378,7 +378,7 @@ impl<'a> KbDataset<'a> {
         named: &'a [&'a Snapshot],
         graphs: &'a [String],
     ) -> Result<KbDataset<'a>, SparqlError> {
-        let bad = |m: String| Err(SparqlError::Evaluation(m));
+        let bad = |m: String| Err(SparqlError::Dataset(m));
         if graphs.len() != named.len() {
             return bad("one graph IRI is needed per named graph".into());
         }
@@ -416,11 +416,6 @@ impl<'a> KbDataset<'a> {
             named,
             map: TermMap::new(terms, graphs),
         })
-    }
-
-    /// The term mapper of this dataset.
-    pub fn terms(&self) -> TermMap<'a> {
-        self.map
     }
 
     fn view(&self, kb: &'a Snapshot) -> View<'a> {

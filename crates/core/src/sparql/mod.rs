@@ -3,15 +3,19 @@
 //!
 //! Every local name `X` is the IRI `http://kbreg.org/onto#X`; the prefixes of
 //! [`crate::vocab::PREFIXES`] (`:`, `onto:`, `rdf:`, `rdfs:`, `owl:`, `xsd:`) are known without
-//! declaration. What a snapshot exposes as triples is described in [`dataset`].
+//! declaration. A snapshot exposes its visible relation facts (asserted, inferred, lifted to
+//! super-properties), the types of its individuals, their labels and its schema (the `dataset`
+//! module says exactly which triples).
 
-pub mod dataset;
-pub mod results;
-pub mod terms;
+pub(crate) mod dataset;
+pub(crate) mod results;
+pub(crate) mod terms;
 mod update;
 
-pub use dataset::{AGENT_NS, KbDataset, agent_graph_iri};
-pub use results::{ResultFormat, write_results};
+use dataset::KbDataset;
+pub use dataset::{AGENT_NS, agent_graph_iri};
+pub use results::{ResultFormat, display_term, write_results};
+pub use terms::{from_rdf_literal, iri_name};
 pub use update::update;
 
 use crate::kb::KbError;
@@ -23,35 +27,23 @@ use std::fmt;
 use std::sync::LazyLock;
 
 /// What can go wrong with a SPARQL request.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, thiserror::Error)]
 pub enum SparqlError {
-    /// The text is not SPARQL; the message keeps the parser's position (`error at 1:17: …`).
-    #[error("SPARQL syntax error: {message}")]
-    Syntax {
-        /// The parser's message.
-        message: String,
-    },
+    /// The text is not SPARQL; the parser's message keeps the position (`error at 1:17: …`).
+    #[error("SPARQL syntax error: {0}")]
+    Syntax(#[from] spargebra::SparqlSyntaxError),
     /// The query could not be evaluated.
     #[error("SPARQL evaluation error: {0}")]
-    Evaluation(String),
+    Evaluation(#[from] spareval::QueryEvaluationError),
+    /// The dataset the request names cannot be built (a bad graph IRI, graphs of two worlds).
+    #[error("invalid dataset: {0}")]
+    Dataset(String),
     /// The knowledge base refused an update.
     #[error(transparent)]
     Kb(#[from] KbError),
     /// A well-formed request kbreg does not support (names the operation).
     #[error("unsupported SPARQL: {0}")]
     Unsupported(String),
-}
-
-impl SparqlError {
-    fn syntax(e: spargebra::SparqlSyntaxError) -> SparqlError {
-        SparqlError::Syntax {
-            message: e.to_string(),
-        }
-    }
-
-    fn evaluation(e: spareval::QueryEvaluationError) -> SparqlError {
-        SparqlError::Evaluation(e.to_string())
-    }
 }
 
 /// The parser with kbreg's prefixes declared.
@@ -93,7 +85,7 @@ pub struct Query {
 impl Query {
     /// Parses a query (the kbreg prefixes need no declaration).
     pub fn parse(text: &str) -> Result<Query, SparqlError> {
-        let inner = parser().parse_query(text).map_err(SparqlError::syntax)?;
+        let inner = parser().parse_query(text).map_err(SparqlError::Syntax)?;
         Ok(Query { inner })
     }
 
@@ -150,12 +142,12 @@ impl Query {
                     .collect(),
             );
         }
-        match prepared.execute(dataset).map_err(SparqlError::evaluation)? {
+        match prepared.execute(dataset).map_err(SparqlError::Evaluation)? {
             QueryResults::Solutions(solutions) => {
                 let variables: Vec<oxrdf::Variable> = solutions.variables().to_vec();
                 let mut rows = Vec::new();
                 for solution in solutions {
-                    let solution = solution.map_err(SparqlError::evaluation)?;
+                    let solution = solution.map_err(SparqlError::Evaluation)?;
                     rows.push(variables.iter().map(|v| solution.get(v).cloned()).collect());
                 }
                 Ok(QueryOutcome::Solutions {
@@ -167,7 +159,7 @@ impl Query {
             QueryResults::Graph(triples) => Ok(QueryOutcome::Graph(
                 triples
                     .collect::<Result<_, _>>()
-                    .map_err(SparqlError::evaluation)?,
+                    .map_err(SparqlError::Evaluation)?,
             )),
         }
     }
@@ -183,7 +175,7 @@ fn iris(uris: &[String]) -> Result<Vec<NamedNode>, SparqlError> {
     uris.iter()
         .map(|u| {
             NamedNode::new(u.as_str())
-                .map_err(|e| SparqlError::Evaluation(format!("bad graph IRI `{u}`: {e}")))
+                .map_err(|e| SparqlError::Dataset(format!("bad graph IRI `{u}`: {e}")))
         })
         .collect()
 }

@@ -25,7 +25,7 @@ use std::sync::Arc;
 pub fn update(agent: &Agent, text: &str) -> Result<u64, SparqlError> {
     let request = super::parser()
         .parse_update(text)
-        .map_err(SparqlError::syntax)?;
+        .map_err(SparqlError::Syntax)?;
     check_supported(&request)?;
     agent.write_derived(|base| {
         let mut current: Option<Snapshot> = None;
@@ -137,10 +137,10 @@ fn operation_edits(
                     pattern,
                 )
                 .execute(KbDataset::single(kb))
-                .map_err(SparqlError::evaluation)?;
+                .map_err(SparqlError::Evaluation)?;
             let mut inserts = Vec::new();
             for quad in quads {
-                let (add, q) = match quad.map_err(SparqlError::evaluation)? {
+                let (add, q) = match quad.map_err(SparqlError::Evaluation)? {
                     DeleteInsertQuad::Delete(q) => (false, q),
                     DeleteInsertQuad::Insert(q) => (true, q),
                 };

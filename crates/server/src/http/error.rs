@@ -91,10 +91,11 @@ mod tests {
         let p: Problem = KbError::UnknownAgent("nobody".into()).into();
         assert_eq!(p.status, StatusCode::NOT_FOUND);
         assert_eq!(p.message, "unknown agent `nobody`");
-        let p: Problem = SparqlError::Syntax {
-            message: "error at 1:5: expected {".into(),
-        }
-        .into();
+        let world = kbreg_core::World::new();
+        let kb = world.create_agent("a").unwrap().snapshot();
+        let err = kbreg_core::sparql::query(&kb, "SELECT ?x WHERE {").unwrap_err();
+        assert!(matches!(err, SparqlError::Syntax(_)), "{err:?}");
+        let p: Problem = err.into();
         assert_eq!(p.status, StatusCode::BAD_REQUEST);
         assert!(p.message.contains("error at 1:5"), "{}", p.message);
         let p: Problem = SparqlError::Kb(KbError::VersionConflict {

@@ -10,8 +10,8 @@
 //!   `FROM` or `default-graph-uri`); read-only, an update there is 403.
 //!
 //! The endpoint serves the gRPC service's [`Core`](crate::service::Core): an update through
-//! one is seen by the other. Requests are read by [`protocol`], result formats chosen by
-//! [`negotiate`], errors answered by [`error`]. The library's work runs on tokio's blocking
+//! one is seen by the other. Requests are read by `protocol`, result formats chosen by
+//! `negotiate`, errors answered by `error`. The library's work runs on tokio's blocking
 //! pool; a panic there is a 500, never a dropped connection.
 
 mod error;

@@ -5,7 +5,7 @@ use super::convert::agent_info;
 use super::error::{self, invalid};
 use super::pb::{self, agents_server::Agents};
 use super::{Core, Deadline, Shared, handle};
-use kbreg_core::kb::write::{Edit, Strictness};
+use kbreg_core::kb::{Edit, Strictness};
 use kbreg_core::load::{self, LoadReport};
 use kbreg_core::vocab::Interner;
 use std::path::{Path, PathBuf};

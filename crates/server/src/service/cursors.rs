@@ -48,7 +48,7 @@ impl Cursors {
     /// `RESOURCE_EXHAUSTED` when the table is full of live cursors.
     pub fn open(&self, search: Search, version: u64) -> Result<String, Status> {
         let now = Instant::now();
-        let mut open = self.open.lock().unwrap_or_else(|e| e.into_inner());
+        let mut open = kbreg_core::sync::lock(&self.open);
         open.retain(|_, e| e.expires > now);
         if open.len() >= self.max {
             return Err(Status::resource_exhausted(format!(
@@ -75,7 +75,7 @@ impl Cursors {
     /// `NOT_FOUND` when the cursor is unknown or has expired.
     pub fn resume(&self, id: &str) -> Result<(OpenSearch, u64), Status> {
         let now = Instant::now();
-        let mut open = self.open.lock().unwrap_or_else(|e| e.into_inner());
+        let mut open = kbreg_core::sync::lock(&self.open);
         match open.get_mut(id) {
             Some(e) if e.expires > now => {
                 e.expires = now + self.ttl;

@@ -11,6 +11,7 @@
 //! ([`super::limits`]) and the cursor table, `INTERNAL` from a caught panic.
 
 use kbreg_core::KbError;
+use kbreg_core::kb::Origin;
 use kbreg_core::reg::RegError;
 use kbreg_core::sparql::SparqlError;
 use tonic::{Code, Status};
@@ -33,9 +34,9 @@ pub fn kb(e: KbError) -> Status {
 pub fn batch(e: KbError, field: &str) -> Status {
     match e {
         KbError::BadStatement { origin, message } => {
-            let at = match origin.strip_prefix("change #") {
-                Some(i) => format!("{field}[{i}]"),
-                None => format!("{field}: {origin}"),
+            let at = match origin {
+                Origin::Change(i) => format!("{field}[{i}]"),
+                Origin::File(..) => format!("{field}: {origin}"),
             };
             invalid(&at, &message)
         }
@@ -76,7 +77,7 @@ mod tests {
     #[test]
     fn batch_errors_name_the_element() {
         let e = KbError::BadStatement {
-            origin: "change #2".into(),
+            origin: Origin::Change(2),
             message: "unknown property `isOnTop`".into(),
         };
         let s = batch(e, "overlay.changes");

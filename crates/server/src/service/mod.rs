@@ -4,7 +4,7 @@
 //! Every call decodes its request ([`convert`]), takes the agent's current snapshot (with the
 //! overlay applied, when there is one: [`view`]), does the library work on the blocking pool
 //! ([`run`]: within the call's deadline, panics caught) and encodes the answer with the version
-//! it was computed on. Library errors become status codes in [`error`].
+//! it was computed on. Library errors become status codes in `error`.
 
 mod agents;
 pub mod convert;

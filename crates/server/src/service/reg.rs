@@ -6,8 +6,7 @@ use super::error::{self, invalid};
 use super::pb::{self, reg_server::Reg};
 use super::{Core, Deadline, Shared, handle, view};
 use kbreg_core::Snapshot;
-use kbreg_core::reg::problem::Problem;
-use kbreg_core::reg::{Budget, RegError, RegRequest};
+use kbreg_core::reg::{BatchError, Budget, RegRequest};
 use std::sync::Arc;
 use tonic::{Request, Response, Status};
 
@@ -34,17 +33,8 @@ fn request(
 }
 
 /// The error of a batch, attributed to the request that caused it (`targets[3]: …`).
-fn locate(kb: &Snapshot, reqs: &[RegRequest], e: RegError, field: &str) -> Status {
-    // only on the error path: a fresh index is fine
-    let index = kbreg_core::reg::RegIndex::build(kb, kb.language());
-    reqs.iter()
-        .enumerate()
-        .find_map(|(i, r)| {
-            Problem::compile(kb, &index, r)
-                .err()
-                .map(|e| error::at(&format!("{field}[{i}]"), error::reg(e)))
-        })
-        .unwrap_or_else(|| error::reg(e))
+fn locate(e: BatchError, field: &str) -> Status {
+    error::at(&format!("{field}[{}]", e.index), error::reg(e.error))
 }
 
 fn refer(
@@ -122,7 +112,7 @@ fn batch(
     let (answers, total_cost) = core
         .engine
         .batch(&kb, &reqs)
-        .map_err(|e| locate(&kb, &reqs, e, "targets"))?;
+        .map_err(|e| locate(e, "targets"))?;
     Ok(pb::ReferBatchResponse {
         version: kb.version(),
         all_succeeded: answers.iter().all(|a| a.success),
@@ -155,7 +145,7 @@ fn rank(
     let answers = core
         .engine
         .rank(&kb, &reqs)
-        .map_err(|e| locate(&kb, &reqs, e, "candidates"))?;
+        .map_err(|e| locate(e, "candidates"))?;
     Ok(pb::RankResponse {
         version: kb.version(),
         answers: answers.iter().map(answer_pb).collect(),

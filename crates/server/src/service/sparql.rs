@@ -6,7 +6,7 @@ use super::error::{self, invalid};
 use super::limits::check_answer;
 use super::pb::{self, sparql_server::Sparql};
 use super::{Core, Deadline, Shared, handle, view};
-use kbreg_core::sparql::terms::iri_name;
+use kbreg_core::sparql::iri_name;
 use kbreg_core::sparql::{self as kbsparql, QueryOutcome, ResultFormat};
 use prost::Message;
 use tonic::{Request, Response, Status};
@@ -26,9 +26,7 @@ fn term(t: &oxrdf::Term) -> pb::Term {
             name: String::new(),
         },
         oxrdf::Term::Literal(l) => pb::Term {
-            kind: Some(Kind::Literal(literal_pb(
-                &kbsparql::terms::from_rdf_literal(l),
-            ))),
+            kind: Some(Kind::Literal(literal_pb(&kbsparql::from_rdf_literal(l)))),
             name: String::new(),
         },
         #[allow(unreachable_patterns)]
