@@ -89,7 +89,7 @@ impl RegArgs {
         req.lifted = self.lifted;
         req.budget = Budget {
             max_nodes: self.max_nodes,
-            deadline: None,
+            ..Budget::default()
         };
         Ok(req)
     }

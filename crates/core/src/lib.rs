@@ -61,6 +61,7 @@
 
 #![warn(missing_docs)]
 
+mod cancel;
 pub mod corpus;
 pub mod kb;
 pub mod load;
@@ -71,6 +72,7 @@ pub mod sparql;
 pub mod sync;
 pub mod vocab;
 
+pub use cancel::Cancel;
 pub use kb::change::{Change, Triple, Value};
 pub use kb::snapshot::Snapshot;
 pub use kb::{Agent, KbError, World};

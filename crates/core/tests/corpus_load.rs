@@ -1,6 +1,7 @@
 //! Every shared ontology file loads unchanged and means what Ontologenius makes of it.
 
 use kbreg_core::World;
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 fn corpora() -> PathBuf {
@@ -23,6 +24,40 @@ fn owl_files(dir: &Path, out: &mut Vec<PathBuf>) {
         } else if p.extension().is_some_and(|x| x == "owl") {
             out.push(p);
         }
+    }
+}
+
+/// A folder of the full corpus collection (`$KBREG_CORPORA`, the workplace's `corpora/`), or
+/// `None` after one line saying what is missing: the test then passes without checking.
+fn optional_corpus(folder: &str) -> Option<PathBuf> {
+    let Some(root) = std::env::var_os("KBREG_CORPORA") else {
+        // straight to the process' stderr: the harness captures `eprintln!`
+        let _ = writeln!(
+            std::io::stderr(),
+            "skipped: needs the corpus collection's `{folder}`; set KBREG_CORPORA to its \
+             corpora/ folder (see corpora/README.md; .ci/run does)"
+        );
+        return None;
+    };
+    let dir = PathBuf::from(root).join(folder);
+    assert!(dir.is_dir(), "KBREG_CORPORA has no {folder}");
+    Some(dir)
+}
+
+#[test]
+fn every_soma_and_knowrob_file_loads() {
+    let Some(dir) = optional_corpus("real_ontologies") else {
+        return;
+    };
+    let mut files = Vec::new();
+    owl_files(&dir.join("soma_rdfxml"), &mut files);
+    owl_files(&dir.join("knowrob"), &mut files);
+    assert!(files.len() >= 24, "found {} files", files.len());
+    for f in files {
+        let w = World::new();
+        let a = w.create_agent("a").unwrap();
+        a.load(std::slice::from_ref(&f))
+            .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
     }
 }
 

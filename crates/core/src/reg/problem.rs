@@ -36,13 +36,16 @@ impl Default for CostProfile {
     }
 }
 
-/// Limits of one search.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+/// Limits of one search: the search stops at the first one reached and answers with
+/// `budget_exhausted` (and its best partial expression).
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Budget {
     /// Maximum number of nodes expanded.
     pub max_nodes: Option<usize>,
     /// Wall-clock deadline.
     pub deadline: Option<Instant>,
+    /// Set by the caller to stop the search (client gone, shutdown).
+    pub cancel: Option<crate::Cancel>,
 }
 
 /// How the search tests whether a reference singles out its target.
@@ -210,7 +213,7 @@ impl Problem {
                 && req.costs.typing == 1.0
                 && !req.lifted,
             goal_test: req.goal_test,
-            budget: req.budget,
+            budget: req.budget.clone(),
             min_step,
         })
     }

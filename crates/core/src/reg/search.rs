@@ -304,6 +304,7 @@ impl Search {
         let b = &self.problem.budget;
         b.max_nodes.is_some_and(|m| self.expanded >= m)
             || b.deadline.is_some_and(|d| Instant::now() >= d)
+            || b.cancel.as_ref().is_some_and(crate::Cancel::is_cancelled)
             || self.nodes.len().max(self.sets.len()) >= ARENA_LIMIT
     }
 

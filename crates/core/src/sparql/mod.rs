@@ -80,13 +80,24 @@ pub enum QueryOutcome {
 #[derive(Debug, Clone)]
 pub struct Query {
     inner: spargebra::Query,
+    cancel: Option<crate::Cancel>,
 }
 
 impl Query {
     /// Parses a query (the kbreg prefixes need no declaration).
     pub fn parse(text: &str) -> Result<Query, SparqlError> {
         let inner = parser().parse_query(text).map_err(SparqlError::Syntax)?;
-        Ok(Query { inner })
+        Ok(Query {
+            inner,
+            cancel: None,
+        })
+    }
+
+    /// The same query, stopped (with [`SparqlError::Evaluation`], cancelled) as soon as
+    /// `cancel` is set while it runs.
+    pub fn with_cancel(mut self, cancel: crate::Cancel) -> Query {
+        self.cancel = Some(cancel);
+        self
     }
 
     /// True for `CONSTRUCT` and `DESCRIBE`, whose result is a graph.
@@ -125,7 +136,10 @@ impl Query {
         default_graph_uris: &[String],
         named_graph_uris: &[String],
     ) -> Result<QueryOutcome, SparqlError> {
-        let evaluator = QueryEvaluator::new();
+        let mut evaluator = QueryEvaluator::new();
+        if let Some(c) = &self.cancel {
+            evaluator = evaluator.with_cancellation_token(c.token());
+        }
         let mut prepared = evaluator.prepare(&self.inner);
         if !default_graph_uris.is_empty() || !named_graph_uris.is_empty() {
             let spec = prepared.dataset_mut();

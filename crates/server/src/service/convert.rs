@@ -98,6 +98,7 @@ pub fn reg_request(
 ) -> Result<RegRequest, Status> {
     let mut req = RegRequest::new(target);
     req.budget = Budget {
+        cancel: None,
         max_nodes: None,
         deadline,
     };

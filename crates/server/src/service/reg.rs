@@ -172,6 +172,7 @@ fn next(
             .saturating_add(usize::try_from(n).unwrap_or(usize::MAX))
     });
     search.set_budget(Budget {
+        cancel: None,
         max_nodes,
         deadline: deadline.map(|d| d.search),
     });
