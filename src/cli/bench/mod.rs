@@ -3,6 +3,7 @@
 //! the distribution plot.
 
 mod machine;
+mod overlay;
 mod plot;
 mod progress;
 mod report;
@@ -35,6 +36,8 @@ pub enum Corpus {
     Scalise,
     /// Synthetic apartments of ×1, ×10, ×100 the size.
     Scaling,
+    /// REG on the agent and on a planner's hypothetical state of it, at each scaling size.
+    Overlay,
     /// All of the above, as a BENCHMARKS.md document.
     All,
 }
@@ -563,24 +566,38 @@ struct ScaleRow {
     summary: Summary,
 }
 
-fn run_scaling(ctx: &Ctx) -> anyhow::Result<Outcome> {
+/// The apartment's objects (the scaling targets of replica 0).
+fn apartment_objects(ctx: &Ctx) -> anyhow::Result<Vec<String>> {
+    let files = apartment_files(&ctx.ontologies);
+    let (_w, full) = load("robot", &files)?;
+    instances(&full, "Object")
+}
+
+/// The synthetic apartment ×k loaded as one agent: its world, the agent's name, its snapshot
+/// and the load time (parsing, reasoning and publishing the Turtle).
+fn synthetic(ctx: &Ctx, k: usize) -> anyhow::Result<(World, String, Arc<Snapshot>, Duration)> {
     let files = apartment_files(&ctx.ontologies);
     let world = World::new();
     let base = world
         .create_agent_from("base", &[], &files[..1])?
         .snapshot();
     let full = world.create_agent_from("robot", &[], &files)?.snapshot();
-    let objects = instances(&full, "Object")?;
+    let ttl = synth::replicate(&base, &full, k).doc.to_turtle();
+    let started = Instant::now();
+    let w = World::new();
+    let name = format!("synthetic_x{k}");
+    let agent = w.create_agent(&name)?;
+    agent.load_text(&ttl, "ttl", &format!("synthetic ×{k}"))?;
+    let load = started.elapsed();
+    let kb = agent.snapshot();
+    Ok((w, name, kb, load))
+}
+
+fn run_scaling(ctx: &Ctx) -> anyhow::Result<Outcome> {
+    let objects = apartment_objects(ctx)?;
     let mut sizes = Vec::new();
     for &k in &ctx.scales {
-        let synthetic = synth::replicate(&base, &full, k);
-        let ttl = synthetic.doc.to_turtle();
-        let started = Instant::now();
-        let w = World::new();
-        let agent = w.create_agent(&format!("synthetic_x{k}"))?;
-        agent.load_text(&ttl, "ttl", &format!("synthetic ×{k}"))?;
-        let load = started.elapsed();
-        let kb = agent.snapshot();
+        let (_w, _, kb, load) = synthetic(ctx, k)?;
         let index = {
             let mut t: Vec<Duration> = (0..3)
                 .map(|_| {
@@ -724,6 +741,7 @@ fn corpus_name(c: Corpus) -> &'static str {
         Corpus::Gre3d3 => "gre3d3",
         Corpus::Scalise => "scalise",
         Corpus::Scaling => "scaling",
+        Corpus::Overlay => "overlay",
         Corpus::All => "all",
     }
 }
@@ -772,6 +790,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
             Corpus::Gre3d3,
             Corpus::Scalise,
             Corpus::Scaling,
+            Corpus::Overlay,
         ],
         c => vec![c],
     };
@@ -782,6 +801,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
             Corpus::Gre3d3 => run_gre3d3(&ctx),
             Corpus::Scalise => run_scalise(&ctx),
             Corpus::Scaling => run_scaling(&ctx),
+            Corpus::Overlay => overlay::run(&ctx, &apartment_objects(&ctx)?),
             Corpus::All => unreachable!("expanded above"),
         }?;
         outcomes.push((*c, outcome));

@@ -15,9 +15,14 @@
 //! Targets: the apartment's objects, object `i` (in name order) taken from replica
 //! `(37·i) mod k`, so that each size measures the same number of targets spread over the
 //! replicas.
+//!
+//! Planned states ([`planned_states`]): for each target, the hypothetical state a planner would
+//! ask about after one action near it — the next object of the same replica repainted, as one
+//! replace-values change.
 
 use super::export::{export, export_beyond};
 use super::turtle::{Doc, Section, Statement, Term, label};
+use crate::kb::change::{Change, Value};
 use crate::kb::snapshot::Snapshot;
 use crate::vocab::{OWL, RDF, RDFS};
 use std::collections::BTreeSet;
@@ -139,5 +144,57 @@ pub fn targets(objects: &[String], k: usize) -> Vec<String> {
         .iter()
         .enumerate()
         .map(|(i, o)| replica_name(o, (37 * i) % k))
+        .collect()
+}
+
+/// A target and the hypothetical state to refer to it in.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedState {
+    /// The target (as [`targets`] names it).
+    pub target: String,
+    /// The state's delta: one replace-values change.
+    pub delta: Vec<Change>,
+}
+
+/// For each target of [`targets`]`(objects, k)`, a planner's state: the next object (in name
+/// order, cyclically) of the target's replica gets the colour that follows its own in the
+/// palette of the colours `kb` uses (sorted by name; the first one when it has none).
+pub fn planned_states(kb: &Snapshot, objects: &[String], k: usize) -> Vec<PlannedState> {
+    let k = k.max(1);
+    let mut sorted = objects.to_vec();
+    sorted.sort();
+    let has_color = kb.find("hasColor");
+    let colours = |e: &str| -> Vec<String> {
+        match (has_color, kb.find(e)) {
+            (Some(p), Some(e)) => kb.objects(e, p).map(|c| kb.name(c).to_string()).collect(),
+            _ => Vec::new(),
+        }
+    };
+    let palette: Vec<String> = sorted
+        .iter()
+        .flat_map(|o| colours(o))
+        .collect::<BTreeSet<_>>()
+        .into_iter()
+        .collect();
+    sorted
+        .iter()
+        .enumerate()
+        .map(|(i, o)| {
+            let r = (37 * i) % k;
+            let next = replica_name(&sorted[(i + 1) % sorted.len()], r);
+            let now = colours(&next);
+            let colour = match now.first().and_then(|c| palette.iter().position(|p| p == c)) {
+                Some(at) => palette[(at + 1) % palette.len()].clone(),
+                None => palette.first().cloned().unwrap_or_default(),
+            };
+            PlannedState {
+                target: replica_name(o, r),
+                delta: vec![Change::Replace {
+                    subject: next,
+                    predicate: "hasColor".into(),
+                    values: vec![Value::entity(colour)],
+                }],
+            }
+        })
         .collect()
 }
