@@ -17,7 +17,7 @@ fn main() {
         .collect();
     let w = World::new();
     let a = w.create_agent_from("robot", &[], &files).unwrap();
-    let kb = a.snapshot();
+    let mut kb = a.snapshot();
     let object = kb.find("Object").unwrap();
     let mut targets: Vec<String> = kb
         .instances(object)
@@ -25,6 +25,21 @@ fn main() {
         .map(|i| kb.name(*i).to_string())
         .collect();
     targets.sort();
+    // profiling aid: the synthetic apartment ×k instead (its scaling targets)
+    let scaled = std::env::var("KBREG_BENCH_SCALE")
+        .ok()
+        .and_then(|k| k.parse::<usize>().ok());
+    let synthetic_world = World::new();
+    if let Some(k) = scaled {
+        let base = w.create_agent_from("base", &[], &files[..1]).unwrap();
+        let ttl = kbreg_core::corpus::synth::replicate(&base.snapshot(), &kb, k)
+            .doc
+            .to_turtle();
+        let agent = synthetic_world.create_agent("synthetic").unwrap();
+        agent.load_text(&ttl, "ttl", "synthetic").unwrap();
+        targets = kbreg_core::corpus::synth::targets(&targets, k);
+        kb = agent.snapshot();
+    }
     let engine = RegEngine::new();
     let reqs: Vec<RegRequest> = targets
         .iter()

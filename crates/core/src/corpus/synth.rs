@@ -183,7 +183,10 @@ pub fn planned_states(kb: &Snapshot, objects: &[String], k: usize) -> Vec<Planne
             let r = (37 * i) % k;
             let next = replica_name(&sorted[(i + 1) % sorted.len()], r);
             let now = colours(&next);
-            let colour = match now.first().and_then(|c| palette.iter().position(|p| p == c)) {
+            let colour = match now
+                .first()
+                .and_then(|c| palette.iter().position(|p| p == c))
+            {
                 Some(at) => palette[(at + 1) % palette.len()].clone(),
                 None => palette.first().cloned().unwrap_or_default(),
             };

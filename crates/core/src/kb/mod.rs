@@ -214,6 +214,7 @@ impl Snapshot {
         next.overlay = Some(OverlayOrigin {
             base_version: self.version(),
         });
+        next.base = Some(Arc::new(self.clone()));
         next.version = self.version;
         Ok(next)
     }

@@ -116,6 +116,8 @@ pub struct Snapshot {
     pub(crate) entities: Table<Entity>,
     pub(crate) version: u64,
     pub(crate) overlay: Option<OverlayOrigin>,
+    /// For an overlay: the snapshot its delta was applied to (what REG derives its index from).
+    pub(crate) base: Option<Arc<Snapshot>>,
     pub(crate) language: Arc<str>,
     pub(crate) asserted_count: usize,
     pub(crate) visible_count: usize,
@@ -140,6 +142,7 @@ impl Snapshot {
             entities: Table::default(),
             version: 0,
             overlay: None,
+            base: None,
             language: "en".into(),
             asserted_count: 0,
             visible_count: 0,
@@ -166,6 +169,13 @@ impl Snapshot {
     /// Set when this snapshot is an overlay (a hypothetical state nobody wrote).
     pub fn overlay_origin(&self) -> Option<OverlayOrigin> {
         self.overlay
+    }
+
+    /// For an overlay: the snapshot it was computed on, and the terms whose records the delta
+    /// (with its reasoning) wrote — every other record is the base's own.
+    pub(crate) fn overlay_base(&self) -> Option<(&Arc<Snapshot>, Vec<TermId>)> {
+        let base = self.base.as_ref()?;
+        Some((base, self.entities.changed_since(&base.entities)))
     }
 
     /// The working language (for labels), default `en`.

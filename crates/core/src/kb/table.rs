@@ -56,6 +56,42 @@ impl<T: Clone + Default> Table<T> {
         Arc::make_mut(slot.get_or_insert_with(|| Arc::new(T::default())))
     }
 
+    /// The ids whose record is not shared with `base` (written since this table was cloned
+    /// from it, or absent from one of them): one pointer comparison per chunk, and per slot
+    /// only in the chunks that were copied.
+    pub fn changed_since(&self, base: &Table<T>) -> Vec<TermId> {
+        let mut out = Vec::new();
+        let n = self.chunks.len().max(base.chunks.len());
+        for c in 0..n {
+            let (mine, theirs) = (
+                self.chunks.get(c).and_then(Option::as_ref),
+                base.chunks.get(c).and_then(Option::as_ref),
+            );
+            let same_chunk = match (mine, theirs) {
+                (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+                (None, None) => true,
+                _ => false,
+            };
+            if same_chunk {
+                continue;
+            }
+            for j in 0..CHUNK {
+                let same = match (
+                    mine.and_then(|t| t[j].as_ref()),
+                    theirs.and_then(|t| t[j].as_ref()),
+                ) {
+                    (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+                    (None, None) => true,
+                    _ => false,
+                };
+                if !same {
+                    out.push(TermId::from_index((c << CHUNK_BITS) | j));
+                }
+            }
+        }
+        out
+    }
+
     /// True when two tables share the record of `id` (no copy happened since a clone).
     #[cfg(test)]
     pub fn shares(&self, other: &Table<T>, id: TermId) -> bool {
@@ -104,5 +140,9 @@ mod tests {
         assert_eq!(a.get(TermId(4)), None);
         let ids: Vec<u32> = b.iter().map(|(i, _)| i.0).collect();
         assert_eq!(ids, vec![3, 700]);
+        b.get_mut(TermId(5000)).push(4);
+        let changed: Vec<u32> = b.changed_since(&a).iter().map(|i| i.0).collect();
+        assert_eq!(changed, vec![3, 5000], "700 is still shared");
+        assert!(a.changed_since(&a.clone()).is_empty());
     }
 }

@@ -4,11 +4,41 @@
 const INLINE: usize = 4;
 
 /// A bitset of individuals.
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+#[derive(Debug, PartialEq, Eq, Hash)]
 pub struct Bits {
     inline: [u64; INLINE],
     heap: Option<Box<[u64]>>,
     words: usize,
+}
+
+impl Default for Bits {
+    /// The set over no individual.
+    fn default() -> Bits {
+        Bits::empty(0)
+    }
+}
+
+impl Clone for Bits {
+    fn clone(&self) -> Bits {
+        Bits {
+            inline: self.inline,
+            heap: self.heap.clone(),
+            words: self.words,
+        }
+    }
+
+    /// Reuses this set's storage when it has the same width (the arenas copy sets into slots
+    /// that held sets of the same world).
+    fn clone_from(&mut self, source: &Bits) {
+        match (&mut self.heap, &source.heap) {
+            (Some(mine), Some(theirs)) if mine.len() == theirs.len() => {
+                mine.copy_from_slice(theirs);
+            }
+            _ => *self = source.clone(),
+        }
+        self.inline = source.inline;
+        self.words = source.words;
+    }
 }
 
 impl Bits {
@@ -98,6 +128,64 @@ impl Bits {
         }
     }
 
+    /// True when some member of `self` is in `a` and not in `b`.
+    #[inline]
+    pub fn any_and_not(&self, a: &Bits, b: &Bits) -> bool {
+        let (s, a, b) = (self.words(), a.words(), b.words());
+        (0..s.len()).any(|i| s[i] & a[i] & !b[i] != 0)
+    }
+
+    /// True when some member of `self` is not in `a`.
+    #[inline]
+    pub fn any_not(&self, a: &Bits) -> bool {
+        self.words().iter().zip(a.words()).any(|(s, a)| s & !a != 0)
+    }
+
+    /// True when `self` and `other` share a member.
+    #[inline]
+    pub fn intersects(&self, other: &Bits) -> bool {
+        self.words()
+            .iter()
+            .zip(other.words())
+            .any(|(a, b)| a & b != 0)
+    }
+
+    /// True when every member of `self` is in `other`.
+    #[inline]
+    pub fn is_subset(&self, other: &Bits) -> bool {
+        !self.any_not(other)
+    }
+
+    /// Number of members, or some number ≥ `cap` when there are that many (a cheap "more
+    /// than a few?").
+    #[inline]
+    pub fn count_up_to(&self, cap: usize) -> usize {
+        let mut n = 0;
+        for w in self.words() {
+            n += w.count_ones() as usize;
+            if n >= cap {
+                return n;
+            }
+        }
+        n
+    }
+
+    /// The only member, if there is exactly one.
+    #[inline]
+    pub fn single(&self) -> Option<usize> {
+        let mut found = None;
+        for (i, w) in self.words().iter().enumerate() {
+            if *w == 0 {
+                continue;
+            }
+            if found.is_some() || w.count_ones() > 1 {
+                return None;
+            }
+            found = Some(i * 64 + w.trailing_zeros() as usize);
+        }
+        found
+    }
+
     /// Number of members.
     #[inline]
     pub fn count(&self) -> usize {
@@ -154,6 +242,31 @@ mod tests {
             assert!(!b.get(64));
             b.clear_all();
             assert!(b.is_empty());
+        }
+    }
+
+    #[test]
+    fn set_relations_and_reused_copies() {
+        for n in [100, 1000] {
+            let of = |xs: &[usize]| {
+                let mut b = Bits::empty(n);
+                xs.iter().for_each(|x| b.set(*x));
+                b
+            };
+            let (a, b, c) = (of(&[1, 70, 99]), of(&[70, 99]), of(&[99]));
+            assert!(a.any_and_not(&b, &c), "70 is in a and b, not c");
+            assert!(!c.any_and_not(&b, &c));
+            assert!(a.any_not(&b) && !b.any_not(&a));
+            assert!(b.is_subset(&a) && !a.is_subset(&b));
+            assert!(a.intersects(&c) && !of(&[1]).intersects(&c));
+            assert!(a.count_up_to(2) >= 2);
+            assert_eq!(a.count_up_to(9), 3);
+            assert_eq!(c.single(), Some(99));
+            assert_eq!(a.single(), None);
+            assert_eq!(Bits::empty(n).single(), None);
+            let mut copy = Bits::full(n);
+            copy.clone_from(&a);
+            assert_eq!(copy, a);
         }
     }
 }

@@ -46,12 +46,15 @@ pub(crate) struct Eval {
     pub h: f64,
 }
 
-/// The arenas of a search's evaluations.
+/// The arenas of a search's evaluations. The bitsets are kept when cleared (`bits_len` is
+/// the part in use) and overwritten in place by the next search: at a large world each one is
+/// an allocation.
 #[derive(Debug, Default)]
 pub(crate) struct Arenas {
     vars: Vec<TermId>,
     patterns: Vec<Pattern>,
     bits: Vec<Bits>,
+    bits_len: usize,
 }
 
 fn span_at(len: usize, n: usize) -> Span {
@@ -66,7 +69,47 @@ impl Arenas {
     pub fn clear(&mut self) {
         self.vars.clear();
         self.patterns.clear();
-        self.bits.clear();
+        self.bits_len = 0;
+    }
+
+    /// Number of bitsets kept for reuse.
+    pub fn bits_kept(&self) -> usize {
+        self.bits.len()
+    }
+
+    /// Writes a copy of `source` at the end of the part in use.
+    fn push_bits(&mut self, source: Option<usize>, fill: &Bits) {
+        let at = self.bits_len;
+        if at == self.bits.len() {
+            let copy = source.map_or_else(|| fill.clone(), |i| self.bits[i].clone());
+            self.bits.push(copy);
+        } else {
+            match source {
+                Some(i) => {
+                    let (before, after) = self.bits.split_at_mut(at);
+                    after[0].clone_from(&before[i]);
+                }
+                None => self.bits[at].clone_from(fill),
+            }
+        }
+        self.bits_len += 1;
+    }
+
+    /// Narrows the bitsets of `dst` by those of `src` (an earlier span, as long or shorter),
+    /// position by position; returns the positions where the result is smaller than `src`'s
+    /// set (bit `i`, for the first 64).
+    pub fn narrow_by(&mut self, dst: Span, src: Span) -> u64 {
+        debug_assert!(src.start < dst.start && src.len <= dst.len);
+        let (before, after) = self.bits.split_at_mut(dst.start as usize);
+        let mut changed = 0u64;
+        for i in 0..src.len() {
+            let (d, s) = (&mut after[i], &before[src.start as usize + i]);
+            if s.any_not(d) && i < 64 {
+                changed |= 1 << i;
+            }
+            d.and_with(s);
+        }
+        changed
     }
 
     /// The entities of a span of variables.
@@ -125,10 +168,12 @@ impl Arenas {
     /// New bitsets at the end of the arena: a copy of `from`, padded with `fill` to `len`.
     pub fn copy_bits(&mut self, from: Span, len: usize, fill: &Bits) -> Span {
         debug_assert!(from.len() <= len, "domains only grow");
-        let start = self.bits.len();
-        self.bits.extend_from_within(from.range());
-        while self.bits.len() - start < len {
-            self.bits.push(fill.clone());
+        let start = self.bits_len;
+        for i in from.range() {
+            self.push_bits(Some(i), fill);
+        }
+        while self.bits_len - start < len {
+            self.push_bits(None, fill);
         }
         span_at(start, len)
     }

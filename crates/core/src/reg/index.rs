@@ -1,10 +1,27 @@
-//! What REG derives once per snapshot (and caches by agent version): the dense numbering of
-//! individuals its bitsets use, which individuals are nameable and which classes are usable.
+//! What REG derives once per snapshot (and caches by content stamp): the dense numbering of
+//! individuals its bitsets use, which individuals are nameable and which classes are usable,
+//! and memo tables filled on first use (profiles, candidates, typing classes, unary bitsets,
+//! neighbour lists, the holders of each property, property words).
+//!
+//! An overlay's index is *derived* from its base's ([`RegIndex::derive`]): the numbering, the
+//! names and every memo entry that does not depend on a record the delta wrote are the base's
+//! own (looked up there, computed there when missing); only the entries that read a written
+//! record are the overlay's. Which entries read which record:
+//!
+//! | memo | key | reads the records of |
+//! |---|---|---|
+//! | profile, candidates, typing classes | entity `e` | `e` (its facts, their flags, its asserted types) |
+//! | unary bitset | `isA c`, `(p, c)`, `(c, p)` | `c` (a class's record holds its instances; an entity's its incoming and outgoing facts) |
+//! | neighbour list | (`p`, direction, `y`) | `y` |
+//! | holders of `p` | `p` | every individual: the base's set, re-read at the written ones |
+//!
+//! Everything else (which terms are individuals, labels, the schema) must be unchanged for a
+//! derivation; an overlay that changes them gets an index of its own.
 
 use super::bits::Bits;
 use super::lazy::LazyTable;
 use super::matcher::{Pred, Slot};
-use super::pairs::PairTable;
+use super::pairs::Cand;
 use super::realise::PropertyWords;
 use crate::kb::snapshot::Snapshot;
 use crate::vocab::TermId;
@@ -26,9 +43,45 @@ pub struct ProfileEntry {
     pub direct: bool,
 }
 
-/// The neighbours of every individual through one property in one direction, by dense
-/// index, each filled on first use (see [`RegIndex::neighbours`]).
-pub type Neighbours = Arc<LazyTable<Bits>>;
+/// The neighbours of every individual through one property in one direction (see
+/// [`RegIndex::neighbours`]).
+pub type Neighbours = Arc<NeighbourTable>;
+
+/// Neighbour lists by dense index, each filled on first use; a derived index's table reads
+/// its base's for every individual the delta did not write.
+#[derive(Debug)]
+pub struct NeighbourTable {
+    p: TermId,
+    forward: bool,
+    own: LazyTable<Box<[u32]>>,
+    base: Option<(Neighbours, Arc<Bits>)>,
+}
+
+impl NeighbourTable {
+    /// Entry `y` (a dense index): forward, the subjects of (p, y); backward, the objects of
+    /// (y, p) — as dense indices of individuals, in increasing order.
+    #[inline]
+    pub fn get<'t>(&'t self, kb: &Snapshot, index: &RegIndex, y: usize) -> &'t [u32] {
+        if let Some((base, touched)) = &self.base
+            && !touched.get(y)
+        {
+            return base.get(kb, index, y);
+        }
+        self.own.get_or_init(y, || {
+            let e = index.universe[y];
+            let dense = |ids: &mut dyn Iterator<Item = TermId>| -> Box<[u32]> {
+                ids.filter_map(|id| index.dense(id))
+                    .map(|d| crate::num::u32_of(d, "individuals"))
+                    .collect()
+            };
+            if self.forward {
+                dense(&mut kb.subjects(self.p, e))
+            } else {
+                dense(&mut kb.objects(e, self.p))
+            }
+        })
+    }
+}
 
 /// A memo table shared by the searches on one snapshot.
 #[derive(Debug)]
@@ -52,26 +105,79 @@ impl<K: std::hash::Hash + Eq, V: Clone> Memo<K, V> {
 /// The cost of every property under the default profile.
 pub const DEFAULT_PROPERTY_COST: f64 = 1.0;
 
+/// A unary pattern's key: `(Type(c), Const(c), _)` for the instances of `c`, `(Prop(p),
+/// Const(c), true)` for the subjects of (p, c), `(Prop(p), Const(c), false)` for the objects
+/// of (c, p).
+pub type UnaryKey = (Pred, Slot, bool);
+
+#[derive(Debug)]
+struct Memos {
+    profiles: Memo<TermId, Profile>,
+    classes: Memo<TermId, Arc<[TermId]>>,
+    unary: Memo<UnaryKey, Arc<Bits>>,
+    neighbours: Memo<(TermId, bool), Neighbours>,
+    holders: Memo<TermId, Arc<Bits>>,
+    words: Memo<TermId, Arc<PropertyWords>>,
+    cands: Memo<TermId, Arc<[Cand]>>,
+    default_costs: OnceLock<Arc<FxHashMap<TermId, f64>>>,
+}
+
+impl Memos {
+    fn new() -> Memos {
+        Memos {
+            profiles: Memo::new(),
+            classes: Memo::new(),
+            unary: Memo::new(),
+            neighbours: Memo::new(),
+            holders: Memo::new(),
+            words: Memo::new(),
+            cands: Memo::new(),
+            default_costs: OnceLock::new(),
+        }
+    }
+}
+
+/// What a derived index reads from its base.
+#[derive(Debug)]
+struct Layer {
+    base: Arc<RegIndex>,
+    /// The snapshot the base index is of (whole-universe entries are computed on it).
+    base_kb: Arc<Snapshot>,
+    /// The terms whose records the delta wrote.
+    touched: FxHashSet<TermId>,
+    /// The same, for individuals, by dense index.
+    touched_dense: Arc<Bits>,
+}
+
 /// Per-snapshot REG data.
 #[derive(Debug)]
 pub struct RegIndex {
     /// Individuals, by dense index.
-    pub universe: Vec<TermId>,
+    pub universe: Arc<[TermId]>,
     /// `TermId.index()` → dense index + 1 (0: not an individual).
-    dense: Vec<u32>,
+    dense: Arc<[u32]>,
     /// Individuals with a label no other individual carries, in the working language.
-    pub nameable: FxHashMap<TermId, Arc<str>>,
+    pub nameable: Arc<FxHashMap<TermId, Arc<str>>>,
     /// Classes with a label no other class carries.
-    pub usable_classes: FxHashMap<TermId, Arc<str>>,
+    pub usable_classes: Arc<FxHashMap<TermId, Arc<str>>>,
     /// The language the labels were read in.
     pub language: Arc<str>,
-    profiles: Memo<TermId, Profile>,
-    classes: Memo<TermId, Arc<[TermId]>>,
-    unary: Memo<(Pred, Slot, bool), Arc<Bits>>,
-    neighbours: Memo<(TermId, bool), Neighbours>,
-    words: Memo<TermId, Arc<PropertyWords>>,
-    default_costs: OnceLock<Arc<FxHashMap<TermId, f64>>>,
-    pair_tables: Memo<TermId, Arc<PairTable>>,
+    memos: Memos,
+    layer: Option<Layer>,
+}
+
+/// The labels unique to one term of a kind, in a language: the smallest when there are several.
+fn unique_labels(table: FxHashMap<&str, (TermId, usize)>) -> FxHashMap<TermId, Arc<str>> {
+    let mut out: FxHashMap<TermId, Arc<str>> = FxHashMap::default();
+    for (text, (id, n)) in table {
+        if n == 1 {
+            let keep = out.get(&id).is_none_or(|old| text < &**old);
+            if keep {
+                out.insert(id, text.into());
+            }
+        }
+    }
+    out
 }
 
 impl RegIndex {
@@ -103,47 +209,84 @@ impl RegIndex {
                 entry.1 += 1;
             }
         }
-        let unique = |table: FxHashMap<&str, (TermId, usize)>| {
-            let mut out: FxHashMap<TermId, Arc<str>> = FxHashMap::default();
-            for (text, (id, n)) in table {
-                if n == 1 {
-                    // several unique labels: keep the smallest, for determinism
-                    let keep = out.get(&id).is_none_or(|old| text < &**old);
-                    if keep {
-                        out.insert(id, text.into());
-                    }
-                }
-            }
-            out
-        };
         RegIndex {
-            universe,
-            dense,
-            nameable: unique(ind_labels),
-            usable_classes: unique(class_labels),
+            universe: universe.into(),
+            dense: dense.into(),
+            nameable: Arc::new(unique_labels(ind_labels)),
+            usable_classes: Arc::new(unique_labels(class_labels)),
             language: language.into(),
-            profiles: Memo::new(),
-            classes: Memo::new(),
-            unary: Memo::new(),
-            neighbours: Memo::new(),
-            words: Memo::new(),
-            default_costs: OnceLock::new(),
-            pair_tables: Memo::new(),
+            memos: Memos::new(),
+            layer: None,
         }
     }
 
-    /// The pair table of an entity under the default costs (memoised).
-    pub(crate) fn pair_table(
+    /// The index of `kb`, an overlay of `base_kb` whose delta wrote the records of `touched`,
+    /// derived from `base` (the index of `base_kb` in the same language): `None` when the
+    /// delta changed what a derivation shares (the schema, which terms are individuals, a
+    /// label).
+    pub(crate) fn derive(
+        base: Arc<RegIndex>,
+        base_kb: &Arc<Snapshot>,
+        kb: &Snapshot,
+        touched: Vec<TermId>,
+    ) -> Option<RegIndex> {
+        if !Arc::ptr_eq(&base_kb.schema, &kb.schema) {
+            return None;
+        }
+        let mut touched_dense = Bits::empty(base.len());
+        for t in &touched {
+            let (was, is) = (base_kb.entity(*t), kb.entity(*t));
+            if was.individual != is.individual || was.labels != is.labels {
+                return None;
+            }
+            if let Some(d) = base.dense(*t) {
+                touched_dense.set(d);
+            }
+        }
+        Some(RegIndex {
+            universe: base.universe.clone(),
+            dense: base.dense.clone(),
+            nameable: base.nameable.clone(),
+            usable_classes: base.usable_classes.clone(),
+            language: base.language.clone(),
+            memos: Memos::new(),
+            layer: Some(Layer {
+                base,
+                base_kb: base_kb.clone(),
+                touched: touched.into_iter().collect(),
+                touched_dense: Arc::new(touched_dense),
+            }),
+        })
+    }
+
+    /// The base index when the entry of `e` is the base's (the delta did not write `e`).
+    #[inline]
+    fn base_for(&self, e: TermId) -> Option<&RegIndex> {
+        self.layer
+            .as_ref()
+            .filter(|l| !l.touched.contains(&e))
+            .map(|l| &*l.base)
+    }
+
+    /// The candidates of an individual under the default costs (memoised).
+    pub(crate) fn default_cands(
         &self,
-        a: TermId,
-        make: impl FnOnce() -> Arc<PairTable>,
-    ) -> Arc<PairTable> {
-        self.pair_tables.get_or(a, make)
+        e: TermId,
+        make: impl FnOnce() -> Arc<[Cand]>,
+    ) -> Arc<[Cand]> {
+        match self.base_for(e) {
+            Some(base) => base.default_cands(e, make),
+            None => self.memos.cands.get_or(e, make),
+        }
     }
 
     /// Every property cost 1: the cost map of a request with the default profile.
     pub fn default_costs(&self, kb: &Snapshot) -> Arc<FxHashMap<TermId, f64>> {
-        self.default_costs
+        if let Some(l) = &self.layer {
+            return l.base.default_costs(kb);
+        }
+        self.memos
+            .default_costs
             .get_or_init(|| {
                 let all = kb.schema().properties();
                 Arc::new(all.map(|(p, _)| (p, DEFAULT_PROPERTY_COST)).collect())
@@ -153,7 +296,10 @@ impl RegIndex {
 
     /// The profile of an individual (memoised for this snapshot).
     pub fn profile(&self, kb: &Snapshot, e: TermId) -> Profile {
-        self.profiles.get_or(e, || {
+        if let Some(base) = self.base_for(e) {
+            return base.profile(kb, e);
+        }
+        self.memos.profiles.get_or(e, || {
             let ent = kb.entity(e);
             let mut out: Vec<ProfileEntry> = Vec::new();
             for edge in &ent.out {
@@ -184,7 +330,10 @@ impl RegIndex {
     /// The most specific usable classes of an individual: walk up from its asserted types and
     /// stop at the first level that has usable classes (memoised).
     pub fn typing_classes(&self, kb: &Snapshot, e: TermId) -> Arc<[TermId]> {
-        self.classes.get_or(e, || {
+        if let Some(base) = self.base_for(e) {
+            return base.typing_classes(kb, e);
+        }
+        self.memos.classes.get_or(e, || {
             let schema = kb.schema();
             let mut level: Vec<TermId> = kb.entity(e).asserted_types.clone();
             let mut seen: FxHashSet<TermId> = FxHashSet::default();
@@ -217,8 +366,15 @@ impl RegIndex {
 
     /// The bitset of a unary pattern: instances of a class, subjects of (p, c) (`subject`
     /// true) or objects of (c, p) (memoised).
-    pub fn unary_bits(&self, kb: &Snapshot, key: (Pred, Slot, bool)) -> Arc<Bits> {
-        self.unary.get_or(key, || {
+    pub fn unary_bits(&self, kb: &Snapshot, key: UnaryKey) -> Arc<Bits> {
+        let constant = match key {
+            (Pred::Type(c), _, _) | (_, Slot::Const(c), _) => Some(c),
+            _ => None,
+        };
+        if let Some(base) = constant.and_then(|c| self.base_for(c)) {
+            return base.unary_bits(kb, key);
+        }
+        self.memos.unary.get_or(key, || {
             Arc::new(match key {
                 (Pred::Type(c), _, _) => self.bits_of(kb.instances(c).iter().copied()),
                 (Pred::Prop(p), Slot::Const(c), true) => self.bits_of(kb.subjects(p, c)),
@@ -228,39 +384,63 @@ impl RegIndex {
         })
     }
 
-    /// The neighbour table of property `p`: forward, entry `y` will hold the subjects of
-    /// (p, y); backward, the objects of (y, p). Entries are computed by
-    /// [`RegIndex::neighbour_bits`] when first needed, so a table costs nothing for the
-    /// individuals a search never reaches (an overlay's index is built for one request).
-    pub fn neighbours(&self, p: TermId, forward: bool) -> Neighbours {
-        self.neighbours
-            .get_or((p, forward), || Arc::new(LazyTable::new(self.len())))
-    }
-
-    /// Entry `y` (a dense index) of the neighbour table of `p` taken from
-    /// [`RegIndex::neighbours`].
-    #[inline]
-    pub fn neighbour_bits<'t>(
-        &self,
-        kb: &Snapshot,
-        table: &'t Neighbours,
-        p: TermId,
-        y: usize,
-        forward: bool,
-    ) -> &'t Bits {
-        table.get_or_init(y, || {
-            let e = self.universe[y];
-            if forward {
-                self.bits_of(kb.subjects(p, e))
-            } else {
-                self.bits_of(kb.objects(e, p))
+    /// The individuals that have at least one fact with property `p` (any object): those a
+    /// candidate `(p, o)` tells apart *hard* when they lack it (memoised; a derived index
+    /// re-reads only the individuals its delta wrote).
+    pub fn holders(&self, kb: &Snapshot, p: TermId) -> Arc<Bits> {
+        self.memos.holders.get_or(p, || {
+            let holds = |e: TermId| !kb.entity(e).out_with(p).is_empty();
+            let Some(layer) = &self.layer else {
+                let mut b = Bits::empty(self.len());
+                for (i, e) in self.universe.iter().enumerate() {
+                    if holds(*e) {
+                        b.set(i);
+                    }
+                }
+                return Arc::new(b);
+            };
+            let base = layer.base.holders(&layer.base_kb, p);
+            let differs = |d: usize| base.get(d) != holds(self.universe[d]);
+            if !layer.touched_dense.iter().any(differs) {
+                return base;
             }
+            let mut b = (*base).clone();
+            for d in layer.touched_dense.iter() {
+                if holds(self.universe[d]) {
+                    b.set(d);
+                } else {
+                    b.clear(d);
+                }
+            }
+            Arc::new(b)
         })
     }
 
-    /// How a property is said in the index's language (memoised).
+    /// The neighbour table of property `p`: forward, entry `y` holds the subjects of (p, y);
+    /// backward, the objects of (y, p). Entries are computed by [`NeighbourTable::get`] when
+    /// first needed, so a table costs nothing for the individuals a search never reaches.
+    pub fn neighbours(&self, p: TermId, forward: bool) -> Neighbours {
+        self.memos.neighbours.get_or((p, forward), || {
+            Arc::new(NeighbourTable {
+                p,
+                forward,
+                own: LazyTable::new(self.len()),
+                base: self
+                    .layer
+                    .as_ref()
+                    .map(|l| (l.base.neighbours(p, forward), l.touched_dense.clone())),
+            })
+        })
+    }
+
+    /// How a property is said in the index's language (memoised; labels are never changed
+    /// by a derivation's delta).
     pub fn words(&self, kb: &Snapshot, p: TermId) -> Arc<PropertyWords> {
-        self.words
+        if let Some(l) = &self.layer {
+            return l.base.words(kb, p);
+        }
+        self.memos
+            .words
             .get_or(p, || Arc::new(PropertyWords::of(kb, p, &self.language)))
     }
 
@@ -299,5 +479,10 @@ impl RegIndex {
     #[inline]
     pub fn is_nameable(&self, id: TermId) -> bool {
         self.nameable.contains_key(&id)
+    }
+
+    /// True when this index was derived from a base's (an overlay's).
+    pub fn is_derived(&self) -> bool {
+        self.layer.is_some()
     }
 }

@@ -3,7 +3,7 @@
 //! Unary patterns (types, a property towards a constant) become bitsets over the dense
 //! individual numbering; binary patterns between variables are propagated by arc consistency,
 //! which is exact on tree-shaped references; references with a cycle are settled exactly by
-//! backtracking over the (already pruned) domains.
+//! [`super::cycles`].
 
 use super::bits::Bits;
 use super::index::{Neighbours, RegIndex};
@@ -42,15 +42,19 @@ pub struct Pattern {
     pub o: Slot,
 }
 
+/// A domain and the union of its neighbours through one property in one direction.
+type Support = (Bits, Bits);
+
 /// A search-local front for the index's memos of unary bitsets and neighbour tables (no
 /// lock, no refcount once fetched).
 #[derive(Debug, Default)]
 pub struct LocalBits {
     unary: RefCell<FxHashMap<(Pred, Slot, bool), Arc<Bits>>>,
     neighbours: RefCell<FxHashMap<(TermId, bool), Neighbours>>,
-    /// Semi-join supports already computed: (property, direction, domain) → the union of
-    /// the domain's neighbours. A search meets the same domains in node after node.
-    supports: RefCell<FxHashMap<(TermId, bool, Bits), Bits>>,
+    /// Semi-join supports already computed: (property, direction, hash of the domain) → the
+    /// domains with that hash and the unions of their neighbours. A search meets the same
+    /// domains in node after node.
+    supports: RefCell<FxHashMap<(TermId, bool, u64), Vec<Support>>>,
 }
 
 impl LocalBits {
@@ -124,6 +128,16 @@ impl<'a> Matcher<'a> {
         self.index
     }
 
+    /// The snapshot.
+    pub(crate) fn kb(&self) -> &Snapshot {
+        self.kb
+    }
+
+    /// The neighbour table of a property in one direction (see [`RegIndex::neighbours`]).
+    pub(crate) fn table(&self, p: TermId, forward: bool) -> Neighbours {
+        self.with_neighbours(p, forward, Neighbours::clone)
+    }
+
     /// Applies the unary constraint of `pat` on its variable to `domain`, using a cached bitset.
     fn unary_filter(&self, pat: &Pattern, domain: &mut Bits) {
         let key = match (pat.s, pat.p, pat.o) {
@@ -182,6 +196,18 @@ impl<'a> Matcher<'a> {
     /// Exact projections: for each variable, the individuals it binds to in some solution.
     /// `domains` holds the unary domains and is narrowed in place.
     pub fn project(&self, domains: &mut [Bits], patterns: &[Pattern]) {
+        self.project_since(domains, patterns, None);
+    }
+
+    /// [`Matcher::project`] from domains that were the exact projections of the first
+    /// `since.patterns` patterns, narrowed since for the variables in `since.changed`: only
+    /// the arcs that read a changed domain or belong to a later pattern are revised first.
+    pub(crate) fn project_since(
+        &self,
+        domains: &mut [Bits],
+        patterns: &[Pattern],
+        since: Option<Since>,
+    ) {
         if domains.iter().any(|d| d.is_empty()) {
             domains.iter_mut().for_each(Bits::clear_all);
             return;
@@ -197,21 +223,41 @@ impl<'a> Matcher<'a> {
         if binary().next().is_none() {
             return;
         }
-        self.arc_consistency(domains, binary);
+        // the arcs to revise first: arc 2i narrows edge i's subject, arc 2i+1 its object
+        let first = since.filter(|_| domains.len() <= 64).map(|since| {
+            let mut queue = 0u64;
+            let edges = patterns.iter().enumerate().filter(|(_, pat)| {
+                matches!((pat.s, pat.p, pat.o), (Slot::Var(v), Pred::Prop(_), Slot::Var(w)) if v != w)
+            });
+            for (i, (at, pat)) in edges.enumerate().take(MAX_ARC_EDGES) {
+                let (Slot::Var(v), Slot::Var(w)) = (pat.s, pat.o) else {
+                    continue;
+                };
+                let new = at >= since.patterns;
+                if new || since.changed & (1 << w) != 0 {
+                    queue |= 1 << (2 * i);
+                }
+                if new || since.changed & (1 << v) != 0 {
+                    queue |= 1 << (2 * i + 1);
+                }
+            }
+            queue
+        });
+        self.arc_consistency(domains, binary, first);
         if domains.iter().any(|d| d.is_empty()) {
             domains.iter_mut().for_each(Bits::clear_all);
             return;
         }
         if !is_forest(domains.len(), binary()) {
             let edges: Vec<(usize, TermId, usize)> = binary().collect();
-            self.exact_support(domains, &edges);
+            super::cycles::exact_support(self, domains, &edges);
         }
     }
 
     /// Arc consistency (AC-3) over the binary patterns: each pattern is two arcs (narrow the
     /// subject by the object, and the object by the subject); an arc is revised again only
     /// when the domain it reads has changed since, and never because of its own reverse.
-    fn arc_consistency<I>(&self, domains: &mut [Bits], binary: impl Fn() -> I)
+    fn arc_consistency<I>(&self, domains: &mut [Bits], binary: impl Fn() -> I, first: Option<u64>)
     where
         I: Iterator<Item = (usize, TermId, usize)>,
     {
@@ -226,11 +272,12 @@ impl<'a> Matcher<'a> {
         }
         let edges = &edges[..n];
         // arc 2i narrows edge i's subject by its object, arc 2i+1 its object by its subject
-        let mut queue: u64 = if n == 32 {
+        let all: u64 = if n == 32 {
             u64::MAX
         } else {
             (1 << (2 * n)) - 1
         };
+        let mut queue = first.map_or(all, |q| q & all);
         while queue != 0 {
             let arc = queue.trailing_zeros() as usize;
             queue &= queue - 1;
@@ -274,21 +321,74 @@ impl<'a> Matcher<'a> {
     }
 
     /// Semi-join of the pattern (v p w): keeps in one side only what has a neighbour on the
-    /// other, i.e. what is in the union of the other side's neighbours (its *support*,
-    /// memoised per search by domain).
+    /// other. When the side to narrow is small and the other large, each of its values looks
+    /// for a neighbour in the other; otherwise the side is intersected with the other's
+    /// *support*, the union of its neighbours (memoised per search by domain).
     fn revise(&self, domains: &mut [Bits], v: usize, p: TermId, w: usize, forward: bool) -> bool {
         let (from, to) = if forward { (v, w) } else { (w, v) };
+        if domains[from].count_up_to(FEW) < FEW && domains[to].count_up_to(FEW) >= FEW {
+            return self.keep_linked(domains, from, to, p, forward);
+        }
         let Some(local) = self.local else {
             let support = self.support(p, forward, &domains[to]);
             return domains[from].and_with(&support);
         };
-        let key = (p, forward, domains[to].clone());
-        if let Some(support) = local.supports.borrow().get(&key) {
+        let hash = {
+            use std::hash::{Hash, Hasher};
+            let mut h = rustc_hash::FxHasher::default();
+            domains[to].hash(&mut h);
+            h.finish()
+        };
+        let key = (p, forward, hash);
+        if let Some(known) = local.supports.borrow().get(&key)
+            && let Some((_, support)) = known.iter().find(|(d, _)| *d == domains[to])
+        {
             return domains[from].and_with(support);
         }
-        let support = self.support(p, forward, &key.2);
+        let support = self.support(p, forward, &domains[to]);
         let changed = domains[from].and_with(&support);
-        local.supports.borrow_mut().insert(key, support);
+        local
+            .supports
+            .borrow_mut()
+            .entry(key)
+            .or_default()
+            .push((domains[to].clone(), support));
+        changed
+    }
+
+    /// Keeps in `domains[from]` the values with a neighbour in `domains[to]` (see
+    /// [`Matcher::revise`]): a forward arc narrows subjects, whose neighbours are their
+    /// objects (the backward table), and the other way round.
+    fn keep_linked(
+        &self,
+        domains: &mut [Bits],
+        from: usize,
+        to: usize,
+        p: TermId,
+        forward: bool,
+    ) -> bool {
+        let (kb, index) = (self.kb, self.index);
+        let mut changed = false;
+        self.with_neighbours(p, !forward, |table| {
+            let (narrowed, other) = if from < to {
+                let (a, b) = domains.split_at_mut(to);
+                (&mut a[from], &b[0])
+            } else {
+                let (a, b) = domains.split_at_mut(from);
+                (&mut b[0], &a[to])
+            };
+            let lost: Vec<usize> = narrowed
+                .iter()
+                .filter(|x| {
+                    !table
+                        .get(kb, index, *x)
+                        .iter()
+                        .any(|z| other.get(*z as usize))
+                })
+                .collect();
+            changed = !lost.is_empty();
+            lost.into_iter().for_each(|x| narrowed.clear(x));
+        });
         changed
     }
 
@@ -298,101 +398,30 @@ impl<'a> Matcher<'a> {
         let mut support = Bits::empty(self.index.len());
         self.with_neighbours(p, forward, |table| {
             for y in domain.iter() {
-                support.or_with(self.index.neighbour_bits(self.kb, table, p, y, forward));
+                for &z in table.get(self.kb, self.index, y) {
+                    support.set(z as usize);
+                }
             }
         });
         support
     }
+}
 
-    /// Exact support on a cyclic reference: for each value not yet known to be in a solution,
-    /// look for one solution that uses it (each solution found marks all its values). Bounded:
-    /// past [`MAX_STEPS`] the arc-consistent domains are kept, which may only over-count
-    /// bindings — a reference is then never taken for unique when it is not.
-    fn exact_support(&self, domains: &mut [Bits], binary: &[(usize, TermId, usize)]) {
-        let n = domains.len();
-        let mut supported: Vec<Bits> = vec![Bits::empty(self.index.len()); n];
-        let mut assignment = vec![usize::MAX; n];
-        let mut steps = 0usize;
-        for v in 0..n {
-            let values: Vec<usize> = domains[v].iter().collect();
-            for x in values {
-                if supported[v].get(x) {
-                    continue;
-                }
-                assignment.iter_mut().for_each(|a| *a = usize::MAX);
-                assignment[v] = x;
-                match self.solve(0, v, domains, binary, &mut assignment, &mut steps) {
-                    Some(true) => {
-                        for (w, y) in assignment.iter().enumerate() {
-                            supported[w].set(*y);
-                        }
-                    }
-                    Some(false) => {}
-                    None => return, // too long: keep the arc-consistent domains
-                }
-            }
-        }
-        for (d, s) in domains.iter_mut().zip(supported) {
-            *d = s;
-        }
-    }
+/// Below this many values, a side of a pattern is narrowed value by value (see
+/// [`Matcher::revise`]).
+const FEW: usize = 64;
 
-    /// Extends `assignment` (with `fixed` already set) to a solution; `None` when out of steps.
-    fn solve(
-        &self,
-        var: usize,
-        fixed: usize,
-        domains: &[Bits],
-        binary: &[(usize, TermId, usize)],
-        assignment: &mut [usize],
-        steps: &mut usize,
-    ) -> Option<bool> {
-        if var == domains.len() {
-            return Some(true);
-        }
-        let consistent = |assignment: &[usize], var: usize| {
-            binary.iter().all(|&(v, p, w)| {
-                let (a, b) = (assignment[v], assignment[w]);
-                if v > var && v != fixed
-                    || w > var && w != fixed
-                    || a == usize::MAX
-                    || b == usize::MAX
-                {
-                    return true;
-                }
-                self.kb
-                    .holds(self.index.universe[a], p, self.index.universe[b])
-            })
-        };
-        if var == fixed {
-            return if consistent(assignment, var) {
-                self.solve(var + 1, fixed, domains, binary, assignment, steps)
-            } else {
-                Some(false)
-            };
-        }
-        for x in domains[var].iter() {
-            *steps += 1;
-            if *steps > MAX_STEPS {
-                return None;
-            }
-            assignment[var] = x;
-            if consistent(assignment, var)
-                && self.solve(var + 1, fixed, domains, binary, assignment, steps)?
-            {
-                return Some(true);
-            }
-        }
-        assignment[var] = usize::MAX;
-        Some(false)
-    }
+/// What an incremental projection starts from (see [`Matcher::project_since`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Since {
+    /// The domains were exact for this many first patterns.
+    pub patterns: usize,
+    /// The variables whose domains were narrowed since (bit `v`).
+    pub changed: u64,
 }
 
 /// Binary patterns the arc-consistency worklist holds (two arcs each, in a 64-bit mask).
 const MAX_ARC_EDGES: usize = 32;
-
-/// The work a cyclic goal test may do before settling for arc consistency.
-const MAX_STEPS: usize = 200_000;
 
 /// True when the undirected graph of binary patterns has no cycle (parallel edges count).
 fn is_forest(n: usize, edges: impl Iterator<Item = (usize, TermId, usize)>) -> bool {

@@ -8,6 +8,7 @@
 
 pub(crate) mod answer;
 pub(crate) mod bits;
+pub(crate) mod cycles;
 pub(crate) mod evals;
 pub(crate) mod index;
 pub(crate) mod lazy;
@@ -123,9 +124,21 @@ impl RegEngine {
     }
 
     /// The REG index of a snapshot in a language: cached by content stamp (which changes with
-    /// every version) for published snapshots, built afresh for overlays.
+    /// every version) for published snapshots; for an overlay, derived from its base's index
+    /// (which is cached), sharing every entry its delta did not change — or built afresh when
+    /// the delta changed what a derivation shares (see [`RegIndex`]). An overlay's index is
+    /// never cached: each planned state is a new snapshot.
     pub fn index(&self, kb: &Snapshot, language: &str) -> Arc<RegIndex> {
         if kb.overlay_origin().is_some() {
+            if let Some((base_kb, touched)) = kb.overlay_base() {
+                let base = self.index(base_kb, language);
+                if touched.is_empty() {
+                    return base;
+                }
+                if let Some(derived) = RegIndex::derive(base, base_kb, kb, touched) {
+                    return Arc::new(derived);
+                }
+            }
             return Arc::new(RegIndex::build(kb, language));
         }
         let mut cache = crate::sync::lock(&self.cache);

@@ -1,11 +1,17 @@
-//! The differences between two entities, computed once per search: they do not change while
-//! it runs. For an entity `a`, its *candidates* are the (property, value) pairs it uses (on
-//! usable properties); for a pair (a, b), the *row* lists the candidates b lacks, each with
-//! its cost against b: C(p) for a hard difference (b has p, other values), C(p) + extra for a
-//! soft one (b has no p at all).
+//! The differences between an entity and its distractors, computed from bitsets so that their
+//! cost follows the entity's candidates, not the number of distractors or of individuals.
+//!
+//! For an entity `a`, its *candidates* are the (property, value) pairs it uses (on usable
+//! properties). A distractor `b` lacking candidate `(p, o)` is told apart by it: *hard* when
+//! `b` has `p` with other values (cost C(p)), *soft* when `b` has no `p` at all (C(p) + extra).
+//! With, for each candidate, the set of individuals that have `(p, o)` and the set that have
+//! some `p` (the index's unary bitsets and holders), the cheapest justification of a candidate
+//! against a set of distractors is two bitset tests, and a distractor no candidate rules out
+//! is one intersection away.
 
+use super::bits::Bits;
 use super::index::RegIndex;
-use super::lazy::LazyTable;
+use super::matcher::{Pred, Slot};
 use super::problem::Problem;
 use crate::kb::snapshot::Snapshot;
 use crate::vocab::TermId;
@@ -24,46 +30,133 @@ pub(crate) struct Cand {
     pub landmark: bool,
 }
 
-/// The candidates of `a` that `b` lacks: (candidate index, cost against b).
-pub(crate) type Row = Box<[(u32, f64)]>;
-
-/// Everything about one entity `a`: its candidates, and its row against each individual `b`
-/// (by dense index), each row computed when first needed.
-#[derive(Debug)]
-pub(crate) struct PairTable {
-    pub cands: Arc<[Cand]>,
-    rows: LazyTable<Row>,
+/// A set of distractors, as a bitset or (when it has few members) as their list.
+#[derive(Clone, Copy)]
+pub(crate) enum Among<'a> {
+    /// Many.
+    Dense(&'a Bits),
+    /// Few, by dense index.
+    Sparse(&'a [usize]),
 }
 
-impl PairTable {
-    /// The row of the pair (a, b), `b` by dense index.
+/// Below this many members, a set of distractors is walked rather than scanned word by word.
+pub(crate) const SPARSE: usize = 16;
+
+/// One entity's candidates, with who has each and who has its property.
+#[derive(Debug)]
+pub(crate) struct Described {
+    pub cands: Arc<[Cand]>,
+    /// For each candidate `(p, o)`: the individuals with the fact.
+    have: Vec<Arc<Bits>>,
+    /// For each candidate: the individuals with some fact on `p`.
+    holders: Vec<Arc<Bits>>,
+    /// The individuals with every candidate (none of them tells these apart).
+    all_had: Option<Bits>,
+    /// For the single-variable bound: candidate indices by the cost of adding them alone
+    /// (C(p), plus a typing when the value becomes a landmark), cheapest first.
+    by_step: Option<Vec<(f64, u32)>>,
+}
+
+impl Described {
+    fn new(kb: &Snapshot, index: &RegIndex, cands: Arc<[Cand]>) -> Described {
+        let have = cands
+            .iter()
+            .map(|c| index.unary_bits(kb, (Pred::Prop(c.p), Slot::Const(c.o), true)))
+            .collect();
+        let holders = cands.iter().map(|c| index.holders(kb, c.p)).collect();
+        Described {
+            cands,
+            have,
+            holders,
+            all_had: None,
+            by_step: None,
+        }
+    }
+
+    /// The cheapest justification of candidate `i` against distractors `d`: C(p) when some
+    /// distractor has `p` with other values, C(p) + `soft_extra` when some has no `p`, none
+    /// when every distractor has the fact.
     #[inline]
-    pub fn row(
-        &self,
-        kb: &Snapshot,
-        index: &RegIndex,
-        problem: &Problem,
-        b: usize,
-    ) -> &[(u32, f64)] {
-        self.rows.get_or_init(b, || {
-            compute_row(kb, problem, &self.cands, index.universe[b])
+    pub fn cost_against(&self, i: usize, d: Among<'_>, soft_extra: f64) -> Option<f64> {
+        let (have, holders, cost) = (&self.have[i], &self.holders[i], self.cands[i].cost);
+        let (hard, soft) = match d {
+            Among::Dense(d) => {
+                let hard = d.any_and_not(holders, have);
+                (hard, !hard && d.any_not(holders))
+            }
+            Among::Sparse(d) => {
+                let hard = d.iter().any(|x| holders.get(*x) && !have.get(*x));
+                (hard, !hard && d.iter().any(|x| !holders.get(*x)))
+            }
+        };
+        if hard {
+            Some(cost)
+        } else if soft {
+            Some(cost + soft_extra)
+        } else {
+            None
+        }
+    }
+
+    /// True when individual `x` has candidate `i`.
+    #[inline]
+    pub fn has(&self, i: usize, x: usize) -> bool {
+        self.have[i].get(x)
+    }
+
+    /// The individuals with every candidate (`universe` when there is none).
+    pub fn all_had(&mut self, universe: usize) -> &Bits {
+        self.all_had.get_or_insert_with(|| {
+            let mut b = Bits::full(universe);
+            for h in &self.have {
+                b.and_with(h);
+            }
+            b
         })
     }
 
-    fn new(kb: &Snapshot, index: &RegIndex, problem: &Problem, a: TermId) -> PairTable {
-        PairTable {
-            cands: compute_cands(kb, index, problem, a),
-            rows: LazyTable::new(index.len()),
+    /// Candidate indices by the cost of adding each alone to a reference whose only variable
+    /// is the entity (C(p), plus a typing when the value becomes a landmark), cheapest first,
+    /// ties in candidate order: computed once, read by [`Described::steps`].
+    pub fn prepare_steps(&mut self, entity: TermId, typing: f64) {
+        if self.by_step.is_some() {
+            return;
         }
+        let mut v: Vec<(f64, u32)> = self
+            .cands
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let extra = if c.landmark && c.o != entity {
+                    typing
+                } else {
+                    0.0
+                };
+                (c.cost + extra, crate::num::u32_of(i, "candidates"))
+            })
+            .collect();
+        v.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        self.by_step = Some(v);
+    }
+
+    /// What [`Described::prepare_steps`] computed (empty before).
+    pub fn steps(&self) -> &[(f64, u32)] {
+        self.by_step.as_deref().unwrap_or_default()
+    }
+
+    /// The individuals with candidate `i`.
+    #[inline]
+    pub fn have_bits(&self, i: usize) -> &Bits {
+        &self.have[i]
     }
 }
 
-/// Per-search front of the pair tables: those of the snapshot-wide memo when the request has
-/// the default costs (the rows depend on the costs, not only on the beliefs), else the
-/// search's own.
+/// Per-search front of the entities' descriptions. The candidates come from the
+/// snapshot-wide memo when the request has the default costs (they depend on the costs, not
+/// only on the beliefs), else from the search itself.
 #[derive(Debug, Default)]
 pub(crate) struct Differences {
-    tables: Vec<(TermId, Arc<PairTable>)>,
+    tables: Vec<(TermId, Described)>,
 }
 
 impl Differences {
@@ -72,24 +165,24 @@ impl Differences {
         self.tables.clear();
     }
 
-    /// The table of an entity.
+    /// The description of an entity.
     #[inline]
-    pub fn table(
+    pub fn of(
         &mut self,
         kb: &Snapshot,
         index: &RegIndex,
         problem: &Problem,
         a: TermId,
-    ) -> &PairTable {
+    ) -> &mut Described {
         // most calls ask for the entity of the previous one
         let at = match self.tables.last() {
             Some((e, _)) if *e == a => self.tables.len() - 1,
             _ => self.find_or_add(kb, index, problem, a),
         };
-        &self.tables[at].1
+        &mut self.tables[at].1
     }
 
-    /// The position of `a`'s table, moved last (where [`Differences::table`] looks first).
+    /// The position of `a`'s entry, moved last (where [`Differences::of`] looks first).
     #[cold]
     fn find_or_add(
         &mut self,
@@ -104,20 +197,26 @@ impl Differences {
                 self.tables.push(t);
             }
             None => {
-                let make = || Arc::new(PairTable::new(kb, index, problem, a));
-                let t = if problem.default_costs {
-                    index.pair_table(a, make)
+                let make = || compute_cands(kb, index, problem, a);
+                let cands = if problem.default_costs {
+                    index.default_cands(a, make)
                 } else {
                     make()
                 };
-                self.tables.push((a, t));
+                self.tables.push((a, Described::new(kb, index, cands)));
             }
         }
         self.tables.len() - 1
     }
 }
 
-fn compute_cands(kb: &Snapshot, index: &RegIndex, problem: &Problem, a: TermId) -> Arc<[Cand]> {
+/// The candidates of `a` under a request's costs.
+pub(crate) fn compute_cands(
+    kb: &Snapshot,
+    index: &RegIndex,
+    problem: &Problem,
+    a: TermId,
+) -> Arc<[Cand]> {
     let profile = index.profile(kb, a);
     let mut out = Vec::with_capacity(profile.len() + 4);
     for entry in profile.iter().filter(|e| e.direct || problem.lifted) {
@@ -132,30 +231,6 @@ fn compute_cands(kb: &Snapshot, index: &RegIndex, problem: &Problem, a: TermId) 
                 landmark: kb.is_individual(*o) && !index.is_nameable(*o),
             });
         }
-    }
-    out.into()
-}
-
-/// Both sorted by (property, value): one merge, no lookups.
-fn compute_row(kb: &Snapshot, problem: &Problem, cands: &[Cand], b: TermId) -> Row {
-    let bout = &kb.entity(b).out;
-    let mut out = Vec::new();
-    let mut j = 0;
-    for (i, c) in cands.iter().enumerate() {
-        while j < bout.len() && (bout[j].p, bout[j].o) < (c.p, c.o) {
-            j += 1;
-        }
-        let here = bout.get(j).is_some_and(|e| e.p == c.p);
-        if here && bout[j].o == c.o {
-            continue;
-        }
-        let hard = here || (j > 0 && bout[j - 1].p == c.p);
-        let cost = if hard {
-            c.cost
-        } else {
-            c.cost + problem.soft_extra
-        };
-        out.push((crate::num::u32_of(i, "candidates"), cost));
     }
     out.into()
 }

@@ -22,7 +22,7 @@ pub(crate) struct Buffers {
     pub heap: BinaryHeap<Reverse<Entry>>,
     pub scratch: Vec<(u32, f64)>,
     pub child_set: Vec<u32>,
-    pub best: Vec<f64>,
+    pub members: Vec<usize>,
     pub pairs: Differences,
     pub local_bits: LocalBits,
     pub arenas: Arenas,
@@ -46,7 +46,7 @@ impl Buffers {
                 sets: Vec::with_capacity(128),
                 heap: BinaryHeap::with_capacity(32),
                 scratch: Vec::with_capacity(32),
-                best: Vec::with_capacity(32),
+                members: Vec::with_capacity(32),
                 ..Buffers::default()
             })
     }
@@ -61,12 +61,15 @@ impl Buffers {
         self.heap.clear();
         self.scratch.clear();
         self.child_set.clear();
-        self.best.clear();
+        self.members.clear();
         self.pairs.clear();
         self.local_bits.clear();
         self.arenas.clear();
         // a search that grew very large does not pin its memory
-        if self.nodes.capacity() > 4096 || self.sets.capacity() > 65536 {
+        if self.nodes.capacity() > 4096
+            || self.sets.capacity() > 65536
+            || self.arenas.bits_kept() > 4096
+        {
             return;
         }
         POOL.with(|p| {

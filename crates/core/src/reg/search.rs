@@ -14,8 +14,8 @@ use super::answer::{self, Found};
 use super::bits::Bits;
 use super::evals::{Arenas, Eval, Span};
 use super::index::RegIndex;
-use super::matcher::{LocalBits, Matcher, Pattern, Pred, Slot};
-use super::pairs::Differences;
+use super::matcher::{LocalBits, Matcher, Pattern, Pred, Since, Slot};
+use super::pairs::{Among, Differences, SPARSE};
 use super::problem::{GoalTest, Problem, RegRequest};
 use super::scratch::Buffers;
 use super::{RegAnswer, RegError};
@@ -149,7 +149,12 @@ pub struct Search {
     pairs: Differences,
     local_bits: LocalBits,
     arenas: Arenas,
-    best: Vec<f64>,
+    /// Scratch sets: a variable's distractors, the target's distractors still left.
+    left: Bits,
+    /// Every individual.
+    full: Bits,
+    /// Scratch: the members of a small set of distractors.
+    members: Vec<usize>,
     named_pending: bool,
     budget_exhausted: bool,
     /// False: a plain uniform-cost search (the heuristic only prunes dead ends), the
@@ -169,10 +174,10 @@ impl Drop for Search {
             heap: take(&mut self.heap),
             scratch: take(&mut self.scratch),
             child_set: take(&mut self.child_set),
-            best: take(&mut self.best),
             pairs: take(&mut self.pairs),
             local_bits: take(&mut self.local_bits),
             arenas: take(&mut self.arenas),
+            members: take(&mut self.members),
         }
         .give();
     }
@@ -192,6 +197,7 @@ impl Search {
         req: &RegRequest,
     ) -> Result<Search, RegError> {
         let problem = Problem::compile(&kb, &index, req)?;
+        let index_len = index.len();
         let named_pending = index.is_nameable(problem.target);
         let hopeless = Bits::empty(index.len());
         let b = Buffers::take();
@@ -215,7 +221,9 @@ impl Search {
             pairs: b.pairs,
             local_bits: b.local_bits,
             arenas: b.arenas,
-            best: b.best,
+            left: Bits::empty(0),
+            full: Bits::full(index_len),
+            members: b.members,
             named_pending,
             budget_exhausted: false,
             guided: true,
@@ -402,7 +410,7 @@ impl Search {
         };
         // the projections are only needed once every variable is typed
         if pending.is_none() {
-            self.project(&mut eval);
+            self.project(id, &mut eval);
             self.conclude(id, &mut eval, ctx_vars);
         }
         self.nodes[id].eval = Some(eval);
@@ -414,7 +422,7 @@ impl Search {
         let parent = self.nodes[id].parent;
         let matcher = Matcher::with_local(&self.kb, &self.index, &self.local_bits);
         let a = &mut self.arenas;
-        let full = Bits::full(self.index.len());
+        let full = &self.full;
         match self.nodes.get(parent as usize).and_then(|p| p.eval) {
             Some(pe) => {
                 let k = self.keys[self.nodes[id].triple as usize];
@@ -424,7 +432,7 @@ impl Search {
                 let vars = a.copy_vars(pe.vars, landmark.then_some(k.o));
                 let new = pattern(k, a.vars(vars));
                 let patterns = a.copy_patterns(pe.patterns, [new]);
-                let unary = a.copy_bits(pe.unary, vars.len(), &full);
+                let unary = a.copy_bits(pe.unary, vars.len(), full);
                 matcher.apply_unary(&new, a.bits_mut(unary));
                 (vars, patterns, unary)
             }
@@ -440,7 +448,7 @@ impl Search {
                 );
                 let patterns =
                     a.copy_patterns(Span::default(), self.problem.context.iter().copied());
-                let unary = a.copy_bits(Span::default(), vars.len(), &full);
+                let unary = a.copy_bits(Span::default(), vars.len(), full);
                 for pat in &self.problem.context {
                     matcher.apply_unary(pat, a.bits_mut(unary));
                 }
@@ -449,16 +457,36 @@ impl Search {
         }
     }
 
-    /// The exact projections of a typed node's reference, by the request's goal test.
-    fn project(&mut self, eval: &mut Eval) {
+    /// The exact projections of a typed node's reference, by the request's goal test. The
+    /// bitset matcher starts from the nearest ancestor's projections (a reference only gains
+    /// patterns down the path, so its projections only shrink), narrowed by the node's unary
+    /// domains, and revises first what that narrowing and the later patterns touch.
+    fn project(&mut self, id: usize, eval: &mut Eval) {
         let a = &mut self.arenas;
-        let full = Bits::full(self.index.len());
-        eval.proj = a.copy_bits(eval.unary, eval.vars.len(), &full);
+        eval.proj = a.copy_bits(eval.unary, eval.vars.len(), &self.full);
         match self.problem.goal_test {
             GoalTest::Index => {
+                let mut cur = self.nodes[id].parent;
+                let since = loop {
+                    let Some(node) = self.nodes.get(cur as usize) else {
+                        break None;
+                    };
+                    match node.eval {
+                        Some(e) if e.proj.len() > 0 => {
+                            let changed = a.narrow_by(eval.proj, e.proj);
+                            let new_vars = (e.proj.len()..eval.vars.len())
+                                .fold(0u64, |m, v| if v < 64 { m | 1 << v } else { m });
+                            break Some(Since {
+                                patterns: e.patterns.len(),
+                                changed: changed | new_vars,
+                            });
+                        }
+                        _ => cur = node.parent,
+                    }
+                };
                 let matcher = Matcher::with_local(&self.kb, &self.index, &self.local_bits);
                 let (patterns, proj) = a.patterns_and_bits(eval.patterns, eval.proj);
-                matcher.project(proj, patterns);
+                matcher.project_since(proj, patterns, since);
             }
             GoalTest::Sparql => {
                 let proj = super::sparql_goal::project(
@@ -507,22 +535,27 @@ impl Search {
     }
 
     /// Records the target's distractors that no usable difference separates from it (only
-    /// meaningful while the reference has no other variable: then nothing else could).
+    /// meaningful while the reference has no other variable: then nothing else could): those
+    /// that have every candidate of the target.
     fn mark_hopeless(&mut self, vars: &[TermId], proj: &[Bits], ctx_vars: usize) {
         if vars.len() > 1 || ctx_vars > 1 {
             return;
         }
         let target = self.problem.target;
         let (kb, index, problem) = (&*self.kb, &*self.index, &self.problem);
-        let table = self.pairs.table(kb, index, problem, target);
-        for x in proj[0].iter() {
-            if index.universe[x] == target || self.hopeless.get(x) {
-                continue;
-            }
-            if table.row(kb, index, problem, x).is_empty() {
-                self.hopeless.set(x);
-            }
+        let all_had = self
+            .pairs
+            .of(kb, index, problem, target)
+            .all_had(index.len());
+        if !proj[0].intersects(all_had) {
+            return;
         }
+        let mut newly = proj[0].clone();
+        newly.and_with(all_had);
+        if let Some(d) = index.dense(target) {
+            newly.clear(d);
+        }
+        self.hopeless.or_with(&newly);
     }
 
     /// An admissible bound on the cost still needed by a complete, non-goal node: every
@@ -537,34 +570,52 @@ impl Search {
         if self.problem.complete && proj.iter().skip(1).any(|d| d.count() > 1) {
             return step;
         }
-        let others = vars.len() > 1 || ctx_vars > 1;
+        // with other variables, refining them is a way to rule out any distractor: `step`
+        if vars.len() > 1 || ctx_vars > 1 {
+            return step;
+        }
         let target = self.problem.target;
         let (kb, index, problem) = (&*self.kb, &*self.index, &self.problem);
-        let table = self.pairs.table(kb, index, problem, target);
-        let cands = &table.cands;
-        let typing = problem.typing_cost;
-        let mut bound: f64 = step;
-        for x in proj[0].iter() {
-            if index.universe[x] == target || self.hopeless.get(x) {
-                continue;
-            }
-            let row = table.row(kb, index, problem, x);
-            let mut best = if others { step } else { f64::INFINITY };
-            for &(i, _) in row.iter() {
-                let c = &cands[i as usize];
-                let extra = if c.landmark && !vars.contains(&c.o) {
-                    typing
-                } else {
-                    0.0
-                };
-                best = best.min(c.cost + extra);
-            }
-            if best.is_infinite() {
-                return f64::INFINITY;
-            }
-            bound = bound.max(best);
+        let mut left = std::mem::take(&mut self.left);
+        left.clone_from(&proj[0]);
+        left.and_not(&self.hopeless);
+        if let Some(d) = index.dense(target) {
+            left.clear(d);
         }
-        bound
+        let typing = problem.typing_cost;
+        let described = self.pairs.of(kb, index, problem, target);
+        described.prepare_steps(target, typing);
+        let described = &*described;
+        let order = described.steps();
+        let few = left.count_up_to(SPARSE + 1) <= SPARSE;
+        let mut bound = f64::INFINITY;
+        if few {
+            // each distractor's cheapest way out; the bound is the dearest of them
+            let mut worst: f64 = 0.0;
+            for x in left.iter() {
+                let best = order
+                    .iter()
+                    .find(|(_, i)| !described.has(*i as usize, x))
+                    .map_or(f64::INFINITY, |(v, _)| *v);
+                worst = worst.max(best);
+            }
+            bound = if left.is_empty() { step } else { worst };
+        } else {
+            // the distractors each candidate leaves, cheapest candidates first: the bound is
+            // the step at which none is left
+            for (v, i) in order {
+                left.and_with(described.have_bits(*i as usize));
+                if left.is_empty() {
+                    bound = *v;
+                    break;
+                }
+            }
+        }
+        self.left = left;
+        if bound.is_infinite() {
+            return bound;
+        }
+        bound.max(step)
     }
 
     fn expand(&mut self, id: usize) {
@@ -627,9 +678,11 @@ impl Search {
     }
 
     fn differences(&mut self, id: usize, eval: &Eval, children: &mut Vec<(u32, f64)>) {
-        let mut best = std::mem::take(&mut self.best);
         let arenas = std::mem::take(&mut self.arenas);
         let mut pairs = std::mem::take(&mut self.pairs);
+        let mut others = std::mem::take(&mut self.left);
+        let mut members = std::mem::take(&mut self.members);
+        let soft_extra = self.problem.soft_extra;
         let vars = arenas.vars(eval.vars);
         for (v, proj) in arenas.bits(eval.proj).iter().enumerate() {
             let e = vars[v];
@@ -637,24 +690,29 @@ impl Search {
                 continue;
             }
             let (kb, index, problem) = (&*self.kb, &*self.index, &self.problem);
-            let table = pairs.table(kb, index, problem, e);
-            let cands = &table.cands;
-            best.clear();
-            best.resize(cands.len(), f64::INFINITY);
-            for x in proj.iter() {
-                if index.universe[x] == e {
-                    continue;
-                }
-                let row = table.row(kb, index, problem, x);
-                for &(i, cost) in row.iter() {
-                    let slot = &mut best[i as usize];
-                    *slot = slot.min(cost);
-                }
+            // the distractors of this variable: its bindings but its own entity
+            others.clone_from(proj);
+            if let Some(d) = index.dense(e) {
+                others.clear(d);
             }
-            for (c, cost) in cands.iter().zip(&best) {
-                if cost.is_infinite() {
+            if others.is_empty() {
+                continue;
+            }
+            members.clear();
+            if others.count_up_to(SPARSE + 1) <= SPARSE {
+                members.extend(others.iter());
+            }
+            let among = if members.is_empty() {
+                Among::Dense(&others)
+            } else {
+                Among::Sparse(&members)
+            };
+            let described = pairs.of(kb, index, problem, e);
+            for i in 0..described.cands.len() {
+                let Some(cost) = described.cost_against(i, among, soft_extra) else {
                     continue;
-                }
+                };
+                let c = described.cands[i];
                 let k = self.key_id(Key {
                     s: e,
                     p: Some(c.p),
@@ -664,12 +722,13 @@ impl Search {
                 if set.binary_search(&k).is_ok() || self.inverse_present(e, c.p, c.o, set) {
                     continue;
                 }
-                children.push((k, *cost));
+                children.push((k, cost));
             }
         }
-        self.best = best;
         self.arenas = arenas;
         self.pairs = pairs;
+        self.left = others;
+        self.members = members;
     }
 
     fn inverse_present(&self, s: TermId, p: TermId, o: TermId, set: &[u32]) -> bool {
