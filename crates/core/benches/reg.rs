@@ -41,6 +41,15 @@ fn main() {
         kb = agent.snapshot();
     }
     let engine = RegEngine::new();
+    // profiling aid: each target in its planned state (an overlay) instead
+    let planned = std::env::var("KBREG_BENCH_OVERLAY").is_ok().then(|| {
+        let objects: Vec<String> = kb
+            .instances(object)
+            .iter()
+            .map(|i| kb.name(*i).to_string())
+            .collect();
+        kbreg_core::corpus::synth::planned_states(&kb, &objects, scaled.unwrap_or(1))
+    });
     let reqs: Vec<RegRequest> = targets
         .iter()
         .map(|t| RegRequest::new(t.as_str()))
@@ -53,14 +62,24 @@ fn main() {
         } else {
             vec![RegRequest::new(only.as_str())]
         };
+        let states: Vec<std::sync::Arc<kbreg_core::Snapshot>> = chosen
+            .iter()
+            .map(|req| match &planned {
+                Some(states) => {
+                    let state = states.iter().find(|s| s.target == req.target).unwrap();
+                    std::sync::Arc::new(kb.overlay(&state.delta).unwrap())
+                }
+                None => kb.clone(),
+            })
+            .collect();
         let t = Instant::now();
         let iters: usize = std::env::var("KBREG_BENCH_ITERS")
             .ok()
             .and_then(|v| v.parse().ok())
             .unwrap_or(100_000);
         for _ in 0..iters {
-            for req in &chosen {
-                std::hint::black_box(engine.refer(&kb, req).unwrap());
+            for (req, kb) in chosen.iter().zip(&states) {
+                std::hint::black_box(engine.refer(kb, req).unwrap());
             }
         }
         println!(

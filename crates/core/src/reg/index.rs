@@ -48,13 +48,25 @@ pub struct ProfileEntry {
 pub type Neighbours = Arc<NeighbourTable>;
 
 /// Neighbour lists by dense index, each filled on first use; a derived index's table reads
-/// its base's for every individual the delta did not write.
+/// its base's for every individual the delta did not write, and keeps its own lists only for
+/// those it wrote.
 #[derive(Debug)]
 pub struct NeighbourTable {
     p: TermId,
     forward: bool,
-    own: LazyTable<Box<[u32]>>,
-    base: Option<(Neighbours, Arc<Bits>)>,
+    own: Own,
+}
+
+/// The lists a [`NeighbourTable`] computes itself.
+#[derive(Debug)]
+enum Own {
+    /// Every individual's (an index of its own).
+    All(LazyTable<Box<[u32]>>),
+    /// Only the written individuals' (by dense index, sorted); the others are the base's.
+    Touched {
+        base: Neighbours,
+        lists: Box<[(usize, OnceLock<Box<[u32]>>)]>,
+    },
 }
 
 impl NeighbourTable {
@@ -62,12 +74,7 @@ impl NeighbourTable {
     /// (y, p) — as dense indices of individuals, in increasing order.
     #[inline]
     pub fn get<'t>(&'t self, kb: &Snapshot, index: &RegIndex, y: usize) -> &'t [u32] {
-        if let Some((base, touched)) = &self.base
-            && !touched.get(y)
-        {
-            return base.get(kb, index, y);
-        }
-        self.own.get_or_init(y, || {
+        let compute = || {
             let e = index.universe[y];
             let dense = |ids: &mut dyn Iterator<Item = TermId>| -> Box<[u32]> {
                 ids.filter_map(|id| index.dense(id))
@@ -79,7 +86,14 @@ impl NeighbourTable {
             } else {
                 dense(&mut kb.objects(e, self.p))
             }
-        })
+        };
+        match &self.own {
+            Own::All(table) => table.get_or_init(y, compute),
+            Own::Touched { base, lists } => match lists.binary_search_by_key(&y, |(d, _)| *d) {
+                Ok(at) => lists[at].1.get_or_init(compute),
+                Err(_) => base.get(kb, index, y),
+            },
+        }
     }
 }
 
@@ -147,6 +161,20 @@ struct Layer {
     touched: FxHashSet<TermId>,
     /// The same, for individuals, by dense index.
     touched_dense: Arc<Bits>,
+    /// The properties some written individual gained or lost altogether (whose holders
+    /// differ from the base's).
+    held_differently: FxHashSet<TermId>,
+}
+
+/// The distinct properties of an entity's facts, in order.
+fn properties_of(e: &crate::kb::snapshot::Entity) -> impl Iterator<Item = TermId> + '_ {
+    let mut last = None;
+    e.out.iter().filter_map(move |edge| {
+        (last != Some(edge.p)).then(|| {
+            last = Some(edge.p);
+            edge.p
+        })
+    })
 }
 
 /// Per-snapshot REG data.
@@ -234,6 +262,7 @@ impl RegIndex {
             return None;
         }
         let mut touched_dense = Bits::empty(base.len());
+        let mut held_differently = FxHashSet::default();
         for t in &touched {
             let (was, is) = (base_kb.entity(*t), kb.entity(*t));
             if was.individual != is.individual || was.labels != is.labels {
@@ -241,6 +270,23 @@ impl RegIndex {
             }
             if let Some(d) = base.dense(*t) {
                 touched_dense.set(d);
+                let (mut before, mut after) =
+                    (properties_of(was).peekable(), properties_of(is).peekable());
+                // both in order: a merge finds the properties only one side has
+                loop {
+                    match (before.peek(), after.peek()) {
+                        (Some(a), Some(b)) if a == b => {
+                            before.next();
+                            after.next();
+                        }
+                        (Some(a), Some(b)) if a < b => held_differently.extend(before.next()),
+                        (Some(_), Some(_)) | (None, Some(_)) => {
+                            held_differently.extend(after.next())
+                        }
+                        (Some(_), None) => held_differently.extend(before.next()),
+                        (None, None) => break,
+                    }
+                }
             }
         }
         Some(RegIndex {
@@ -255,6 +301,7 @@ impl RegIndex {
                 base_kb: base_kb.clone(),
                 touched: touched.into_iter().collect(),
                 touched_dense: Arc::new(touched_dense),
+                held_differently,
             }),
         })
     }
@@ -388,6 +435,11 @@ impl RegIndex {
     /// candidate `(p, o)` tells apart *hard* when they lack it (memoised; a derived index
     /// re-reads only the individuals its delta wrote).
     pub fn holders(&self, kb: &Snapshot, p: TermId) -> Arc<Bits> {
+        if let Some(l) = &self.layer
+            && !l.held_differently.contains(&p)
+        {
+            return l.base.holders(&l.base_kb, p);
+        }
         self.memos.holders.get_or(p, || {
             let holds = |e: TermId| !kb.entity(e).out_with(p).is_empty();
             let Some(layer) = &self.layer else {
@@ -400,10 +452,6 @@ impl RegIndex {
                 return Arc::new(b);
             };
             let base = layer.base.holders(&layer.base_kb, p);
-            let differs = |d: usize| base.get(d) != holds(self.universe[d]);
-            if !layer.touched_dense.iter().any(differs) {
-                return base;
-            }
             let mut b = (*base).clone();
             for d in layer.touched_dense.iter() {
                 if holds(self.universe[d]) {
@@ -421,15 +469,18 @@ impl RegIndex {
     /// first needed, so a table costs nothing for the individuals a search never reaches.
     pub fn neighbours(&self, p: TermId, forward: bool) -> Neighbours {
         self.memos.neighbours.get_or((p, forward), || {
-            Arc::new(NeighbourTable {
-                p,
-                forward,
-                own: LazyTable::new(self.len()),
-                base: self
-                    .layer
-                    .as_ref()
-                    .map(|l| (l.base.neighbours(p, forward), l.touched_dense.clone())),
-            })
+            let own = match &self.layer {
+                None => Own::All(LazyTable::new(self.len())),
+                Some(l) => Own::Touched {
+                    base: l.base.neighbours(p, forward),
+                    lists: l
+                        .touched_dense
+                        .iter()
+                        .map(|d| (d, OnceLock::new()))
+                        .collect(),
+                },
+            };
+            Arc::new(NeighbourTable { p, forward, own })
         })
     }
 
