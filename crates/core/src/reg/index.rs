@@ -57,6 +57,9 @@ pub struct NeighbourTable {
     own: Own,
 }
 
+/// One individual's neighbours, by dense index.
+type List = Box<[u32]>;
+
 /// The lists a [`NeighbourTable`] computes itself.
 #[derive(Debug)]
 enum Own {
@@ -65,7 +68,7 @@ enum Own {
     /// Only the written individuals' (by dense index, sorted); the others are the base's.
     Touched {
         base: Neighbours,
-        lists: Box<[(usize, OnceLock<Box<[u32]>>)]>,
+        lists: Box<[(usize, OnceLock<List>)]>,
     },
 }
 
@@ -168,13 +171,11 @@ struct Layer {
 
 /// The distinct properties of an entity's facts, in order.
 fn properties_of(e: &crate::kb::snapshot::Entity) -> impl Iterator<Item = TermId> + '_ {
-    let mut last = None;
-    e.out.iter().filter_map(move |edge| {
-        (last != Some(edge.p)).then(|| {
-            last = Some(edge.p);
-            edge.p
-        })
-    })
+    e.out
+        .iter()
+        .enumerate()
+        .filter(|(i, edge)| *i == 0 || e.out[i - 1].p != edge.p)
+        .map(|(_, edge)| edge.p)
 }
 
 /// Per-snapshot REG data.
