@@ -30,7 +30,13 @@ fn main() {
         .ok()
         .and_then(|k| k.parse::<usize>().ok());
     let synthetic_world = World::new();
-    if let Some(k) = scaled {
+    // profiling aid: another knowledge base (its individuals are the targets)
+    if let Ok(file) = std::env::var("KBREG_BENCH_LOAD") {
+        let agent = synthetic_world.create_agent("loaded").unwrap();
+        agent.load(&[PathBuf::from(file)]).unwrap();
+        kb = agent.snapshot();
+        targets = kb.individuals().map(|i| kb.name(i).to_string()).collect();
+    } else if let Some(k) = scaled {
         let base = w.create_agent_from("base", &[], &files[..1]).unwrap();
         let ttl = kbreg_core::corpus::synth::replicate(&base.snapshot(), &kb, k)
             .doc

@@ -2,6 +2,7 @@
 //! on synthetic apartments, with the SPARQL goal-test baseline, markdown and JSON reports and
 //! the distribution plot.
 
+mod kitchen;
 mod machine;
 mod overlay;
 mod plot;
@@ -34,6 +35,8 @@ pub enum Corpus {
     Gre3d3,
     /// Li–Scalise scene 1: 15 cubes, 10 referable.
     Scalise,
+    /// A SOMA-typed kitchen map: every drawer, door and handle, success or proven failure.
+    Kitchen,
     /// Synthetic apartments of ×1, ×10, ×100 the size.
     Scaling,
     /// REG on the agent and on a planner's hypothetical state of it, at each scaling size.
@@ -740,6 +743,7 @@ fn corpus_name(c: Corpus) -> &'static str {
         Corpus::Apartment => "apartment",
         Corpus::Gre3d3 => "gre3d3",
         Corpus::Scalise => "scalise",
+        Corpus::Kitchen => "kitchen",
         Corpus::Scaling => "scaling",
         Corpus::Overlay => "overlay",
         Corpus::All => "all",
@@ -789,6 +793,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
             Corpus::Apartment,
             Corpus::Gre3d3,
             Corpus::Scalise,
+            Corpus::Kitchen,
             Corpus::Scaling,
             Corpus::Overlay,
         ],
@@ -800,6 +805,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
             Corpus::Apartment => run_apartment(&ctx),
             Corpus::Gre3d3 => run_gre3d3(&ctx),
             Corpus::Scalise => run_scalise(&ctx),
+            Corpus::Kitchen => kitchen::run(&ctx),
             Corpus::Scaling => run_scaling(&ctx),
             Corpus::Overlay => overlay::run(&ctx, &apartment_objects(&ctx)?),
             Corpus::All => unreachable!("expanded above"),

@@ -128,6 +128,19 @@ impl<'a> Matcher<'a> {
         self.index
     }
 
+    /// The bitset of a unary pattern key (see [`RegIndex::unary_bits`]).
+    pub(crate) fn unary_set(&self, key: (Pred, Slot, bool)) -> Arc<Bits> {
+        let Some(local) = self.local else {
+            return self.index.unary_bits(self.kb, key);
+        };
+        if let Some(b) = local.unary.borrow().get(&key) {
+            return b.clone();
+        }
+        let b = self.index.unary_bits(self.kb, key);
+        local.unary.borrow_mut().insert(key, b.clone());
+        b
+    }
+
     /// The snapshot.
     pub(crate) fn kb(&self) -> &Snapshot {
         self.kb

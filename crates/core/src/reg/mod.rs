@@ -11,6 +11,7 @@ pub(crate) mod bits;
 pub(crate) mod cycles;
 pub(crate) mod evals;
 pub(crate) mod index;
+pub(crate) mod inseparable;
 pub(crate) mod lazy;
 #[doc(hidden)]
 pub mod matcher;

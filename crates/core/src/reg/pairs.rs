@@ -52,9 +52,6 @@ pub(crate) struct Described {
     holders: Vec<Arc<Bits>>,
     /// The individuals with every candidate (none of them tells these apart).
     all_had: Option<Bits>,
-    /// For the single-variable bound: candidate indices by the cost of adding them alone
-    /// (C(p), plus a typing when the value becomes a landmark), cheapest first.
-    by_step: Option<Vec<(f64, u32)>>,
 }
 
 impl Described {
@@ -69,7 +66,6 @@ impl Described {
             have,
             holders,
             all_had: None,
-            by_step: None,
         }
     }
 
@@ -98,12 +94,6 @@ impl Described {
         }
     }
 
-    /// True when individual `x` has candidate `i`.
-    #[inline]
-    pub fn has(&self, i: usize, x: usize) -> bool {
-        self.have[i].get(x)
-    }
-
     /// The individuals with every candidate (`universe` when there is none).
     pub fn all_had(&mut self, universe: usize) -> &Bits {
         self.all_had.get_or_insert_with(|| {
@@ -115,39 +105,15 @@ impl Described {
         })
     }
 
-    /// Candidate indices by the cost of adding each alone to a reference whose only variable
-    /// is the entity (C(p), plus a typing when the value becomes a landmark), cheapest first,
-    /// ties in candidate order: computed once, read by [`Described::steps`].
-    pub fn prepare_steps(&mut self, entity: TermId, typing: f64) {
-        if self.by_step.is_some() {
-            return;
-        }
-        let mut v: Vec<(f64, u32)> = self
-            .cands
-            .iter()
-            .enumerate()
-            .map(|(i, c)| {
-                let extra = if c.landmark && c.o != entity {
-                    typing
-                } else {
-                    0.0
-                };
-                (c.cost + extra, crate::num::u32_of(i, "candidates"))
-            })
-            .collect();
-        v.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        self.by_step = Some(v);
-    }
-
-    /// What [`Described::prepare_steps`] computed (empty before).
-    pub fn steps(&self) -> &[(f64, u32)] {
-        self.by_step.as_deref().unwrap_or_default()
-    }
-
     /// The individuals with candidate `i`.
     #[inline]
     pub fn have_bits(&self, i: usize) -> &Bits {
         &self.have[i]
+    }
+
+    /// The same, shared.
+    pub fn have_arc(&self, i: usize) -> Arc<Bits> {
+        self.have[i].clone()
     }
 }
 

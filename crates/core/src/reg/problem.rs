@@ -219,6 +219,26 @@ impl Problem {
     }
 }
 
+impl Problem {
+    /// True when every context pattern holds once each variable's entity is mapped by
+    /// `image` (the identity: the context is true of the entities themselves).
+    pub(crate) fn context_holds(&self, kb: &Snapshot, image: impl Fn(TermId) -> TermId) -> bool {
+        let slot = |s: Slot| match s {
+            Slot::Var(i) => self.var_entities.get(i).copied().flatten().map(&image),
+            Slot::Const(c) => Some(c),
+        };
+        self.context
+            .iter()
+            .all(|pat| match (slot(pat.s), slot(pat.o)) {
+                (Some(s), Some(o)) => match pat.p {
+                    Pred::Type(c) => kb.has_type(s, c),
+                    Pred::Prop(p) => kb.holds(s, p, o),
+                },
+                _ => false,
+            })
+    }
+}
+
 fn property_costs(kb: &Snapshot, req: &RegRequest) -> Result<FxHashMap<TermId, f64>, RegError> {
     let schema = kb.schema();
     let known = |name: &str| -> Result<TermId, RegError> {

@@ -153,6 +153,8 @@ pub struct Search {
     left: Bits,
     /// Every individual.
     full: Bits,
+    /// The context holds of the entities themselves (see [`Search::lower_bound`]).
+    identity_context: bool,
     /// Scratch: the members of a small set of distractors.
     members: Vec<usize>,
     named_pending: bool,
@@ -196,6 +198,29 @@ impl Search {
         index: Arc<RegIndex>,
         req: &RegRequest,
     ) -> Result<Search, RegError> {
+        Search::prepare(kb, index, req, true)
+    }
+
+    /// The reference the tests hold the search to: plain uniform-cost (no heuristic beyond
+    /// dead ends) and no unreferability decided beforehand.
+    #[cfg(test)]
+    pub(crate) fn plain(
+        kb: Arc<Snapshot>,
+        index: Arc<RegIndex>,
+        req: &RegRequest,
+    ) -> Result<Search, RegError> {
+        let mut s = Search::prepare(kb, index, req, false)?;
+        s.guided = false;
+        Ok(s)
+    }
+
+    /// A search, with the target's inseparable distractors decided first when `decide`.
+    fn prepare(
+        kb: Arc<Snapshot>,
+        index: Arc<RegIndex>,
+        req: &RegRequest,
+        decide: bool,
+    ) -> Result<Search, RegError> {
         let problem = Problem::compile(&kb, &index, req)?;
         let index_len = index.len();
         let named_pending = index.is_nameable(problem.target);
@@ -223,11 +248,24 @@ impl Search {
             arenas: b.arenas,
             left: Bits::empty(0),
             full: Bits::full(index_len),
+            identity_context: false,
             members: b.members,
             named_pending,
             budget_exhausted: false,
             guided: true,
         };
+        s.identity_context = s.problem.var_entities.iter().all(Option::is_some)
+            && s.problem.context_holds(&s.kb, |e| e);
+        if decide && !s.named_pending {
+            let matcher = Matcher::with_local(&s.kb, &s.index, &s.local_bits);
+            s.hopeless = super::inseparable::inseparable(
+                &s.kb,
+                &s.index,
+                &matcher,
+                &s.problem,
+                &mut s.pairs,
+            );
+        }
         s.push_node(ROOT, ROOT, 0.0, 0.0, &[], set_hash(&[]));
         Ok(s)
     }
@@ -526,7 +564,8 @@ impl Search {
             self.best_partial = Some((distractors, g, u32_of(id, "search nodes")));
         }
         if !eval.goal {
-            eval.h = self.lower_bound(vars, proj, ctx_vars);
+            let patterns = arenas.patterns(eval.patterns);
+            eval.h = self.lower_bound(vars, patterns, proj, ctx_vars);
             if !self.guided && eval.h.is_finite() {
                 eval.h = 0.0;
             }
@@ -558,23 +597,34 @@ impl Search {
         self.hopeless.or_with(&newly);
     }
 
-    /// An admissible bound on the cost still needed by a complete, non-goal node: every
-    /// remaining distractor b of the target must be ruled out, either by a new triple on the
-    /// target that b lacks, or, if the reference has other variables, by refining them (at
-    /// least the cheapest step). A new triple costs at least C(p) — its cheapest
-    /// justification may be a hard difference with another distractor where b's is soft —
-    /// plus a typing when its object becomes a landmark. Infinite when some distractor can
-    /// never be ruled out from here.
-    fn lower_bound(&mut self, vars: &[TermId], proj: &[Bits], ctx_vars: usize) -> f64 {
+    /// An admissible bound on the cost still needed by a complete, non-goal node: the dearest
+    /// of the remaining distractors' cheapest ways out (each needs at least one new triple).
+    ///
+    /// A distractor `b` that a solution binds to `?0` while every other variable keeps its own
+    /// entity (an *identity* solution; with the target alone, every distractor) survives any
+    /// triple added at the other variables or below them (they are facts of those entities):
+    /// only a new triple at the target that `b` lacks — C(p), plus a typing when its value
+    /// becomes a new landmark — or a triple from another variable's entity to the target that
+    /// `b` lacks (C(p)) rules it out. Any other distractor may be ruled out by refining a
+    /// variable, which costs at least the cheapest step. Infinite when the target is alone and
+    /// some distractor has every candidate (no goal below).
+    fn lower_bound(
+        &mut self,
+        vars: &[TermId],
+        patterns: &[Pattern],
+        proj: &[Bits],
+        ctx_vars: usize,
+    ) -> f64 {
         let step = self.problem.min_step;
         if self.problem.complete && proj.iter().skip(1).any(|d| d.count() > 1) {
             return step;
         }
-        // with other variables, refining them is a way to rule out any distractor: `step`
-        if vars.len() > 1 || ctx_vars > 1 {
+        let others = vars.len() > 1 || ctx_vars > 1;
+        if others && !self.identity_context {
             return step;
         }
         let target = self.problem.target;
+        let matcher = Matcher::with_local(&self.kb, &self.index, &self.local_bits);
         let (kb, index, problem) = (&*self.kb, &*self.index, &self.problem);
         let mut left = std::mem::take(&mut self.left);
         left.clone_from(&proj[0]);
@@ -583,28 +633,60 @@ impl Search {
             left.clear(d);
         }
         let typing = problem.typing_cost;
+        // the ways out: (cost, who has it — and is not ruled out by it)
+        let mut ways: Vec<(f64, Arc<Bits>)> = Vec::new();
         let described = self.pairs.of(kb, index, problem, target);
-        described.prepare_steps(target, typing);
-        let described = &*described;
-        let order = described.steps();
-        let few = left.count_up_to(SPARSE + 1) <= SPARSE;
-        let mut bound = f64::INFINITY;
-        if few {
-            // each distractor's cheapest way out; the bound is the dearest of them
-            let mut worst: f64 = 0.0;
-            for x in left.iter() {
-                let best = order
-                    .iter()
-                    .find(|(_, i)| !described.has(*i as usize, x))
-                    .map_or(f64::INFINITY, |(v, _)| *v);
-                worst = worst.max(best);
+        for (i, c) in described.cands.iter().enumerate() {
+            let extra = if c.landmark && !vars.contains(&c.o) {
+                typing
+            } else {
+                0.0
+            };
+            ways.push((c.cost + extra, described.have_arc(i)));
+        }
+        if others {
+            for pat in patterns {
+                let key = match (pat.s, pat.p, pat.o) {
+                    (Slot::Var(0), Pred::Prop(p), Slot::Var(v)) if v != 0 => (p, vars[v], true),
+                    (Slot::Var(v), Pred::Prop(p), Slot::Var(0)) if v != 0 => (p, vars[v], false),
+                    _ => continue,
+                };
+                left.and_with(&matcher.unary_set((Pred::Prop(key.0), Slot::Const(key.1), key.2)));
             }
-            bound = if left.is_empty() { step } else { worst };
+            for &e in vars.iter().skip(1) {
+                let theirs = self.pairs.of(kb, index, problem, e);
+                for c in theirs.cands.iter().filter(|c| c.o == target) {
+                    let objects = (Pred::Prop(c.p), Slot::Const(e), false);
+                    ways.push((c.cost, matcher.unary_set(objects)));
+                }
+            }
+        }
+        ways.sort_by(|a, b| a.0.total_cmp(&b.0));
+        if others {
+            // a distractor with no way out is never ruled out: no goal below it, unless it is
+            // found hopeless later; it does not bound the others
+            let mut stuck = left.clone();
+            ways.iter().for_each(|(_, have)| {
+                stuck.and_with(have);
+            });
+            left.and_not(&stuck);
+        }
+        let mut bound = if left.is_empty() { step } else { f64::INFINITY };
+        if left.count_up_to(SPARSE + 1) <= SPARSE {
+            // each distractor's cheapest way out; the bound is the dearest of them
+            let mut worst = f64::NEG_INFINITY;
+            for x in left.iter() {
+                let best = ways.iter().find(|(_, have)| !have.get(x));
+                worst = worst.max(best.map_or(f64::INFINITY, |(v, _)| *v));
+            }
+            if worst > f64::NEG_INFINITY {
+                bound = worst;
+            }
         } else {
-            // the distractors each candidate leaves, cheapest candidates first: the bound is
-            // the step at which none is left
-            for (v, i) in order {
-                left.and_with(described.have_bits(*i as usize));
+            // the distractors each way leaves, cheapest first: the bound is the cost at which
+            // none is left
+            for (v, have) in &ways {
+                left.and_with(have);
                 if left.is_empty() {
                     bound = *v;
                     break;
@@ -786,6 +868,7 @@ impl Search {
 
 #[cfg(test)]
 mod tests {
+    use super::Search;
     use crate::World;
     use crate::reg::{RegEngine, RegRequest};
 
@@ -810,9 +893,10 @@ mod tests {
                 let mut req = RegRequest::new(&*kb.name(*t));
                 req.costs.soft_extra = extra;
                 let guided = engine.refer(&kb, &req).unwrap();
-                let mut plain = engine.cursor(kb.clone(), &req).unwrap();
-                plain.guided = false;
-                let plain = plain.next_answer();
+                let index = engine.index(&kb, "en");
+                let plain = Search::plain(kb.clone(), index, &req)
+                    .unwrap()
+                    .next_answer();
                 assert_eq!(guided.success, plain.success, "{}", guided.target);
                 assert_eq!(
                     guided.cost(),
