@@ -324,7 +324,7 @@ mod tests {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(160))]
+        #![proptest_config(ProptestConfig::with_cases(512))]
         #[test]
         fn never_unreferable_when_the_plain_search_refers(kb in arb_kb()) {
             let w = World::new();

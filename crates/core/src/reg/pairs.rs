@@ -6,8 +6,7 @@
 //! `b` has `p` with other values (cost C(p)), *soft* when `b` has no `p` at all (C(p) + extra).
 //! With, for each candidate, the set of individuals that have `(p, o)` and the set that have
 //! some `p` (the index's unary bitsets and holders), the cheapest justification of a candidate
-//! against a set of distractors is two bitset tests, and a distractor no candidate rules out
-//! is one intersection away.
+//! against a set of distractors is two bitset tests.
 
 use super::bits::Bits;
 use super::index::RegIndex;
@@ -46,26 +45,40 @@ pub(crate) const SPARSE: usize = 16;
 #[derive(Debug)]
 pub(crate) struct Described {
     pub cands: Arc<[Cand]>,
-    /// For each candidate `(p, o)`: the individuals with the fact.
+    /// For each candidate `(p, o)`: the individuals with the fact (with the fact to
+    /// themselves, when `o` is the entity).
     have: Vec<Arc<Bits>>,
     /// For each candidate: the individuals with some fact on `p`.
     holders: Vec<Arc<Bits>>,
-    /// The individuals with every candidate (none of them tells these apart).
-    all_had: Option<Bits>,
 }
 
 impl Described {
-    fn new(kb: &Snapshot, index: &RegIndex, cands: Arc<[Cand]>) -> Described {
+    fn new(kb: &Snapshot, index: &RegIndex, entity: TermId, cands: Arc<[Cand]>) -> Described {
+        let holders: Vec<Arc<Bits>> = cands.iter().map(|c| index.holders(kb, c.p)).collect();
         let have = cands
             .iter()
-            .map(|c| index.unary_bits(kb, (Pred::Prop(c.p), Slot::Const(c.o), true)))
+            .zip(&holders)
+            .map(|(c, holders)| {
+                if c.o == entity {
+                    // `(e p e)` is the pattern `(?v p ?v)`: a binding keeps it when it has
+                    // the fact to itself
+                    let mut loops = Bits::empty(index.len());
+                    for x in holders.iter() {
+                        let e = index.universe[x];
+                        if kb.holds(e, c.p, e) {
+                            loops.set(x);
+                        }
+                    }
+                    Arc::new(loops)
+                } else {
+                    index.unary_bits(kb, (Pred::Prop(c.p), Slot::Const(c.o), true))
+                }
+            })
             .collect();
-        let holders = cands.iter().map(|c| index.holders(kb, c.p)).collect();
         Described {
             cands,
             have,
             holders,
-            all_had: None,
         }
     }
 
@@ -92,17 +105,6 @@ impl Described {
         } else {
             None
         }
-    }
-
-    /// The individuals with every candidate (`universe` when there is none).
-    pub fn all_had(&mut self, universe: usize) -> &Bits {
-        self.all_had.get_or_insert_with(|| {
-            let mut b = Bits::full(universe);
-            for h in &self.have {
-                b.and_with(h);
-            }
-            b
-        })
     }
 
     /// The individuals with candidate `i`.
@@ -169,7 +171,7 @@ impl Differences {
                 } else {
                     make()
                 };
-                self.tables.push((a, Described::new(kb, index, cands)));
+                self.tables.push((a, Described::new(kb, index, a, cands)));
             }
         }
         self.tables.len() - 1

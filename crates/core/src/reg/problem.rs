@@ -124,6 +124,8 @@ pub struct Problem {
     pub budget: Budget,
     /// The cheapest transition (for the heuristic).
     pub min_step: f64,
+    /// The cheapest usable property (infinite when none is usable).
+    pub cheapest_property: f64,
 }
 
 fn invalid(msg: impl Into<String>) -> RegError {
@@ -215,6 +217,7 @@ impl Problem {
             goal_test: req.goal_test,
             budget: req.budget.clone(),
             min_step,
+            cheapest_property: cheapest_property.unwrap_or(f64::INFINITY),
         })
     }
 }

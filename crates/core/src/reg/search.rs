@@ -155,6 +155,9 @@ pub struct Search {
     full: Bits,
     /// The context holds of the entities themselves (see [`Search::lower_bound`]).
     identity_context: bool,
+    /// Some individual that can become a landmark has a fact towards the target that no
+    /// candidate of the target mirrors (see [`Search::loose_incoming`]).
+    loose: bool,
     /// Scratch: the members of a small set of distractors.
     members: Vec<usize>,
     named_pending: bool,
@@ -249,6 +252,7 @@ impl Search {
             left: Bits::empty(0),
             full: Bits::full(index_len),
             identity_context: false,
+            loose: true,
             members: b.members,
             named_pending,
             budget_exhausted: false,
@@ -256,6 +260,7 @@ impl Search {
         };
         s.identity_context = s.problem.var_entities.iter().all(Option::is_some)
             && s.problem.context_holds(&s.kb, |e| e);
+        s.loose = s.loose_incoming();
         if decide && !s.named_pending {
             let matcher = Matcher::with_local(&s.kb, &s.index, &s.local_bits);
             s.hopeless = super::inseparable::inseparable(
@@ -547,9 +552,6 @@ impl Search {
             .index
             .dense(self.problem.target)
             .is_some_and(|d| proj[0].get(d));
-        if target_ok {
-            self.mark_hopeless(vars, proj, ctx_vars);
-        }
         let mut open = proj[0].clone();
         open.and_not(&self.hopeless);
         eval.goal = target_ok
@@ -573,28 +575,45 @@ impl Search {
         self.arenas = arenas;
     }
 
-    /// Records the target's distractors that no usable difference separates from it (only
-    /// meaningful while the reference has no other variable: then nothing else could): those
-    /// that have every candidate of the target.
-    fn mark_hopeless(&mut self, vars: &[TermId], proj: &[Bits], ctx_vars: usize) {
-        if vars.len() > 1 || ctx_vars > 1 {
-            return;
-        }
-        let target = self.problem.target;
+    /// True unless every fact `(l p target)` that a future landmark `l` could add as
+    /// `(?l p ?0)` is mirrored by a candidate `(target q l)` of the target, no dearer, that
+    /// every individual with it also has the other way (an inverse, a symmetric property):
+    /// then ruling a distractor out through `l` is never cheaper than by the target's own
+    /// candidate. With a loose incoming fact, a distractor that has every candidate of the
+    /// target may still be ruled out (through a landmark pointing back at the target).
+    fn loose_incoming(&mut self) -> bool {
+        const MANY: usize = 256;
         let (kb, index, problem) = (&*self.kb, &*self.index, &self.problem);
-        let all_had = self
-            .pairs
-            .of(kb, index, problem, target)
-            .all_had(index.len());
-        if !proj[0].intersects(all_had) {
-            return;
+        let target = problem.target;
+        let inc = &kb.entity(target).inc;
+        if inc.len() > MANY {
+            return true;
         }
-        let mut newly = proj[0].clone();
-        newly.and_with(all_had);
-        if let Some(d) = index.dense(target) {
-            newly.clear(d);
+        let is_var = |e: TermId| kb.is_individual(e) && !index.is_nameable(e);
+        let mine = self.pairs.of(kb, index, problem, target).cands.clone();
+        for &(p, l) in inc.iter().filter(|(_, l)| is_var(*l) && *l != target) {
+            let theirs = self.pairs.of(kb, index, problem, l);
+            let Some(cost) = theirs
+                .cands
+                .iter()
+                .find(|c| c.p == p && c.o == target)
+                .map(|c| c.cost)
+            else {
+                continue;
+            };
+            let towards = index.unary_bits(kb, (Pred::Prop(p), Slot::Const(l), false));
+            let mirrored = mine.iter().any(|c| {
+                c.o == l
+                    && c.cost <= cost
+                    && index
+                        .unary_bits(kb, (Pred::Prop(c.p), Slot::Const(l), true))
+                        .is_subset(&towards)
+            });
+            if !mirrored {
+                return true;
+            }
         }
-        self.hopeless.or_with(&newly);
+        false
     }
 
     /// An admissible bound on the cost still needed by a complete, non-goal node: the dearest
@@ -605,9 +624,11 @@ impl Search {
     /// triple added at the other variables or below them (they are facts of those entities):
     /// only a new triple at the target that `b` lacks — C(p), plus a typing when its value
     /// becomes a new landmark — or a triple from another variable's entity to the target that
-    /// `b` lacks (C(p)) rules it out. Any other distractor may be ruled out by refining a
-    /// variable, which costs at least the cheapest step. Infinite when the target is alone and
-    /// some distractor has every candidate (no goal below).
+    /// `b` lacks (C(p)) rules it out; when some individual that could become a landmark has a
+    /// fact towards the target that the target does not mirror, also a new landmark pointing
+    /// back (two triples and a typing). Any other distractor may be ruled out by refining a
+    /// variable, which costs at least the cheapest step. A distractor with no way out at all is
+    /// left out of the bound (the search may still rule out the others: the best partial).
     fn lower_bound(
         &mut self,
         vars: &[TermId],
@@ -644,6 +665,12 @@ impl Search {
             };
             ways.push((c.cost + extra, described.have_arc(i)));
         }
+        if self.loose {
+            // a new landmark pointing back at the target: a triple to it, its typing, the
+            // triple back
+            let cmin = problem.cheapest_property;
+            ways.push((2.0 * cmin + typing, Arc::new(Bits::empty(index.len()))));
+        }
         if others {
             for pat in patterns {
                 let key = match (pat.s, pat.p, pat.o) {
@@ -662,25 +689,23 @@ impl Search {
             }
         }
         ways.sort_by(|a, b| a.0.total_cmp(&b.0));
-        if others {
-            // a distractor with no way out is never ruled out: no goal below it, unless it is
-            // found hopeless later; it does not bound the others
+        {
+            // a distractor with no way out is never ruled out here (one the decision did not
+            // catch: e.g. without the other typing class of the target); it does not bound
+            // the others
             let mut stuck = left.clone();
             ways.iter().for_each(|(_, have)| {
                 stuck.and_with(have);
             });
             left.and_not(&stuck);
         }
-        let mut bound = if left.is_empty() { step } else { f64::INFINITY };
+        let mut bound = step;
         if left.count_up_to(SPARSE + 1) <= SPARSE {
             // each distractor's cheapest way out; the bound is the dearest of them
-            let mut worst = f64::NEG_INFINITY;
             for x in left.iter() {
-                let best = ways.iter().find(|(_, have)| !have.get(x));
-                worst = worst.max(best.map_or(f64::INFINITY, |(v, _)| *v));
-            }
-            if worst > f64::NEG_INFINITY {
-                bound = worst;
+                if let Some((v, _)) = ways.iter().find(|(_, have)| !have.get(x)) {
+                    bound = bound.max(*v);
+                }
             }
         } else {
             // the distractors each way leaves, cheapest first: the bound is the cost at which
@@ -694,9 +719,6 @@ impl Search {
             }
         }
         self.left = left;
-        if bound.is_infinite() {
-            return bound;
-        }
         bound.max(step)
     }
 
