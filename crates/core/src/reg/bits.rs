@@ -66,16 +66,18 @@ impl Bits {
         b
     }
 
+    /// The words (64 members each, member `i` in word `i / 64`, bit `i % 64`).
     #[inline]
-    fn words(&self) -> &[u64] {
+    pub(crate) fn words(&self) -> &[u64] {
         match &self.heap {
             Some(h) => h,
             None => &self.inline[..self.words],
         }
     }
 
+    /// The words, for writing.
     #[inline]
-    fn words_mut(&mut self) -> &mut [u64] {
+    pub(crate) fn words_mut(&mut self) -> &mut [u64] {
         match &mut self.heap {
             Some(h) => h,
             None => &mut self.inline[..self.words],
@@ -139,6 +141,20 @@ impl Bits {
     #[inline]
     pub fn any_not(&self, a: &Bits) -> bool {
         self.words().iter().zip(a.words()).any(|(s, a)| s & !a != 0)
+    }
+
+    /// Number of members of `self` not in `other`, or some number ≥ `cap` when there are
+    /// that many.
+    #[inline]
+    pub fn count_and_not_up_to(&self, other: &Bits, cap: usize) -> usize {
+        let mut n = 0;
+        for (a, b) in self.words().iter().zip(other.words()) {
+            n += (a & !b).count_ones() as usize;
+            if n >= cap {
+                return n;
+            }
+        }
+        n
     }
 
     /// True when `self` and `other` share a member.
@@ -260,6 +276,8 @@ mod tests {
             assert!(b.is_subset(&a) && !a.is_subset(&b));
             assert!(a.intersects(&c) && !of(&[1]).intersects(&c));
             assert!(a.count_up_to(2) >= 2);
+            assert_eq!(a.count_and_not_up_to(&b, 9), 1);
+            assert!(a.count_and_not_up_to(&c, 2) >= 2);
             assert_eq!(a.count_up_to(9), 3);
             assert_eq!(c.single(), Some(99));
             assert_eq!(a.single(), None);

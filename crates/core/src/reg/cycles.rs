@@ -17,18 +17,20 @@ use crate::vocab::TermId;
 /// The work a component may take in each of the two modes.
 const MAX_STEPS: usize = 200_000;
 
+/// Patterns from one variable to earlier ones that a step keeps on the stack.
+const LINKS: usize = 8;
+
 /// A binary pattern `(v p w)` between two variables.
 type Edge = (usize, TermId, usize);
 
 /// How one variable of a plan gets its values.
 struct Step {
     var: usize,
-    /// The neighbour table that lists its values from an earlier variable's value, and that
-    /// variable's position in the plan (`None` for the first variable: its whole domain).
-    from: Option<(Neighbours, usize)>,
-    /// The other patterns between it and earlier variables: the neighbour table that lists,
-    /// from the earlier variable's value, the values they allow, and its position.
-    checks: Vec<(Neighbours, usize)>,
+    /// The patterns between it and earlier variables: the neighbour table that lists, from
+    /// the earlier variable's value, the values each allows, and that variable's position in
+    /// the plan. The shortest list gives the candidates, the others check them; none (the
+    /// first variable): its whole domain.
+    links: Vec<(Neighbours, usize)>,
 }
 
 /// Narrows `domains` to the exact projections on every cyclic component of `edges` (the
@@ -153,8 +155,7 @@ fn plan(
     let mut placed: Vec<usize> = vec![root];
     let mut plan = vec![Step {
         var: root,
-        from: None,
-        checks: Vec::new(),
+        links: Vec::new(),
     }];
     while placed.len() < vars.len() {
         let links = |v: usize| {
@@ -171,8 +172,7 @@ fn plan(
             .max_by_key(|v| (links(**v), std::cmp::Reverse(domains[**v].count())))
             .expect("a variable is left");
         let position = |u: usize| placed.iter().position(|p| *p == u).expect("placed");
-        let mut from = None;
-        let mut checks = Vec::new();
+        let mut links = Vec::new();
         for &(s, p, o) in edges {
             let (other, subject) = if s == next && placed.contains(&o) {
                 (o, true)
@@ -182,19 +182,10 @@ fn plan(
                 continue;
             };
             // next is the subject: its values are the subjects of (p, other), forward
-            let link = (m.table(p, subject), position(other));
-            if from.is_none() {
-                from = Some(link);
-            } else {
-                checks.push(link);
-            }
+            links.push((m.table(p, subject), position(other)));
         }
         placed.push(next);
-        plan.push(Step {
-            var: next,
-            from,
-            checks,
-        });
+        plan.push(Step { var: next, links });
     }
     plan
 }
@@ -229,12 +220,31 @@ impl Run<'_, '_> {
         }
         let step = &plan[at];
         let (kb, index) = (self.m.kb(), self.m.index());
-        // the values the patterns to earlier variables allow, for their current values
-        let allowed: Vec<&[u32]> = step
-            .checks
-            .iter()
-            .map(|(table, other)| table.get(kb, index, self.values[*other]))
-            .collect();
+        // the values the patterns to earlier variables allow, for their current values: the
+        // shortest list gives the candidates, the others check them
+        let mut buffer: [&[u32]; LINKS] = [&[]; LINKS];
+        let mut spilled = Vec::new();
+        let allowed: &mut [&[u32]] = if step.links.len() <= LINKS {
+            for (slot, (table, other)) in buffer.iter_mut().zip(&step.links) {
+                *slot = table.get(kb, index, self.values[*other]);
+            }
+            &mut buffer[..step.links.len()]
+        } else {
+            spilled.extend(
+                step.links
+                    .iter()
+                    .map(|(table, other)| table.get(kb, index, self.values[*other])),
+            );
+            &mut spilled
+        };
+        let shortest = (0..allowed.len()).min_by_key(|i| allowed[*i].len());
+        if let Some(i) = shortest {
+            allowed.swap(0, i);
+        }
+        let (from, allowed) = match allowed.split_first() {
+            Some((first, rest)) => (Some(*first), rest),
+            None => (None, &[][..]),
+        };
         let visit = |x: usize, run: &mut Self| -> Option<bool> {
             run.steps += 1;
             if run.steps > MAX_STEPS {
@@ -250,7 +260,7 @@ impl Run<'_, '_> {
             run.values[at] = x;
             run.extend(at + 1, None)
         };
-        match (&step.from, root) {
+        match (from, root) {
             (_, Some(x)) => visit(x, self),
             (None, None) => {
                 for x in domains[step.var].iter() {
@@ -260,9 +270,8 @@ impl Run<'_, '_> {
                 }
                 Some(false)
             }
-            (Some((table, other)), None) => {
-                let y = self.values[*other];
-                for &x in table.get(kb, index, y) {
+            (Some(list), None) => {
+                for &x in list {
                     if visit(x as usize, self)? {
                         return Some(true);
                     }

@@ -10,7 +10,8 @@
 //!
 //! | memo | key | reads the records of |
 //! |---|---|---|
-//! | profile, candidates, typing classes | entity `e` | `e` (its facts, their flags, its asserted types) |
+//! | profile, typing classes | entity `e` | `e` (its facts, their flags, its asserted types) |
+//! | description (candidates, who has each, who holds its property) | entity `e` | `e`, each candidate's value, the holders of each candidate's property |
 //! | unary bitset | `isA c`, `(p, c)`, `(c, p)` | `c` (a class's record holds its instances; an entity's its incoming and outgoing facts) |
 //! | neighbour list | (`p`, direction, `y`) | `y` |
 //! | holders of `p` | `p` | every individual: the base's set, re-read at the written ones |
@@ -19,9 +20,8 @@
 //! derivation; an overlay that changes them gets an index of its own.
 
 use super::bits::Bits;
-use super::lazy::LazyTable;
 use super::matcher::{Pred, Slot};
-use super::pairs::Cand;
+use super::pairs::Described;
 use super::realise::PropertyWords;
 use crate::kb::snapshot::Snapshot;
 use crate::vocab::TermId;
@@ -47,9 +47,9 @@ pub struct ProfileEntry {
 /// [`RegIndex::neighbours`]).
 pub type Neighbours = Arc<NeighbourTable>;
 
-/// Neighbour lists by dense index, each filled on first use; a derived index's table reads
-/// its base's for every individual the delta did not write, and keeps its own lists only for
-/// those it wrote.
+/// Neighbour lists by dense index: a published snapshot's table holds every individual's in
+/// one array, built on first use; a derived index's table reads its base's for every
+/// individual the delta did not write, and computes its own only for those it wrote.
 #[derive(Debug)]
 pub struct NeighbourTable {
     p: TermId,
@@ -60,41 +60,110 @@ pub struct NeighbourTable {
 /// One individual's neighbours, by dense index.
 type List = Box<[u32]>;
 
+/// Every individual's neighbours in one array: `y`'s are `targets[offsets[y]..offsets[y + 1]]`.
+#[derive(Debug)]
+struct Csr {
+    offsets: Box<[u32]>,
+    targets: Box<[u32]>,
+}
+
 /// The lists a [`NeighbourTable`] computes itself.
 #[derive(Debug)]
 enum Own {
     /// Every individual's (an index of its own).
-    All(LazyTable<Box<[u32]>>),
-    /// Only the written individuals' (by dense index, sorted); the others are the base's.
+    All(OnceLock<Csr>),
+    /// Only the written individuals' (by dense index, sorted); the others are the base's,
+    /// read on the base's snapshot.
     Touched {
         base: Neighbours,
+        base_kb: Arc<Snapshot>,
         lists: Box<[(usize, OnceLock<List>)]>,
     },
 }
 
 impl NeighbourTable {
+    /// The neighbours of `y` on `kb`, as dense indices of individuals in increasing order.
+    fn compute(&self, kb: &Snapshot, index: &RegIndex, y: usize, out: &mut Vec<u32>) {
+        let e = index.universe[y];
+        let dense = |id: TermId| {
+            index
+                .dense(id)
+                .map(|d| crate::num::u32_of(d, "individuals"))
+        };
+        if self.forward {
+            out.extend(kb.subjects(self.p, e).filter_map(dense));
+        } else {
+            out.extend(kb.objects(e, self.p).filter_map(dense));
+        }
+    }
+
+    /// Every individual's neighbours.
+    fn build(&self, kb: &Snapshot, index: &RegIndex) -> Csr {
+        let mut offsets = Vec::with_capacity(index.len() + 1);
+        let mut targets = Vec::new();
+        offsets.push(0);
+        for y in 0..index.len() {
+            self.compute(kb, index, y, &mut targets);
+            offsets.push(crate::num::u32_of(targets.len(), "neighbour lists"));
+        }
+        Csr {
+            offsets: offsets.into(),
+            targets: targets.into(),
+        }
+    }
+
+    /// The union of the entries of the individuals in `domain`, added to `out` (the hot loop
+    /// of the matcher's semi-joins: one pass over the words, the lists read in place).
+    pub(crate) fn union_into(
+        &self,
+        kb: &Snapshot,
+        index: &RegIndex,
+        domain: &Bits,
+        out: &mut Bits,
+    ) {
+        let words = out.words_mut();
+        let mut add = |list: &[u32]| {
+            for &z in list {
+                words[(z / 64) as usize] |= 1 << (z % 64);
+            }
+        };
+        let csr = match &self.own {
+            Own::All(csr) => Some(csr.get_or_init(|| self.build(kb, index))),
+            Own::Touched { .. } => None,
+        };
+        for (i, w) in domain.words().iter().enumerate() {
+            let mut w = *w;
+            while w != 0 {
+                let y = i * 64 + w.trailing_zeros() as usize;
+                w &= w - 1;
+                match csr {
+                    Some(c) => add(&c.targets[c.offsets[y] as usize..c.offsets[y + 1] as usize]),
+                    None => add(self.get(kb, index, y)),
+                }
+            }
+        }
+    }
+
     /// Entry `y` (a dense index): forward, the subjects of (p, y); backward, the objects of
     /// (y, p) — as dense indices of individuals, in increasing order.
     #[inline]
     pub fn get<'t>(&'t self, kb: &Snapshot, index: &RegIndex, y: usize) -> &'t [u32] {
-        let compute = || {
-            let e = index.universe[y];
-            let dense = |ids: &mut dyn Iterator<Item = TermId>| -> Box<[u32]> {
-                ids.filter_map(|id| index.dense(id))
-                    .map(|d| crate::num::u32_of(d, "individuals"))
-                    .collect()
-            };
-            if self.forward {
-                dense(&mut kb.subjects(self.p, e))
-            } else {
-                dense(&mut kb.objects(e, self.p))
-            }
-        };
         match &self.own {
-            Own::All(table) => table.get_or_init(y, compute),
-            Own::Touched { base, lists } => match lists.binary_search_by_key(&y, |(d, _)| *d) {
-                Ok(at) => lists[at].1.get_or_init(compute),
-                Err(_) => base.get(kb, index, y),
+            Own::All(csr) => {
+                let csr = csr.get_or_init(|| self.build(kb, index));
+                &csr.targets[csr.offsets[y] as usize..csr.offsets[y + 1] as usize]
+            }
+            Own::Touched {
+                base,
+                base_kb,
+                lists,
+            } => match lists.binary_search_by_key(&y, |(d, _)| *d) {
+                Ok(at) => lists[at].1.get_or_init(|| {
+                    let mut out = Vec::new();
+                    self.compute(kb, index, y, &mut out);
+                    out.into()
+                }),
+                Err(_) => base.get(base_kb, index, y),
             },
         }
     }
@@ -135,7 +204,7 @@ struct Memos {
     neighbours: Memo<(TermId, bool), Neighbours>,
     holders: Memo<TermId, Arc<Bits>>,
     words: Memo<TermId, Arc<PropertyWords>>,
-    cands: Memo<TermId, Arc<[Cand]>>,
+    described: Memo<TermId, Arc<Described>>,
     default_costs: OnceLock<Arc<FxHashMap<TermId, f64>>>,
 }
 
@@ -148,7 +217,7 @@ impl Memos {
             neighbours: Memo::new(),
             holders: Memo::new(),
             words: Memo::new(),
-            cands: Memo::new(),
+            described: Memo::new(),
             default_costs: OnceLock::new(),
         }
     }
@@ -316,16 +385,25 @@ impl RegIndex {
             .map(|l| &*l.base)
     }
 
-    /// The candidates of an individual under the default costs (memoised).
-    pub(crate) fn default_cands(
-        &self,
-        e: TermId,
-        make: impl FnOnce() -> Arc<[Cand]>,
-    ) -> Arc<[Cand]> {
-        match self.base_for(e) {
-            Some(base) => base.default_cands(e, make),
-            None => self.memos.cands.get_or(e, make),
+    /// The description of an individual under the default costs (memoised): a derived
+    /// index shares its base's unless the delta wrote the individual, a value of one of its
+    /// candidates (who has that fact changes) or the holders of one of its properties.
+    pub(crate) fn default_described(&self, kb: &Snapshot, e: TermId) -> Arc<Described> {
+        if let Some(l) = &self.layer
+            && !l.touched.contains(&e)
+        {
+            let theirs = l.base.default_described(&l.base_kb, e);
+            let unchanged = theirs
+                .cands
+                .iter()
+                .all(|c| !l.touched.contains(&c.o) && !l.held_differently.contains(&c.p));
+            if unchanged {
+                return theirs;
+            }
         }
+        self.memos
+            .described
+            .get_or(e, || Arc::new(Described::with_default_costs(kb, self, e)))
     }
 
     /// Every property cost 1: the cost map of a request with the default profile.
@@ -466,14 +544,15 @@ impl RegIndex {
     }
 
     /// The neighbour table of property `p`: forward, entry `y` holds the subjects of (p, y);
-    /// backward, the objects of (y, p). Entries are computed by [`NeighbourTable::get`] when
-    /// first needed, so a table costs nothing for the individuals a search never reaches.
+    /// backward, the objects of (y, p). A table is built on its first read
+    /// ([`NeighbourTable::get`]), in one pass over the individuals.
     pub fn neighbours(&self, p: TermId, forward: bool) -> Neighbours {
         self.memos.neighbours.get_or((p, forward), || {
             let own = match &self.layer {
-                None => Own::All(LazyTable::new(self.len())),
+                None => Own::All(OnceLock::new()),
                 Some(l) => Own::Touched {
                     base: l.base.neighbours(p, forward),
+                    base_kb: l.base_kb.clone(),
                     lists: l
                         .touched_dense
                         .iter()

@@ -390,17 +390,23 @@ impl<'a> Matcher<'a> {
                 let (a, b) = domains.split_at_mut(from);
                 (&mut b[0], &a[to])
             };
-            let lost: Vec<usize> = narrowed
-                .iter()
-                .filter(|x| {
-                    !table
-                        .get(kb, index, *x)
+            for (i, word) in narrowed.words_mut().iter_mut().enumerate() {
+                let (mut rest, mut keep) = (*word, *word);
+                while rest != 0 {
+                    let t = rest.trailing_zeros();
+                    rest &= rest - 1;
+                    let x = i * 64 + t as usize;
+                    let linked = table
+                        .get(kb, index, x)
                         .iter()
-                        .any(|z| other.get(*z as usize))
-                })
-                .collect();
-            changed = !lost.is_empty();
-            lost.into_iter().for_each(|x| narrowed.clear(x));
+                        .any(|z| other.get(*z as usize));
+                    if !linked {
+                        keep &= !(1 << t);
+                    }
+                }
+                changed |= keep != *word;
+                *word = keep;
+            }
         });
         changed
     }
@@ -410,11 +416,7 @@ impl<'a> Matcher<'a> {
     fn support(&self, p: TermId, forward: bool, domain: &Bits) -> Bits {
         let mut support = Bits::empty(self.index.len());
         self.with_neighbours(p, forward, |table| {
-            for y in domain.iter() {
-                for &z in table.get(self.kb, self.index, y) {
-                    support.set(z as usize);
-                }
-            }
+            table.union_into(self.kb, self.index, domain, &mut support);
         });
         support
     }

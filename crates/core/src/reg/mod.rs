@@ -12,7 +12,6 @@ pub(crate) mod cycles;
 pub(crate) mod evals;
 pub(crate) mod index;
 pub(crate) mod inseparable;
-pub(crate) mod lazy;
 #[doc(hidden)]
 pub mod matcher;
 pub(crate) mod pairs;

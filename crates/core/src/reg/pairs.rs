@@ -14,6 +14,7 @@ use super::matcher::{Pred, Slot};
 use super::problem::Problem;
 use crate::kb::snapshot::Snapshot;
 use crate::vocab::TermId;
+use rustc_hash::FxHashMap;
 use std::sync::Arc;
 
 /// A triple `(a p o)` the entity could be described by.
@@ -53,6 +54,12 @@ pub(crate) struct Described {
 }
 
 impl Described {
+    /// The description under the default costs (every property 1, direct facts only).
+    pub(crate) fn with_default_costs(kb: &Snapshot, index: &RegIndex, a: TermId) -> Described {
+        let cands = compute_cands(kb, index, &index.default_costs(kb), false, a);
+        Described::new(kb, index, a, cands)
+    }
+
     fn new(kb: &Snapshot, index: &RegIndex, entity: TermId, cands: Arc<[Cand]>) -> Described {
         let holders: Vec<Arc<Bits>> = cands.iter().map(|c| index.holders(kb, c.p)).collect();
         let have = cands
@@ -112,11 +119,6 @@ impl Described {
     pub fn have_bits(&self, i: usize) -> &Bits {
         &self.have[i]
     }
-
-    /// The same, shared.
-    pub fn have_arc(&self, i: usize) -> Arc<Bits> {
-        self.have[i].clone()
-    }
 }
 
 /// Per-search front of the entities' descriptions. The candidates come from the
@@ -124,7 +126,7 @@ impl Described {
 /// only on the beliefs), else from the search itself.
 #[derive(Debug, Default)]
 pub(crate) struct Differences {
-    tables: Vec<(TermId, Described)>,
+    tables: Vec<(TermId, Arc<Described>)>,
 }
 
 impl Differences {
@@ -141,13 +143,13 @@ impl Differences {
         index: &RegIndex,
         problem: &Problem,
         a: TermId,
-    ) -> &mut Described {
+    ) -> &Described {
         // most calls ask for the entity of the previous one
         let at = match self.tables.last() {
             Some((e, _)) if *e == a => self.tables.len() - 1,
             _ => self.find_or_add(kb, index, problem, a),
         };
-        &mut self.tables[at].1
+        &self.tables[at].1
     }
 
     /// The position of `a`'s entry, moved last (where [`Differences::of`] looks first).
@@ -165,30 +167,32 @@ impl Differences {
                 self.tables.push(t);
             }
             None => {
-                let make = || compute_cands(kb, index, problem, a);
-                let cands = if problem.default_costs {
-                    index.default_cands(a, make)
+                let described = if problem.default_costs {
+                    index.default_described(kb, a)
                 } else {
-                    make()
+                    let cands = compute_cands(kb, index, &problem.property_cost, problem.lifted, a);
+                    Arc::new(Described::new(kb, index, a, cands))
                 };
-                self.tables.push((a, Described::new(kb, index, a, cands)));
+                self.tables.push((a, described));
             }
         }
         self.tables.len() - 1
     }
 }
 
-/// The candidates of `a` under a request's costs.
+/// The candidates of `a` under property costs (absent: unusable), on direct facts only
+/// unless `lifted`.
 pub(crate) fn compute_cands(
     kb: &Snapshot,
     index: &RegIndex,
-    problem: &Problem,
+    costs: &FxHashMap<TermId, f64>,
+    lifted: bool,
     a: TermId,
 ) -> Arc<[Cand]> {
     let profile = index.profile(kb, a);
     let mut out = Vec::with_capacity(profile.len() + 4);
-    for entry in profile.iter().filter(|e| e.direct || problem.lifted) {
-        let Some(&cost) = problem.property_cost.get(&entry.p) else {
+    for entry in profile.iter().filter(|e| e.direct || lifted) {
+        let Some(&cost) = costs.get(&entry.p) else {
             continue;
         };
         for o in entry.values.iter() {

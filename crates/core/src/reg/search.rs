@@ -153,6 +153,10 @@ pub struct Search {
     left: Bits,
     /// Every individual.
     full: Bits,
+    /// No individual.
+    nobody: Arc<Bits>,
+    /// Scratch: the distractors no way rules out.
+    stuck: Bits,
     /// The context holds of the entities themselves (see [`Search::lower_bound`]).
     identity_context: bool,
     /// Some individual that can become a landmark has a fact towards the target that no
@@ -251,6 +255,8 @@ impl Search {
             arenas: b.arenas,
             left: Bits::empty(0),
             full: Bits::full(index_len),
+            nobody: Arc::new(Bits::empty(index_len)),
+            stuck: Bits::empty(0),
             identity_context: false,
             loose: true,
             members: b.members,
@@ -552,11 +558,9 @@ impl Search {
             .index
             .dense(self.problem.target)
             .is_some_and(|d| proj[0].get(d));
-        let mut open = proj[0].clone();
-        open.and_not(&self.hopeless);
         eval.goal = target_ok
-            && open.count() == 1
-            && (!self.problem.complete || proj.iter().skip(1).all(|d| d.count() <= 1));
+            && proj[0].count_and_not_up_to(&self.hopeless, 2) == 1
+            && (!self.problem.complete || proj.iter().skip(1).all(|d| d.count_up_to(2) <= 1));
         let distractors = proj[0].count().saturating_sub(target_ok as usize);
         let g = self.nodes[id].g;
         let better = self
@@ -654,22 +658,13 @@ impl Search {
             left.clear(d);
         }
         let typing = problem.typing_cost;
-        // the ways out: (cost, who has it — and is not ruled out by it)
-        let mut ways: Vec<(f64, Arc<Bits>)> = Vec::new();
-        let described = self.pairs.of(kb, index, problem, target);
-        for (i, c) in described.cands.iter().enumerate() {
-            let extra = if c.landmark && !vars.contains(&c.o) {
-                typing
-            } else {
-                0.0
-            };
-            ways.push((c.cost + extra, described.have_arc(i)));
-        }
+        // the ways out besides the target's own candidates: (cost, who is not ruled out by it)
+        let mut extra: Vec<(f64, Arc<Bits>)> = Vec::new();
         if self.loose {
             // a new landmark pointing back at the target: a triple to it, its typing, the
             // triple back
             let cmin = problem.cheapest_property;
-            ways.push((2.0 * cmin + typing, Arc::new(Bits::empty(index.len()))));
+            extra.push((2.0 * cmin + typing, self.nobody.clone()));
         }
         if others {
             for pat in patterns {
@@ -684,20 +679,32 @@ impl Search {
                 let theirs = self.pairs.of(kb, index, problem, e);
                 for c in theirs.cands.iter().filter(|c| c.o == target) {
                     let objects = (Pred::Prop(c.p), Slot::Const(e), false);
-                    ways.push((c.cost, matcher.unary_set(objects)));
+                    extra.push((c.cost, matcher.unary_set(objects)));
                 }
             }
         }
+        let described = self.pairs.of(kb, index, problem, target);
+        let mut ways: Vec<(f64, &Bits)> = Vec::with_capacity(described.cands.len() + extra.len());
+        for (i, c) in described.cands.iter().enumerate() {
+            let typed = if c.landmark && !vars.contains(&c.o) {
+                typing
+            } else {
+                0.0
+            };
+            ways.push((c.cost + typed, described.have_bits(i)));
+        }
+        ways.extend(extra.iter().map(|(v, b)| (*v, &**b)));
         ways.sort_by(|a, b| a.0.total_cmp(&b.0));
         {
             // a distractor with no way out is never ruled out here (one the decision did not
             // catch: e.g. without the other typing class of the target); it does not bound
             // the others
-            let mut stuck = left.clone();
+            let stuck = &mut self.stuck;
+            stuck.clone_from(&left);
             ways.iter().for_each(|(_, have)| {
                 stuck.and_with(have);
             });
-            left.and_not(&stuck);
+            left.and_not(stuck);
         }
         let mut bound = step;
         if left.count_up_to(SPARSE + 1) <= SPARSE {
