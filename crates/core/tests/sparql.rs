@@ -854,3 +854,48 @@ fn three_pattern_bgp_timing() {
         time(&selective),
     );
 }
+
+// ---------------------------------------------------------------- limits
+
+/// Queries and updates at the nesting limit parse and run on a 2 MiB stack (tokio's blocking
+/// threads, a debug build); past it they are refused before the parser, which would overflow
+/// the stack and abort the process (about 860 parentheses did).
+#[test]
+fn nesting_at_the_limit_runs_and_beyond_it_is_refused() {
+    use kbreg_core::sparql::MAX_NESTING;
+    let w = World::new();
+    let a = agent_in(&w, "robot");
+    let worker = std::thread::Builder::new().stack_size(2 << 20);
+    let handle = worker
+        .spawn(move || {
+            let inner = MAX_NESTING - 2; // the ASK's braces and FILTER's parentheses
+            let parens =
+                |n: usize| format!("ASK {{ FILTER({}1{}) }}", "(".repeat(n), ")".repeat(n));
+            let groups = |n: usize| format!("ASK {}{}", "{".repeat(n), "}".repeat(n));
+            let subs = |n: usize| {
+                let mut s = String::from("?s ?p ?o");
+                for _ in 0..n {
+                    s = format!("SELECT * {{ {s} }}");
+                }
+                format!("ASK {{ {s} }}")
+            };
+            let kb = a.snapshot();
+            assert!(ask(&kb, &parens(inner)));
+            query(&kb, &groups(MAX_NESTING)).unwrap();
+            query(&kb, &subs(MAX_NESTING - 1)).unwrap();
+            for text in [parens(900), groups(900), subs(700)] {
+                let err = query(&kb, &text).unwrap_err();
+                assert!(matches!(err, SparqlError::TooDeep { .. }), "{err:?}");
+                assert!(err.to_string().contains(&MAX_NESTING.to_string()), "{err}");
+            }
+            let deep_update = format!(
+                "INSERT {{ :a :isOnTopOf :b }} WHERE {{ FILTER({}1{}) }}",
+                "(".repeat(900),
+                ")".repeat(900)
+            );
+            let err = update(&a, &deep_update).unwrap_err();
+            assert!(matches!(err, SparqlError::TooDeep { .. }), "{err:?}");
+        })
+        .unwrap();
+    handle.join().expect("no stack overflow");
+}

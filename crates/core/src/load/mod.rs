@@ -2,6 +2,7 @@
 //! Ontologenius-flavoured dialect), each statement mapped by the naming policy of
 //! [`crate::vocab`] to a [`Stmt`].
 
+mod entities;
 pub(crate) mod raw;
 pub(crate) mod rdfxml;
 

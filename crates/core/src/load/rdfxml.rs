@@ -67,6 +67,7 @@ use std::borrow::Cow;
 use std::collections::HashMap;
 use std::rc::Rc;
 
+use super::entities::{self, ExpansionBudget};
 use quick_xml::Reader;
 use quick_xml::escape::{EscapeError, resolve_predefined_entity, unescape_with};
 use quick_xml::events::{BytesStart, Event};
@@ -248,6 +249,8 @@ struct Parser<'a> {
     lines: LineIndex,
     /// Internal general entities from the DOCTYPE.
     entities: HashMap<String, String>,
+    /// What entity references have added to the document so far.
+    expansion: ExpansionBudget,
     /// Namespace bindings in scope, innermost last (`""` is the default namespace).
     namespaces: Vec<(String, String)>,
     /// Open elements.
@@ -266,6 +269,7 @@ impl<'a> Parser<'a> {
             reader: Reader::from_str(text),
             lines: LineIndex::new(text),
             entities: HashMap::new(),
+            expansion: ExpansionBudget::default(),
             namespaces: Vec::new(),
             stack: Vec::new(),
             triples: Vec::new(),
@@ -294,7 +298,7 @@ impl<'a> Parser<'a> {
                 }
                 Event::DocType(doctype) => {
                     let raw = utf8(&doctype, self.lines.line(position))?;
-                    self.declare_entities(raw);
+                    self.declare_entities(raw, self.lines.line(position))?;
                 }
                 Event::Eof => break,
                 Event::Decl(_) | Event::PI(_) | Event::Comment(_) => {}
@@ -318,9 +322,12 @@ impl<'a> Parser<'a> {
         error(line, format!("malformed XML: {e}"))
     }
 
-    /// Records the internal general entities of a DOCTYPE.
-    fn declare_entities(&mut self, doctype: &str) {
+    /// Records the internal general entities of a DOCTYPE; an entity whose replacement text
+    /// would pass [`entities::MAX_ENTITY_BYTES`] is an error, found before anything expands.
+    fn declare_entities(&mut self, doctype: &str, line: u32) -> Result<(), ParseError> {
         for (name, value) in entity_declarations(doctype) {
+            entities::check_declaration(name, value, |n| self.entity_len(n))
+                .map_err(|m| error(line, m))?;
             // An entity may use entities declared before it; keep the text when it can't.
             let expanded = match unescape_with(value, |n| self.resolve_entity(n)) {
                 Ok(v) => v.into_owned(),
@@ -329,6 +336,20 @@ impl<'a> Parser<'a> {
             // The first declaration of an entity is binding (XML 1.0 section 4.2).
             self.entities.entry(name.to_owned()).or_insert(expanded);
         }
+        Ok(())
+    }
+
+    /// The length of an entity's replacement text, if it is known.
+    fn entity_len(&self, name: &str) -> Option<usize> {
+        self.resolve_entity(name).map(str::len)
+    }
+
+    /// `raw` with its references expanded, charged to the document's expansion budget
+    /// (checked before expanding).
+    fn expand_references(&mut self, raw: &str) -> Result<Result<String, EscapeError>, String> {
+        let len = entities::expanded_len(raw, |n| self.entity_len(n));
+        self.expansion.charge(raw.len(), len)?;
+        Ok(unescape_with(raw, |n| self.resolve_entity(n)).map(|v| v.into_owned()))
     }
 
     /// The replacement text of a predefined or declared entity.
@@ -337,10 +358,13 @@ impl<'a> Parser<'a> {
     }
 
     /// Normalizes line ends and expands references in text read at `position`.
-    fn unescape(&self, raw: &str, position: u64) -> Result<String, ParseError> {
+    fn unescape(&mut self, raw: &str, position: u64) -> Result<String, ParseError> {
         let normalized = normalize_line_ends(raw);
-        match unescape_with(&normalized, |n| self.resolve_entity(n)) {
-            Ok(value) => Ok(value.into_owned()),
+        let expanded = self
+            .expand_references(&normalized)
+            .map_err(|m| error(self.lines.line(position), m))?;
+        match expanded {
+            Ok(value) => Ok(value),
             Err(e) => {
                 let (offset, message) = describe_escape_error(&e);
                 let before = normalized.get(..offset).unwrap_or("");
@@ -481,8 +505,11 @@ impl<'a> Parser<'a> {
                 attribute.map_err(|e| error(line, format!("malformed XML attribute: {e}")))?;
             let key = utf8(attribute.key.into_inner(), line)?;
             let raw = utf8(&attribute.value, line)?;
-            let value = match unescape_with(&normalize_attribute(raw), |n| self.resolve_entity(n)) {
-                Ok(value) => value.into_owned(),
+            let expanded = self
+                .expand_references(&normalize_attribute(raw))
+                .map_err(|m| error(line, format!("{m} in attribute {key}")))?;
+            let value = match expanded {
+                Ok(value) => value,
                 Err(e) => {
                     let (_, message) = describe_escape_error(&e);
                     return Err(error(line, format!("{message} in attribute {key}")));

@@ -8,12 +8,14 @@
 //! module says exactly which triples).
 
 pub(crate) mod dataset;
+mod nesting;
 pub(crate) mod results;
 pub(crate) mod terms;
 mod update;
 
 use dataset::KbDataset;
 pub use dataset::{AGENT_NS, agent_graph_iri};
+pub use nesting::MAX_NESTING;
 pub use results::{ResultFormat, display_term, write_results};
 pub use terms::{from_rdf_literal, iri_name};
 pub use update::update;
@@ -41,6 +43,19 @@ pub enum SparqlError {
     /// The knowledge base refused an update.
     #[error(transparent)]
     Kb(#[from] KbError),
+    /// The request nests brackets deeper than the parser can safely go; refused unparsed.
+    #[error(
+        "SPARQL request nested too deeply: more than {limit} levels of (), {{}} or [] \
+         (line {line}, column {column})"
+    )]
+    TooDeep {
+        /// The limit ([`MAX_NESTING`]).
+        limit: usize,
+        /// 1-based line where the limit is crossed.
+        line: usize,
+        /// 1-based column where the limit is crossed.
+        column: usize,
+    },
     /// A well-formed request kbreg does not support (names the operation).
     #[error("unsupported SPARQL: {0}")]
     Unsupported(String),
@@ -86,6 +101,7 @@ pub struct Query {
 impl Query {
     /// Parses a query (the kbreg prefixes need no declaration).
     pub fn parse(text: &str) -> Result<Query, SparqlError> {
+        nesting::check(text)?;
         let inner = parser().parse_query(text).map_err(SparqlError::Syntax)?;
         Ok(Query {
             inner,

@@ -23,6 +23,7 @@ use std::sync::Arc;
 /// Runs a SPARQL Update request on an agent; returns the agent's version afterwards (one more
 /// than before when the request changed anything, unchanged otherwise).
 pub fn update(agent: &Agent, text: &str) -> Result<u64, SparqlError> {
+    super::nesting::check(text)?;
     let request = super::parser()
         .parse_update(text)
         .map_err(SparqlError::Syntax)?;

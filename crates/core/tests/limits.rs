@@ -1,0 +1,65 @@
+//! Bounded input in the core: documents and requests that once crashed or exhausted the
+//! process are refused with a clear error, and nothing of them is stored.
+
+use kbreg_core::World;
+
+/// The 621-byte "billion laughs": nine nested entities, never referenced, once made the loader
+/// allocate 4.8 GB and abort.
+fn laughs(referenced: bool) -> String {
+    let mut doc =
+        String::from("<?xml version=\"1.0\"?>\n<!DOCTYPE rdf:RDF [\n<!ENTITY l0 \"lollollol\">\n");
+    for i in 1..10 {
+        doc.push_str(&format!(
+            "<!ENTITY l{i} \"{}\">\n",
+            format!("&l{};", i - 1).repeat(10)
+        ));
+    }
+    doc.push_str("]>\n<rdf:RDF xmlns:rdf=\"http://www.w3.org/1999/02/22-rdf-syntax-ns#\" xmlns:rdfs=\"http://www.w3.org/2000/01/rdf-schema#\">\n");
+    if referenced {
+        doc.push_str("<rdf:Description rdf:about=\"http://x/a\"><rdfs:label>&l9;</rdfs:label></rdf:Description>\n");
+    }
+    doc.push_str("</rdf:RDF>\n");
+    doc
+}
+
+#[test]
+fn nested_entity_declarations_are_refused_before_they_expand() {
+    for referenced in [false, true] {
+        let doc = laughs(referenced);
+        assert!(doc.len() < 1000, "{}", doc.len());
+        let w = World::new();
+        let a = w.create_agent("a").unwrap();
+        let err = a.load_text(&doc, "owl", "laughs.owl").unwrap_err();
+        let msg = err.to_string();
+        assert!(msg.contains("laughs.owl:"), "{msg}");
+        assert!(
+            msg.contains("entity `l4`") && msg.contains("65536"),
+            "{msg}"
+        );
+        assert_eq!(a.version(), 0, "nothing stored");
+    }
+}
+
+#[test]
+fn many_references_to_a_large_entity_are_bounded_too() {
+    let big = "x".repeat(60_000);
+    let refs = "&big;".repeat(400); // 24 MB once expanded
+    let doc = format!(
+        "<?xml version=\"1.0\"?>\n<!DOCTYPE rdf:RDF [ <!ENTITY big \"{big}\"> ]>\n\
+         <rdf:RDF xmlns:rdf=\"http://www.w3.org/1999/02/22-rdf-syntax-ns#\" \
+         xmlns:rdfs=\"http://www.w3.org/2000/01/rdf-schema#\">\n\
+         <rdf:Description rdf:about=\"http://x/a\"><rdfs:label>{refs}</rdfs:label></rdf:Description>\n\
+         </rdf:RDF>\n"
+    );
+    let w = World::new();
+    let a = w.create_agent("a").unwrap();
+    let err = a.load_text(&doc, "owl", "refs.owl").unwrap_err();
+    assert!(
+        err.to_string().contains("expand the document by more than"),
+        "{err}"
+    );
+    // a few references stay fine
+    let doc = doc.replace(&refs, "&big;&big;");
+    a.load_text(&doc, "owl", "refs.owl").unwrap();
+    assert_eq!(a.version(), 1);
+}
