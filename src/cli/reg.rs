@@ -5,7 +5,7 @@ use kbreg_core::reg::{Budget, RegAnswer, RegEngine, RegRequest};
 use kbreg_core::{Snapshot, Triple};
 use std::process::ExitCode;
 use std::sync::Arc;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// Arguments of `kbreg reg`.
 #[derive(clap::Args, Debug)]
@@ -42,9 +42,13 @@ pub struct RegArgs {
     /// Require every variable to be unique.
     #[arg(long)]
     complete: bool,
-    /// Maximum nodes expanded per target.
-    #[arg(long)]
-    max_nodes: Option<usize>,
+    /// Maximum nodes expanded per target (`0`: no limit); a target that needs more is
+    /// answered `budget_exhausted` with its best partial expression.
+    #[arg(long, default_value_t = kbreg_core::reg::DEFAULT_MAX_NODES)]
+    max_nodes: usize,
+    /// Seconds each target's search may take (`0`: no limit).
+    #[arg(long, default_value_t = 10.0, value_name = "SECONDS")]
+    timeout: f64,
     /// Label language (default: en).
     #[arg(long)]
     lang: Option<String>,
@@ -88,8 +92,10 @@ impl RegArgs {
         req.language = self.lang.clone();
         req.lifted = self.lifted;
         req.budget = Budget {
-            max_nodes: self.max_nodes,
-            ..Budget::default()
+            max_nodes: (self.max_nodes > 0).then_some(self.max_nodes),
+            deadline: (self.timeout > 0.0 && self.timeout.is_finite())
+                .then(|| Instant::now() + Duration::from_secs_f64(self.timeout)),
+            cancel: None,
         };
         Ok(req)
     }

@@ -43,7 +43,20 @@ pub struct ServeArgs {
     /// no authentication).
     #[arg(long, requires = "http")]
     http_public: bool,
+    /// The longest any call may run, in seconds (gRPC and HTTP alike; a gRPC client's shorter
+    /// deadline applies first): its work is stopped then and a write not yet applied is
+    /// abandoned.
+    #[arg(long, default_value_t = 30.0, value_name = "SECONDS")]
+    query_timeout: f64,
+    /// The most search nodes one REG call may expand (a request may ask for fewer); a target
+    /// that needs more is answered `budget_exhausted`.
+    #[arg(long, default_value_t = service::DEFAULT_REG_MAX_NODES, value_name = "N")]
+    reg_max_nodes: usize,
 }
+
+/// How long the calls in progress get to finish after Ctrl-C or SIGTERM (they are cancelled
+/// at once; this bounds what ignores it, like a load being read).
+const SHUTDOWN_GRACE: Duration = Duration::from_secs(10);
 
 /// The bundled scene: (name, Turtle), loaded into `robot` and `human_0`.
 const BUNDLED: &[(&str, &str)] = &[
@@ -129,13 +142,12 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
         .with_writer(std::io::stderr)
         .with_ansi(std::io::stderr().is_terminal())
         .init();
-    if !(args.cursor_ttl.is_finite() && args.cursor_ttl > 0.0) {
-        anyhow::bail!("--cursor-ttl must be a positive number of seconds");
-    }
     let config = Config {
-        cursor_ttl: Duration::from_secs_f64(args.cursor_ttl),
+        cursor_ttl: seconds(args.cursor_ttl, "--cursor-ttl")?,
         max_cursors: args.max_cursors,
         max_message_bytes: args.max_message_mib.saturating_mul(1 << 20),
+        call_timeout: seconds(args.query_timeout, "--query-timeout")?,
+        reg_max_nodes: args.reg_max_nodes,
     };
     if let Some(addr) = args.http
         && !addr.ip().is_loopback()
@@ -150,7 +162,7 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()?;
-    runtime.block_on(async {
+    let code = runtime.block_on(async {
         let listener = tokio::net::TcpListener::bind(args.addr)
             .await
             .with_context(|| format!("cannot listen on {}", args.addr))?;
@@ -169,12 +181,19 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
         }
         tracing::info!(%addr, agents = ?world.agent_names(), "serving kbreg.v1");
         let core = service::Core::new(world, config);
-        // one signal stops both servers
+        // one signal stops both servers, and cancels every call in progress
         let (stop, stopped) = tokio::sync::watch::channel(false);
+        let on_signal = core.clone();
         tokio::spawn(async move {
             shutdown_signal().await;
+            on_signal.shut_down();
             let _ = stop.send(true);
         });
+        let mut signalled = stopped.clone();
+        let grace = async move {
+            let _ = signalled.wait_for(|s| *s).await;
+            tokio::time::sleep(SHUTDOWN_GRACE).await;
+        };
         let until_stopped = move || {
             let mut stopped = stopped.clone();
             async move {
@@ -191,10 +210,30 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
                 None => Ok(()),
             }
         };
-        tokio::try_join!(async { grpc.await.context("gRPC server") }, async {
-            web.await.context("HTTP server")
-        })?;
+        let servers = async {
+            tokio::try_join!(async { grpc.await.context("gRPC server") }, async {
+                web.await.context("HTTP server")
+            })
+        };
+        tokio::select! {
+            done = servers => { done?; }
+            () = grace => tracing::warn!(
+                "calls still running {} s after the signal: stopping anyway",
+                SHUTDOWN_GRACE.as_secs()
+            ),
+        }
         tracing::info!("stopped");
         anyhow::Ok(ExitCode::SUCCESS)
-    })
+    });
+    // blocking work that ignored its cancellation must not keep the process alive
+    runtime.shutdown_timeout(Duration::from_secs(1));
+    code
+}
+
+/// A positive duration given in seconds by `flag`.
+fn seconds(value: f64, flag: &str) -> anyhow::Result<Duration> {
+    if !(value.is_finite() && value > 0.0) {
+        anyhow::bail!("{flag} must be a positive number of seconds");
+    }
+    Ok(Duration::from_secs_f64(value))
 }

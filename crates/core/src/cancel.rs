@@ -1,13 +1,34 @@
-//! Stopping work in progress from outside: a flag the caller sets, checked by the SPARQL
-//! evaluator between solutions and by the REG search between nodes.
+//! Stopping work in progress from outside, and deciding a write's outcome once.
 //!
-//! The core has no clock thread and no runtime: an adapter sets the flag when the client's
-//! deadline passes, when the client goes away, or at shutdown. Work that sees it stops with
-//! [`crate::SparqlError::Evaluation`] (cancelled) or an answer marked `budget_exhausted`.
+//! A [`Cancel`] is a flag the caller sets, checked by the SPARQL evaluator between solutions
+//! and by the REG search between nodes. For a write it is also the *commit point*: the write
+//! path calls [`Cancel::try_commit`] after validating and building the next version and before
+//! publishing it, and the caller's [`Cancel::cancel`] and that commit race on one atomic state.
+//! Exactly one wins: either the write is published and `cancel` reports it came too late (the
+//! caller must then report success), or the write is abandoned, nothing is applied, and the
+//! caller may report the deadline or the cancellation. A write reported as failed never
+//! happens; an acknowledged one did.
+//!
+//! The core has no clock thread and no runtime: adapters call `cancel` when the client's
+//! deadline passes, when the client goes away, or at shutdown.
 
-/// A shared cancellation flag; clones share it.
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU8, Ordering};
+
+const LIVE: u8 = 0;
+const CANCELLED: u8 = 1;
+const COMMITTED: u8 = 2;
+
+/// A shared cancellation flag and commit decision; clones share it.
 #[derive(Clone, Default)]
-pub struct Cancel(spareval::CancellationToken);
+pub struct Cancel(Arc<Inner>);
+
+#[derive(Default)]
+struct Inner {
+    state: AtomicU8,
+    /// The same flag in the form spareval checks.
+    token: spareval::CancellationToken,
+}
 
 impl Cancel {
     /// A flag not yet set.
@@ -15,31 +36,86 @@ impl Cancel {
         Cancel::default()
     }
 
-    /// Sets the flag: every holder's work stops at its next check.
-    pub fn cancel(&self) {
-        self.0.cancel();
+    /// Stops the work: every holder sees [`Cancel::is_cancelled`] at its next check. Returns
+    /// false when a write had already committed: then it is applied, and must be reported so.
+    pub fn cancel(&self) -> bool {
+        let won = self
+            .0
+            .state
+            .compare_exchange(LIVE, CANCELLED, Ordering::AcqRel, Ordering::Acquire)
+            .map_or_else(|now| now == CANCELLED, |_| true);
+        if won {
+            self.0.token.cancel();
+        }
+        won
     }
 
-    /// True once [`Cancel::cancel`] was called on this flag or a clone.
+    /// True once [`Cancel::cancel`] won.
     pub fn is_cancelled(&self) -> bool {
-        self.0.is_cancelled()
+        self.0.state.load(Ordering::Acquire) == CANCELLED
+    }
+
+    /// The commit point of a write: true when the write may be published (nothing cancelled
+    /// it, and from now on nothing can), false when it was cancelled and must be abandoned.
+    pub fn try_commit(&self) -> bool {
+        self.0
+            .state
+            .compare_exchange(LIVE, COMMITTED, Ordering::AcqRel, Ordering::Acquire)
+            .map_or_else(|now| now == COMMITTED, |_| true)
     }
 
     /// The same flag as spareval's token.
     pub(crate) fn token(&self) -> spareval::CancellationToken {
-        self.0.clone()
+        self.0.token.clone()
     }
 }
 
 impl std::fmt::Debug for Cancel {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_tuple("Cancel").field(&self.is_cancelled()).finish()
+        let state = match self.0.state.load(Ordering::Acquire) {
+            LIVE => "live",
+            CANCELLED => "cancelled",
+            _ => "committed",
+        };
+        f.debug_tuple("Cancel").field(&state).finish()
     }
 }
 
 impl PartialEq for Cancel {
     /// Flags compare by state, not identity (a request's equality ignores who may cancel it).
     fn eq(&self, other: &Cancel) -> bool {
-        self.is_cancelled() == other.is_cancelled()
+        self.0.state.load(Ordering::Acquire) == other.0.state.load(Ordering::Acquire)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Cancel;
+
+    #[test]
+    fn cancel_and_commit_decide_once() {
+        let c = Cancel::new();
+        assert!(c.try_commit());
+        assert!(!c.cancel(), "too late: the write is applied");
+        assert!(!c.is_cancelled());
+        assert!(c.try_commit());
+
+        let c = Cancel::new();
+        assert!(c.cancel());
+        assert!(c.is_cancelled() && c.token().is_cancelled());
+        assert!(!c.try_commit(), "abandoned: nothing is applied");
+        assert!(c.cancel());
+    }
+
+    #[test]
+    fn racing_threads_agree_on_one_outcome() {
+        for _ in 0..200 {
+            let c = Cancel::new();
+            let other = c.clone();
+            let t = std::thread::spawn(move || other.try_commit());
+            let cancelled = c.cancel();
+            let committed = t.join().unwrap();
+            assert_ne!(cancelled, committed);
+        }
     }
 }

@@ -75,7 +75,7 @@ pub mod vocab;
 pub use cancel::Cancel;
 pub use kb::change::{Change, Triple, Value};
 pub use kb::snapshot::Snapshot;
-pub use kb::{Agent, KbError, World};
+pub use kb::{Agent, KbError, World, WriteOptions};
 pub use load::LoadReport;
 pub use reg::{BatchError, RegAnswer, RegEngine, RegError, RegRequest};
 pub use sparql::{QueryOutcome, SparqlError};

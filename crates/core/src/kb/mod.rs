@@ -59,6 +59,10 @@ pub enum KbError {
         /// The agent's version.
         actual: u64,
     },
+    /// The write was cancelled (its deadline passed, its client went away, the server is
+    /// stopping) before its commit point: nothing of it was applied.
+    #[error("the write to agent `{0}` was cancelled before it was applied: nothing changed")]
+    Cancelled(String),
     /// An entity the agent knows nothing of.
     #[error("agent `{agent}` knows no entity `{entity}`")]
     UnknownEntity {
@@ -67,6 +71,16 @@ pub enum KbError {
         /// Entity name.
         entity: String,
     },
+}
+
+/// How a write is carried out: the version it expects, and the flag that may cancel it up to
+/// its commit point (see [`crate::Cancel`]).
+#[derive(Debug, Clone, Default)]
+pub struct WriteOptions {
+    /// Refuse the write (version conflict) unless the agent is at this version.
+    pub expected_version: Option<u64>,
+    /// Abandon the write, applying nothing, if this is cancelled before the commit point.
+    pub cancel: Option<crate::Cancel>,
 }
 
 /// One agent: its current snapshot and the lock that serialises its writers.
@@ -112,7 +126,16 @@ impl Agent {
         changes: &[Change],
         expected: Option<u64>,
     ) -> Result<u64, KbError> {
-        self.write(expected, Strictness::Strict, |kb| {
+        let options = WriteOptions {
+            expected_version: expected,
+            cancel: None,
+        };
+        self.apply_with(changes, &options)
+    }
+
+    /// Applies a batch under `options` (expected version, cancellation).
+    pub fn apply_with(&self, changes: &[Change], options: &WriteOptions) -> Result<u64, KbError> {
+        self.write(options, Strictness::Strict, |kb| {
             write::resolve_changes(kb, changes)
         })
     }
@@ -121,7 +144,7 @@ impl Agent {
     pub fn load(&self, paths: &[PathBuf]) -> Result<load::LoadReport, KbError> {
         let snap = self.snapshot();
         let (edits, report) = load::read_files(snap.terms(), paths)?;
-        self.write(None, Strictness::Lenient, |_| Ok(edits))?;
+        self.write(&WriteOptions::default(), Strictness::Lenient, |_| Ok(edits))?;
         Ok(report)
     }
 
@@ -134,13 +157,18 @@ impl Agent {
     ) -> Result<load::LoadReport, KbError> {
         let snap = self.snapshot();
         let (edits, report) = load::read_text(snap.terms(), text, extension, name)?;
-        self.write(None, Strictness::Lenient, |_| Ok(edits))?;
+        self.write(&WriteOptions::default(), Strictness::Lenient, |_| Ok(edits))?;
         Ok(report)
     }
 
-    /// Applies already resolved edits (SPARQL Update's path).
-    pub fn apply_edits(&self, edits: Vec<Edit>, strictness: Strictness) -> Result<u64, KbError> {
-        self.write(None, strictness, |_| Ok(edits))
+    /// Applies already resolved edits (documents read beforehand) under `options`.
+    pub fn apply_edits(
+        &self,
+        edits: Vec<Edit>,
+        strictness: Strictness,
+        options: &WriteOptions,
+    ) -> Result<u64, KbError> {
+        self.write(options, strictness, |_| Ok(edits))
     }
 
     /// Publishes, as one new version, a snapshot derived from the current one under the writer
@@ -148,20 +176,19 @@ impl Agent {
     /// [`write::apply`] (possibly several times, each on the previous private result, as SPARQL
     /// Update does for the operations of one request). Nothing is published when `build` fails
     /// or changes nothing; otherwise the version advances by exactly one.
-    pub(crate) fn write_derived<E>(
+    pub(crate) fn write_derived<E: From<KbError>>(
         &self,
+        options: &WriteOptions,
         build: impl FnOnce(&Snapshot) -> Result<Snapshot, E>,
     ) -> Result<u64, E> {
         let _w = crate::sync::lock(&self.writer);
         let base = self.snapshot();
+        self.check_expected(&base, options)?;
         let mut next = build(&base)?;
-        if next.version == base.version {
-            return Ok(base.version);
+        if next.version != base.version {
+            next.version = base.version + 1;
         }
-        next.version = base.version + 1;
-        let version = next.version;
-        self.publish(next);
-        Ok(version)
+        Ok(self.commit(&base, next, options)?)
     }
 
     /// Sets the working language (for labels and realisation).
@@ -176,23 +203,43 @@ impl Agent {
 
     fn write(
         &self,
-        expected: Option<u64>,
+        options: &WriteOptions,
         strictness: Strictness,
         edits: impl FnOnce(&Snapshot) -> Result<Vec<Edit>, KbError>,
     ) -> Result<u64, KbError> {
         let _w = crate::sync::lock(&self.writer);
         let base = self.snapshot();
-        if let Some(expected) = expected
-            && expected != base.version
-        {
-            return Err(KbError::VersionConflict {
+        self.check_expected(&base, options)?;
+        let edits = edits(&base)?;
+        let next = write::apply(&base, edits, strictness)?;
+        self.commit(&base, next, options)
+    }
+
+    fn check_expected(&self, base: &Snapshot, options: &WriteOptions) -> Result<(), KbError> {
+        match options.expected_version {
+            Some(expected) if expected != base.version => Err(KbError::VersionConflict {
                 agent: self.name.clone(),
                 expected,
                 actual: base.version,
-            });
+            }),
+            _ => Ok(()),
         }
-        let edits = edits(&base)?;
-        let next = write::apply(&base, edits, strictness)?;
+    }
+
+    /// The commit point of every write, under the writer lock: `next` (validated and built
+    /// from `base`) is published unless the write was cancelled first; a write that changes
+    /// nothing publishes nothing.
+    fn commit(
+        &self,
+        base: &Snapshot,
+        next: Snapshot,
+        options: &WriteOptions,
+    ) -> Result<u64, KbError> {
+        if let Some(cancel) = &options.cancel
+            && !cancel.try_commit()
+        {
+            return Err(KbError::Cancelled(self.name.clone()));
+        }
         let version = next.version;
         if version != base.version {
             self.publish(next);
@@ -260,10 +307,31 @@ impl World {
 
     /// Creates an empty agent.
     pub fn create_agent(&self, name: &str) -> Result<Arc<Agent>, KbError> {
-        self.insert(Snapshot::empty(name, self.terms.clone()))
+        self.insert(
+            Snapshot::empty(name, self.terms.clone()),
+            &WriteOptions::default(),
+        )
     }
 
-    fn insert(&self, snapshot: Snapshot) -> Result<Arc<Agent>, KbError> {
+    /// Creates an agent holding `edits` (documents read beforehand with [`load::read_files`]
+    /// or [`load::read_text`]), atomically: the agent appears with all of them or not at all,
+    /// and not if `options`' flag is cancelled before the commit point.
+    pub fn create_agent_with(
+        &self,
+        name: &str,
+        edits: Vec<Edit>,
+        options: &WriteOptions,
+    ) -> Result<Arc<Agent>, KbError> {
+        if !valid_name(name) {
+            return Err(KbError::BadAgentName(name.to_string()));
+        }
+        let empty = Snapshot::empty(name, self.terms.clone());
+        let snap = write::apply(&empty, edits, Strictness::Lenient)?;
+        self.insert(snap, options)
+    }
+
+    /// Adds an agent: the commit point of creations and forks.
+    fn insert(&self, snapshot: Snapshot, options: &WriteOptions) -> Result<Arc<Agent>, KbError> {
         let name = snapshot.agent.to_string();
         if !valid_name(&name) {
             return Err(KbError::BadAgentName(name));
@@ -271,6 +339,11 @@ impl World {
         let mut agents = crate::sync::write(&self.agents);
         if agents.contains_key(&name) {
             return Err(KbError::AgentExists(name));
+        }
+        if let Some(cancel) = &options.cancel
+            && !cancel.try_commit()
+        {
+            return Err(KbError::Cancelled(name));
         }
         let agent = Arc::new(Agent::new(snapshot));
         agents.insert(name, agent.clone());
@@ -287,9 +360,7 @@ impl World {
     ) -> Result<Arc<Agent>, KbError> {
         let paths: Vec<PathBuf> = common.iter().chain(own).cloned().collect();
         let (edits, _) = load::read_files(&self.terms, &paths)?;
-        let empty = Snapshot::empty(name, self.terms.clone());
-        let snap = write::apply(&empty, edits, Strictness::Lenient)?;
-        self.insert(snap)
+        self.create_agent_with(name, edits, &WriteOptions::default())
     }
 
     /// The agent of that name.
@@ -307,17 +378,39 @@ impl World {
 
     /// Deletes an agent (snapshots already handed out stay valid).
     pub fn delete_agent(&self, name: &str) -> Result<(), KbError> {
-        crate::sync::write(&self.agents)
-            .remove(name)
-            .map(|_| ())
-            .ok_or_else(|| KbError::UnknownAgent(name.to_string()))
+        self.delete_agent_with(name, &WriteOptions::default())
+    }
+
+    /// Deletes an agent unless `options`' flag is cancelled first.
+    pub fn delete_agent_with(&self, name: &str, options: &WriteOptions) -> Result<(), KbError> {
+        let mut agents = crate::sync::write(&self.agents);
+        if !agents.contains_key(name) {
+            return Err(KbError::UnknownAgent(name.to_string()));
+        }
+        if let Some(cancel) = &options.cancel
+            && !cancel.try_commit()
+        {
+            return Err(KbError::Cancelled(name.to_string()));
+        }
+        agents.remove(name);
+        Ok(())
     }
 
     /// A new agent that starts as a copy of `source`'s current beliefs. Costs one pointer per
     /// 64 entities: the records are shared until either side changes them.
     pub fn fork(&self, source: &str, name: &str) -> Result<Arc<Agent>, KbError> {
+        self.fork_with(source, name, &WriteOptions::default())
+    }
+
+    /// [`World::fork`] unless `options`' flag is cancelled first.
+    pub fn fork_with(
+        &self,
+        source: &str,
+        name: &str,
+        options: &WriteOptions,
+    ) -> Result<Arc<Agent>, KbError> {
         let mut snap = (*self.agent(source)?.snapshot()).clone();
         snap.agent = name.into();
-        self.insert(snap)
+        self.insert(snap, options)
     }
 }

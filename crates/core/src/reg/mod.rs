@@ -29,6 +29,11 @@ pub use search::Search;
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex};
 
+/// The node budget of a search when its caller sets none: the CLI, the console, the bench and
+/// the server start from it (each has a flag to change it). Some 100 MB of search state at
+/// most; a target whose search needs more is answered `budget_exhausted`.
+pub const DEFAULT_MAX_NODES: usize = 100_000;
+
 /// What can make a REG request invalid.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RegError {

@@ -37,15 +37,26 @@ impl Default for CostProfile {
 }
 
 /// Limits of one search: the search stops at the first one reached and answers with
-/// `budget_exhausted` (and its best partial expression).
-#[derive(Debug, Clone, Default, PartialEq)]
+/// `budget_exhausted` (and its best partial expression). By default a search may expand
+/// [`super::DEFAULT_MAX_NODES`] nodes, with no deadline.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Budget {
-    /// Maximum number of nodes expanded.
+    /// Maximum number of nodes expanded (`None`: unbounded, which a caller must choose).
     pub max_nodes: Option<usize>,
     /// Wall-clock deadline.
     pub deadline: Option<Instant>,
     /// Set by the caller to stop the search (client gone, shutdown).
     pub cancel: Option<crate::Cancel>,
+}
+
+impl Default for Budget {
+    fn default() -> Budget {
+        Budget {
+            max_nodes: Some(super::DEFAULT_MAX_NODES),
+            deadline: None,
+            cancel: None,
+        }
+    }
 }
 
 /// How the search tests whether a reference singles out its target.

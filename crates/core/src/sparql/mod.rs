@@ -18,7 +18,7 @@ pub use dataset::{AGENT_NS, agent_graph_iri};
 pub use nesting::MAX_NESTING;
 pub use results::{ResultFormat, display_term, write_results};
 pub use terms::{from_rdf_literal, iri_name};
-pub use update::update;
+pub use update::{update, update_with};
 
 use crate::kb::KbError;
 use crate::kb::snapshot::Snapshot;
@@ -59,6 +59,18 @@ pub enum SparqlError {
     /// A well-formed request kbreg does not support (names the operation).
     #[error("unsupported SPARQL: {0}")]
     Unsupported(String),
+}
+
+impl SparqlError {
+    /// True when the request stopped because its [`crate::Cancel`] was set (evaluation or
+    /// commit), not because of anything in it.
+    pub fn is_cancelled(&self) -> bool {
+        matches!(
+            self,
+            SparqlError::Evaluation(spareval::QueryEvaluationError::Cancelled)
+                | SparqlError::Kb(KbError::Cancelled(_))
+        )
+    }
 }
 
 /// The parser with kbreg's prefixes declared.

@@ -9,10 +9,10 @@
 use super::SparqlError;
 use super::dataset::KbDataset;
 use super::terms::{from_rdf_literal, iri_name};
-use crate::kb::Agent;
 use crate::kb::change::{Triple, Value};
 use crate::kb::snapshot::Snapshot;
 use crate::kb::write::{self, Edit, Origin, Strictness};
+use crate::kb::{Agent, WriteOptions};
 use crate::vocab::{KB_NS, local_name};
 use oxrdf::{GraphName, NamedNode, NamedOrBlankNode, Term};
 use spareval::{DeleteInsertQuad, QueryEvaluator};
@@ -23,16 +23,22 @@ use std::sync::Arc;
 /// Runs a SPARQL Update request on an agent; returns the agent's version afterwards (one more
 /// than before when the request changed anything, unchanged otherwise).
 pub fn update(agent: &Agent, text: &str) -> Result<u64, SparqlError> {
+    update_with(agent, text, &WriteOptions::default())
+}
+
+/// [`update`] under `options`: an expected version, and a flag that cancels the evaluation of
+/// its `WHERE` clauses and, up to the commit point, the write itself.
+pub fn update_with(agent: &Agent, text: &str, options: &WriteOptions) -> Result<u64, SparqlError> {
     super::nesting::check(text)?;
     let request = super::parser()
         .parse_update(text)
         .map_err(SparqlError::Syntax)?;
     check_supported(&request)?;
-    agent.write_derived(|base| {
+    agent.write_derived(options, |base| {
         let mut current: Option<Snapshot> = None;
         for (i, op) in request.operations.iter().enumerate() {
             let kb = current.as_ref().unwrap_or(base);
-            let edits = operation_edits(kb, op, i, &request)?;
+            let edits = operation_edits(kb, op, i, &request, options.cancel.as_ref())?;
             if !edits.is_empty() {
                 current = Some(write::apply(kb, edits, Strictness::Update)?);
             }
@@ -100,6 +106,7 @@ fn operation_edits(
     op: &GraphUpdateOperation,
     index: usize,
     request: &Update,
+    cancel: Option<&crate::Cancel>,
 ) -> Result<Vec<Edit>, SparqlError> {
     let mut signed: Vec<(bool, NamedOrBlankNode, NamedNode, Term)> = Vec::new();
     match op {
@@ -128,7 +135,10 @@ fn operation_edits(
             pattern,
             ..
         } => {
-            let evaluator = QueryEvaluator::new();
+            let mut evaluator = QueryEvaluator::new();
+            if let Some(c) = cancel {
+                evaluator = evaluator.with_cancellation_token(c.token());
+            }
             let quads = evaluator
                 .prepare_delete_insert(
                     delete.clone(),

@@ -13,6 +13,7 @@
 //! | a missing or wrong `Content-Type`, a charset other than UTF-8 | 415 |
 //! | a bug (a panic in the library) | 500 |
 
+use crate::service::Stopped;
 use axum::http::{StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use kbreg_core::KbError;
@@ -55,8 +56,32 @@ impl From<KbError> for Problem {
             KbError::BadAgentName(_) | KbError::BadStatement { .. } | KbError::Load { .. } => {
                 StatusCode::BAD_REQUEST
             }
+            KbError::Cancelled(_) => StatusCode::SERVICE_UNAVAILABLE,
         };
         Problem::new(status, e.to_string())
+    }
+}
+
+impl From<Stopped> for Problem {
+    fn from(stopped: Stopped) -> Problem {
+        match stopped {
+            Stopped::Deadline(limit) => Problem::new(
+                StatusCode::SERVICE_UNAVAILABLE,
+                format!(
+                    "the request ran longer than the server's limit ({} s, `--query-timeout`) \
+                     and was stopped; nothing was applied",
+                    limit.as_secs_f64()
+                ),
+            ),
+            Stopped::ShuttingDown => Problem::new(
+                StatusCode::SERVICE_UNAVAILABLE,
+                "the server is shutting down",
+            ),
+            Stopped::Crashed(what) => Problem::new(
+                StatusCode::INTERNAL_SERVER_ERROR,
+                format!("internal error: the request {what} (a bug, logged by the server)"),
+            ),
+        }
     }
 }
 
@@ -64,6 +89,10 @@ impl From<SparqlError> for Problem {
     fn from(e: SparqlError) -> Problem {
         match e {
             SparqlError::Kb(k) => k.into(),
+            e if e.is_cancelled() => Problem::new(
+                StatusCode::SERVICE_UNAVAILABLE,
+                "the request was cancelled (the server is stopping)",
+            ),
             other => Problem::bad_request(other.to_string()),
         }
     }

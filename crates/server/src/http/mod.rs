@@ -18,7 +18,7 @@ mod error;
 mod negotiate;
 mod protocol;
 
-use crate::service::Shared;
+use crate::service::{Call, Shared};
 use axum::Router;
 use axum::body::Bytes;
 use axum::extract::{DefaultBodyLimit, Path, State};
@@ -113,26 +113,15 @@ async fn endpoint(
         .get(header::ACCEPT)
         .and_then(|v| v.to_str().ok())
         .map(str::to_string);
-    let work = move || match agent {
-        Some(name) => on_agent(&core, &name, op, accept.as_deref()),
-        None => on_dataset(&core, op, accept.as_deref()),
+    let shared = Arc::clone(&core);
+    let work = move |call: &Call| match agent {
+        Some(name) => on_agent(&shared, &name, op, accept.as_deref(), call),
+        None => on_dataset(&shared, op, accept.as_deref(), call),
     };
-    match tokio::task::spawn_blocking(work).await {
+    match core.run_call(core.call(None), work).await {
         Ok(Ok(response)) => response,
         Ok(Err(problem)) => problem.into_response(),
-        Err(e) => {
-            let what = if e.is_panic() {
-                "panicked"
-            } else {
-                "was cancelled"
-            };
-            tracing::error!("an HTTP request {what}: {e}");
-            Problem::new(
-                StatusCode::INTERNAL_SERVER_ERROR,
-                format!("internal error: the request {what} (a bug, logged by the server)"),
-            )
-            .into_response()
-        }
+        Err(stopped) => Problem::from(stopped).into_response(),
     }
 }
 
@@ -142,6 +131,7 @@ fn on_agent(
     name: &str,
     op: Operation,
     accept: Option<&str>,
+    call: &Call,
 ) -> Result<Response, Problem> {
     let agent = core.world().agent(name)?;
     match op {
@@ -152,8 +142,9 @@ fn on_agent(
         } => {
             let kb = agent.snapshot();
             let named = [(agent_graph_iri(name), &*kb)];
-            let outcome =
-                sparql::query_graphs(Some(&kb), &named, &text, &default_graphs, &named_graphs)?;
+            let outcome = sparql::Query::parse(&text)?
+                .with_cancel(call.cancel.clone())
+                .run_graphs(Some(&kb), &named, &default_graphs, &named_graphs)?;
             let mut response = answer(&outcome, accept)?;
             set_version(&mut response, kb.version());
             Ok(response)
@@ -165,7 +156,7 @@ fn on_agent(
                      reads and writes the agent's own graph",
                 ));
             }
-            let version = sparql::update(&agent, &text)?;
+            let version = sparql::update_with(&agent, &text, &call.write_options(None))?;
             tracing::debug!(agent = name, version, "sparql update over http");
             let mut response = format!("agent `{name}` at version {version}\n").into_response();
             set_version(&mut response, version);
@@ -175,7 +166,12 @@ fn on_agent(
 }
 
 /// A request on the dataset of every agent (on the blocking pool).
-fn on_dataset(core: &Shared, op: Operation, accept: Option<&str>) -> Result<Response, Problem> {
+fn on_dataset(
+    core: &Shared,
+    op: Operation,
+    accept: Option<&str>,
+    call: &Call,
+) -> Result<Response, Problem> {
     let Operation::Query {
         text,
         default_graphs,
@@ -197,7 +193,9 @@ fn on_dataset(core: &Shared, op: Operation, accept: Option<&str>) -> Result<Resp
         .collect();
     let named: Vec<(String, &Snapshot)> =
         snapshots.iter().map(|(g, s)| (g.clone(), &**s)).collect();
-    let outcome = sparql::query_graphs(None, &named, &text, &default_graphs, &named_graphs)?;
+    let outcome = sparql::Query::parse(&text)?
+        .with_cancel(call.cancel.clone())
+        .run_graphs(None, &named, &default_graphs, &named_graphs)?;
     answer(&outcome, accept)
 }
 

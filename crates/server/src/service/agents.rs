@@ -4,7 +4,7 @@
 use super::convert::agent_info;
 use super::error::{self, invalid};
 use super::pb::{self, agents_server::Agents};
-use super::{Core, Deadline, Shared, handle};
+use super::{Call, Core, Shared, handle};
 use kbreg_core::kb::{Edit, Strictness};
 use kbreg_core::load::{self, LoadReport};
 use kbreg_core::vocab::Interner;
@@ -76,7 +76,7 @@ fn required(name: &str, field: &str) -> Result<String, Status> {
 fn create(
     core: &Core,
     r: pb::CreateAgentRequest,
-    _: Option<Deadline>,
+    call: &Call,
 ) -> Result<pb::CreateAgentResponse, Status> {
     let name = required(&r.name, "name")?;
     let world = &core.world;
@@ -84,7 +84,9 @@ fn create(
         if !r.paths.is_empty() || !r.documents.is_empty() {
             return Err(invalid("fork_of", "excludes paths and documents"));
         }
-        let agent = world.fork(&r.fork_of, &name).map_err(error::kb)?;
+        let agent = world
+            .fork_with(&r.fork_of, &name, &call.write_options(None))
+            .map_err(error::kb)?;
         tracing::info!(agent = %name, fork_of = %r.fork_of, "agent forked");
         return Ok(pb::CreateAgentResponse {
             agent: Some(agent_info(&agent)),
@@ -92,14 +94,9 @@ fn create(
         });
     }
     let (edits, loaded) = read_sources(world.terms(), &r.paths, &r.documents)?;
-    let agent = world.create_agent(&name).map_err(error::kb)?;
-    if !edits.is_empty()
-        && let Err(e) = agent.apply_edits(edits, Strictness::Lenient)
-    {
-        // Nothing half-made stays behind.
-        let _ = world.delete_agent(&name);
-        return Err(error::kb(e));
-    }
+    let agent = world
+        .create_agent_with(&name, edits, &call.write_options(None))
+        .map_err(error::kb)?;
     tracing::info!(agent = %name, version = agent.version(), "agent created");
     Ok(pb::CreateAgentResponse {
         agent: Some(agent_info(&agent)),
@@ -110,19 +107,17 @@ fn create(
 fn delete(
     core: &Core,
     r: pb::DeleteAgentRequest,
-    _: Option<Deadline>,
+    call: &Call,
 ) -> Result<pb::DeleteAgentResponse, Status> {
     let name = required(&r.name, "name")?;
-    core.world.delete_agent(&name).map_err(error::kb)?;
+    core.world
+        .delete_agent_with(&name, &call.write_options(None))
+        .map_err(error::kb)?;
     tracing::info!(agent = %name, "agent deleted");
     Ok(pb::DeleteAgentResponse {})
 }
 
-fn list(
-    core: &Core,
-    _: pb::ListAgentsRequest,
-    _: Option<Deadline>,
-) -> Result<pb::ListAgentsResponse, Status> {
+fn list(core: &Core, _: pb::ListAgentsRequest, _: &Call) -> Result<pb::ListAgentsResponse, Status> {
     let world = &core.world;
     let agents = world
         .agent_names()
@@ -133,21 +128,17 @@ fn list(
     Ok(pb::ListAgentsResponse { agents })
 }
 
-fn get(core: &Core, r: pb::GetAgentRequest, _: Option<Deadline>) -> Result<pb::AgentInfo, Status> {
+fn get(core: &Core, r: pb::GetAgentRequest, _: &Call) -> Result<pb::AgentInfo, Status> {
     let name = required(&r.name, "name")?;
     let agent = core.world.agent(&name).map_err(error::kb)?;
     Ok(agent_info(&agent))
 }
 
-fn load_into(
-    core: &Core,
-    r: pb::LoadRequest,
-    _: Option<Deadline>,
-) -> Result<pb::LoadResponse, Status> {
+fn load_into(core: &Core, r: pb::LoadRequest, call: &Call) -> Result<pb::LoadResponse, Status> {
     let agent = core.world.agent(&r.agent).map_err(error::kb)?;
     let (edits, loaded) = read_sources(core.world.terms(), &r.paths, &r.documents)?;
     let version = agent
-        .apply_edits(edits, Strictness::Lenient)
+        .apply_edits(edits, Strictness::Lenient, &call.write_options(None))
         .map_err(error::kb)?;
     tracing::info!(agent = %r.agent, version, sources = loaded.sources.len(), "loaded");
     Ok(pb::LoadResponse {

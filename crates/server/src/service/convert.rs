@@ -6,7 +6,6 @@ use super::pb;
 use kbreg_core::reg::{Budget, RegAnswer, RegRequest};
 use kbreg_core::vocab::{Literal, RDF, TermData, XSD, normalize_datatype};
 use kbreg_core::{Agent, Change, Snapshot, TermId, Triple, Value};
-use std::time::Instant;
 use tonic::Status;
 
 /// A required string field.
@@ -89,19 +88,15 @@ pub fn changes(cs: &[pb::Change], field: &str) -> Result<Vec<Change>, Status> {
 }
 
 /// A REG request for `target` with the options sent as `field` (absent: the defaults), the
-/// search bounded by `deadline`.
+/// search bounded by `budget` (the call's deadline and cancellation, the server's node limit).
 pub fn reg_request(
     target: &str,
     options: Option<&pb::RegOptions>,
     field: &str,
-    deadline: Option<Instant>,
+    budget: Budget,
 ) -> Result<RegRequest, Status> {
     let mut req = RegRequest::new(target);
-    req.budget = Budget {
-        cancel: None,
-        max_nodes: None,
-        deadline,
-    };
+    req.budget = budget;
     let Some(o) = options else {
         return Ok(req);
     };
@@ -124,9 +119,11 @@ pub fn reg_request(
     req.costs.soft_extra = o.soft_difference_cost.unwrap_or(req.costs.soft_extra);
     req.complete = o.complete;
     req.language = Some(o.language.clone()).filter(|l| !l.is_empty());
-    req.budget.max_nodes = o
-        .max_nodes
-        .map(|n| usize::try_from(n).unwrap_or(usize::MAX));
+    // the client may ask for less than the server's node limit, never more
+    if let Some(n) = o.max_nodes {
+        let n = usize::try_from(n).unwrap_or(usize::MAX);
+        req.budget.max_nodes = Some(req.budget.max_nodes.map_or(n, |limit| limit.min(n)));
+    }
     req.lifted = o.lifted;
     Ok(req)
 }
@@ -262,7 +259,7 @@ mod tests {
             }],
             ..Default::default()
         };
-        let e = reg_request("x", Some(&o), "options", None).unwrap_err();
+        let e = reg_request("x", Some(&o), "options", Budget::default()).unwrap_err();
         assert_eq!(
             e.message(),
             "options.context[0].object: is missing (set `entity` or `literal`)"

@@ -3,7 +3,7 @@
 use super::convert::{entity_pb, value_pb};
 use super::error;
 use super::pb::{self, belief_diff_server::BeliefDiff};
-use super::{Core, Deadline, Shared, handle, view};
+use super::{Call, Core, Shared, handle, view};
 use kbreg_core::Snapshot;
 use kbreg_core::kb::diff::{Fact, diff};
 use tonic::{Request, Response, Status};
@@ -36,11 +36,7 @@ fn sort_key(t: &pb::Triple) -> (String, String, String) {
     (t.subject.clone(), t.predicate.clone(), object)
 }
 
-fn compare(
-    core: &Core,
-    r: pb::DiffRequest,
-    _: Option<Deadline>,
-) -> Result<pb::DiffResponse, Status> {
+fn compare(core: &Core, r: pb::DiffRequest, _: &Call) -> Result<pb::DiffResponse, Status> {
     let a = view(
         core,
         &r.first,

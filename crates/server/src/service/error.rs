@@ -22,6 +22,8 @@ pub fn kb(e: KbError) -> Status {
         KbError::UnknownAgent(_) | KbError::UnknownEntity { .. } => Code::NotFound,
         KbError::AgentExists(_) => Code::AlreadyExists,
         KbError::VersionConflict { .. } => Code::FailedPrecondition,
+        // only shutdown cancels a write whose caller is still there to hear it
+        KbError::Cancelled(_) => Code::Unavailable,
         KbError::BadAgentName(_) | KbError::BadStatement { .. } | KbError::Load { .. } => {
             Code::InvalidArgument
         }
@@ -56,6 +58,9 @@ pub fn reg(e: RegError) -> Status {
 pub fn sparql(e: SparqlError) -> Status {
     match e {
         SparqlError::Kb(k) => kb(k),
+        e if e.is_cancelled() => {
+            Status::unavailable("the request was cancelled (the server is stopping)")
+        }
         other => Status::invalid_argument(other.to_string()),
     }
 }

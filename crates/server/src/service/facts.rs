@@ -3,7 +3,7 @@
 use super::convert::{self, value_pb};
 use super::error;
 use super::pb::{self, facts_server::Facts};
-use super::{Core, Deadline, Shared, handle, view};
+use super::{Call, Core, Shared, handle, view};
 use kbreg_core::Snapshot;
 use kbreg_core::kb::describe::{RelationLine, describe as describe_entity};
 use tonic::{Request, Response, Status};
@@ -11,15 +11,11 @@ use tonic::{Request, Response, Status};
 /// The Facts service.
 pub struct Service(pub Shared);
 
-fn update(
-    core: &Core,
-    r: pb::UpdateRequest,
-    _: Option<Deadline>,
-) -> Result<pb::UpdateResponse, Status> {
+fn update(core: &Core, r: pb::UpdateRequest, call: &Call) -> Result<pb::UpdateResponse, Status> {
     let agent = core.world.agent(&r.agent).map_err(error::kb)?;
     let changes = convert::changes(&r.changes, "changes")?;
     let version = agent
-        .apply_expecting(&changes, r.expected_version)
+        .apply_with(&changes, &call.write_options(r.expected_version))
         .map_err(|e| error::batch(e, "changes"))?;
     tracing::debug!(agent = %r.agent, version, changes = changes.len(), "update");
     Ok(pb::UpdateResponse { version })
@@ -35,11 +31,7 @@ fn relation(kb: &Snapshot, r: &RelationLine) -> pb::RelationFact {
     }
 }
 
-fn describe(
-    core: &Core,
-    r: pb::DescribeRequest,
-    _: Option<Deadline>,
-) -> Result<pb::DescribeResponse, Status> {
+fn describe(core: &Core, r: pb::DescribeRequest, _: &Call) -> Result<pb::DescribeResponse, Status> {
     let kb = view(
         core,
         &r.agent,

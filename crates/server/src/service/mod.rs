@@ -7,6 +7,7 @@
 //! it was computed on. Library errors become status codes in `error`.
 
 mod agents;
+mod call;
 pub mod convert;
 mod cursors;
 mod diff;
@@ -16,11 +17,12 @@ mod limits;
 mod reg;
 mod sparql;
 
+pub use call::{Call, Deadline, Stopped};
 use kbreg_core::reg::RegEngine;
 use kbreg_core::{Snapshot, World};
 use std::future::Future;
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 use tokio::net::TcpListener;
 use tonic::{Request, Status};
 
@@ -43,6 +45,11 @@ pub struct Config {
     pub max_cursors: usize,
     /// The largest request or answer, in bytes.
     pub max_message_bytes: usize,
+    /// The longest any call may run, whatever deadline its client gave (or none): its work is
+    /// cancelled then, and it answers `DEADLINE_EXCEEDED` (a REG, `budget_exhausted`).
+    pub call_timeout: Duration,
+    /// The most search nodes one REG call may expand (a client may ask for fewer).
+    pub reg_max_nodes: usize,
 }
 
 impl Default for Config {
@@ -51,16 +58,24 @@ impl Default for Config {
             cursor_ttl: Duration::from_secs(60),
             max_cursors: 10_000,
             max_message_bytes: 16 << 20,
+            call_timeout: Duration::from_secs(30),
+            reg_max_nodes: DEFAULT_REG_MAX_NODES,
         }
     }
 }
 
-/// What every service shares: the agents, the REG engine (and its index cache), the cursors.
+/// The default node budget of one REG search (about 100 MB of search state at most); the
+/// CLI's and the server's flags override it.
+pub const DEFAULT_REG_MAX_NODES: usize = kbreg_core::reg::DEFAULT_MAX_NODES;
+
+/// What every service shares: the agents, the REG engine (and its index cache), the cursors,
+/// the calls in flight.
 pub struct Core {
     world: World,
     engine: RegEngine,
     cursors: cursors::Cursors,
     config: Config,
+    inflight: call::Inflight,
 }
 
 /// The shared state, as the services hold it.
@@ -74,6 +89,7 @@ impl Core {
             engine: RegEngine::new(),
             cursors: cursors::Cursors::new(config.cursor_ttl, config.max_cursors),
             config,
+            inflight: call::Inflight::default(),
         })
     }
 
@@ -86,96 +102,68 @@ impl Core {
     pub fn config(&self) -> &Config {
         &self.config
     }
-}
 
-/// When a call must be answered, from its `grpc-timeout` header.
-#[derive(Debug, Clone, Copy)]
-pub struct Deadline {
-    /// The search stops here (80% of the timeout), leaving time to send the partial answer.
-    pub search: Instant,
-    /// The call gives up with DEADLINE_EXCEEDED here (90%), before tonic cancels it.
-    pub reply: Instant,
-    /// The timeout the client gave.
-    pub timeout: Duration,
-}
+    /// Stops every call in flight (shutdown): their work is cancelled, writes not yet
+    /// committed are abandoned, and later calls are refused with `UNAVAILABLE`.
+    pub fn shut_down(&self) {
+        self.inflight.cancel_all();
+    }
 
-impl Deadline {
-    /// The deadline of a request, if its client set one.
-    pub fn of<T>(req: &Request<T>) -> Option<Deadline> {
-        let text = req.metadata().get("grpc-timeout")?.to_str().ok()?;
-        let timeout = parse_timeout(text)?;
-        let now = Instant::now();
-        Some(Deadline {
-            search: now + timeout.mul_f64(0.8),
-            reply: now + timeout.mul_f64(0.9),
-            timeout,
-        })
+    /// A new call whose client asked for `timeout` (if any): the server's own limit applies
+    /// too, whichever comes first.
+    pub fn call(&self, timeout: Option<Duration>) -> Call {
+        let limit = self.config.call_timeout;
+        Call::new(
+            timeout.map_or(limit, |t| t.min(limit)),
+            self.config.reg_max_nodes,
+        )
+    }
+
+    /// Runs work on the blocking pool as a call (see [`call::run`]), for the other adapters.
+    pub async fn run_call<T: Send + 'static>(
+        &self,
+        call: Call,
+        work: impl FnOnce(&Call) -> T + Send + 'static,
+    ) -> Result<T, Stopped> {
+        call::run(&self.inflight, call, work).await
     }
 }
 
-/// Parses a `grpc-timeout` value: at most 8 digits and a unit (`H M S m u n`).
-fn parse_timeout(text: &str) -> Option<Duration> {
-    let unit = text.chars().last()?;
-    let digits = &text[..text.len() - unit.len_utf8()];
-    if digits.is_empty() || digits.len() > 8 {
-        return None;
-    }
-    let n: u64 = digits.parse().ok()?;
-    Some(match unit {
-        'H' => Duration::from_secs(n * 3600),
-        'M' => Duration::from_secs(n * 60),
-        'S' => Duration::from_secs(n),
-        'm' => Duration::from_millis(n),
-        'u' => Duration::from_micros(n),
-        'n' => Duration::from_nanos(n),
-        _ => return None,
-    })
-}
-
-/// Runs a call's work on the blocking pool (the library is synchronous and CPU-bound), gives
-/// up with DEADLINE_EXCEEDED when the call's deadline is reached, and turns a panic into
-/// INTERNAL instead of letting it reach the connection.
+/// Runs a gRPC call's work (see [`call::run`]): a call stopped at its deadline answers
+/// `DEADLINE_EXCEEDED` (nothing applied), one stopped by shutdown `UNAVAILABLE`, a panic
+/// `INTERNAL`.
 pub async fn run<T: Send + 'static>(
-    deadline: Option<Deadline>,
-    work: impl FnOnce() -> Result<T, Status> + Send + 'static,
+    core: &Core,
+    call: Call,
+    work: impl FnOnce(&Call) -> Result<T, Status> + Send + 'static,
 ) -> Result<T, Status> {
-    let task = tokio::task::spawn_blocking(work);
-    let joined = match deadline {
-        None => task.await,
-        Some(d) => match tokio::time::timeout_at(d.reply.into(), task).await {
-            Ok(joined) => joined,
-            Err(_) => {
-                return Err(Status::deadline_exceeded(format!(
-                    "the call's deadline ({} ms) ran out before the answer was ready",
-                    d.timeout.as_millis()
-                )));
-            }
-        },
-    };
-    joined.unwrap_or_else(|e| {
-        let what = if e.is_panic() { "panicked" } else { "was cancelled" };
-        tracing::error!("a request {what}: {e}");
-        Err(Status::internal(format!(
+    call::run(&core.inflight, call, work).await.map_err(|stopped| match stopped {
+        Stopped::Deadline(timeout) => Status::deadline_exceeded(format!(
+            "the call's deadline ({} ms) ran out before the answer was ready; nothing was applied",
+            timeout.as_millis()
+        )),
+        Stopped::ShuttingDown => Status::unavailable("the server is shutting down"),
+        Stopped::Crashed(what) => Status::internal(format!(
             "internal error: the request {what} (a bug, logged by the server; the server is still up)"
-        )))
-    })
+        )),
+    })?
 }
 
 /// Handles a call: `work` runs on the blocking pool (see [`run`]) with the shared state, the
-/// request and the call's deadline.
+/// request and the call.
 pub async fn handle<Q, A>(
     core: &Shared,
     request: Request<Q>,
-    work: fn(&Core, Q, Option<Deadline>) -> Result<A, Status>,
+    work: fn(&Core, Q, &Call) -> Result<A, Status>,
 ) -> Result<tonic::Response<A>, Status>
 where
     Q: Send + 'static,
     A: Send + 'static,
 {
-    let core = Arc::clone(core);
-    let deadline = Deadline::of(&request);
+    let shared = Arc::clone(core);
+    let call = core.call(Deadline::requested(&request));
     let req = request.into_inner();
-    run(deadline, move || work(&core, req, deadline))
+    run(core, call, move |call| work(&shared, req, call))
         .await
         .map(tonic::Response::new)
 }
@@ -267,7 +255,7 @@ pub async fn serve(
 
 #[cfg(test)]
 mod tests {
-    use super::parse_timeout;
+    use super::call::parse_timeout;
     use std::time::Duration;
 
     #[test]

@@ -4,9 +4,9 @@
 use super::convert::{answer_pb, reg_request};
 use super::error::{self, invalid};
 use super::pb::{self, reg_server::Reg};
-use super::{Core, Deadline, Shared, handle, view};
+use super::{Call, Core, Shared, handle, view};
 use kbreg_core::Snapshot;
-use kbreg_core::reg::{BatchError, Budget, RegRequest};
+use kbreg_core::reg::{BatchError, RegRequest};
 use std::sync::Arc;
 use tonic::{Request, Response, Status};
 
@@ -21,7 +21,7 @@ fn request(
     field: &str,
     options: Option<&pb::RegOptions>,
     options_field: &str,
-    deadline: Option<Deadline>,
+    call: &Call,
 ) -> Result<RegRequest, Status> {
     let target = target.trim();
     if target.is_empty() {
@@ -29,7 +29,7 @@ fn request(
     }
     kb.require(target)
         .map_err(|e| error::at(field, error::kb(e)))?;
-    reg_request(target, options, options_field, deadline.map(|d| d.search))
+    reg_request(target, options, options_field, call.budget())
 }
 
 /// The error of a batch, attributed to the request that caused it (`targets[3]: …`).
@@ -37,11 +37,7 @@ fn locate(e: BatchError, field: &str) -> Status {
     error::at(&format!("{field}[{}]", e.index), error::reg(e.error))
 }
 
-fn refer(
-    core: &Core,
-    r: pb::ReferRequest,
-    deadline: Option<Deadline>,
-) -> Result<pb::ReferResponse, Status> {
+fn refer(core: &Core, r: pb::ReferRequest, call: &Call) -> Result<pb::ReferResponse, Status> {
     let kb = view(
         core,
         &r.agent,
@@ -55,7 +51,7 @@ fn refer(
         "target",
         r.options.as_ref(),
         "options",
-        deadline,
+        call,
     )?;
     let mut search = core
         .engine
@@ -79,7 +75,7 @@ fn refer(
 fn batch(
     core: &Core,
     r: pb::ReferBatchRequest,
-    deadline: Option<Deadline>,
+    call: &Call,
 ) -> Result<pb::ReferBatchResponse, Status> {
     let kb = view(
         core,
@@ -99,14 +95,7 @@ fn batch(
                 None => (r.defaults.as_ref(), "defaults".to_string()),
             };
             let target_field = format!("{field}.target");
-            request(
-                &kb,
-                &t.target,
-                &target_field,
-                options,
-                &options_field,
-                deadline,
-            )
+            request(&kb, &t.target, &target_field, options, &options_field, call)
         })
         .collect::<Result<Vec<_>, _>>()?;
     let (answers, total_cost) = core
@@ -121,11 +110,7 @@ fn batch(
     })
 }
 
-fn rank(
-    core: &Core,
-    r: pb::RankRequest,
-    deadline: Option<Deadline>,
-) -> Result<pb::RankResponse, Status> {
+fn rank(core: &Core, r: pb::RankRequest, call: &Call) -> Result<pb::RankResponse, Status> {
     let kb = view(
         core,
         &r.agent,
@@ -139,7 +124,7 @@ fn rank(
         .enumerate()
         .map(|(i, c)| {
             let field = format!("candidates[{i}]");
-            request(&kb, c, &field, r.options.as_ref(), "options", deadline)
+            request(&kb, c, &field, r.options.as_ref(), "options", call)
         })
         .collect::<Result<Vec<_>, _>>()?;
     let answers = core
@@ -152,11 +137,7 @@ fn rank(
     })
 }
 
-fn next(
-    core: &Core,
-    r: pb::NextRequest,
-    deadline: Option<Deadline>,
-) -> Result<pb::ReferResponse, Status> {
+fn next(core: &Core, r: pb::NextRequest, call: &Call) -> Result<pb::ReferResponse, Status> {
     if r.cursor.trim().is_empty() {
         return Err(invalid("cursor", "is empty"));
     }
@@ -171,11 +152,9 @@ fn next(
             .nodes_expanded()
             .saturating_add(usize::try_from(n).unwrap_or(usize::MAX))
     });
-    search.set_budget(Budget {
-        cancel: None,
-        max_nodes,
-        deadline: deadline.map(|d| d.search),
-    });
+    let mut budget = call.budget();
+    budget.max_nodes = max_nodes;
+    search.set_budget(budget);
     let answer = answer_pb(&search.next_answer());
     Ok(pb::ReferResponse {
         version,

@@ -5,7 +5,7 @@ use super::convert::literal_pb;
 use super::error::{self, invalid};
 use super::limits::check_answer;
 use super::pb::{self, sparql_server::Sparql};
-use super::{Core, Deadline, Shared, handle, view};
+use super::{Call, Core, Shared, handle, view};
 use kbreg_core::sparql::iri_name;
 use kbreg_core::sparql::{self as kbsparql, QueryOutcome, ResultFormat};
 use prost::Message;
@@ -80,11 +80,7 @@ fn result(outcome: &QueryOutcome) -> pb::query_response::Result {
     }
 }
 
-fn query(
-    core: &Core,
-    r: pb::QueryRequest,
-    _: Option<Deadline>,
-) -> Result<pb::QueryResponse, Status> {
+fn query(core: &Core, r: pb::QueryRequest, call: &Call) -> Result<pb::QueryResponse, Status> {
     let format = format(r.format)?;
     let kb = view(
         core,
@@ -93,8 +89,9 @@ fn query(
         r.expected_version,
         "overlay",
     )?;
-    let outcome =
-        kbsparql::query(&kb, &r.query).map_err(|e| error::at("query", error::sparql(e)))?;
+    let outcome = kbsparql::Query::parse(&r.query)
+        .and_then(|q| q.with_cancel(call.cancel.clone()).run(&kb))
+        .map_err(|e| error::at("query", error::sparql(e)))?;
     let mut answer = pb::QueryResponse {
         version: kb.version(),
         result: Some(result(&outcome)),
@@ -115,11 +112,11 @@ fn query(
 fn update(
     core: &Core,
     r: pb::SparqlUpdateRequest,
-    _: Option<Deadline>,
+    call: &Call,
 ) -> Result<pb::SparqlUpdateResponse, Status> {
     let agent = core.world.agent(&r.agent).map_err(error::kb)?;
-    let version =
-        kbsparql::update(&agent, &r.update).map_err(|e| error::at("update", error::sparql(e)))?;
+    let version = kbsparql::update_with(&agent, &r.update, &call.write_options(None))
+        .map_err(|e| error::at("update", error::sparql(e)))?;
     tracing::debug!(agent = %r.agent, version, "sparql update");
     Ok(pb::SparqlUpdateResponse { version })
 }
