@@ -1,5 +1,7 @@
 //! Knowledge-core figures: load time of the apartment, fork and overlay cost at 1k, 10k and
-//! 100k asserted facts, incremental add/remove. Prints medians; run with `cargo bench --bench core`.
+//! 100k asserted facts, incremental add/remove, and one batch of 40k / 100k facts sharing an
+//! object through a property hierarchy (linear since the crowded-incoming merge; quadratic
+//! before). Prints medians; run with `cargo bench -p kbreg-core --bench core`.
 
 use kbreg_core::{Change, Triple, World};
 use std::path::PathBuf;
@@ -110,4 +112,38 @@ fn main() {
             kb.visible_count()
         );
     }
+    for n in [10_000, 40_000, 100_000] {
+        let (add, remove) = hierarchy_batch(n);
+        println!(
+            "one batch of {n:>6} facts (s_i p o) with p ⊑ q ⊑ r: add {add:?}, remove {remove:?}"
+        );
+    }
+}
+
+/// One batch adding `n` facts that share their object through a property hierarchy, in a
+/// scrambled order, then one batch removing them: (add, remove) times, medians of 3.
+fn hierarchy_batch(n: usize) -> (Duration, Duration) {
+    let schema = "@prefix : <http://kbreg.org/onto#> .\n\
+                  @prefix rdfs: <http://www.w3.org/2000/01/rdf-schema#> .\n\
+                  @prefix owl: <http://www.w3.org/2002/07/owl#> .\n\
+                  :p a owl:ObjectProperty ; rdfs:subPropertyOf :q .\n\
+                  :q a owl:ObjectProperty ; rdfs:subPropertyOf :r .\n\
+                  :r a owl:ObjectProperty .\n";
+    let order: Vec<usize> = (0..n).map(|i| (i * 7919) % n).collect();
+    let triple = |i: &usize| Triple::new(format!("s{i}"), "p", "o");
+    let adds: Vec<Change> = order.iter().map(|i| Change::Add(triple(i))).collect();
+    let removes: Vec<Change> = order.iter().map(|i| Change::Remove(triple(i))).collect();
+    let (mut add, mut remove) = (Vec::new(), Vec::new());
+    for _ in 0..3 {
+        let w = World::new();
+        let a = w.create_agent("a").unwrap();
+        a.load_text(schema, "ttl", "schema.ttl").unwrap();
+        let t = Instant::now();
+        a.apply(&adds).unwrap();
+        add.push(t.elapsed());
+        let t = Instant::now();
+        a.apply(&removes).unwrap();
+        remove.push(t.elapsed());
+    }
+    (median(add), median(remove))
 }

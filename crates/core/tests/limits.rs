@@ -63,3 +63,41 @@ fn many_references_to_a_large_entity_are_bounded_too() {
     a.load_text(&doc, "owl", "refs.owl").unwrap();
     assert_eq!(a.version(), 1);
 }
+
+#[test]
+fn two_replacements_of_one_key_in_a_batch_are_an_error_naming_both() {
+    use kbreg_core::{Change, Value};
+    let w = World::new();
+    let a = w.create_agent("a").unwrap();
+    a.load_text(
+        "@prefix : <http://kbreg.org/onto#> .\n:C8 :isInArea :area_black .\n:area_red a :Area .\n",
+        "ttl",
+        "scene.ttl",
+    )
+    .unwrap();
+    let replace = |area: &str| Change::Replace {
+        subject: "C8".into(),
+        predicate: "isInArea".into(),
+        values: vec![Value::entity(area)],
+    };
+    let batch = [
+        replace("area_red"),
+        replace("area_black"),
+        replace("area_red"),
+    ];
+    let version = a.version();
+    let err = a.apply(&batch[..2]).unwrap_err();
+    assert!(matches!(
+        &err,
+        kbreg_core::KbError::BadStatement {
+            origin: kbreg_core::kb::Origin::Change(1),
+            ..
+        }
+    ));
+    assert!(err.to_string().contains("change #0"), "{err}");
+    assert_eq!(a.version(), version);
+    let err = a.snapshot().overlay(&batch).unwrap_err();
+    assert!(err.to_string().contains("change #0"), "{err}");
+    // one replace per key is fine, and so are replacements of two keys
+    a.apply(&batch[..1]).unwrap();
+}

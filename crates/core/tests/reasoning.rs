@@ -357,6 +357,54 @@ proptest! {
     }
 }
 
+/// Every entity's incoming edges are exactly the outgoing edges pointing at it.
+fn incoming_mirrors_outgoing(kb: &Snapshot) -> bool {
+    let mut from_out: Vec<(u32, u32, u32)> = kb
+        .entities()
+        .flat_map(|(s, e)| e.out.iter().map(move |x| (x.o.0, x.p.0, s.0)))
+        .collect();
+    let mut from_inc: Vec<(u32, u32, u32)> = kb
+        .entities()
+        .flat_map(|(o, e)| e.inc.iter().map(move |(p, s)| (o.0, p.0, s.0)))
+        .collect();
+    from_out.sort_unstable();
+    from_inc.sort_unstable();
+    from_out == from_inc && kb.entities().all(|(_, e)| e.inc.is_sorted())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+    /// The same with hundreds of subjects pointing at a few objects through the property
+    /// hierarchy, in batches: their incoming edges are merged in bulk at the end of a batch
+    /// (more than 256 to one object), and must come out as if inserted one by one.
+    #[test]
+    fn crowded_objects_in_batches_equal_from_scratch(
+        batches in proptest::collection::vec(
+            proptest::collection::vec((any::<bool>(), 0..400usize, 0..7usize, 0..3usize), 1..300),
+            1..6,
+        )
+    ) {
+        let (w, a) = world();
+        for batch in &batches {
+            let changes: Vec<Change> = batch.iter().map(|(is_add, s, p, o)| {
+                let t = Triple::new(format!("s{s}"), PROPS[*p], format!("e{o}"));
+                if *is_add { Change::Add(t) } else { Change::Remove(t) }
+            }).collect();
+            let _ = a.apply(&changes);
+            prop_assert!(incoming_mirrors_outgoing(&a.snapshot()));
+        }
+        let kb = a.snapshot();
+        let fresh = w.create_agent("fresh").unwrap();
+        fresh.load_text(SCHEMA, "ttl", "schema.ttl").unwrap();
+        let asserted: Vec<Change> = kb.entities().flat_map(|(id, e)| {
+            e.out.iter().filter(|x| x.asserted()).map(move |x| (id, x.p, x.o))
+        }).map(|(s, p, o)| add(&kb.name(s), &kb.name(p), &kb.name(o))).collect();
+        fresh.apply(&asserted).unwrap();
+        prop_assert_eq!(state(&kb), state(&fresh.snapshot()));
+        prop_assert!(incoming_mirrors_outgoing(&fresh.snapshot()));
+    }
+}
+
 #[test]
 fn belief_difference_between_agents() {
     let (w, robot) = world();

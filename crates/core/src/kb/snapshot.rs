@@ -4,6 +4,7 @@
 use super::schema::{PropertyKind, Schema};
 use super::table::Table;
 use crate::vocab::{Interner, TermData, TermId};
+use rustc_hash::FxHashMap;
 use std::sync::Arc;
 
 /// The fact was asserted (by a file, a fact update or a SPARQL update).
@@ -120,6 +121,21 @@ pub struct Snapshot {
     pub(crate) asserted_count: usize,
     pub(crate) visible_count: usize,
     pub(crate) stamp: u64,
+    /// Incoming edges of crowded entities not yet merged into their sorted `inc`: only while
+    /// a batch is being built (see `reason::Snapshot::add_incoming`); empty in every snapshot
+    /// a write returns.
+    pub(crate) pending_inc: FxHashMap<TermId, PendingIncoming>,
+}
+
+/// The changes to a crowded entity's incoming edges during one batch: inserting into (or
+/// removing from) a sorted vector of 100k entries one at a time is quadratic, so they are
+/// kept aside and merged once at the end.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct PendingIncoming {
+    /// New (property, subject) pairs, sorted (subjects are read by property during the batch).
+    pub added: std::collections::BTreeSet<(TermId, TermId)>,
+    /// Pairs of `inc` that no longer hold.
+    pub removed: rustc_hash::FxHashSet<(TermId, TermId)>,
 }
 
 static STAMPS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
@@ -144,6 +160,7 @@ impl Snapshot {
             asserted_count: 0,
             visible_count: 0,
             stamp: next_stamp(),
+            pending_inc: FxHashMap::default(),
         }
     }
 
@@ -242,7 +259,16 @@ impl Snapshot {
 
     /// The visible subjects of (p, o).
     pub fn subjects(&self, p: TermId, o: TermId) -> impl Iterator<Item = TermId> + '_ {
-        self.entity(o).inc_with(p).iter().map(|e| e.1)
+        let pending = self.pending_inc.get(&o);
+        let kept = self
+            .entity(o)
+            .inc_with(p)
+            .iter()
+            .filter(move |e| pending.is_none_or(|d| !d.removed.contains(e)));
+        let added = pending
+            .into_iter()
+            .flat_map(move |d| d.added.range((p, TermId(0))..=(p, TermId(u32::MAX))));
+        kept.chain(added).map(|e| e.1)
     }
 
     /// The flags of a fact (0 when the agent does not believe it).

@@ -103,6 +103,8 @@ fn bad(origin: &Origin, message: impl Into<String>) -> KbError {
 /// replace-values operations).
 pub fn resolve_changes(kb: &Snapshot, changes: &[Change]) -> Result<Vec<Edit>, KbError> {
     let mut edits = Vec::new();
+    // (subject, property) → the change that replaces its values
+    let mut replaced: rustc_hash::FxHashMap<(TermId, TermId), usize> = Default::default();
     for (i, change) in changes.iter().enumerate() {
         let origin = Origin::Change(i);
         match change {
@@ -133,6 +135,15 @@ pub fn resolve_changes(kb: &Snapshot, changes: &[Change]) -> Result<Vec<Edit>, K
                         ));
                     }
                 };
+                if let Some(first) = replaced.insert((s, p), i) {
+                    return Err(bad(
+                        &origin,
+                        format!(
+                            "replaces the values of `{subject} {predicate}`, which change #{first} \
+                             of the same batch already replaces: send one replace with all the values"
+                        ),
+                    ));
+                }
                 for o in kb.entity(s).out_with(p).iter().filter(|e| e.asserted()) {
                     edits.push(Edit {
                         add: false,
@@ -384,6 +395,7 @@ pub fn apply(
             reason::refresh_types(&mut kb, i);
         }
     }
+    kb.merge_pending_incoming();
     if changed {
         kb.version = base.version + 1;
         kb.stamp = super::snapshot::next_stamp();

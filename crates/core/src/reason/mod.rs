@@ -30,6 +30,10 @@ use crate::kb::snapshot::{ANY_DIRECT, ASSERTED, DIRECT, Edge, INHERITED, Snapsho
 use crate::vocab::TermId;
 use rustc_hash::FxHashSet;
 
+/// An entity's incoming edges are sorted in a vector; past this many, the changes of a batch
+/// to them are kept aside and merged once (see `Snapshot::add_incoming`).
+const CROWDED: usize = 256;
+
 /// A reasoning atom: a fact in layer D (direct) or C (visible).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub(crate) struct Atom {
@@ -79,9 +83,7 @@ impl Snapshot {
             }
             Err(i) => {
                 ent.out.insert(i, Edge { p, o, flags: bits });
-                let target = self.entities.get_mut(o);
-                let j = target.inc.binary_search(&(p, s)).unwrap_or_else(|j| j);
-                target.inc.insert(j, (p, s));
+                self.add_incoming(o, (p, s));
                 self.count(0, bits);
             }
         }
@@ -97,14 +99,63 @@ impl Snapshot {
         let new = old & !bits;
         if new == 0 {
             ent.out.remove(i);
-            let target = self.entities.get_mut(o);
-            if let Ok(j) = target.inc.binary_search(&(p, s)) {
-                target.inc.remove(j);
-            }
+            self.remove_incoming(o, (p, s));
         } else {
             ent.out[i].flags = new;
         }
         self.count(old, new);
+    }
+
+    /// Records the incoming edge `e` = (p, s) of `o`: at once in a small `inc`, aside in a
+    /// crowded one until [`Snapshot::merge_pending_incoming`].
+    fn add_incoming(&mut self, o: TermId, e: (TermId, TermId)) {
+        if let Some(d) = self.pending_inc.get_mut(&o) {
+            // back in `inc` if it was removed there earlier in the batch
+            if !d.removed.remove(&e) {
+                d.added.insert(e);
+            }
+            return;
+        }
+        let inc = &mut self.entities.get_mut(o).inc;
+        if inc.len() < CROWDED {
+            let j = inc.binary_search(&e).unwrap_or_else(|j| j);
+            inc.insert(j, e);
+        } else {
+            self.pending_inc.entry(o).or_default().added.insert(e);
+        }
+    }
+
+    /// Forgets the incoming edge `e` of `o` (see [`Snapshot::add_incoming`]).
+    fn remove_incoming(&mut self, o: TermId, e: (TermId, TermId)) {
+        if let Some(d) = self.pending_inc.get_mut(&o) {
+            if !d.added.remove(&e) {
+                d.removed.insert(e);
+            }
+            return;
+        }
+        let inc = &mut self.entities.get_mut(o).inc;
+        if inc.len() < CROWDED {
+            if let Ok(j) = inc.binary_search(&e) {
+                inc.remove(j);
+            }
+        } else {
+            self.pending_inc.entry(o).or_default().removed.insert(e);
+        }
+    }
+
+    /// Merges the incoming edges kept aside into the sorted `inc` of their entities: the last
+    /// step of every batch, before the snapshot is returned.
+    pub(crate) fn merge_pending_incoming(&mut self) {
+        for (o, d) in std::mem::take(&mut self.pending_inc) {
+            let inc = &mut self.entities.get_mut(o).inc;
+            if !d.removed.is_empty() {
+                inc.retain(|e| !d.removed.contains(e));
+            }
+            if !d.added.is_empty() {
+                inc.extend(d.added);
+                inc.sort_unstable();
+            }
+        }
     }
 
     fn count(&mut self, old: u8, new: u8) {
@@ -347,6 +398,7 @@ pub(crate) fn rematerialise(kb: &mut Snapshot) {
         ent.inc.clear();
         ent.instances.clear();
     }
+    kb.pending_inc.clear();
     for id in &ids {
         kb.entities.get_mut(*id).types.clear();
     }

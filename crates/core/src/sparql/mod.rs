@@ -56,6 +56,12 @@ pub enum SparqlError {
         /// 1-based column where the limit is crossed.
         column: usize,
     },
+    /// The result grew past the caller's bound before it was complete.
+    #[error("the result is larger than {limit} bytes: add a LIMIT (or select fewer variables)")]
+    TooLarge {
+        /// The bound, in bytes of terms' text.
+        limit: usize,
+    },
     /// A well-formed request kbreg does not support (names the operation).
     #[error("unsupported SPARQL: {0}")]
     Unsupported(String),
@@ -108,6 +114,7 @@ pub enum QueryOutcome {
 pub struct Query {
     inner: spargebra::Query,
     cancel: Option<crate::Cancel>,
+    max_bytes: Option<usize>,
 }
 
 impl Query {
@@ -118,7 +125,16 @@ impl Query {
         Ok(Query {
             inner,
             cancel: None,
+            max_bytes: None,
         })
+    }
+
+    /// The same query, stopped with [`SparqlError::TooLarge`] as soon as its result's terms
+    /// hold more than `max_bytes` bytes of text: a result too large to send is never built
+    /// whole.
+    pub fn with_max_bytes(mut self, max_bytes: usize) -> Query {
+        self.max_bytes = Some(max_bytes);
+        self
     }
 
     /// The same query, stopped (with [`SparqlError::Evaluation`], cancelled) as soon as
@@ -184,13 +200,17 @@ impl Query {
                     .collect(),
             );
         }
+        let mut size = ResultSize::new(self.max_bytes);
         match prepared.execute(dataset).map_err(SparqlError::Evaluation)? {
             QueryResults::Solutions(solutions) => {
                 let variables: Vec<oxrdf::Variable> = solutions.variables().to_vec();
                 let mut rows = Vec::new();
                 for solution in solutions {
                     let solution = solution.map_err(SparqlError::Evaluation)?;
-                    rows.push(variables.iter().map(|v| solution.get(v).cloned()).collect());
+                    let row: Vec<Option<oxrdf::Term>> =
+                        variables.iter().map(|v| solution.get(v).cloned()).collect();
+                    size.add(row.iter().flatten())?;
+                    rows.push(row);
                 }
                 Ok(QueryOutcome::Solutions {
                     variables: variables.iter().map(|v| v.as_str().to_string()).collect(),
@@ -198,11 +218,17 @@ impl Query {
                 })
             }
             QueryResults::Boolean(b) => Ok(QueryOutcome::Boolean(b)),
-            QueryResults::Graph(triples) => Ok(QueryOutcome::Graph(
-                triples
-                    .collect::<Result<_, _>>()
-                    .map_err(SparqlError::Evaluation)?,
-            )),
+            QueryResults::Graph(triples) => {
+                let mut out = Vec::new();
+                for t in triples {
+                    let t = t.map_err(SparqlError::Evaluation)?;
+                    let subject = oxrdf::Term::from(t.subject.clone());
+                    let predicate = oxrdf::Term::from(t.predicate.clone());
+                    size.add([&subject, &predicate, &t.object])?;
+                    out.push(t);
+                }
+                Ok(QueryOutcome::Graph(out))
+            }
         }
     }
 }
@@ -210,6 +236,47 @@ impl Query {
 impl fmt::Display for Query {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         self.inner.fmt(f)
+    }
+}
+
+/// The text a result holds so far, against an optional bound.
+struct ResultSize {
+    bytes: usize,
+    limit: Option<usize>,
+}
+
+impl ResultSize {
+    fn new(limit: Option<usize>) -> ResultSize {
+        ResultSize { bytes: 0, limit }
+    }
+
+    /// Counts the terms of one row (or triple); an error past the bound.
+    fn add<'t>(
+        &mut self,
+        terms: impl IntoIterator<Item = &'t oxrdf::Term>,
+    ) -> Result<(), SparqlError> {
+        let Some(limit) = self.limit else {
+            return Ok(());
+        };
+        for t in terms {
+            self.bytes = self.bytes.saturating_add(term_bytes(t));
+        }
+        // each row costs a little framing even when its terms are short
+        self.bytes = self.bytes.saturating_add(4);
+        if self.bytes > limit {
+            return Err(SparqlError::TooLarge { limit });
+        }
+        Ok(())
+    }
+}
+
+fn term_bytes(t: &oxrdf::Term) -> usize {
+    match t {
+        oxrdf::Term::NamedNode(n) => n.as_str().len(),
+        oxrdf::Term::BlankNode(b) => b.as_str().len(),
+        oxrdf::Term::Literal(l) => l.value().len() + l.datatype().as_str().len(),
+        #[allow(unreachable_patterns)]
+        _ => 64,
     }
 }
 

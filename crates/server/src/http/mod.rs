@@ -144,6 +144,7 @@ fn on_agent(
             let named = [(agent_graph_iri(name), &*kb)];
             let outcome = sparql::Query::parse(&text)?
                 .with_cancel(call.cancel.clone())
+                .with_max_bytes(core.config().max_message_bytes)
                 .run_graphs(Some(&kb), &named, &default_graphs, &named_graphs)?;
             let mut response = answer(&outcome, accept)?;
             set_version(&mut response, kb.version());
@@ -195,6 +196,7 @@ fn on_dataset(
         snapshots.iter().map(|(g, s)| (g.clone(), &**s)).collect();
     let outcome = sparql::Query::parse(&text)?
         .with_cancel(call.cancel.clone())
+        .with_max_bytes(core.config().max_message_bytes)
         .run_graphs(None, &named, &default_graphs, &named_graphs)?;
     answer(&outcome, accept)
 }

@@ -58,6 +58,7 @@ pub fn reg(e: RegError) -> Status {
 pub fn sparql(e: SparqlError) -> Status {
     match e {
         SparqlError::Kb(k) => kb(k),
+        e @ SparqlError::TooLarge { .. } => Status::resource_exhausted(e.to_string()),
         e if e.is_cancelled() => {
             Status::unavailable("the request was cancelled (the server is stopping)")
         }

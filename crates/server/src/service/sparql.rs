@@ -90,7 +90,11 @@ fn query(core: &Core, r: pb::QueryRequest, call: &Call) -> Result<pb::QueryRespo
         "overlay",
     )?;
     let outcome = kbsparql::Query::parse(&r.query)
-        .and_then(|q| q.with_cancel(call.cancel.clone()).run(&kb))
+        .and_then(|q| {
+            q.with_cancel(call.cancel.clone())
+                .with_max_bytes(core.config.max_message_bytes)
+                .run(&kb)
+        })
         .map_err(|e| error::at("query", error::sparql(e)))?;
     let mut answer = pb::QueryResponse {
         version: kb.version(),
