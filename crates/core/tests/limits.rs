@@ -101,3 +101,65 @@ fn two_replacements_of_one_key_in_a_batch_are_an_error_naming_both() {
     // one replace per key is fine, and so are replacements of two keys
     a.apply(&batch[..1]).unwrap();
 }
+
+/// Hypothetical states and refused writes that name new entities once grew the world's term
+/// table for ever (500 overlays with fresh names: RSS 11 → 493 MB in the server).
+#[test]
+fn overlays_and_refused_writes_give_their_new_names_back() {
+    use kbreg_core::{Change, RegEngine, RegRequest, Triple, Value};
+    use std::sync::Arc;
+    let w = World::new();
+    let a = w.create_agent("a").unwrap();
+    a.load_text(
+        "@prefix : <http://kbreg.org/onto#> .\n@prefix rdfs: <http://www.w3.org/2000/01/rdf-schema#> .\n\
+         :Cube rdfs:label \"cube\"@en .\n:Table rdfs:label \"table\"@en .\n:c1 a :Cube ; :isOn :t .\n:c2 a :Cube .\n:t a :Table .\n",
+        "ttl",
+        "scene.ttl",
+    )
+    .unwrap();
+    let live = w.terms().live();
+    let engine = RegEngine::new();
+    for i in 0..500 {
+        let kb = a.snapshot();
+        let delta = [
+            Change::Add(Triple::new(format!("fresh_{i}"), "isA", "Cube")),
+            Change::Replace {
+                subject: "c2".into(),
+                predicate: "isOn".into(),
+                values: vec![Value::entity(format!("table_{i}"))],
+            },
+        ];
+        let planned = Arc::new(kb.overlay(&delta).unwrap());
+        assert!(planned.find(&format!("fresh_{i}")).is_some());
+        let answer = engine.refer(&planned, &RegRequest::new("c1")).unwrap();
+        assert!(answer.success);
+        // an overlay on the overlay keeps both sets of names while it lives
+        let deeper = planned
+            .overlay(&[Change::Add(Triple::new(
+                format!("deeper_{i}"),
+                "isA",
+                "Cube",
+            ))])
+            .unwrap();
+        drop(planned);
+        assert!(deeper.find(&format!("fresh_{i}")).is_some());
+        drop(deeper);
+        // a refused write (an unknown property) names new entities too
+        let refused = a.apply(&[
+            Change::Add(Triple::new(format!("ghost_{i}"), "isA", "Cube")),
+            Change::Add(Triple::new(format!("ghost_{i}"), "noSuchProperty", "t")),
+        ]);
+        assert!(refused.is_err());
+    }
+    assert_eq!(w.terms().live(), live, "every new name was given back");
+    assert!(
+        w.terms().len() <= live + 8,
+        "slots are reused: {}",
+        w.terms().len()
+    );
+    // a published write keeps its names
+    a.apply(&[Change::Add(Triple::new("kept", "isA", "Cube"))])
+        .unwrap();
+    assert_eq!(w.terms().live(), live + 1);
+    assert!(a.snapshot().find("kept").is_some());
+}

@@ -143,8 +143,10 @@ impl Agent {
     /// Loads files (or directories of files) as one atomic batch.
     pub fn load(&self, paths: &[PathBuf]) -> Result<load::LoadReport, KbError> {
         let snap = self.snapshot();
+        let stage = snap.terms().stage();
         let (edits, report) = load::read_files(snap.terms(), paths)?;
         self.write(&WriteOptions::default(), Strictness::Lenient, |_| Ok(edits))?;
+        stage.commit();
         Ok(report)
     }
 
@@ -156,8 +158,10 @@ impl Agent {
         name: &str,
     ) -> Result<load::LoadReport, KbError> {
         let snap = self.snapshot();
+        let stage = snap.terms().stage();
         let (edits, report) = load::read_text(snap.terms(), text, extension, name)?;
         self.write(&WriteOptions::default(), Strictness::Lenient, |_| Ok(edits))?;
+        stage.commit();
         Ok(report)
     }
 
@@ -184,11 +188,14 @@ impl Agent {
         let _w = crate::sync::lock(&self.writer);
         let base = self.snapshot();
         self.check_expected(&base, options)?;
+        let stage = base.terms.stage();
         let mut next = build(&base)?;
         if next.version != base.version {
             next.version = base.version + 1;
         }
-        Ok(self.commit(&base, next, options)?)
+        let version = self.commit(&base, next, options)?;
+        stage.commit();
+        Ok(version)
     }
 
     /// Sets the working language (for labels and realisation).
@@ -210,9 +217,13 @@ impl Agent {
         let _w = crate::sync::lock(&self.writer);
         let base = self.snapshot();
         self.check_expected(&base, options)?;
+        // names a refused write made are given back
+        let stage = base.terms.stage();
         let edits = edits(&base)?;
         let next = write::apply(&base, edits, strictness)?;
-        self.commit(&base, next, options)
+        let version = self.commit(&base, next, options)?;
+        stage.commit();
+        Ok(version)
     }
 
     fn check_expected(&self, base: &Snapshot, options: &WriteOptions) -> Result<(), KbError> {
@@ -256,12 +267,15 @@ impl Snapshot {
     /// A hypothetical state: this snapshot plus a delta, with reasoning applied to the delta.
     /// Nothing is written; the result reports this snapshot's version.
     pub fn overlay(&self, delta: &[Change]) -> Result<Snapshot, KbError> {
+        // the names only this state uses live as long as it does
+        let stage = self.terms.stage();
         let edits = write::resolve_changes(self, delta)?;
         let mut next = write::apply(self, edits, Strictness::Strict)?;
         next.overlay = Some(OverlayOrigin {
             base_version: self.version(),
         });
         next.version = self.version;
+        next.tentative.extend(stage.keep());
         Ok(next)
     }
 
@@ -325,9 +339,12 @@ impl World {
         if !valid_name(name) {
             return Err(KbError::BadAgentName(name.to_string()));
         }
+        let stage = self.terms.stage();
         let empty = Snapshot::empty(name, self.terms.clone());
         let snap = write::apply(&empty, edits, Strictness::Lenient)?;
-        self.insert(snap, options)
+        let agent = self.insert(snap, options)?;
+        stage.commit();
+        Ok(agent)
     }
 
     /// Adds an agent: the commit point of creations and forks.
@@ -359,8 +376,11 @@ impl World {
         own: &[PathBuf],
     ) -> Result<Arc<Agent>, KbError> {
         let paths: Vec<PathBuf> = common.iter().chain(own).cloned().collect();
+        let stage = self.terms.stage();
         let (edits, _) = load::read_files(&self.terms, &paths)?;
-        self.create_agent_with(name, edits, &WriteOptions::default())
+        let agent = self.create_agent_with(name, edits, &WriteOptions::default())?;
+        stage.commit();
+        Ok(agent)
     }
 
     /// The agent of that name.

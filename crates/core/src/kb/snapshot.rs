@@ -3,7 +3,7 @@
 
 use super::schema::{PropertyKind, Schema};
 use super::table::Table;
-use crate::vocab::{Interner, TermData, TermId};
+use crate::vocab::{Interner, Tentative, TermData, TermId};
 use rustc_hash::FxHashMap;
 use std::sync::Arc;
 
@@ -125,6 +125,9 @@ pub struct Snapshot {
     /// a batch is being built (see `reason::Snapshot::add_incoming`); empty in every snapshot
     /// a write returns.
     pub(crate) pending_inc: FxHashMap<TermId, PendingIncoming>,
+    /// The tentative terms an overlay (and the overlays it was built on) named: given back to
+    /// the interner when the last clone of it drops. Empty in published snapshots.
+    pub(crate) tentative: Vec<Arc<Tentative>>,
 }
 
 /// The changes to a crowded entity's incoming edges during one batch: inserting into (or
@@ -161,6 +164,7 @@ impl Snapshot {
             visible_count: 0,
             stamp: next_stamp(),
             pending_inc: FxHashMap::default(),
+            tentative: Vec::new(),
         }
     }
 

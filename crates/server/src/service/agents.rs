@@ -93,10 +93,13 @@ fn create(
             loaded: Some(pb::LoadSummary::default()),
         });
     }
+    // the names of documents that fail to load are given back
+    let stage = world.terms().stage();
     let (edits, loaded) = read_sources(world.terms(), &r.paths, &r.documents)?;
     let agent = world
         .create_agent_with(&name, edits, &call.write_options(None))
         .map_err(error::kb)?;
+    stage.commit();
     tracing::info!(agent = %name, version = agent.version(), "agent created");
     Ok(pb::CreateAgentResponse {
         agent: Some(agent_info(&agent)),
@@ -136,10 +139,12 @@ fn get(core: &Core, r: pb::GetAgentRequest, _: &Call) -> Result<pb::AgentInfo, S
 
 fn load_into(core: &Core, r: pb::LoadRequest, call: &Call) -> Result<pb::LoadResponse, Status> {
     let agent = core.world.agent(&r.agent).map_err(error::kb)?;
+    let stage = core.world.terms().stage();
     let (edits, loaded) = read_sources(core.world.terms(), &r.paths, &r.documents)?;
     let version = agent
         .apply_edits(edits, Strictness::Lenient, &call.write_options(None))
         .map_err(error::kb)?;
+    stage.commit();
     tracing::info!(agent = %r.agent, version, sources = loaded.sources.len(), "loaded");
     Ok(pb::LoadResponse {
         agent: Some(agent_info(&agent)),

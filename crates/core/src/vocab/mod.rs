@@ -6,9 +6,13 @@
 //! IRI `http://kbreg.org/onto#X` (prefix `:` and `onto:`). The RDF, RDFS, OWL and XSD vocabularies
 //! keep their own IRIs and are not interned as terms.
 
-use rustc_hash::FxHashMap;
+mod interner;
+mod name;
+
+pub use interner::{Interner, NameReader, Stage, Tentative};
+pub use name::Name;
 use std::fmt;
-use std::sync::{Arc, RwLock};
+use std::sync::Arc;
 
 /// Namespace under which every local name is exposed as an IRI.
 pub const KB_NS: &str = "http://kbreg.org/onto#";
@@ -233,116 +237,6 @@ pub fn normalize_datatype(datatype: &str) -> String {
     format!("{XSD}{xsd}")
 }
 
-/// The world's term table: interns local names and literals to dense [`TermId`]s.
-///
-/// Shared by every agent of a world so that ids mean the same thing in every agent (which is
-/// what makes forks, diffs and overlays cheap). Append-only.
-#[derive(Default)]
-pub struct Interner {
-    inner: RwLock<InternerInner>,
-}
-
-/// Reads names from an [`Interner`] under one lock.
-pub struct NameReader<'a>(std::sync::RwLockReadGuard<'a, InternerInner>);
-
-impl NameReader<'_> {
-    /// The local name of an id (for a literal, its lexical form).
-    pub fn display(&self, id: TermId) -> Arc<str> {
-        match &self.0.terms[id.index()] {
-            TermData::Name(n) => n.clone(),
-            TermData::Literal(l) => l.value.clone(),
-        }
-    }
-}
-
-#[derive(Default)]
-struct InternerInner {
-    terms: Vec<TermData>,
-    index: FxHashMap<TermData, TermId>,
-}
-
-impl fmt::Debug for Interner {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "Interner({} terms)", self.len())
-    }
-}
-
-impl Interner {
-    /// An empty interner.
-    pub fn new() -> Self {
-        Self::default()
-    }
-
-    /// Number of interned terms.
-    pub fn len(&self) -> usize {
-        self.read().terms.len()
-    }
-
-    /// True when nothing is interned yet.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    fn read(&self) -> std::sync::RwLockReadGuard<'_, InternerInner> {
-        crate::sync::read(&self.inner)
-    }
-
-    /// Interns a term, returning its id.
-    pub fn intern(&self, data: TermData) -> TermId {
-        if let Some(id) = self.read().index.get(&data) {
-            return *id;
-        }
-        let mut w = crate::sync::write(&self.inner);
-        if let Some(id) = w.index.get(&data) {
-            return *id;
-        }
-        let id = TermId::from_index(w.terms.len());
-        w.terms.push(data.clone());
-        w.index.insert(data, id);
-        id
-    }
-
-    /// Interns a local name.
-    pub fn name(&self, name: &str) -> TermId {
-        self.intern(TermData::Name(name.into()))
-    }
-
-    /// Interns a literal.
-    pub fn literal(&self, lit: Literal) -> TermId {
-        self.intern(TermData::Literal(lit))
-    }
-
-    /// The id of a local name, if interned.
-    pub fn find_name(&self, name: &str) -> Option<TermId> {
-        self.read().index.get(&TermData::Name(name.into())).copied()
-    }
-
-    /// The id of a term, if interned.
-    pub fn find(&self, data: &TermData) -> Option<TermId> {
-        self.read().index.get(data).copied()
-    }
-
-    /// What an id stands for.
-    pub fn get(&self, id: TermId) -> TermData {
-        self.read().terms[id.index()].clone()
-    }
-
-    /// The local name of an id (for a literal, its lexical form).
-    pub fn display(&self, id: TermId) -> Arc<str> {
-        self.names().display(id)
-    }
-
-    /// A view for reading many names under one lock (writers wait while it lives).
-    pub fn names(&self) -> NameReader<'_> {
-        NameReader(self.read())
-    }
-
-    /// True when the id is a literal.
-    pub fn is_literal(&self, id: TermId) -> bool {
-        matches!(self.read().terms[id.index()], TermData::Literal(_))
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -390,109 +284,5 @@ mod tests {
         assert_eq!(i.name("cup"), a);
         assert_ne!(i.literal(Literal::string("cup")), a);
         assert_eq!(&*i.display(a), "cup");
-    }
-}
-
-/// A shared, immutable name (an entity's local name, a variable): cloning one shares the
-/// interner's text instead of copying it, so answers that repeat names cost no allocation per
-/// name. Reads as a `str` (`Deref`), compares with `&str` and `String`, serialises as a string.
-#[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct Name(Arc<str>);
-
-impl Name {
-    /// The text.
-    pub fn as_str(&self) -> &str {
-        &self.0
-    }
-}
-
-impl std::ops::Deref for Name {
-    type Target = str;
-    fn deref(&self) -> &str {
-        &self.0
-    }
-}
-
-impl std::borrow::Borrow<str> for Name {
-    fn borrow(&self) -> &str {
-        &self.0
-    }
-}
-
-impl AsRef<str> for Name {
-    fn as_ref(&self) -> &str {
-        &self.0
-    }
-}
-
-impl fmt::Display for Name {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl fmt::Debug for Name {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        fmt::Debug::fmt(&*self.0, f)
-    }
-}
-
-impl From<Arc<str>> for Name {
-    fn from(s: Arc<str>) -> Name {
-        Name(s)
-    }
-}
-
-impl From<&str> for Name {
-    fn from(s: &str) -> Name {
-        Name(s.into())
-    }
-}
-
-impl From<String> for Name {
-    fn from(s: String) -> Name {
-        Name(s.into())
-    }
-}
-
-impl From<Name> for String {
-    fn from(n: Name) -> String {
-        n.as_str().to_owned()
-    }
-}
-
-impl PartialEq<str> for Name {
-    fn eq(&self, other: &str) -> bool {
-        *self.0 == *other
-    }
-}
-
-impl PartialEq<&str> for Name {
-    fn eq(&self, other: &&str) -> bool {
-        *self.0 == **other
-    }
-}
-
-impl PartialEq<String> for Name {
-    fn eq(&self, other: &String) -> bool {
-        *self.0 == **other
-    }
-}
-
-impl PartialEq<Name> for &str {
-    fn eq(&self, other: &Name) -> bool {
-        **self == *other.0
-    }
-}
-
-impl PartialEq<Name> for String {
-    fn eq(&self, other: &Name) -> bool {
-        **self == *other.0
-    }
-}
-
-impl serde::Serialize for Name {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(&self.0)
     }
 }
