@@ -164,8 +164,12 @@ fn replan_gives_the_next_best_different_expressions_in_cost_order() {
     for _ in 0..5 {
         let ans = cursor.next_answer();
         if !ans.success {
+            // after the last alternative, the search says it has nothing more
+            assert!(ans.exhausted && !ans.budget_exhausted, "{ans:?}");
+            assert!(cursor.next_answer().exhausted);
             break;
         }
+        assert!(!ans.exhausted);
         assert!(ans.cost() >= last);
         last = ans.cost();
         let p = patterns(&ans);

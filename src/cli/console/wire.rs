@@ -92,6 +92,7 @@ pub fn answer(a: pb::RegAnswer, version: u64) -> RegAnswer {
         },
         nodes: usize::try_from(a.nodes).unwrap_or(usize::MAX),
         budget_exhausted: a.budget_exhausted,
+        exhausted: a.exhausted,
         version,
         named: a.named,
     }

@@ -45,6 +45,9 @@ class Expression:
     named: bool
     version: int
     cursor: str = ""
+    exhausted: bool = False
+    """No (further) expression exists: the target is unreferable, or a `next` came after the
+    last alternative."""
 
     @property
     def relations(self) -> int:
@@ -68,6 +71,7 @@ def _expression(a: reg_pb2.RegAnswer, version: int, cursor: str = "") -> Express
         named=a.named,
         version=version,
         cursor=cursor,
+        exhausted=a.exhausted,
     )
 
 

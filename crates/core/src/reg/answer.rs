@@ -100,6 +100,7 @@ impl Found<'_> {
             },
             nodes: self.nodes,
             budget_exhausted: self.budget_exhausted,
+            exhausted: false,
             version: kb.version(),
             named: false,
         }
@@ -137,6 +138,7 @@ pub(crate) fn nothing(
         expression: empty(kb, target),
         nodes,
         budget_exhausted,
+        exhausted: false,
         version: kb.version(),
         named: false,
     }

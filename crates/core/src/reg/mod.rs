@@ -94,6 +94,10 @@ pub struct RegAnswer {
     pub nodes: usize,
     /// True when the search stopped on its node budget or deadline.
     pub budget_exhausted: bool,
+    /// True when no (further) expression exists: a first answer that is a failure because no
+    /// description refers to the target, or a next-best call after the last alternative. The
+    /// expression is then the best partial one. Never set with `budget_exhausted`.
+    pub exhausted: bool,
     /// The version of the agent the answer was computed on.
     pub version: u64,
     /// True when the target was named by its own label.

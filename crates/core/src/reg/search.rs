@@ -695,7 +695,7 @@ impl Search {
     }
 
     fn failure(&mut self) -> RegAnswer {
-        match self.best_partial {
+        let mut answer = match self.best_partial {
             Some((_, _, id)) => self.answer(id as usize, false),
             None => answer::nothing(
                 &self.kb,
@@ -703,7 +703,9 @@ impl Search {
                 self.expanded,
                 self.budget_exhausted,
             ),
-        }
+        };
+        answer.exhausted = !self.budget_exhausted;
+        answer
     }
 
     fn answer(&mut self, id: usize, success: bool) -> RegAnswer {

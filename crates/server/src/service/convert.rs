@@ -195,6 +195,7 @@ pub fn answer_pb(a: &RegAnswer) -> pb::RegAnswer {
         },
         nodes: a.nodes as u64,
         budget_exhausted: a.budget_exhausted,
+        exhausted: a.exhausted,
         named: a.named,
     }
 }

@@ -78,7 +78,7 @@ class ExpressionTriple(_message.Message):
     def __init__(self, subject: _Optional[str] = ..., predicate: _Optional[str] = ..., object: _Optional[str] = ..., subject_entity: _Optional[str] = ..., object_entity: _Optional[str] = ...) -> None: ...
 
 class RegAnswer(_message.Message):
-    __slots__ = ("target", "success", "cost", "triples", "entities", "text", "distractors", "nodes", "budget_exhausted", "named")
+    __slots__ = ("target", "success", "cost", "triples", "entities", "text", "distractors", "nodes", "budget_exhausted", "named", "exhausted")
     class EntitiesEntry(_message.Message):
         __slots__ = ("key", "value")
         KEY_FIELD_NUMBER: _ClassVar[int]
@@ -96,6 +96,7 @@ class RegAnswer(_message.Message):
     NODES_FIELD_NUMBER: _ClassVar[int]
     BUDGET_EXHAUSTED_FIELD_NUMBER: _ClassVar[int]
     NAMED_FIELD_NUMBER: _ClassVar[int]
+    EXHAUSTED_FIELD_NUMBER: _ClassVar[int]
     target: str
     success: bool
     cost: float
@@ -106,7 +107,8 @@ class RegAnswer(_message.Message):
     nodes: int
     budget_exhausted: bool
     named: bool
-    def __init__(self, target: _Optional[str] = ..., success: _Optional[bool] = ..., cost: _Optional[float] = ..., triples: _Optional[_Iterable[_Union[ExpressionTriple, _Mapping]]] = ..., entities: _Optional[_Mapping[str, str]] = ..., text: _Optional[str] = ..., distractors: _Optional[_Iterable[str]] = ..., nodes: _Optional[int] = ..., budget_exhausted: _Optional[bool] = ..., named: _Optional[bool] = ...) -> None: ...
+    exhausted: bool
+    def __init__(self, target: _Optional[str] = ..., success: _Optional[bool] = ..., cost: _Optional[float] = ..., triples: _Optional[_Iterable[_Union[ExpressionTriple, _Mapping]]] = ..., entities: _Optional[_Mapping[str, str]] = ..., text: _Optional[str] = ..., distractors: _Optional[_Iterable[str]] = ..., nodes: _Optional[int] = ..., budget_exhausted: _Optional[bool] = ..., named: _Optional[bool] = ..., exhausted: _Optional[bool] = ...) -> None: ...
 
 class ReferResponse(_message.Message):
     __slots__ = ("version", "answer", "cursor", "cursor_ttl_ms")
