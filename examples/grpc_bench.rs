@@ -117,14 +117,21 @@ async fn load_apartment(channel: Channel) -> Result<(), tonic::Status> {
         .join("corpora/sarthou_apartment/ontology")
         .canonicalize()
         .map_err(|e| tonic::Status::not_found(format!("the apartment corpus: {e}")))?;
-    let paths = kbreg_core::corpus::APARTMENT_FILES
-        .iter()
-        .map(|f| dir.join(f).display().to_string())
-        .collect();
+    // sent inline: the server reads no file a client names unless told to (--allow-load)
+    let mut documents = Vec::new();
+    for f in kbreg_core::corpus::APARTMENT_FILES {
+        let content = std::fs::read_to_string(dir.join(f))
+            .map_err(|e| tonic::Status::not_found(format!("{f}: {e}")))?;
+        documents.push(pb::Document {
+            name: f.to_string(),
+            content,
+            ..Default::default()
+        });
+    }
     let r = agents
         .create_agent(pb::CreateAgentRequest {
             name: AGENT.into(),
-            paths,
+            documents,
             ..Default::default()
         })
         .await?

@@ -141,7 +141,8 @@ async fn create(c: &mut Clients, name: &str, documents: Vec<pb::Document>) -> pb
 
 #[tokio::test]
 async fn agents_are_created_forked_loaded_listed_and_deleted() {
-    let server = Server::start(&[]);
+    let ontologies = root().join("ontologies").display().to_string();
+    let server = Server::start(&["--allow-load", &ontologies]);
     let mut c = clients(&server).await;
     let names =
         |l: pb::ListAgentsResponse| l.agents.into_iter().map(|a| a.name).collect::<Vec<_>>();
@@ -274,8 +275,8 @@ async fn agents_are_created_forked_loaded_listed_and_deleted() {
         .await;
     assert_status(
         missing,
-        Code::InvalidArgument,
-        &["paths", "/nonexistent/scene.ttl"],
+        Code::PermissionDenied,
+        &["paths[0]", "/nonexistent/scene.ttl", "--allow-load"],
     );
     let gone = c
         .agents

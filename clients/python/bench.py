@@ -47,7 +47,7 @@ def main():
         kb.agent(AGENT)
     except NotFound:
         files = ["expe_ontology.owl", "living_room.owl", "office.owl", "bedroom.owl"]
-        kb.create_agent(AGENT, server_paths=[str(APARTMENT / f) for f in files])
+        kb.create_agent(AGENT, files=[APARTMENT / f for f in files])
     e = kb.refer(AGENT, TARGET)
     print(f'{TARGET}: "{e.text}" cost {e.cost:g} ({e.nodes} nodes)')
     overlay = [replace("room_B_cube_0", "hasColor", ["green"])]

@@ -52,6 +52,10 @@ pub struct ServeArgs {
     /// that needs more is answered `budget_exhausted`.
     #[arg(long, default_value_t = service::DEFAULT_REG_MAX_NODES, value_name = "N")]
     reg_max_nodes: usize,
+    /// A directory whose files clients may name in `CreateAgent`/`Load` (repeatable). Without
+    /// it, clients can send documents inline only: the server reads no file a client names.
+    #[arg(long = "allow-load", value_name = "DIR")]
+    allow_load: Vec<PathBuf>,
 }
 
 /// How long the calls in progress get to finish after Ctrl-C or SIGTERM (they are cancelled
@@ -148,6 +152,7 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
         max_message_bytes: args.max_message_mib.saturating_mul(1 << 20),
         call_timeout: seconds(args.query_timeout, "--query-timeout")?,
         reg_max_nodes: args.reg_max_nodes,
+        allow_load: service::AllowedDirs::new(&args.allow_load).context("--allow-load")?,
     };
     if let Some(addr) = args.http
         && !addr.ip().is_loopback()

@@ -29,12 +29,19 @@ pub struct Problem {
 }
 
 impl Problem {
-    /// A problem with a status.
+    /// A problem with a status; the message is cut to 2 KiB (it may quote the request).
     pub fn new(status: StatusCode, message: impl Into<String>) -> Problem {
-        Problem {
-            status,
-            message: message.into(),
+        const MAX: usize = 2048;
+        let mut message = message.into();
+        if message.len() > MAX {
+            let mut at = MAX;
+            while !message.is_char_boundary(at) {
+                at -= 1;
+            }
+            message.truncate(at);
+            message.push('…');
         }
+        Problem { status, message }
     }
 
     /// 400 Bad Request.

@@ -7,22 +7,27 @@ use super::pb::{self, agents_server::Agents};
 use super::{Call, Core, Shared, handle};
 use kbreg_core::kb::{Edit, Strictness};
 use kbreg_core::load::{self, LoadReport};
-use kbreg_core::vocab::Interner;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use tonic::{Request, Response, Status};
 
 /// The Agents service.
 pub struct Service(pub Shared);
 
-/// Reads server-side paths and inline documents into one batch of edits.
+/// Reads server-side paths (confined to the allowed directories) and inline documents into
+/// one batch of edits.
 fn read_sources(
-    terms: &Interner,
+    core: &Core,
     paths: &[String],
     documents: &[pb::Document],
 ) -> Result<(Vec<Edit>, pb::LoadSummary), Status> {
-    let paths: Vec<PathBuf> = paths.iter().map(PathBuf::from).collect();
+    let terms = core.world.terms();
+    let files = core
+        .config
+        .allow_load
+        .resolve(paths)
+        .map_err(|(i, m)| Status::permission_denied(format!("paths[{i}]: {m}")))?;
     let (mut edits, report) =
-        load::read_files(terms, &paths).map_err(|e| error::at("paths", error::kb(e)))?;
+        load::read_files(terms, &files).map_err(|e| error::at("paths", error::kb(e)))?;
     let mut summary = summary(report);
     for (i, doc) in documents.iter().enumerate() {
         let field = format!("documents[{i}]");
@@ -95,7 +100,7 @@ fn create(
     }
     // the names of documents that fail to load are given back
     let stage = world.terms().stage();
-    let (edits, loaded) = read_sources(world.terms(), &r.paths, &r.documents)?;
+    let (edits, loaded) = read_sources(core, &r.paths, &r.documents)?;
     let agent = world
         .create_agent_with(&name, edits, &call.write_options(None))
         .map_err(error::kb)?;
@@ -140,7 +145,7 @@ fn get(core: &Core, r: pb::GetAgentRequest, _: &Call) -> Result<pb::AgentInfo, S
 fn load_into(core: &Core, r: pb::LoadRequest, call: &Call) -> Result<pb::LoadResponse, Status> {
     let agent = core.world.agent(&r.agent).map_err(error::kb)?;
     let stage = core.world.terms().stage();
-    let (edits, loaded) = read_sources(core.world.terms(), &r.paths, &r.documents)?;
+    let (edits, loaded) = read_sources(core, &r.paths, &r.documents)?;
     let version = agent
         .apply_edits(edits, Strictness::Lenient, &call.write_options(None))
         .map_err(error::kb)?;

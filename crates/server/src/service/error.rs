@@ -66,6 +66,16 @@ pub fn sparql(e: SparqlError) -> Status {
     }
 }
 
+/// A piece of a request quoted in an error, cut to 200 characters (a client may send a
+/// megabyte-long name; its error need not carry it back).
+pub fn clip(text: &str) -> std::borrow::Cow<'_, str> {
+    const MAX: usize = 200;
+    match text.char_indices().nth(MAX) {
+        None => text.into(),
+        Some((at, _)) => format!("{}… ({} bytes)", &text[..at], text.len()).into(),
+    }
+}
+
 /// An invalid field.
 pub fn invalid(field: &str, message: &str) -> Status {
     Status::invalid_argument(format!("{field}: {message}"))

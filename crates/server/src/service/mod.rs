@@ -13,11 +13,13 @@ mod cursors;
 mod diff;
 mod error;
 mod facts;
+mod files;
 mod limits;
 mod reg;
 mod sparql;
 
 pub use call::{Call, Deadline, Stopped};
+pub use files::AllowedDirs;
 use kbreg_core::reg::RegEngine;
 use kbreg_core::{Snapshot, World};
 use std::future::Future;
@@ -50,6 +52,8 @@ pub struct Config {
     pub call_timeout: Duration,
     /// The most search nodes one REG call may expand (a client may ask for fewer).
     pub reg_max_nodes: usize,
+    /// The directories clients may load server-side files from (none: loading is off).
+    pub allow_load: AllowedDirs,
 }
 
 impl Default for Config {
@@ -60,6 +64,7 @@ impl Default for Config {
             max_message_bytes: 16 << 20,
             call_timeout: Duration::from_secs(30),
             reg_max_nodes: DEFAULT_REG_MAX_NODES,
+            allow_load: AllowedDirs::default(),
         }
     }
 }
@@ -240,7 +245,7 @@ pub async fn serve(
     // Small requests and answers: without TCP_NODELAY each round trip waits for a delayed ACK.
     let incoming = tonic::transport::server::TcpIncoming::from(listener).with_nodelay(Some(true));
     tonic::transport::Server::builder()
-        .layer(limits::size_errors_layer())
+        .layer(limits::response_layer())
         .add_service(health_service)
         .add_service(reflection_v1)
         .add_service(reflection_v1alpha)
