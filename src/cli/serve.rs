@@ -5,6 +5,7 @@
 use anyhow::Context;
 use kbreg_core::World;
 use kbreg_server::http;
+use kbreg_server::net::{ConnectionLimits, LimitedListener};
 use kbreg_server::service::{self, Config};
 use std::io::IsTerminal;
 use std::net::SocketAddr;
@@ -56,6 +57,21 @@ pub struct ServeArgs {
     /// it, clients can send documents inline only: the server reads no file a client names.
     #[arg(long = "allow-load", value_name = "DIR")]
     allow_load: Vec<PathBuf>,
+    /// The most connections each listener keeps open at once (more are closed on arrival;
+    /// keep it under the process' open-file limit).
+    #[arg(long, default_value_t = 512, value_name = "N")]
+    max_connections: usize,
+    /// Seconds after which a connection on which nothing moved is closed (clients reconnect).
+    #[arg(long, default_value_t = 120.0, value_name = "SECONDS")]
+    idle_timeout: f64,
+    /// A host name the SPARQL endpoint answers for besides the loopback ones (repeatable;
+    /// against DNS rebinding). With `--http-public` and none given: any.
+    #[arg(long = "http-allow-host", value_name = "NAME", requires = "http")]
+    http_allow_hosts: Vec<String>,
+    /// An origin (`https://host[:port]`) whose browser requests the SPARQL endpoint accepts
+    /// besides its own (repeatable); other cross-origin requests are refused.
+    #[arg(long = "http-allow-origin", value_name = "ORIGIN", requires = "http")]
+    http_allow_origins: Vec<String>,
 }
 
 /// How long the calls in progress get to finish after Ctrl-C or SIGTERM (they are cancelled
@@ -163,6 +179,24 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
              authentication; add --http-public to serve it beyond this machine"
         );
     }
+    if !args.addr.ip().is_loopback() {
+        tracing::warn!(
+            addr = %args.addr,
+            "gRPC listens beyond loopback without authentication: anyone who can reach this \
+             address may read and write every agent"
+        );
+    }
+    let limits = ConnectionLimits {
+        max_connections: args.max_connections.max(1),
+        idle_timeout: seconds(args.idle_timeout, "--idle-timeout")?,
+    };
+    let policy = http::Policy {
+        hosts: args.http_allow_hosts.clone(),
+        public: args.http.is_some_and(|a| !a.ip().is_loopback()),
+        origins: args.http_allow_origins.clone(),
+        // the work's own limit, and time to read the body and send the answer
+        timeout: config.call_timeout + Duration::from_secs(5),
+    };
     let world = world(&args)?;
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
@@ -179,6 +213,8 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
             ),
             None => None,
         };
+        let listener = LimitedListener::new(listener, limits);
+        let http_listener = http_listener.map(|l| LimitedListener::new(l, limits));
         let addr = listener.local_addr()?;
         println!("kbreg listening on {addr}");
         if let Some(l) = &http_listener {
@@ -210,7 +246,7 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
             match http_listener {
                 Some(l) => {
                     tracing::info!(addr = %l.local_addr()?, "serving the SPARQL 1.1 Protocol");
-                    http::serve(core.clone(), l, until_stopped()).await
+                    http::serve(core.clone(), l, policy, until_stopped()).await
                 }
                 None => Ok(()),
             }

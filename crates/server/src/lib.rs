@@ -4,6 +4,7 @@
 //! and encode the answer. They share one [`service::Core`], hence one world of agents.
 
 pub mod http;
+pub mod net;
 pub mod service;
 
 pub use service::pb;

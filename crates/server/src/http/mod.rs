@@ -15,9 +15,13 @@
 //! pool; a panic there is a 500, never a dropped connection.
 
 mod error;
+mod guard;
 mod negotiate;
 mod protocol;
 
+pub use guard::Policy;
+
+use crate::net::LimitedListener;
 use crate::service::{Call, Shared};
 use axum::Router;
 use axum::body::Bytes;
@@ -31,10 +35,10 @@ use kbreg_core::sparql::{self, QueryOutcome, agent_graph_iri};
 use protocol::Operation;
 use std::future::Future;
 use std::sync::Arc;
-use tokio::net::TcpListener;
 
-/// The routes over the shared state.
-pub fn router(core: Shared) -> Router {
+/// The routes over the shared state, behind the `Host`/`Origin` checks and time limit of
+/// `policy`.
+pub fn router(core: Shared, policy: Policy) -> Router {
     let limit = core.config().max_message_bytes;
     let sparql = || {
         get(endpoint)
@@ -58,22 +62,50 @@ pub fn router(core: Shared) -> Router {
         })
         .layer(DefaultBodyLimit::max(limit))
         .with_state(core)
+        .layer(axum::middleware::from_fn_with_state(
+            Arc::new(policy),
+            guard::guard,
+        ))
 }
 
-/// Serves the endpoint on `listener` until `shutdown` resolves.
+/// How long a client may take to send a request's headers.
+const HEADER_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(10);
+
+/// The largest request head (request line and headers: a URL carrying a query included).
+const MAX_HEAD_BYTES: usize = 64 * 1024;
+
+/// Serves the endpoint on `listener` until `shutdown` resolves, then lets the requests in
+/// progress finish (they are cancelled by the service's shutdown).
 pub async fn serve(
     core: Shared,
-    listener: TcpListener,
+    listener: LimitedListener,
+    policy: Policy,
     shutdown: impl Future<Output = ()> + Send + 'static,
 ) -> std::io::Result<()> {
-    use axum::serve::ListenerExt;
-    // small answers: without TCP_NODELAY a keep-alive client waits for a delayed ACK
-    let listener = listener.tap_io(|tcp| {
-        let _ = tcp.set_nodelay(true);
-    });
-    axum::serve(listener, router(core))
-        .with_graceful_shutdown(shutdown)
-        .await
+    use hyper_util::rt::{TokioIo, TokioTimer};
+    use hyper_util::service::TowerToHyperService;
+    let app = router(core, policy);
+    let graceful = hyper_util::server::graceful::GracefulShutdown::new();
+    tokio::pin!(shutdown);
+    loop {
+        let (io, _) = tokio::select! {
+            accepted = listener.accept() => accepted,
+            () = &mut shutdown => break,
+        };
+        let connection = hyper::server::conn::http1::Builder::new()
+            .timer(TokioTimer::new())
+            .header_read_timeout(HEADER_TIMEOUT)
+            .max_buf_size(MAX_HEAD_BYTES)
+            .serve_connection(TokioIo::new(io), TowerToHyperService::new(app.clone()));
+        let connection = graceful.watch(connection);
+        tokio::spawn(async move {
+            if let Err(e) = connection.await {
+                tracing::debug!("http connection: {e}");
+            }
+        });
+    }
+    graceful.shutdown().await;
+    Ok(())
 }
 
 async fn index(State(core): State<Shared>) -> String {

@@ -50,7 +50,7 @@ impl AllowedDirs {
                     i,
                     format!(
                         "`{}` is not a readable file or directory under an --allow-load directory",
-                        crate::service::error::clip(p)
+                        super::clip(p)
                     ),
                 )
             };

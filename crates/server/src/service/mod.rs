@@ -18,14 +18,15 @@ mod limits;
 mod reg;
 mod sparql;
 
+use crate::net::LimitedListener;
 pub use call::{Call, Deadline, Stopped};
+pub(crate) use error::clip;
 pub use files::AllowedDirs;
 use kbreg_core::reg::RegEngine;
 use kbreg_core::{Snapshot, World};
 use std::future::Future;
 use std::sync::Arc;
 use std::time::Duration;
-use tokio::net::TcpListener;
 use tonic::{Request, Status};
 
 /// The generated messages, servers and clients of `kbreg.v1`.
@@ -209,7 +210,7 @@ pub fn view(
 /// Serves every service, with health and reflection, on `listener` until `shutdown` resolves.
 pub async fn serve(
     core: Shared,
-    listener: TcpListener,
+    listener: LimitedListener,
     shutdown: impl Future<Output = ()> + Send,
 ) -> Result<(), tonic::transport::Error> {
     use pb::{
@@ -242,9 +243,12 @@ pub async fn serve(
                 .max_encoding_message_size(max)
         };
     }
-    // Small requests and answers: without TCP_NODELAY each round trip waits for a delayed ACK.
-    let incoming = tonic::transport::server::TcpIncoming::from(listener).with_nodelay(Some(true));
     tonic::transport::Server::builder()
+        // a peer that stops answering pings is gone; streams per connection are bounded
+        .http2_keepalive_interval(Some(Duration::from_secs(30)))
+        .http2_keepalive_timeout(Some(Duration::from_secs(10)))
+        .max_concurrent_streams(Some(256))
+        .http2_max_header_list_size(Some(64 * 1024))
         .layer(limits::response_layer())
         .add_service(health_service)
         .add_service(reflection_v1)
@@ -254,7 +258,7 @@ pub async fn serve(
         .add_service(limited!(SparqlServer, sparql::Service(core.clone())))
         .add_service(limited!(BeliefDiffServer, diff::Service(core.clone())))
         .add_service(limited!(RegServer, reg::Service(core.clone())))
-        .serve_with_incoming_shutdown(incoming, shutdown)
+        .serve_with_incoming_shutdown(crate::net::incoming(listener), shutdown)
         .await
 }
 
