@@ -14,10 +14,13 @@
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU8, Ordering};
+use std::time::Instant;
 
 const LIVE: u8 = 0;
 const CANCELLED: u8 = 1;
 const COMMITTED: u8 = 2;
+/// Cancelled by [`Cancel::try_commit`] itself, past the commit deadline.
+const LATE: u8 = 3;
 
 /// A shared cancellation flag and commit decision; clones share it.
 #[derive(Clone, Default)]
@@ -28,12 +31,25 @@ struct Inner {
     state: AtomicU8,
     /// The same flag in the form spareval checks.
     token: spareval::CancellationToken,
+    /// No write commits after this instant (the caller needs the rest to deliver its answer).
+    commit_by: Option<Instant>,
 }
 
 impl Cancel {
     /// A flag not yet set.
     pub fn new() -> Cancel {
         Cancel::default()
+    }
+
+    /// A flag not yet set, whose writes may commit only until `commit_by`: past it,
+    /// [`Cancel::try_commit`] cancels instead. An adapter sets it some time before the
+    /// client's deadline, so that an acknowledgement reaches the client before the client
+    /// gives up on its own.
+    pub fn with_commit_deadline(commit_by: Instant) -> Cancel {
+        Cancel(Arc::new(Inner {
+            commit_by: Some(commit_by),
+            ..Inner::default()
+        }))
     }
 
     /// Stops the work: every holder sees [`Cancel::is_cancelled`] at its next check. Returns
@@ -50,14 +66,30 @@ impl Cancel {
         won
     }
 
-    /// True once [`Cancel::cancel`] won.
+    /// True once [`Cancel::cancel`] won (or a commit came past its deadline).
     pub fn is_cancelled(&self) -> bool {
-        self.0.state.load(Ordering::Acquire) == CANCELLED
+        matches!(self.0.state.load(Ordering::Acquire), CANCELLED | LATE)
+    }
+
+    /// True when a write was abandoned because it reached its commit point past the commit
+    /// deadline (see [`Cancel::with_commit_deadline`]).
+    pub fn missed_commit_deadline(&self) -> bool {
+        self.0.state.load(Ordering::Acquire) == LATE
     }
 
     /// The commit point of a write: true when the write may be published (nothing cancelled
     /// it, and from now on nothing can), false when it was cancelled and must be abandoned.
     pub fn try_commit(&self) -> bool {
+        if self.0.commit_by.is_some_and(|by| Instant::now() > by) {
+            let late =
+                self.0
+                    .state
+                    .compare_exchange(LIVE, LATE, Ordering::AcqRel, Ordering::Acquire);
+            if late.is_ok() {
+                self.0.token.cancel();
+            }
+            return late.is_err_and(|now| now == COMMITTED);
+        }
         self.0
             .state
             .compare_exchange(LIVE, COMMITTED, Ordering::AcqRel, Ordering::Acquire)
@@ -75,6 +107,7 @@ impl std::fmt::Debug for Cancel {
         let state = match self.0.state.load(Ordering::Acquire) {
             LIVE => "live",
             CANCELLED => "cancelled",
+            LATE => "late",
             _ => "committed",
         };
         f.debug_tuple("Cancel").field(&state).finish()
@@ -91,6 +124,7 @@ impl PartialEq for Cancel {
 #[cfg(test)]
 mod tests {
     use super::Cancel;
+    use std::time::Instant;
 
     #[test]
     fn cancel_and_commit_decide_once() {
@@ -105,6 +139,16 @@ mod tests {
         assert!(c.is_cancelled() && c.token().is_cancelled());
         assert!(!c.try_commit(), "abandoned: nothing is applied");
         assert!(c.cancel());
+    }
+
+    #[test]
+    fn no_commit_after_the_commit_deadline() {
+        let c = Cancel::with_commit_deadline(Instant::now());
+        std::thread::sleep(std::time::Duration::from_millis(2));
+        assert!(!c.try_commit());
+        assert!(c.is_cancelled() && c.missed_commit_deadline());
+        let c = Cancel::with_commit_deadline(Instant::now() + std::time::Duration::from_secs(60));
+        assert!(c.try_commit());
     }
 
     #[test]

@@ -47,6 +47,11 @@ impl LimitedListener {
         }
     }
 
+    /// Its limits.
+    pub fn limits(&self) -> ConnectionLimits {
+        self.limits
+    }
+
     /// The bound address.
     pub fn local_addr(&self) -> io::Result<std::net::SocketAddr> {
         self.listener.local_addr()

@@ -63,6 +63,14 @@ pub enum KbError {
     /// stopping) before its commit point: nothing of it was applied.
     #[error("the write to agent `{0}` was cancelled before it was applied: nothing changed")]
     Cancelled(String),
+    /// The write reached its commit point too close to its caller's deadline for the
+    /// acknowledgement to arrive in time (see [`crate::Cancel::with_commit_deadline`]):
+    /// nothing of it was applied.
+    #[error(
+        "the write to agent `{0}` was ready too close to its deadline to be acknowledged in \
+         time: nothing changed (give it a longer deadline)"
+    )]
+    TooLate(String),
     /// An entity the agent knows nothing of.
     #[error("agent `{agent}` knows no entity `{entity}`")]
     UnknownEntity {
@@ -81,6 +89,15 @@ pub struct WriteOptions {
     pub expected_version: Option<u64>,
     /// Abandon the write, applying nothing, if this is cancelled before the commit point.
     pub cancel: Option<crate::Cancel>,
+}
+
+/// The error of a write `cancel` stopped at its commit point.
+fn abandoned(cancel: &crate::Cancel, agent: &str) -> KbError {
+    if cancel.missed_commit_deadline() {
+        KbError::TooLate(agent.to_string())
+    } else {
+        KbError::Cancelled(agent.to_string())
+    }
 }
 
 /// One agent: its current snapshot and the lock that serialises its writers.
@@ -249,7 +266,7 @@ impl Agent {
         if let Some(cancel) = &options.cancel
             && !cancel.try_commit()
         {
-            return Err(KbError::Cancelled(self.name.clone()));
+            return Err(abandoned(cancel, &self.name));
         }
         let version = next.version;
         if version != base.version {
@@ -360,7 +377,7 @@ impl World {
         if let Some(cancel) = &options.cancel
             && !cancel.try_commit()
         {
-            return Err(KbError::Cancelled(name));
+            return Err(abandoned(cancel, &name));
         }
         let agent = Arc::new(Agent::new(snapshot));
         agents.insert(name, agent.clone());
@@ -410,7 +427,7 @@ impl World {
         if let Some(cancel) = &options.cancel
             && !cancel.try_commit()
         {
-            return Err(KbError::Cancelled(name.to_string()));
+            return Err(abandoned(cancel, name));
         }
         agents.remove(name);
         Ok(())

@@ -63,7 +63,7 @@ impl From<KbError> for Problem {
             KbError::BadAgentName(_) | KbError::BadStatement { .. } | KbError::Load { .. } => {
                 StatusCode::BAD_REQUEST
             }
-            KbError::Cancelled(_) => StatusCode::SERVICE_UNAVAILABLE,
+            KbError::Cancelled(_) | KbError::TooLate(_) => StatusCode::SERVICE_UNAVAILABLE,
         };
         Problem::new(status, e.to_string())
     }

@@ -4,7 +4,7 @@
 use super::convert::agent_info;
 use super::error::{self, invalid};
 use super::pb::{self, agents_server::Agents};
-use super::{Call, Core, Shared, handle};
+use super::{Call, Core, Shared, handle, handle_write};
 use kbreg_core::kb::{Edit, Strictness};
 use kbreg_core::load::{self, LoadReport};
 use std::path::Path;
@@ -163,14 +163,14 @@ impl Agents for Service {
         &self,
         request: Request<pb::CreateAgentRequest>,
     ) -> Result<Response<pb::CreateAgentResponse>, Status> {
-        handle(&self.0, request, create).await
+        handle_write(&self.0, request, create).await
     }
 
     async fn delete_agent(
         &self,
         request: Request<pb::DeleteAgentRequest>,
     ) -> Result<Response<pb::DeleteAgentResponse>, Status> {
-        handle(&self.0, request, delete).await
+        handle_write(&self.0, request, delete).await
     }
 
     async fn list_agents(
@@ -191,6 +191,6 @@ impl Agents for Service {
         &self,
         request: Request<pb::LoadRequest>,
     ) -> Result<Response<pb::LoadResponse>, Status> {
-        handle(&self.0, request, load_into).await
+        handle_write(&self.0, request, load_into).await
     }
 }

@@ -9,9 +9,17 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 use tonic::Request;
 
+/// The least time a write leaves between its commit and its client's deadline.
+pub const COMMIT_MARGIN: Duration = Duration::from_millis(25);
+
 /// When a call must be answered: its client's `grpc-timeout`, or the server's limit.
 #[derive(Debug, Clone, Copy)]
 pub struct Deadline {
+    /// A write commits only before this (the timeout less a fifth of it, and at least
+    /// [`COMMIT_MARGIN`]): the acknowledgement must reach the client before its own timer
+    /// fires, or it would see a failure for a write that was applied. A write with a shorter
+    /// deadline than the margin never commits.
+    pub commit: Instant,
     /// The search stops here (80% of the timeout), leaving time to send the partial answer.
     pub search: Instant,
     /// The call gives up with DEADLINE_EXCEEDED here (90%), before the client does.
@@ -24,7 +32,9 @@ impl Deadline {
     /// The deadline of a call that starts now and may last `timeout`.
     pub fn after(timeout: Duration) -> Deadline {
         let now = Instant::now();
+        let margin = timeout.mul_f64(0.2).max(COMMIT_MARGIN);
         Deadline {
+            commit: now + timeout.saturating_sub(margin),
             search: now + timeout.mul_f64(0.8),
             reply: now + timeout.mul_f64(0.9),
             timeout,
@@ -51,12 +61,21 @@ pub struct Call {
 }
 
 impl Call {
+    /// The same call as a write: it gives up as soon as it could no longer commit
+    /// ([`Deadline::commit`]), so that its client hears the server's DEADLINE_EXCEEDED rather
+    /// than its own timer, which would leave the outcome in doubt.
+    pub fn as_write(mut self) -> Call {
+        self.deadline.reply = self.deadline.reply.min(self.deadline.commit);
+        self
+    }
+
     /// A call that starts now and may last `timeout`, its REG searches limited to
     /// `reg_max_nodes` nodes.
     pub fn new(timeout: Duration, reg_max_nodes: usize) -> Call {
+        let deadline = Deadline::after(timeout);
         Call {
-            deadline: Deadline::after(timeout),
-            cancel: Cancel::new(),
+            deadline,
+            cancel: Cancel::with_commit_deadline(deadline.commit),
             reg_max_nodes,
         }
     }

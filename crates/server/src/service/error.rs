@@ -24,6 +24,7 @@ pub fn kb(e: KbError) -> Status {
         KbError::VersionConflict { .. } => Code::FailedPrecondition,
         // only shutdown cancels a write whose caller is still there to hear it
         KbError::Cancelled(_) => Code::Unavailable,
+        KbError::TooLate(_) => Code::DeadlineExceeded,
         KbError::BadAgentName(_) | KbError::BadStatement { .. } | KbError::Load { .. } => {
             Code::InvalidArgument
         }

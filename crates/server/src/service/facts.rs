@@ -3,7 +3,7 @@
 use super::convert::{self, value_pb};
 use super::error;
 use super::pb::{self, facts_server::Facts};
-use super::{Call, Core, Shared, handle, view};
+use super::{Call, Core, Shared, handle, handle_write, view};
 use kbreg_core::Snapshot;
 use kbreg_core::kb::describe::{RelationLine, describe as describe_entity};
 use tonic::{Request, Response, Status};
@@ -73,7 +73,7 @@ impl Facts for Service {
         &self,
         request: Request<pb::UpdateRequest>,
     ) -> Result<Response<pb::UpdateResponse>, Status> {
-        handle(&self.0, request, update).await
+        handle_write(&self.0, request, update).await
     }
 
     async fn describe(

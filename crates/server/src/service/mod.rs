@@ -166,8 +166,36 @@ where
     Q: Send + 'static,
     A: Send + 'static,
 {
-    let shared = Arc::clone(core);
     let call = core.call(Deadline::requested(&request));
+    handle_call(core, call, request, work).await
+}
+
+/// [`handle`] for a call that writes: it gives up when it could no longer commit in time
+/// (see [`Call::as_write`]).
+pub async fn handle_write<Q, A>(
+    core: &Shared,
+    request: Request<Q>,
+    work: fn(&Core, Q, &Call) -> Result<A, Status>,
+) -> Result<tonic::Response<A>, Status>
+where
+    Q: Send + 'static,
+    A: Send + 'static,
+{
+    let call = core.call(Deadline::requested(&request)).as_write();
+    handle_call(core, call, request, work).await
+}
+
+async fn handle_call<Q, A>(
+    core: &Shared,
+    call: Call,
+    request: Request<Q>,
+    work: fn(&Core, Q, &Call) -> Result<A, Status>,
+) -> Result<tonic::Response<A>, Status>
+where
+    Q: Send + 'static,
+    A: Send + 'static,
+{
+    let shared = Arc::clone(core);
     let req = request.into_inner();
     run(core, call, move |call| work(&shared, req, call))
         .await

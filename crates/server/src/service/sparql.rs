@@ -5,7 +5,7 @@ use super::convert::literal_pb;
 use super::error::{self, invalid};
 use super::limits::check_answer;
 use super::pb::{self, sparql_server::Sparql};
-use super::{Call, Core, Shared, handle, view};
+use super::{Call, Core, Shared, handle, handle_write, view};
 use kbreg_core::sparql::iri_name;
 use kbreg_core::sparql::{self as kbsparql, QueryOutcome, ResultFormat};
 use prost::Message;
@@ -138,6 +138,6 @@ impl Sparql for Service {
         &self,
         request: Request<pb::SparqlUpdateRequest>,
     ) -> Result<Response<pb::SparqlUpdateResponse>, Status> {
-        handle(&self.0, request, update).await
+        handle_write(&self.0, request, update).await
     }
 }
