@@ -84,7 +84,10 @@ fn request(addr: &str, method: &str, target: &str, headers: &[(&str, &str)], bod
     stream
         .set_read_timeout(Some(Duration::from_secs(30)))
         .unwrap();
-    let mut head = format!("{method} {target} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n");
+    let mut head = format!("{method} {target} HTTP/1.1\r\nConnection: close\r\n");
+    if !headers.iter().any(|(k, _)| k.eq_ignore_ascii_case("host")) {
+        head.push_str(&format!("Host: {addr}\r\n"));
+    }
     for (k, v) in headers {
         head.push_str(&format!("{k}: {v}\r\n"));
     }
@@ -752,4 +755,100 @@ fn a_public_address_needs_http_public() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("--http-public"), "{err}");
     assert!(out.stdout.is_empty(), "nothing was served");
+}
+
+// ------------------------------------------------------------ hardening (issue 11)
+
+#[test]
+fn cross_origin_browser_requests_and_foreign_hosts_are_refused() {
+    let s = Server::start_with_http(&[]);
+    let addr = http_addr(&s).to_string();
+    let form = "update=INSERT DATA { :C1 :isOnTopOf :C2 }";
+    // a form on any web page posting to the loopback endpoint
+    let r = s.request(
+        "POST",
+        ROBOT,
+        &[
+            ("Content-Type", "application/x-www-form-urlencoded"),
+            ("Origin", "http://evil.example"),
+        ],
+        form.as_bytes(),
+    );
+    assert_eq!(r.status, 403, "{r:?}");
+    assert!(r.body.contains("cross-origin"), "{}", r.body);
+    // a page whose name resolves to 127.0.0.1 (DNS rebinding) names its own host
+    let r = request(
+        &addr,
+        "GET",
+        &query_url(ROBOT, "ASK {}"),
+        &[("Host", "evil.example")],
+        b"",
+    );
+    assert_eq!(r.status, 421, "{r:?}");
+    assert!(
+        !s.get(&query_url(ROBOT, "ASK { :C1 :isOnTopOf :C2 }"), None)
+            .boolean()
+    );
+    // the same origin, and no origin at all (every SPARQL client), are served
+    let same = format!("http://{addr}");
+    let r = s.request(
+        "POST",
+        ROBOT,
+        &[
+            ("Content-Type", "application/x-www-form-urlencoded"),
+            ("Origin", &same),
+        ],
+        form.as_bytes(),
+    );
+    assert_eq!(r.status, 200, "{r:?}");
+    let r = request(
+        &addr,
+        "GET",
+        &query_url(ROBOT, "ASK {}"),
+        &[("Host", "localhost")],
+        b"",
+    );
+    assert_eq!(r.status, 200, "{r:?}");
+}
+
+#[test]
+fn bad_escapes_long_urls_and_deep_queries_are_400s() {
+    let s = Server::start_with_http(&[]);
+    let r = s.post(ROBOT, "application/x-www-form-urlencoded", "query=ASK%ZZ{}");
+    assert_eq!(r.status, 400, "{r:?}");
+    // a cross-site GET of 6 kB of nested parentheses once crashed the server
+    let deep = format!(
+        "ASK {{ FILTER({}1{}) }}",
+        "(".repeat(3000),
+        ")".repeat(3000)
+    );
+    let r = s.get(&query_url(ROBOT, &deep), None);
+    assert_eq!(r.status, 400, "{r:?}");
+    assert!(r.body.contains("nested too deeply"), "{}", r.body);
+    // a request head over 64 KiB is refused, and the server stays up
+    let huge = format!("ASK {{ ?s ?p \"{}\" }}", "x".repeat(100_000));
+    let r = s.get(&query_url(ROBOT, &huge), None);
+    assert!([400, 414, 431].contains(&r.status), "{r:?}");
+    assert!(s.get(&query_url(ROBOT, "ASK {}"), None).boolean());
+}
+
+#[test]
+fn slow_headers_and_idle_connections_are_closed() {
+    let s = Server::start_with_http(&["--idle-timeout", "1", "--max-connections", "4"]);
+    let addr = http_addr(&s).to_string();
+    let mut slow: Vec<TcpStream> = (0..6)
+        .map(|_| {
+            let mut t = TcpStream::connect(&addr).unwrap();
+            t.write_all(b"GET /sparql?query=ASK%20%7B%7D HTTP/1.1\r\nHost: localhost\r\n")
+                .unwrap();
+            t
+        })
+        .collect();
+    std::thread::sleep(Duration::from_millis(1800));
+    for t in &mut slow {
+        t.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+        let mut buf = Vec::new();
+        let _ = t.read_to_end(&mut buf); // closed: end of stream or a reset, never a hang
+    }
+    assert!(s.get(&query_url(ROBOT, "ASK {}"), None).boolean());
 }
