@@ -644,14 +644,21 @@ fn unknown_agents_and_paths_are_404() {
     // the index lists the endpoints
     let r = s.get("/", None);
     assert!(r.body.contains("/agents/human_0/sparql"), "{}", r.body);
-    // a refused change is a 400 naming the triple
+    // a refused change (a class used as a property) is a 400 naming the term
     let r = s.post(
         HUMAN,
         "application/sparql-update",
-        "INSERT DATA { :C1 :noSuchProperty :C2 }",
+        "INSERT DATA { :C1 :Cube :C2 }",
     );
     assert_eq!(r.status, 400, "{r:?}");
-    assert!(r.body.contains("noSuchProperty"), "{}", r.body);
+    assert!(r.body.contains("Cube"), "{}", r.body);
+    // as in RDF stores, a new property is declared on first use
+    let r = s.post(
+        HUMAN,
+        "application/sparql-update",
+        "INSERT DATA { :C1 :noSuchPropertyYet :C2 }",
+    );
+    assert_eq!(r.status, 200, "{r:?}");
 }
 
 // ------------------------------------------------------------ HTTP and gRPC see each other

@@ -5,7 +5,7 @@ use kbreg_core::sparql::{
     self, Query, QueryOutcome, ResultFormat, SparqlError, agent_graph_iri, query, query_graphs,
     update, write_results,
 };
-use kbreg_core::vocab::{KB_NS, OWL, PREFIXES, RDF, RDFS, TermData};
+use kbreg_core::vocab::{KB_NS, OWL, PREFIXES, RDF, RDFS};
 use kbreg_core::{Agent, Change, Snapshot, Triple, World};
 use oxrdf::{Literal, NamedNode, Term};
 use std::sync::Arc;
@@ -52,8 +52,12 @@ fn robot() -> (World, Arc<Agent>) {
     (w, a)
 }
 
+/// The namespace of the test's own data (kbreg keeps its IRIs; `:name` in a query finds them
+/// by local name).
+const T: &str = "http://example.org/t#";
+
 fn iri(name: &str) -> Term {
-    NamedNode::new(format!("{KB_NS}{name}")).unwrap().into()
+    NamedNode::new(format!("{T}{name}")).unwrap().into()
 }
 
 fn lang(text: &str, lang: &str) -> Term {
@@ -82,6 +86,7 @@ fn names(kb: &Snapshot, q: &str) -> Vec<String> {
     let mut v: Vec<String> = select(kb, q)
         .into_iter()
         .map(|r| match &r[0] {
+            Some(Term::NamedNode(n)) => kbreg_core::vocab::display_name(n.as_str()).into_owned(),
             Some(t) => sparql::display_term(t),
             None => "-".into(),
         })
@@ -126,11 +131,16 @@ fn inferred_facts_are_visible() {
     );
     assert_eq!(
         names(&kb, "SELECT ?t WHERE { :cup_1 a ?t }"),
-        ["Container", "Cup", "Object", "owl:NamedIndividual"]
+        ["Container", "Cup", "Object"]
     );
-    // undeclared prefixes and `onto:` work; other namespaces are other terms
+    // the data's own IRIs work, and so do bare names (`:x`, `onto:x`) for them; another
+    // namespace is another term
     assert!(ask(&kb, "ASK { onto:cube_2 onto:isOnTopOf :cube_1 }"));
-    assert!(!ask(&kb, "ASK { <http://example.org/t#cube_2> ?p ?o }"));
+    assert!(ask(
+        &kb,
+        "PREFIX t: <http://example.org/t#> ASK { t:cube_2 t:isOnTopOf t:cube_1 }"
+    ));
+    assert!(!ask(&kb, "ASK { <http://other.example/t#cube_2> ?p ?o }"));
 }
 
 #[test]
@@ -190,7 +200,9 @@ fn schema_triples_and_paths() {
         ["isInContainer"]
     );
     assert!(ask(&kb, "ASK { :isIn a owl:TransitiveProperty }"));
-    assert!(ask(&kb, "ASK { :Table a owl:Class }"));
+    // declarations are what files asserted, nothing invented for a class only used
+    assert!(ask(&kb, "ASK { :Object a owl:Class }"));
+    assert!(!ask(&kb, "ASK { :Table a owl:Class }"));
 }
 
 #[test]
@@ -241,8 +253,8 @@ fn construct_and_describe() {
     assert_eq!(
         s,
         [
-            format!("<{KB_NS}cube_1> <{KB_NS}supports> <{KB_NS}cube_2>"),
-            format!("<{KB_NS}table_1> <{KB_NS}supports> <{KB_NS}cube_1>"),
+            format!("<{T}cube_1> <{KB_NS}supports> <{T}cube_2>"),
+            format!("<{T}table_1> <{KB_NS}supports> <{T}cube_1>"),
         ]
     );
     let QueryOutcome::Graph(d) = query(&kb, "DESCRIBE :cube_1").unwrap() else {
@@ -250,50 +262,46 @@ fn construct_and_describe() {
     };
     assert!(
         d.iter()
-            .all(|t| t.subject.to_string() == format!("<{KB_NS}cube_1>"))
+            .all(|t| t.subject.to_string() == format!("<{T}cube_1>"))
     );
-    // isOnTopOf, nextTo, 2 types + NamedIndividual, the inverse isUnder from cube_2
+    // isOnTopOf, nextTo, 2 types, the inverse isUnder from cube_2 (no invented typing)
     let preds: Vec<String> = d.iter().map(|t| t.predicate.to_string()).collect();
-    assert!(preds.contains(&format!("<{KB_NS}isUnder>")), "{preds:?}");
-    assert_eq!(d.len(), 6, "{d:?}");
+    assert!(preds.contains(&format!("<{T}isUnder>")), "{preds:?}");
+    assert_eq!(d.len(), 5, "{d:?}");
 }
 
 // ---------------------------------------------------------------- oracle
 
 fn term_of(kb: &Snapshot, id: kbreg_core::TermId) -> Term {
-    match kb.terms().get(id) {
-        TermData::Name(n) => iri(&n),
-        TermData::Literal(l) => match &l.lang {
-            Some(lang) => Literal::new_language_tagged_literal_unchecked(&*l.value, &**lang).into(),
-            None => {
-                Literal::new_typed_literal(&*l.value, NamedNode::new(&*l.datatype).unwrap()).into()
-            }
-        },
-    }
+    sparql::term_of(&kb.terms().get(id))
 }
 
 fn vocab(ns: &str, name: &str) -> NamedNode {
     NamedNode::new(format!("{ns}{name}")).unwrap()
 }
 
-/// The visible triples of a snapshot, computed directly from its API.
+/// The visible triples of a snapshot, computed directly from its API: the model's facts and
+/// axioms, and the triples kept as asserted. Nothing more (no invented declarations).
 fn visible_triples(kb: &Snapshot) -> Vec<oxrdf::Triple> {
     let node = |id| match term_of(kb, id) {
+        Term::NamedNode(n) => oxrdf::NamedOrBlankNode::from(n),
+        Term::BlankNode(b) => b.into(),
+        t => panic!("not a node: {t}"),
+    };
+    let pred = |id| match term_of(kb, id) {
         Term::NamedNode(n) => n,
-        t => panic!("not a name: {t}"),
+        t => panic!("not a predicate: {t}"),
     };
     let mut out = Vec::new();
-    let mut add = |s: NamedNode, p: NamedNode, o: Term| out.push(oxrdf::Triple::new(s, p, o));
+    let mut add =
+        |s: oxrdf::NamedOrBlankNode, p: NamedNode, o: Term| out.push(oxrdf::Triple::new(s, p, o));
     let ty = vocab(RDF, "type");
     for (id, e) in kb.entities() {
         for edge in &e.out {
-            add(node(id), node(edge.p), term_of(kb, edge.o));
+            add(node(id), pred(edge.p), term_of(kb, edge.o));
         }
         for t in &e.types {
-            add(node(id), ty.clone(), iri(&kb.name(*t)));
-        }
-        if e.individual {
-            add(node(id), ty.clone(), vocab(OWL, "NamedIndividual").into());
+            add(node(id), ty.clone(), term_of(kb, *t));
         }
         for l in &e.labels {
             let lit = if l.lang.is_empty() {
@@ -303,40 +311,37 @@ fn visible_triples(kb: &Snapshot) -> Vec<oxrdf::Triple> {
             };
             add(node(id), vocab(RDFS, "label"), lit.into());
         }
+        for (p, o) in &e.extra {
+            add(node(id), pred(*p), term_of(kb, *o));
+        }
     }
     let schema = kb.schema();
     for (c, info) in schema.classes() {
-        add(node(c), ty.clone(), vocab(OWL, "Class").into());
         for d in &info.parents {
-            add(node(c), vocab(RDFS, "subClassOf"), iri(&kb.name(*d)));
+            add(node(c), vocab(RDFS, "subClassOf"), term_of(kb, *d));
         }
     }
     for (p, info) in schema.properties() {
-        let kind = match schema.kind(p) {
-            kbreg_core::kb::schema::PropertyKind::Object => "ObjectProperty",
-            kbreg_core::kb::schema::PropertyKind::Data => "DatatypeProperty",
-        };
-        add(node(p), ty.clone(), vocab(OWL, kind).into());
-        if info.symmetric {
-            add(node(p), ty.clone(), vocab(OWL, "SymmetricProperty").into());
-        }
-        if info.transitive {
-            add(node(p), ty.clone(), vocab(OWL, "TransitiveProperty").into());
-        }
         for q in &info.parents {
-            add(node(p), vocab(RDFS, "subPropertyOf"), iri(&kb.name(*q)));
+            add(node(p), vocab(RDFS, "subPropertyOf"), term_of(kb, *q));
         }
     }
     for (a, b) in &schema.axioms().inverses {
-        add(node(*a), vocab(OWL, "inverseOf"), iri(&kb.name(*b)));
+        add(node(*a), vocab(OWL, "inverseOf"), term_of(kb, *b));
     }
     out
 }
 
 fn oracle_rows(store: &oxigraph::store::Store, q: &str) -> Vec<Vec<Option<Term>>> {
+    // the test's own namespace for `:` (kbreg resolves `:x` to the one term named x)
     let mut evaluator = oxigraph::sparql::SparqlEvaluator::new();
     for (p, ns) in PREFIXES {
-        evaluator = evaluator.with_prefix(*p, *ns).unwrap();
+        let ns = if p.is_empty() {
+            "http://example.org/t#"
+        } else {
+            ns
+        };
+        evaluator = evaluator.with_prefix(*p, ns).unwrap();
     }
     let prepared = evaluator.parse_query(q).unwrap();
     match prepared.on_store(store).execute().unwrap() {
@@ -557,10 +562,7 @@ fn a_bad_update_changes_nothing_and_names_the_culprit() {
     assert!(matches!(err, SparqlError::Kb(_)), "{err:?}");
     let msg = err.to_string();
     assert!(msg.contains("`Cup` is a class"), "{msg}");
-    assert!(
-        msg.contains("operation #1") && msg.contains("cube_9 Cup table_1"),
-        "{msg}"
-    );
+    assert!(msg.contains("update operation #1, triple:1"), "{msg}");
     assert_eq!(a.version(), v);
     assert!(!ask(&a.snapshot(), "ASK { :cube_9 ?p ?o }"));
 
@@ -581,7 +583,6 @@ fn a_bad_update_changes_nothing_and_names_the_culprit() {
             "INSERT DATA { GRAPH <http://example.org/g> { :a :isOnTopOf :b } }",
             "named graph",
         ),
-        ("INSERT { _:b :isOnTopOf :table_1 } WHERE {}", "blank nodes"),
     ] {
         let err = update(&a, text).unwrap_err();
         assert!(
@@ -603,7 +604,10 @@ fn names_that_need_escaping_round_trip() {
             &kb,
             "SELECT ?x WHERE { ?x :isOnTopOf :table_1 FILTER(?x != :cube_1) }"
         ),
-        vec![vec![Some(iri("cup%203"))]]
+        // a name the API minted is under kbreg's namespace
+        vec![vec![Some(
+            NamedNode::new(format!("{KB_NS}cup%203")).unwrap().into()
+        )]]
     );
     assert!(ask(
         &kb,
@@ -704,15 +708,15 @@ fn result_formats_are_exact() {
     .unwrap();
     assert_eq!(
         render(&outcome, ResultFormat::Json),
-        r#"{"head":{"vars":["x","l","w"]},"results":{"bindings":[{"x":{"type":"uri","value":"http://kbreg.org/onto#cup_1"},"l":{"type":"literal","value":"red cup","xml:lang":"en"},"w":{"type":"literal","value":"250","datatype":"http://www.w3.org/2001/XMLSchema#integer"}}]}}"#
+        r#"{"head":{"vars":["x","l","w"]},"results":{"bindings":[{"x":{"type":"uri","value":"http://example.org/t#cup_1"},"l":{"type":"literal","value":"red cup","xml:lang":"en"},"w":{"type":"literal","value":"250","datatype":"http://www.w3.org/2001/XMLSchema#integer"}}]}}"#
     );
     assert_eq!(
         render(&outcome, ResultFormat::Csv),
-        "x,l,w\r\nhttp://kbreg.org/onto#cup_1,red cup,250\r\n"
+        "x,l,w\r\nhttp://example.org/t#cup_1,red cup,250\r\n"
     );
     assert_eq!(
         render(&outcome, ResultFormat::Tsv),
-        "?x\t?l\t?w\n<http://kbreg.org/onto#cup_1>\t\"red cup\"@en\t250\n"
+        "?x\t?l\t?w\n<http://example.org/t#cup_1>\t\"red cup\"@en\t250\n"
     );
     assert!(render(&outcome, ResultFormat::Xml).starts_with(
         r#"<?xml version="1.0"?><sparql xmlns="http://www.w3.org/2005/sparql-results#"><head><variable name="x"/>"#
@@ -723,24 +727,30 @@ fn result_formats_are_exact() {
     );
     assert_eq!(
         render(&outcome, ResultFormat::Table),
-        "x     | l            | w\n\
-         ------+--------------+----\n\
-         cup_1 | \"red cup\"@en | 250\n\
+        "x                            | l            | w\n\
+         -----------------------------+--------------+----\n\
+         <http://example.org/t#cup_1> | \"red cup\"@en | 250\n\
          1 row\n"
     );
+    // kbreg's own names (under `:`) show as local names, vocabulary as CURIEs
+    a.apply(&[Change::Add(Triple::new("cube_9", "isA", "Cube"))])
+        .unwrap();
     let types = query(
-        &kb,
-        "SELECT ?t ?x WHERE { ?x a ?t FILTER(?x = :cube_2) } ORDER BY ?t",
+        &a.snapshot(),
+        "SELECT ?t ?x WHERE { ?x a ?t FILTER(?x = :cube_9) } BIND(owl:Thing AS ?o) } ORDER BY ?t",
+    );
+    assert!(types.is_err(), "a syntax error");
+    let types = query(
+        &a.snapshot(),
+        "SELECT ?x ?o WHERE { ?x a :Cube FILTER(?x = :cube_9) BIND(owl:Thing AS ?o) }",
     )
     .unwrap();
     assert_eq!(
         render(&types, ResultFormat::Table),
-        "t                   | x\n\
-         --------------------+-------\n\
-         Cube                | cube_2\n\
-         Object              | cube_2\n\
-         owl:NamedIndividual | cube_2\n\
-         3 rows\n"
+        "x      | o\n\
+         -------+----------\n\
+         cube_9 | owl:Thing\n\
+         1 row\n"
     );
     // long values wrap at 40 characters
     let long = QueryOutcome::Solutions {
@@ -763,9 +773,12 @@ fn result_formats_are_exact() {
     .unwrap();
     assert_eq!(
         render(&g, ResultFormat::NTriples),
-        format!("<{KB_NS}cube_2> <{KB_NS}isOnTopOf> <{KB_NS}cube_1> .\n")
+        format!("<{T}cube_2> <{T}isOnTopOf> <{T}cube_1> .\n")
     );
-    assert!(render(&g, ResultFormat::Turtle).ends_with(":cube_2 :isOnTopOf :cube_1 .\n"));
+    assert!(
+        render(&g, ResultFormat::Turtle)
+            .ends_with(&format!("<{T}cube_2> <{T}isOnTopOf> <{T}cube_1> .\n"))
+    );
     let mut sink = Vec::new();
     assert!(write_results(&g, ResultFormat::Json, &mut sink).is_err());
     assert!(write_results(&outcome, ResultFormat::Turtle, &mut sink).is_err());

@@ -10,10 +10,10 @@
 //! expression even where two are equally cheap. Then come the class axioms, the property
 //! axioms and the individuals, each subject in that same order.
 
-use super::turtle::{Doc, Section, Statement, Term, label, rdf_type, rdfs_label};
+use super::turtle::{Doc, Section, Statement, Term, label, rdf_type, rdfs_label, subject_of};
 use crate::kb::schema::PropertyKind;
 use crate::kb::snapshot::Snapshot;
-use crate::vocab::{OWL, RDFS, TermData, TermId};
+use crate::vocab::{KB_NS, OWL, RDF, RDFS, TermData, TermId, display_name};
 use rustc_hash::FxHashSet;
 
 /// The asserted statements of a snapshot as a Turtle document (no header).
@@ -35,18 +35,20 @@ pub fn export_beyond(kb: &Snapshot, base: Option<&Snapshot>) -> Doc {
     doc
 }
 
-fn name_of(kb: &Snapshot, id: TermId) -> Option<String> {
+/// A term as the document writes it: a kbreg name as `:name`, any other IRI in full, a blank
+/// node by label.
+fn object_of(kb: &Snapshot, id: TermId) -> Term {
     match kb.terms().get(id) {
-        TermData::Name(n) => Some(n.to_string()),
-        TermData::Literal(_) => None,
+        TermData::Iri(i) if i.starts_with(KB_NS) => Term::Name(display_name(&i).into_owned()),
+        TermData::Iri(i) => Term::Iri(i.to_string()),
+        TermData::Blank(b) => Term::Blank(b.to_string()),
+        TermData::Literal(l) => Term::Literal(l),
     }
 }
 
-fn object_of(kb: &Snapshot, id: TermId) -> Term {
-    match kb.terms().get(id) {
-        TermData::Name(n) => Term::Name(n.to_string()),
-        TermData::Literal(l) => Term::Literal(l),
-    }
+/// A term as a subject (see [`super::turtle::Statement::subject`]); `None` for a literal.
+fn name_of(kb: &Snapshot, id: TermId) -> Option<String> {
+    subject_of(&object_of(kb, id))
 }
 
 fn full(kb: &Snapshot) -> Doc {
@@ -62,6 +64,7 @@ fn full(kb: &Snapshot) -> Doc {
             .into_iter()
             .filter(move |k| ax.properties.contains(&(id, *k)))
     };
+    let lists = chain_cells(kb);
     for raw in 0..kb.terms().len() {
         let id = TermId::from_index(raw);
         let Some(name) = name_of(kb, id) else {
@@ -140,6 +143,19 @@ fn full(kb: &Snapshot) -> Doc {
                 object_of(kb, e.o),
             ));
         }
+        for (p, o) in entity
+            .extra
+            .iter()
+            .filter(|(p, o)| !restated(kb, id, *p, *o, &lists))
+        {
+            let st = Statement::new(&name, object_of(kb, *p), object_of(kb, *o));
+            // other declarations (`a owl:Ontology`, `a owl:Restriction`…) keep the terms' order
+            if *p == crate::vocab::Voc::Type.id() {
+                declarations.push(st);
+            } else {
+                others.push(st);
+            }
+        }
         if is_schema_class {
             classes.extend(labels);
         } else if is_schema_property {
@@ -154,7 +170,7 @@ fn full(kb: &Snapshot) -> Doc {
         title: title.to_string(),
         statements,
     };
-    Doc {
+    let mut doc = Doc {
         header: Vec::new(),
         sections: vec![
             section(
@@ -168,7 +184,103 @@ fn full(kb: &Snapshot) -> Doc {
                 "Individuals: asserted types, relations and labels.",
                 individuals,
             ),
-            section("Other labelled terms.", others),
+            section(
+                "Other labelled terms, and the other asserted triples (annotations, \
+                 restrictions, class expressions, headers…).",
+                others,
+            ),
         ],
+    };
+    relabel_blanks(&mut doc);
+    doc
+}
+
+/// The declarations the document writes from the model (`a owl:Class`…) and the chains it
+/// writes as lists: their asserted triples are not written twice.
+fn restated(
+    kb: &Snapshot,
+    s: TermId,
+    p: TermId,
+    o: TermId,
+    chain_cells: &FxHashSet<TermId>,
+) -> bool {
+    let iri = |id: TermId| kb.terms().iri_of(id);
+    let p_iri = iri(p);
+    let p_iri = p_iri.as_deref().unwrap_or("");
+    if p_iri == format!("{RDF}type") {
+        let o_iri = iri(o);
+        return o_iri
+            .as_deref()
+            .and_then(|o| o.strip_prefix(OWL))
+            .is_some_and(|c| {
+                matches!(
+                    c,
+                    "Class"
+                        | "ObjectProperty"
+                        | "DatatypeProperty"
+                        | "SymmetricProperty"
+                        | "TransitiveProperty"
+                        | "NamedIndividual"
+                )
+            });
+    }
+    if p_iri == format!("{OWL}propertyChainAxiom") {
+        return true;
+    }
+    (p_iri == format!("{RDF}first") || p_iri == format!("{RDF}rest")) && chain_cells.contains(&s)
+}
+
+/// The blank list cells of property chains (written as `( … )` from the model).
+fn chain_cells(kb: &Snapshot) -> FxHashSet<TermId> {
+    let find = |iri: String| kb.terms().find(&TermData::Iri(iri.into()));
+    let (Some(axiom), Some(rest)) = (
+        find(format!("{OWL}propertyChainAxiom")),
+        find(format!("{RDF}rest")),
+    ) else {
+        return FxHashSet::default();
+    };
+    let mut cells = FxHashSet::default();
+    for (_, e) in kb.entities() {
+        for (p, head) in &e.extra {
+            if *p != axiom {
+                continue;
+            }
+            let mut cur = *head;
+            while matches!(kb.terms().get(cur), TermData::Blank(_)) {
+                if !cells.insert(cur) {
+                    break;
+                }
+                match kb.entity(cur).extra.iter().find(|(q, _)| *q == rest) {
+                    Some((_, next)) => cur = *next,
+                    None => break,
+                }
+            }
+        }
+    }
+    cells
+}
+
+/// Blank nodes renamed `b0`, `b1`… in the order the document first writes them: the world's
+/// labels depend on what it loaded before; the document's must not.
+fn relabel_blanks(doc: &mut Doc) {
+    let mut labels: rustc_hash::FxHashMap<String, String> = Default::default();
+    let mut rename = |label: &str| -> String {
+        let next = labels.len();
+        labels
+            .entry(label.to_string())
+            .or_insert_with(|| format!("b{next}"))
+            .clone()
+    };
+    for section in &mut doc.sections {
+        for st in &mut section.statements {
+            if let Some(label) = st.subject.strip_prefix("_:") {
+                st.subject = format!("_:{}", rename(label));
+            }
+            for t in [&mut st.predicate, &mut st.object] {
+                if let Term::Blank(b) = t {
+                    *b = rename(b);
+                }
+            }
+        }
     }
 }

@@ -14,8 +14,10 @@ use std::fmt::Write as _;
 pub enum Term {
     /// A class, property or individual, by local name.
     Name(String),
-    /// A vocabulary IRI (`rdf:type`, `owl:Class`…), in full.
+    /// Any other IRI, in full (vocabulary IRIs are written `rdf:type`, `owl:Class`…).
     Iri(String),
+    /// A blank node, by label.
+    Blank(String),
     /// A literal.
     Literal(Literal),
     /// An RDF collection of names (`( :a :b )`), for property chains.
@@ -68,7 +70,8 @@ pub fn label(text: &str, lang: &str) -> Term {
 /// One statement: a named subject, a predicate (a local name or a vocabulary IRI), an object.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Statement {
-    /// The subject's local name.
+    /// The subject: a local name (under kbreg's namespace), or, as Turtle writes them, a
+    /// full IRI `<…>` or a blank node `_:label`.
     pub subject: String,
     /// The predicate.
     pub predicate: Term,
@@ -178,7 +181,7 @@ fn write_statements(out: &mut String, statements: &[Statement]) {
         while j < statements.len() && statements[j].subject == *subject {
             j += 1;
         }
-        out.push_str(&name_text(subject));
+        out.push_str(&subject_text(subject));
         let block = &statements[i..j];
         let mut k = 0;
         let mut first = true;
@@ -223,6 +226,25 @@ fn iri_text(iri: &str) -> String {
     }
     s.push('>');
     s
+}
+
+/// A subject as Turtle (see [`Statement::subject`]).
+fn subject_text(subject: &str) -> String {
+    if subject.starts_with('<') || subject.starts_with("_:") {
+        subject.to_string()
+    } else {
+        name_text(subject)
+    }
+}
+
+/// The subject text of a full IRI or a blank node (see [`Statement::subject`]).
+pub fn subject_of(term: &Term) -> Option<String> {
+    match term {
+        Term::Name(n) => Some(n.clone()),
+        Term::Iri(i) => Some(iri_text(i)),
+        Term::Blank(b) => Some(format!("_:{b}")),
+        _ => None,
+    }
 }
 
 /// A local name as Turtle: `:name`, or the full IRI under the kbreg namespace.
@@ -282,6 +304,7 @@ fn term_text(t: &Term) -> String {
     match t {
         Term::Name(n) => name_text(n),
         Term::Iri(i) => vocab_text(i),
+        Term::Blank(b) => format!("_:{b}"),
         Term::Literal(l) => literal_text(l),
         Term::List(items) => {
             let inner: Vec<String> = items.iter().map(|n| name_text(n)).collect();

@@ -71,6 +71,20 @@ pub enum KbError {
          time: nothing changed (give it a longer deadline)"
     )]
     TooLate(String),
+    /// A bare name that is the local name of several IRIs the agent knows.
+    #[error(
+        "`{name}` is ambiguous in agent `{agent}`: it is the local name of {}; write the full \
+         IRI (or a CURIE)",
+        candidates.iter().map(|c| format!("<{c}>")).collect::<Vec<_>>().join(" and ")
+    )]
+    AmbiguousName {
+        /// Agent.
+        agent: String,
+        /// The name as given.
+        name: String,
+        /// The IRIs it may stand for, sorted.
+        candidates: Vec<String>,
+    },
     /// An entity the agent knows nothing of.
     #[error("agent `{agent}` knows no entity `{entity}`")]
     UnknownEntity {
@@ -298,16 +312,18 @@ impl Snapshot {
 
     /// The id of an entity the agent knows, or a clear error.
     pub fn require(&self, name: &str) -> Result<TermId, KbError> {
-        self.find(name)
-            .filter(|id| {
-                self.entities.get(*id).is_some()
-                    || self.schema.is_class(*id)
-                    || self.schema.is_property(*id)
-            })
-            .ok_or_else(|| KbError::UnknownEntity {
+        match self.lookup(name) {
+            Ok(id) if self.knows(id) => Ok(id),
+            Err(crate::vocab::NameError::Ambiguous(candidates)) => Err(KbError::AmbiguousName {
+                agent: self.agent.to_string(),
+                name: name.to_string(),
+                candidates,
+            }),
+            _ => Err(KbError::UnknownEntity {
                 agent: self.agent.to_string(),
                 entity: name.to_string(),
-            })
+            }),
+        }
     }
 }
 

@@ -69,6 +69,9 @@ pub struct Entity {
     pub labels: Vec<Label>,
     /// When the term is a class: every individual that has it (by inference), sorted.
     pub instances: Vec<TermId>,
+    /// The triples with this subject kept as asserted but not reasoned over (see
+    /// `Stmt::Plain`), as (predicate, object), sorted.
+    pub extra: Vec<(TermId, TermId)>,
 }
 
 impl Entity {
@@ -119,6 +122,7 @@ pub struct Snapshot {
     pub(crate) overlay: Option<OverlayOrigin>,
     pub(crate) language: Arc<str>,
     pub(crate) asserted_count: usize,
+    pub(crate) plain_count: usize,
     pub(crate) visible_count: usize,
     pub(crate) stamp: u64,
     /// Incoming edges of crowded entities not yet merged into their sorted `inc`: only while
@@ -161,6 +165,7 @@ impl Snapshot {
             overlay: None,
             language: "en".into(),
             asserted_count: 0,
+            plain_count: 0,
             visible_count: 0,
             stamp: next_stamp(),
             pending_inc: FxHashMap::default(),
@@ -202,6 +207,12 @@ impl Snapshot {
     /// The TBox and RBox.
     pub fn schema(&self) -> &Schema {
         &self.schema
+    }
+
+    /// The number of triples kept as asserted without being reasoned over (restrictions,
+    /// annotations, declarations…).
+    pub fn plain_count(&self) -> usize {
+        self.plain_count
     }
 
     /// Number of asserted relation facts.
@@ -310,9 +321,53 @@ impl Snapshot {
         self.terms.display(id)
     }
 
-    /// The id of a local name, if the world has ever seen it.
+    /// The term a name stands for in these beliefs (see [`crate::vocab`] for names): among
+    /// the terms with that name, the one this agent knows (when several share a local name,
+    /// the one this agent has a record of), else the world's only one. `None` when unknown or
+    /// ambiguous ([`Snapshot::lookup`] tells which).
     pub fn find(&self, name: &str) -> Option<TermId> {
-        self.terms.find_name(name)
+        self.lookup(name).ok()
+    }
+
+    /// [`Snapshot::find`], saying why a name does not resolve.
+    pub fn lookup(&self, name: &str) -> Result<TermId, crate::vocab::NameError> {
+        use crate::vocab::NameError;
+        let all = self.terms.candidates(name);
+        match all.as_slice() {
+            [] => return Err(NameError::Unknown),
+            [one] => return Ok(*one),
+            _ => {}
+        }
+        let known: Vec<TermId> = all.iter().copied().filter(|id| self.knows(*id)).collect();
+        match known.as_slice() {
+            [one] => Ok(*one),
+            _ => {
+                let among = if known.is_empty() { &all } else { &known };
+                let mut iris: Vec<String> = among
+                    .iter()
+                    .filter_map(|id| self.terms.iri_of(*id).map(|i| i.to_string()))
+                    .collect();
+                iris.sort();
+                Err(NameError::Ambiguous(iris))
+            }
+        }
+    }
+
+    /// A name that gives this term back through [`Snapshot::find`]: its local name when
+    /// that is unambiguous here, else its full IRI (a blank node as `_:label`).
+    pub fn unique_name(&self, id: TermId) -> String {
+        let shown = self.name(id);
+        if self.find(&shown) == Some(id) {
+            return shown.to_string();
+        }
+        self.terms
+            .iri_of(id)
+            .map_or_else(|| shown.to_string(), |i| i.to_string())
+    }
+
+    /// True when these beliefs hold something about the term (a record, a class, a property).
+    pub fn knows(&self, id: TermId) -> bool {
+        self.entities.get(id).is_some() || self.schema.is_class(id) || self.schema.is_property(id)
     }
 
     /// True when the term is a literal.

@@ -8,7 +8,7 @@ use super::change::{Change, Triple, Value};
 use super::schema::{PropertyKind, Schema, SchemaAxioms};
 use super::snapshot::{ASSERTED, Label, Snapshot};
 use crate::reason;
-use crate::vocab::{Named, TermId, Vocab, classify};
+use crate::vocab::{NameError, Named, TermId, Voc, Vocab, classify, vocab_iri};
 use rustc_hash::FxHashMap;
 use std::fmt;
 use std::sync::Arc;
@@ -40,13 +40,21 @@ pub enum Stmt {
     Label(TermId, Label),
     /// `s p o`.
     Relation(TermId, TermId, TermId),
+    /// A triple kept as it was asserted, which the reasoner and REG do not read: an OWL
+    /// restriction, a class expression, domain and range, an annotation, a list cell, the
+    /// ontology header, a declaration (`rdf:type owl:Class`, kept besides its meaning)…
+    Plain(TermId, TermId, TermId),
 }
 
 impl Stmt {
     fn is_schema(&self) -> bool {
         !matches!(
             self,
-            Stmt::Individual(_) | Stmt::Type(..) | Stmt::Label(..) | Stmt::Relation(..)
+            Stmt::Individual(_)
+                | Stmt::Type(..)
+                | Stmt::Label(..)
+                | Stmt::Relation(..)
+                | Stmt::Plain(..)
         )
     }
 }
@@ -86,9 +94,11 @@ pub struct Edit {
 pub enum Strictness {
     /// Files: undeclared classes and properties are declared on first use (as Ontologenius does).
     Lenient,
-    /// API calls: properties and classes must be known; removing an inferred fact is an error.
+    /// The facts API: properties and classes must be known (a planner's typo is an error, not
+    /// a new property); removing an inferred fact is an error.
     Strict,
-    /// SPARQL Update: like `Strict` for additions, but deleting an inferred triple is skipped.
+    /// SPARQL Update, as RDF stores do: a new class or property is declared on first use,
+    /// deleting a triple that is absent or only inferred does nothing.
     Update,
 }
 
@@ -125,7 +135,7 @@ pub fn resolve_changes(kb: &Snapshot, changes: &[Change]) -> Result<Vec<Edit>, K
             } => {
                 let s = entity_name(kb, subject, &origin, "subject")?;
                 let p = match classify(predicate) {
-                    Named::Local(p) if p != "isA" => kb.terms.name(p),
+                    Named::Local(p) if p != "isA" => term(kb, p, &origin, "property")?,
                     _ => {
                         return Err(bad(
                             &origin,
@@ -167,12 +177,39 @@ pub fn resolve_changes(kb: &Snapshot, changes: &[Change]) -> Result<Vec<Edit>, K
 
 fn entity_name(kb: &Snapshot, name: &str, origin: &Origin, role: &str) -> Result<TermId, KbError> {
     match classify(name) {
-        Named::Local(n) if !n.is_empty() && !n.starts_with('?') => Ok(kb.terms.name(n)),
+        Named::Local(n) if !n.is_empty() && !n.starts_with('?') => term(kb, n, origin, role),
         _ => Err(bad(
             origin,
             format!("{role} `{name}` is not an entity name"),
         )),
     }
+}
+
+/// The term of a name (a full IRI, a CURIE, a bare local name), minted under kbreg's
+/// namespace when no term has it; an ambiguous bare name is an error listing its IRIs.
+fn term(kb: &Snapshot, name: &str, origin: &Origin, role: &str) -> Result<TermId, KbError> {
+    kb.terms
+        .resolve_or_mint(name)
+        .map_err(|e| bad(origin, format!("{role} {}", describe_name_error(name, &e))))
+}
+
+/// `` `NAME` is … `` for an error message.
+pub(crate) fn describe_name_error(name: &str, e: &NameError) -> String {
+    match e {
+        NameError::Unknown => format!("`{name}` is unknown"),
+        NameError::Ambiguous(iris) => format!(
+            "`{name}` is ambiguous: it is the local name of {}; write the full IRI",
+            iris.iter()
+                .map(|i| format!("<{i}>"))
+                .collect::<Vec<_>>()
+                .join(" and ")
+        ),
+    }
+}
+
+/// The term of a vocabulary IRI written `owl:X` or in full.
+fn vocab_term(kb: &Snapshot, text: &str) -> Option<TermId> {
+    vocab_iri(text).map(|iri| kb.terms.iri(&iri))
 }
 
 fn value_id(kb: &Snapshot, v: &Value, origin: &Origin) -> Result<TermId, KbError> {
@@ -202,7 +239,11 @@ pub fn resolve_triple(kb: &Snapshot, t: &Triple, origin: &Origin) -> Result<Stmt
     };
     let named = |n: &str| entity_name(kb, n, origin, "object");
     Ok(match pred {
-        Named::Local(p) => Stmt::Relation(s, kb.terms.name(p), value_id(kb, &t.object, origin)?),
+        Named::Local(p) => Stmt::Relation(
+            s,
+            term(kb, p, origin, "property")?,
+            value_id(kb, &t.object, origin)?,
+        ),
         Named::Vocab(Vocab::Type) => {
             let o = entity_object("class")?;
             match classify(o) {
@@ -212,10 +253,11 @@ pub fn resolve_triple(kb: &Snapshot, t: &Triple, origin: &Origin) -> Result<Stmt
                 Named::Vocab(Vocab::SymmetricProperty) => Stmt::Symmetric(s),
                 Named::Vocab(Vocab::TransitiveProperty) => Stmt::Transitive(s),
                 Named::Vocab(Vocab::NamedIndividual) => Stmt::Individual(s),
-                Named::Local(c) => Stmt::Type(s, kb.terms.name(c)),
-                Named::Vocab(_) => {
-                    return Err(bad(origin, format!("unsupported type `{o}`")));
-                }
+                Named::Local(c) => Stmt::Type(s, term(kb, c, origin, "class")?),
+                Named::Vocab(_) => match vocab_term(kb, o) {
+                    Some(v) => Stmt::Plain(s, Voc::Type.id(), v),
+                    None => return Err(bad(origin, format!("unsupported type `{o}`"))),
+                },
             }
         }
         Named::Vocab(Vocab::SubClassOf) => Stmt::SubClass(s, named(entity_object("super-class")?)?),
@@ -235,12 +277,16 @@ pub fn resolve_triple(kb: &Snapshot, t: &Triple, origin: &Origin) -> Result<Stmt
                 return Err(bad(origin, format!("a label must be a literal, not `{e}`")));
             }
         },
-        Named::Vocab(_) => {
-            return Err(bad(
-                origin,
-                format!("unsupported predicate `{}`", t.predicate),
-            ));
-        }
+        Named::Vocab(_) => match vocab_term(kb, &t.predicate) {
+            // rdfs:comment, rdfs:domain, owl:equivalentClass…: kept as asserted
+            Some(p) => Stmt::Plain(s, p, value_id(kb, &t.object, origin)?),
+            None => {
+                return Err(bad(
+                    origin,
+                    format!("unsupported predicate `{}`", t.predicate),
+                ));
+            }
+        },
     })
 }
 
@@ -252,6 +298,7 @@ struct Net {
     relations: FxHashMap<(TermId, TermId, TermId), (bool, Origin)>,
     types: FxHashMap<(TermId, TermId), bool>,
     labels: FxHashMap<(TermId, Label), bool>,
+    plain: FxHashMap<(TermId, TermId, TermId), bool>,
     individuals: Vec<TermId>,
 }
 
@@ -292,8 +339,8 @@ pub fn apply(
     for e in edits.iter().filter(|e| e.stmt.is_schema()) {
         net.schema_edit(e.add, e.stmt.clone());
     }
-    if strictness == Strictness::Lenient {
-        declare_on_first_use(&mut net, &edits);
+    if strictness != Strictness::Strict {
+        declare_on_first_use(base, &mut net, &edits);
     }
     let schema = if net.schema_changed {
         Arc::new(Schema::build(net.axioms.clone()))
@@ -313,6 +360,9 @@ pub fn apply(
                 net.labels.insert((t, l), e.add);
             }
             Stmt::Individual(i) => net.individuals.push(i),
+            Stmt::Plain(s, p, o) => {
+                net.plain.insert((s, p, o), e.add);
+            }
             _ => {}
         }
     }
@@ -369,6 +419,22 @@ pub fn apply(
         }
         changed = true;
     }
+    for ((s, p, o), add) in net.plain {
+        let extra = &mut kb.entities.get_mut(s).extra;
+        match (add, extra.binary_search(&(p, o))) {
+            (true, Err(at)) => extra.insert(at, (p, o)),
+            (false, Ok(at)) => {
+                extra.remove(at);
+            }
+            _ => continue,
+        }
+        kb.plain_count = if add {
+            kb.plain_count + 1
+        } else {
+            kb.plain_count - 1
+        };
+        changed = true;
+    }
     for i in &net.individuals {
         if !kb.entity(*i).individual {
             kb.entities.get_mut(*i).individual = true;
@@ -413,16 +479,21 @@ fn mark_individuals(kb: &mut Snapshot, s: TermId, _p: TermId, o: TermId) {
 }
 
 /// Files may use a class or property before (or without) declaring it.
-fn declare_on_first_use(net: &mut Net, edits: &[Edit]) {
+fn declare_on_first_use(base: &Snapshot, net: &mut Net, edits: &[Edit]) {
     let mut declared = Vec::new();
     for e in edits.iter().filter(|e| e.add) {
         match &e.stmt {
             Stmt::Type(_, c) => declared.push(Stmt::Class(*c)),
-            Stmt::Relation(_, p, _)
+            Stmt::Relation(_, p, o)
                 if !net.axioms.properties.iter().any(|(q, _)| q == p)
                     && !net.axioms.classes.contains(p) =>
             {
-                declared.push(Stmt::Property(*p, PropertyKind::Object));
+                let kind = if base.terms.is_literal(*o) {
+                    PropertyKind::Data
+                } else {
+                    PropertyKind::Object
+                };
+                declared.push(Stmt::Property(*p, kind));
             }
             _ => {}
         }
@@ -452,16 +523,29 @@ fn check_abox(
                     format!("`{}` is a class, not a property", name(*p)),
                 ));
             }
-            if e.add && strictness != Strictness::Lenient && !schema.is_property(*p) {
-                return Err(bad(&e.origin, format!("unknown property `{}`", name(*p))));
+            if e.add && strictness == Strictness::Strict && !schema.is_property(*p) {
+                return Err(bad(
+                    &e.origin,
+                    format!(
+                        "unknown property `{}` (the facts API takes declared properties only; \
+                         SPARQL Update and files declare them on first use)",
+                        name(*p)
+                    ),
+                ));
             }
             if base.terms.is_literal(*s) {
                 return Err(bad(&e.origin, "a literal cannot be a subject"));
             }
         }
         Stmt::Type(i, c) => {
-            if e.add && strictness != Strictness::Lenient && !schema.is_class(*c) {
-                return Err(bad(&e.origin, format!("unknown class `{}`", name(*c))));
+            if e.add && strictness == Strictness::Strict && !schema.is_class(*c) {
+                return Err(bad(
+                    &e.origin,
+                    format!(
+                        "unknown class `{}` (the facts API takes declared classes only)",
+                        name(*c)
+                    ),
+                ));
             }
             if schema.is_property(*i) {
                 return Err(bad(

@@ -3,30 +3,30 @@
 //! [`crate::vocab`] to a [`Stmt`].
 
 mod entities;
+mod map;
 pub(crate) mod raw;
 pub(crate) mod rdfxml;
 
 use crate::kb::KbError;
-use crate::kb::change::ontologenius_literal;
-use crate::kb::schema::PropertyKind;
-use crate::kb::snapshot::Label;
-use crate::kb::write::{Edit, Origin, Stmt};
-use crate::vocab::{Interner, Literal, Named, TermId, Vocab, classify, normalize_datatype};
+use crate::kb::write::Edit;
+use crate::vocab::Interner;
 use raw::{RawTerm, RawTriple};
-use rustc_hash::FxHashMap;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
-/// What a load read.
+/// What a load read, and what it made of it.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct LoadReport {
     /// The files read, in order.
     pub files: Vec<PathBuf>,
-    /// Statements understood.
+    /// Triples kept (every triple the parsers produced that could be a statement).
     pub statements: usize,
-    /// Statements ignored (vocabulary kbreg does not reason with), by predicate.
+    /// Triples left out, by predicate's local name: only those that cannot be statements (a
+    /// literal subject).
     pub ignored: BTreeMap<String, usize>,
+    /// Dialect names (relative, or under an undeclared prefix) that met a term of another
+    /// namespace by their local name, with how many times.
+    pub merged: BTreeMap<String, usize>,
 }
 
 /// Extensions read when a directory is given.
@@ -66,13 +66,13 @@ pub fn expand_paths(paths: &[PathBuf]) -> Result<Vec<PathBuf>, KbError> {
 /// Reads files (or directories) into edits for one atomic batch.
 pub fn read_files(terms: &Interner, paths: &[PathBuf]) -> Result<(Vec<Edit>, LoadReport), KbError> {
     let mut report = LoadReport::default();
-    let mut edits = Vec::new();
+    let mut parsed = Vec::new();
     for file in expand_paths(paths)? {
-        let raw = parse_file(&file)?;
-        let name: Arc<str> = file.display().to_string().into();
-        map_triples(terms, &raw, &name, &mut edits, &mut report);
+        parsed.push((file.display().to_string(), parse_file(&file)?));
         report.files.push(file);
     }
+    let mut edits = Vec::new();
+    map_parsed(terms, &parsed, &mut edits, &mut report);
     Ok((edits, report))
 }
 
@@ -83,19 +83,62 @@ pub fn read_text(
     extension: &str,
     name: &str,
 ) -> Result<(Vec<Edit>, LoadReport), KbError> {
-    let raw = parse_text(text, extension).map_err(|e| KbError::Load {
+    let parsed = parse_text(text, extension).map_err(|e| KbError::Load {
         path: name.to_string(),
         line: e.line,
         message: e.message,
     })?;
     let mut report = LoadReport::default();
     let mut edits = Vec::new();
-    map_triples(terms, &raw, &name.into(), &mut edits, &mut report);
+    map_parsed(
+        terms,
+        &[(name.to_string(), parsed)],
+        &mut edits,
+        &mut report,
+    );
     Ok((edits, report))
 }
 
+/// The edits (all additions) of triples a SPARQL update names, mapped as a document `doc`'s.
+pub(crate) fn map_update(terms: &Interner, triples: &[RawTriple], doc: &str) -> Vec<Edit> {
+    let mut edits = Vec::new();
+    let docs = [map::Document {
+        triples,
+        prefixes: &[],
+        name: doc.into(),
+    }];
+    map::map_documents(terms, &docs, &mut edits, &mut LoadReport::default());
+    edits
+}
+
+fn map_parsed(
+    terms: &Interner,
+    parsed: &[(String, Parsed)],
+    edits: &mut Vec<Edit>,
+    report: &mut LoadReport,
+) {
+    let docs: Vec<map::Document<'_>> = parsed
+        .iter()
+        .map(|(name, p)| map::Document {
+            triples: &p.triples,
+            prefixes: &p.prefixes,
+            name: name.as_str().into(),
+        })
+        .collect();
+    map::map_documents(terms, &docs, edits, report);
+}
+
+/// What a parser read of one document.
+#[derive(Debug, Default)]
+pub struct Parsed {
+    /// The triples, in order.
+    pub triples: Vec<RawTriple>,
+    /// The prefixes it declared, `(prefix, namespace)`.
+    pub prefixes: Vec<(String, String)>,
+}
+
 /// Parses one file by its extension (or, failing that, by its first bytes).
-pub fn parse_file(path: &Path) -> Result<Vec<RawTriple>, KbError> {
+pub fn parse_file(path: &Path) -> Result<Parsed, KbError> {
     let text = std::fs::read_to_string(path).map_err(|e| KbError::Load {
         path: path.display().to_string(),
         line: 0,
@@ -113,22 +156,28 @@ pub fn parse_file(path: &Path) -> Result<Vec<RawTriple>, KbError> {
 }
 
 /// Parses text given a format hint (a file extension).
-pub fn parse_text(text: &str, extension: &str) -> Result<Vec<RawTriple>, raw::ParseError> {
+pub fn parse_text(text: &str, extension: &str) -> Result<Parsed, raw::ParseError> {
     let xml = match extension {
         "owl" | "rdf" | "xml" => true,
         "ttl" | "nt" => false,
         _ => text.trim_start().starts_with('<') && !text.trim_start().starts_with("<http"),
     };
     if xml {
-        rdfxml::parse(text)
+        Ok(Parsed {
+            prefixes: rdfxml::namespace_declarations(text),
+            triples: rdfxml::parse(text)?,
+        })
     } else {
         parse_turtle(text)
     }
 }
 
-fn parse_turtle(text: &str) -> Result<Vec<RawTriple>, raw::ParseError> {
+/// The base of relative IRIs in Turtle (`<#x>` is `http://kbreg.org/onto#x`, a kbreg name).
+const TURTLE_BASE: &str = "http://kbreg.org/onto";
+
+fn parse_turtle(text: &str) -> Result<Parsed, raw::ParseError> {
     let mut parser = oxttl::TurtleParser::new()
-        .with_base_iri("http://kbreg.org/onto")
+        .with_base_iri(TURTLE_BASE)
         .map_err(|e| raw::ParseError {
             line: 0,
             message: e.to_string(),
@@ -145,7 +194,14 @@ fn parse_turtle(text: &str) -> Result<Vec<RawTriple>, raw::ParseError> {
     }
     parser.end();
     drain_turtle(&mut parser, line, &mut out)?;
-    Ok(out)
+    let prefixes = parser
+        .prefixes()
+        .map(|(p, ns)| (p.to_string(), ns.to_string()))
+        .collect();
+    Ok(Parsed {
+        triples: out,
+        prefixes,
+    })
 }
 
 fn drain_turtle(
@@ -180,151 +236,4 @@ fn drain_turtle(
         });
     }
     Ok(())
-}
-
-/// A subject or object after the naming policy.
-enum Mapped {
-    Term(TermId),
-    Vocab(Vocab),
-    Blank,
-}
-
-fn map_term(terms: &Interner, t: &RawTerm) -> Mapped {
-    match t {
-        RawTerm::Iri(iri) => {
-            if let Some(lit) = ontologenius_literal(iri) {
-                return Mapped::Term(terms.literal(lit));
-            }
-            match classify(iri) {
-                Named::Local(n) if !n.is_empty() => Mapped::Term(terms.name(n)),
-                Named::Local(_) => Mapped::Blank,
-                Named::Vocab(v) => Mapped::Vocab(v),
-            }
-        }
-        RawTerm::Blank(_) => Mapped::Blank,
-        RawTerm::Literal {
-            value,
-            datatype,
-            lang,
-        } => Mapped::Term(terms.literal(literal(value, datatype.as_deref(), lang.as_deref()))),
-    }
-}
-
-fn literal(value: &str, datatype: Option<&str>, lang: Option<&str>) -> Literal {
-    match (lang, datatype) {
-        (Some(lang), _) => Literal {
-            value: value.into(),
-            datatype: format!("{}langString", crate::vocab::RDF).into(),
-            lang: Some(lang.to_lowercase().into()),
-        },
-        (None, Some(dt)) => Literal::typed(value, &normalize_datatype(dt)),
-        (None, None) => Literal::string(value),
-    }
-}
-
-fn map_triples(
-    terms: &Interner,
-    triples: &[RawTriple],
-    file: &Arc<str>,
-    edits: &mut Vec<Edit>,
-    report: &mut LoadReport,
-) {
-    // rdf:first / rdf:rest cells, for property chains.
-    let mut first: FxHashMap<&str, &RawTerm> = FxHashMap::default();
-    let mut rest: FxHashMap<&str, &RawTerm> = FxHashMap::default();
-    for t in triples {
-        if let RawTerm::Blank(b) = &t.subject {
-            match classify(&t.predicate) {
-                Named::Vocab(Vocab::First) => {
-                    first.insert(b, &t.object);
-                }
-                Named::Vocab(Vocab::Rest) => {
-                    rest.insert(b, &t.object);
-                }
-                _ => {}
-            }
-        }
-    }
-    let list = |head: &RawTerm| -> Option<Vec<TermId>> {
-        let mut items = Vec::new();
-        let mut cur = head;
-        for _ in 0..64 {
-            match cur {
-                RawTerm::Blank(b) => {
-                    match map_term(terms, first.get(b.as_str())?) {
-                        Mapped::Term(id) => items.push(id),
-                        _ => return None,
-                    }
-                    cur = rest.get(b.as_str())?;
-                }
-                RawTerm::Iri(i) if classify(i) == Named::Vocab(Vocab::Nil) => return Some(items),
-                _ => return None,
-            }
-        }
-        None
-    };
-    for t in triples {
-        let origin = Origin::File(file.clone(), t.line);
-        let pred = classify(&t.predicate);
-        let stmt = match (map_term(terms, &t.subject), &pred) {
-            (Mapped::Term(s), Named::Vocab(Vocab::PropertyChain)) => {
-                list(&t.object).map(|c| Stmt::Chain(s, c))
-            }
-            (Mapped::Term(s), _) => map_statement(terms, s, &pred, &t.object),
-            _ => None,
-        };
-        match stmt {
-            Some(stmt) => {
-                report.statements += 1;
-                edits.push(Edit {
-                    add: true,
-                    stmt,
-                    origin,
-                });
-            }
-            None => {
-                let key = match pred {
-                    Named::Local(p) => p.to_string(),
-                    Named::Vocab(_) => crate::vocab::local_name(&t.predicate).to_string(),
-                };
-                *report.ignored.entry(key).or_default() += 1;
-            }
-        }
-    }
-}
-
-fn map_statement(terms: &Interner, s: TermId, pred: &Named<'_>, object: &RawTerm) -> Option<Stmt> {
-    let o = map_term(terms, object);
-    match (pred, o) {
-        (Named::Local(p), Mapped::Term(o)) => Some(Stmt::Relation(s, terms.name(p), o)),
-        (Named::Vocab(Vocab::Type), Mapped::Term(c)) => Some(Stmt::Type(s, c)),
-        (Named::Vocab(Vocab::Type), Mapped::Vocab(v)) => match v {
-            Vocab::Class => Some(Stmt::Class(s)),
-            Vocab::ObjectProperty => Some(Stmt::Property(s, PropertyKind::Object)),
-            Vocab::DatatypeProperty => Some(Stmt::Property(s, PropertyKind::Data)),
-            Vocab::SymmetricProperty => Some(Stmt::Symmetric(s)),
-            Vocab::TransitiveProperty => Some(Stmt::Transitive(s)),
-            Vocab::NamedIndividual => Some(Stmt::Individual(s)),
-            _ => None,
-        },
-        (Named::Vocab(Vocab::SubClassOf), Mapped::Term(c)) => Some(Stmt::SubClass(s, c)),
-        (Named::Vocab(Vocab::SubClassOf), Mapped::Vocab(Vocab::Top)) => Some(Stmt::Class(s)),
-        (Named::Vocab(Vocab::SubPropertyOf), Mapped::Term(q)) => Some(Stmt::SubProperty(s, q)),
-        (Named::Vocab(Vocab::InverseOf), Mapped::Term(q)) => Some(Stmt::Inverse(s, q)),
-        (Named::Vocab(Vocab::Label), Mapped::Term(_)) => match object {
-            RawTerm::Literal { value, lang, .. } => Some(Stmt::Label(
-                s,
-                Label {
-                    lang: lang
-                        .as_deref()
-                        .map(str::to_lowercase)
-                        .unwrap_or_default()
-                        .into(),
-                    text: value.as_str().into(),
-                },
-            )),
-            _ => None,
-        },
-        _ => None,
-    }
 }

@@ -110,6 +110,30 @@ pub fn parse(text: &str) -> Result<Vec<RawTriple>, ParseError> {
 }
 
 /// Builds a [`ParseError`].
+/// The `xmlns:prefix="namespace"` declarations of a document, in order (for CURIEs in names;
+/// a scan of the text, good enough for that and cheap).
+pub fn namespace_declarations(text: &str) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    let mut rest = text;
+    while let Some(at) = rest.find("xmlns:") {
+        rest = &rest[at + 6..];
+        let Some((prefix, after)) = rest.split_once('=') else {
+            break;
+        };
+        let after = after.trim_start();
+        let Some(quote) = after.chars().next().filter(|c| matches!(c, '"' | '\'')) else {
+            continue;
+        };
+        if let Some((ns, _)) = after[1..].split_once(quote) {
+            let prefix = prefix.trim();
+            if !prefix.is_empty() && !prefix.contains(char::is_whitespace) {
+                out.push((prefix.to_string(), ns.to_string()));
+            }
+        }
+    }
+    out
+}
+
 fn error(line: u32, message: impl Into<String>) -> ParseError {
     ParseError {
         line,

@@ -6,15 +6,12 @@ use super::bits::Bits;
 use super::index::RegIndex;
 use super::matcher::{Pattern, Pred, Slot};
 use crate::kb::snapshot::Snapshot;
-use crate::sparql::terms::{iri_name, name_iri, to_rdf_literal};
+use crate::sparql::terms::term_of;
 use crate::sparql::{QueryOutcome, query};
 use crate::vocab::{TermData, TermId};
 
 fn term_text(kb: &Snapshot, id: TermId) -> String {
-    match kb.terms().get(id) {
-        TermData::Literal(l) => to_rdf_literal(&l).to_string(),
-        TermData::Name(n) => format!("<{}>", name_iri(&n)),
-    }
+    term_of(&kb.terms().get(id)).to_string()
 }
 
 fn slot_text(kb: &Snapshot, s: Slot) -> String {
@@ -60,12 +57,12 @@ pub fn project(kb: &Snapshot, index: &RegIndex, nvars: usize, patterns: &[Patter
     };
     for row in rows {
         for (v, value) in row.iter().enumerate() {
-            let Some(oxrdf::Term::NamedNode(n)) = value else {
-                continue;
+            let data = match value {
+                Some(oxrdf::Term::NamedNode(n)) => TermData::Iri(n.as_str().into()),
+                Some(oxrdf::Term::BlankNode(b)) => TermData::Blank(b.as_str().into()),
+                _ => continue,
             };
-            let dense = iri_name(n.as_str())
-                .and_then(|name| kb.find(&name))
-                .and_then(|id| index.dense(id));
+            let dense = kb.terms().find(&data).and_then(|id| index.dense(id));
             if let (Some(d), true) = (dense, mentioned(v)) {
                 out[v].set(d);
             }

@@ -1,16 +1,16 @@
 //! Snapshots as an RDF dataset for spareval: which triples a snapshot exposes, and how a
 //! triple pattern finds them through the snapshot's indexes.
 //!
-//! A snapshot exposes:
+//! A snapshot exposes what was asserted, and what the reasoner derives from it, nothing else:
 //! - every visible relation fact (asserted, inferred, lifted to super-properties) `s p o`;
-//! - `i rdf:type C` for every type of an individual (inherited included) and
-//!   `i rdf:type owl:NamedIndividual` for every individual;
+//! - `i rdf:type C` for every class of an individual (inherited included);
 //! - `t rdfs:label "text"@lang` (a plain string when the label has no language);
-//! - the schema: `C a owl:Class`, `C rdfs:subClassOf D` (asserted parents),
-//!   `p a owl:ObjectProperty|owl:DatatypeProperty`, `p rdfs:subPropertyOf q`,
-//!   `p owl:inverseOf q` (as declared), `p a owl:SymmetricProperty|owl:TransitiveProperty`.
-//!
-//! Property chains are not exposed (they would need RDF lists of blank nodes).
+//! - the schema axioms as asserted: `C rdfs:subClassOf D`, `p rdfs:subPropertyOf q`,
+//!   `p owl:inverseOf q`;
+//! - every other asserted triple as it was written (`Stmt::Plain`): declarations
+//!   (`C a owl:Class`, `i a owl:NamedIndividual`), restrictions and class expressions,
+//!   domain and range, annotations, property chains' lists, the ontology header. A class or
+//!   property the loader declared on first use is not typed `owl:Class`: nobody asserted it.
 //!
 //! Lookups: a bound subject reads the subject's record; else a bound object reads the
 //! object's incoming edges (or a class's `instances` for `?x a C`, the schema for
@@ -18,14 +18,12 @@
 //! a fully unbound pattern scans everything.
 
 use super::SparqlError;
-use super::terms::{KbTerm, TermMap, Voc};
-use crate::kb::schema::PropertyKind;
+use super::terms::{AmbiguousName, KbTerm, TermMap};
 use crate::kb::snapshot::{Edge, Entity, Snapshot};
 use crate::num::u32_of;
-use crate::vocab::{Interner, KB_NS, OWL, RDF, RDFS, TermId, XSD};
+use crate::vocab::{Interner, KB_NS, OWL, RDF, RDFS, TermId, Voc, XSD};
 use oxrdf::Term;
 use spareval::{InternalQuad, QueryableDataset};
-use std::convert::Infallible;
 use std::sync::{Arc, LazyLock};
 
 /// Namespace of the agents' graph IRIs.
@@ -54,7 +52,7 @@ fn with_object<'a>(it: Triples<'a>, o: Option<KbTerm>) -> Triples<'a> {
     }
 }
 
-const TYPE: KbTerm = KbTerm::Vocab(Voc::Type);
+const TYPE: KbTerm = KbTerm::Id(TermId(Voc::Type as u32));
 
 /// One snapshot as a graph.
 #[derive(Clone, Copy)]
@@ -64,7 +62,8 @@ struct View<'a> {
 }
 
 impl<'a> View<'a> {
-    /// The triples matching a pattern (`None` = unbound).
+    /// The triples matching a pattern (`None` = unbound): what the reasoner holds (relations,
+    /// types, labels, schema axioms) and the triples kept as asserted (see `Stmt::Plain`).
     fn triples(self, s: Option<&KbTerm>, p: Option<&KbTerm>, o: Option<&KbTerm>) -> Triples<'a> {
         let s = match s {
             None => None,
@@ -72,24 +71,51 @@ impl<'a> View<'a> {
             Some(_) => return none(),
         };
         let o = o.cloned();
-        match p {
-            Some(KbTerm::Id(p)) => self.relations(s, Some(*p), o),
-            Some(KbTerm::Vocab(v)) => match v {
-                Voc::Type => self.types(s, o),
-                Voc::Label => self.labels(s, o),
-                Voc::SubClassOf => self.sub_classes(s, o),
-                Voc::SubPropertyOf => self.sub_properties(s, o),
-                Voc::InverseOf => self.inverses(s, o),
-                _ => none(),
+        let p = match p {
+            None => None,
+            Some(KbTerm::Id(p)) => Some(*p),
+            Some(_) => return none(),
+        };
+        let model: Triples<'a> = match p {
+            Some(p) => match Voc::of_id(p) {
+                Some(Voc::Type) => self.types(s, o.clone()),
+                Some(Voc::Label) => self.labels(s, o.clone()),
+                Some(Voc::SubClassOf) => self.sub_classes(s, o.clone()),
+                Some(Voc::SubPropertyOf) => self.sub_properties(s, o.clone()),
+                Some(Voc::InverseOf) => self.inverses(s, o.clone()),
+                None => self.relations(s, Some(p), o.clone()),
             },
-            Some(_) => none(),
             None => Box::new(
                 self.relations(s, None, o.clone())
                     .chain(self.types(s, o.clone()))
                     .chain(self.labels(s, o.clone()))
                     .chain(self.sub_classes(s, o.clone()))
                     .chain(self.sub_properties(s, o.clone()))
-                    .chain(self.inverses(s, o)),
+                    .chain(self.inverses(s, o.clone())),
+            ),
+        };
+        Box::new(model.chain(self.plain(s, p, o)))
+    }
+
+    /// The triples kept as asserted, as they were written.
+    fn plain(self, s: Option<TermId>, p: Option<TermId>, o: Option<KbTerm>) -> Triples<'a> {
+        let o = match o {
+            None => None,
+            Some(KbTerm::Id(o)) => Some(o),
+            Some(_) => return none(),
+        };
+        let keep = move |&&(q, x): &&(TermId, TermId)| {
+            p.is_none_or(|p| p == q) && o.is_none_or(|o| o == x)
+        };
+        let fact = |s: TermId| {
+            move |&(q, x): &(TermId, TermId)| [KbTerm::Id(s), KbTerm::Id(q), KbTerm::Id(x)]
+        };
+        match s {
+            Some(s) => Box::new(self.kb.entity(s).extra.iter().filter(keep).map(fact(s))),
+            None => Box::new(
+                self.kb
+                    .entities()
+                    .flat_map(move |(s, ent)| ent.extra.iter().filter(keep).map(fact(s))),
             ),
         }
     }
@@ -139,116 +165,37 @@ impl<'a> View<'a> {
         }
     }
 
-    /// `rdf:type` objects a term has as an entity (its classes, `owl:NamedIndividual`).
+    /// The classes an entity is an instance of (asserted and inherited). Declarations
+    /// (`owl:Class`, `owl:NamedIndividual`…) are the plain triples that asserted them.
     fn entity_types(self, s: TermId) -> impl Iterator<Item = [KbTerm; 3]> + 'a {
-        let ent = self.kb.entity(s);
-        let named = ent
-            .individual
-            .then_some(KbTerm::Vocab(Voc::NamedIndividual));
-        ent.types
+        self.kb
+            .entity(s)
+            .types
             .iter()
-            .map(|c| KbTerm::Id(*c))
-            .chain(named)
-            .map(move |c| [KbTerm::Id(s), TYPE, c])
-    }
-
-    /// `rdf:type` objects a term has in the schema (`owl:Class`, property kinds).
-    fn schema_types(self, s: TermId) -> impl Iterator<Item = [KbTerm; 3]> + 'a {
-        let class = self.kb.schema().is_class(s).then_some(Voc::Class);
-        class
-            .into_iter()
-            .map(move |c| [KbTerm::Id(s), TYPE, KbTerm::Vocab(c)])
-            .chain(self.property_types(s))
-    }
-
-    /// `rdf:type` objects a property has (its kind, symmetric, transitive).
-    fn property_types(self, p: TermId) -> impl Iterator<Item = [KbTerm; 3]> + 'a {
-        let schema = self.kb.schema();
-        let mut v = Vec::new();
-        if let Some(info) = schema.property(p) {
-            v.push(match schema.kind(p) {
-                PropertyKind::Object => Voc::ObjectProperty,
-                PropertyKind::Data => Voc::DatatypeProperty,
-            });
-            if info.symmetric {
-                v.push(Voc::SymmetricProperty);
-            }
-            if info.transitive {
-                v.push(Voc::TransitiveProperty);
-            }
-        }
-        v.into_iter()
-            .map(move |c| [KbTerm::Id(p), TYPE, KbTerm::Vocab(c)])
+            .map(move |c| [KbTerm::Id(s), TYPE, KbTerm::Id(*c)])
     }
 
     fn types(self, s: Option<TermId>, o: Option<KbTerm>) -> Triples<'a> {
         let kb = self.kb;
-        let schema = kb.schema();
-        let decl = move |v: Voc| move |s: TermId| [KbTerm::Id(s), TYPE, KbTerm::Vocab(v)];
         match (s, o) {
             (Some(s), Some(KbTerm::Id(c))) if kb.has_type(s, c) => {
                 one([KbTerm::Id(s), TYPE, KbTerm::Id(c)])
             }
-            (Some(_), Some(KbTerm::Id(_))) => none(),
-            (Some(s), o) => with_object(
-                Box::new(self.entity_types(s).chain(self.schema_types(s))),
-                o,
-            ),
+            (Some(_), Some(_)) => none(),
+            (Some(s), None) => Box::new(self.entity_types(s)),
             (None, Some(KbTerm::Id(c))) => Box::new(
                 kb.instances(c)
                     .iter()
                     .map(move |i| [KbTerm::Id(*i), TYPE, KbTerm::Id(c)]),
             ),
-            (None, Some(KbTerm::Vocab(v))) => match v {
-                Voc::NamedIndividual => Box::new(kb.individuals().map(decl(v))),
-                Voc::Class => Box::new(schema.classes().map(|(c, _)| c).map(decl(v))),
-                Voc::ObjectProperty | Voc::DatatypeProperty => {
-                    let kind = if v == Voc::ObjectProperty {
-                        PropertyKind::Object
-                    } else {
-                        PropertyKind::Data
-                    };
-                    Box::new(
-                        schema
-                            .properties()
-                            .filter(move |(p, _)| schema.kind(*p) == kind)
-                            .map(|(p, _)| p)
-                            .map(decl(v)),
-                    )
-                }
-                Voc::SymmetricProperty => Box::new(
-                    schema
-                        .properties()
-                        .filter(|(_, i)| i.symmetric)
-                        .map(|(p, _)| p)
-                        .map(decl(v)),
-                ),
-                Voc::TransitiveProperty => Box::new(
-                    schema
-                        .properties()
-                        .filter(|(_, i)| i.transitive)
-                        .map(|(p, _)| p)
-                        .map(decl(v)),
-                ),
-                _ => none(),
-            },
             (None, Some(_)) => none(),
-            (None, None) => Box::new(
-                kb.entities()
-                    .flat_map(move |(s, _)| self.entity_types(s))
-                    .chain(schema.classes().map(move |(c, _)| decl(Voc::Class)(c)))
-                    .chain(
-                        schema
-                            .properties()
-                            .flat_map(move |(p, _)| self.property_types(p)),
-                    ),
-            ),
+            (None, None) => Box::new(kb.entities().flat_map(move |(s, _)| self.entity_types(s))),
         }
     }
 
     fn labels(self, s: Option<TermId>, o: Option<KbTerm>) -> Triples<'a> {
         let map = self.map;
-        let label = KbTerm::Vocab(Voc::Label);
+        let label = KbTerm::Id(Voc::Label.id());
         match s {
             Some(s) => with_object(
                 Box::new(
@@ -286,8 +233,13 @@ impl<'a> View<'a> {
 
     fn sub_classes(self, s: Option<TermId>, o: Option<KbTerm>) -> Triples<'a> {
         let schema = self.kb.schema();
-        let sc =
-            |a: TermId, b: TermId| [KbTerm::Id(a), KbTerm::Vocab(Voc::SubClassOf), KbTerm::Id(b)];
+        let sc = |a: TermId, b: TermId| {
+            [
+                KbTerm::Id(a),
+                KbTerm::Id(Voc::SubClassOf.id()),
+                KbTerm::Id(b),
+            ]
+        };
         match (s, o) {
             (Some(c), o) => {
                 let parents = schema.class(c).map(|i| &i.parents[..]).unwrap_or(&[]);
@@ -311,7 +263,7 @@ impl<'a> View<'a> {
         let sp = |a: TermId, b: TermId| {
             [
                 KbTerm::Id(a),
-                KbTerm::Vocab(Voc::SubPropertyOf),
+                KbTerm::Id(Voc::SubPropertyOf.id()),
                 KbTerm::Id(b),
             ]
         };
@@ -336,7 +288,11 @@ impl<'a> View<'a> {
     fn inverses(self, s: Option<TermId>, o: Option<KbTerm>) -> Triples<'a> {
         let declared = &self.kb.schema().axioms().inverses;
         let inv = |&(a, b): &(TermId, TermId)| {
-            [KbTerm::Id(a), KbTerm::Vocab(Voc::InverseOf), KbTerm::Id(b)]
+            [
+                KbTerm::Id(a),
+                KbTerm::Id(Voc::InverseOf.id()),
+                KbTerm::Id(b),
+            ]
         };
         let all: Triples<'a> = match s {
             Some(a) => Box::new(
@@ -418,12 +374,63 @@ impl<'a> KbDataset<'a> {
         })
     }
 
+    /// A CONSTRUCT whose template names terms by bare names (`:x`, see `terms`) with those
+    /// names resolved, as the pattern's are (`None`: nothing to resolve). The template is
+    /// built into the answer as written, not matched, so it is resolved here.
+    pub fn resolve_template(
+        &self,
+        query: &spargebra::Query,
+    ) -> Result<Option<spargebra::Query>, SparqlError> {
+        use spargebra::term::{NamedNodePattern, TermPattern};
+        let spargebra::Query::Construct { template, .. } = query else {
+            return Ok(None);
+        };
+        let resolve = |n: &oxrdf::NamedNode| -> Result<Option<oxrdf::NamedNode>, SparqlError> {
+            if !n.as_str().starts_with(KB_NS) {
+                return Ok(None);
+            }
+            let internal = self.map.internalize(n.clone().into()).map_err(|e| {
+                SparqlError::Evaluation(spareval::QueryEvaluationError::Dataset(Box::new(e)))
+            })?;
+            Ok(match self.map.externalize(&internal) {
+                Term::NamedNode(r) if r != *n => Some(r),
+                _ => None,
+            })
+        };
+        let mut changed = false;
+        let mut out = template.clone();
+        for t in &mut out {
+            for term in [&mut t.subject, &mut t.object] {
+                if let TermPattern::NamedNode(n) = term
+                    && let Some(r) = resolve(n)?
+                {
+                    *n = r;
+                    changed = true;
+                }
+            }
+            if let NamedNodePattern::NamedNode(n) = &mut t.predicate
+                && let Some(r) = resolve(n)?
+            {
+                *n = r;
+                changed = true;
+            }
+        }
+        if !changed {
+            return Ok(None);
+        }
+        let mut query = query.clone();
+        if let spargebra::Query::Construct { template, .. } = &mut query {
+            *template = out;
+        }
+        Ok(Some(query))
+    }
+
     fn view(&self, kb: &'a Snapshot) -> View<'a> {
         View { kb, map: self.map }
     }
 }
 
-type Quads<'a> = Box<dyn Iterator<Item = Result<InternalQuad<KbTerm>, Infallible>> + 'a>;
+type Quads<'a> = Box<dyn Iterator<Item = Result<InternalQuad<KbTerm>, AmbiguousName>> + 'a>;
 
 fn quads<'a>(triples: Triples<'a>, graph: Option<KbTerm>) -> Quads<'a> {
     Box::new(triples.map(move |[subject, predicate, object]| {
@@ -438,7 +445,7 @@ fn quads<'a>(triples: Triples<'a>, graph: Option<KbTerm>) -> Quads<'a> {
 
 impl<'a> QueryableDataset<'a> for KbDataset<'a> {
     type InternalTerm = KbTerm;
-    type Error = Infallible;
+    type Error = AmbiguousName;
 
     fn internal_quads_for_pattern(
         &self,
@@ -446,7 +453,7 @@ impl<'a> QueryableDataset<'a> for KbDataset<'a> {
         predicate: Option<&KbTerm>,
         object: Option<&KbTerm>,
         graph_name: Option<Option<&KbTerm>>,
-    ) -> impl Iterator<Item = Result<InternalQuad<KbTerm>, Infallible>> + use<'a> {
+    ) -> impl Iterator<Item = Result<InternalQuad<KbTerm>, AmbiguousName>> + use<'a> {
         let it: Quads<'a> = match graph_name {
             Some(None) => match self.default {
                 Some(kb) => quads(self.view(kb).triples(subject, predicate, object), None),
@@ -474,19 +481,21 @@ impl<'a> QueryableDataset<'a> for KbDataset<'a> {
         it
     }
 
-    fn internal_named_graphs(&self) -> impl Iterator<Item = Result<KbTerm, Infallible>> + use<'a> {
+    fn internal_named_graphs(
+        &self,
+    ) -> impl Iterator<Item = Result<KbTerm, AmbiguousName>> + use<'a> {
         (0..u32_of(self.named.len(), "graphs")).map(|i| Ok(KbTerm::Graph(i)))
     }
 
-    fn contains_internal_graph_name(&self, graph_name: &KbTerm) -> Result<bool, Infallible> {
+    fn contains_internal_graph_name(&self, graph_name: &KbTerm) -> Result<bool, AmbiguousName> {
         Ok(matches!(graph_name, KbTerm::Graph(i) if (*i as usize) < self.named.len()))
     }
 
-    fn internalize_term(&self, term: Term) -> Result<KbTerm, Infallible> {
-        Ok(self.map.internalize(term))
+    fn internalize_term(&self, term: Term) -> Result<KbTerm, AmbiguousName> {
+        self.map.internalize(term)
     }
 
-    fn externalize_term(&self, term: KbTerm) -> Result<Term, Infallible> {
+    fn externalize_term(&self, term: KbTerm) -> Result<Term, AmbiguousName> {
         Ok(self.map.externalize(&term))
     }
 }
@@ -526,9 +535,10 @@ mod tests {
             map: TermMap::new(kb.terms(), &[]),
         };
         let all: Vec<[KbTerm; 3]> = view.triples(None, None, None).collect();
-        // 10 facts (with inverses, symmetric twin, lifted and transitive ones), 5 types,
-        // 3 labels, 12 schema triples
-        assert_eq!(all.len(), 30);
+        // 10 facts (with inverses, symmetric twin, lifted and transitive ones), 2 types
+        // (asserted and inherited), 3 labels, 3 schema axioms and the 5 declarations as
+        // asserted — none invented for the classes and properties only used
+        assert_eq!(all.len(), 23);
         let distinct = sorted(all.clone());
         let mut dedup = distinct.clone();
         dedup.dedup();

@@ -17,7 +17,7 @@ use dataset::KbDataset;
 pub use dataset::{AGENT_NS, agent_graph_iri};
 pub use nesting::MAX_NESTING;
 pub use results::{ResultFormat, display_term, write_results};
-pub use terms::{from_rdf_literal, iri_name};
+pub use terms::{AmbiguousName, from_rdf_literal, term_of};
 pub use update::{update, update_with};
 
 use crate::kb::KbError;
@@ -184,7 +184,8 @@ impl Query {
         if let Some(c) = &self.cancel {
             evaluator = evaluator.with_cancellation_token(c.token());
         }
-        let mut prepared = evaluator.prepare(&self.inner);
+        let resolved = dataset.resolve_template(&self.inner)?;
+        let mut prepared = evaluator.prepare(resolved.as_ref().unwrap_or(&self.inner));
         if !default_graph_uris.is_empty() || !named_graph_uris.is_empty() {
             let spec = prepared.dataset_mut();
             spec.set_default_graph(

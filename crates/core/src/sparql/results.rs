@@ -2,7 +2,6 @@
 //! N-Triples for graphs (through oxttl), and a human table.
 
 use super::QueryOutcome;
-use super::terms::iri_name;
 use crate::vocab::{KB_NS, OWL, RDF, RDFS, XSD};
 use oxrdf::{Term, Variable};
 use oxttl::{NTriplesSerializer, TurtleSerializer};
@@ -224,8 +223,8 @@ const NUMERIC: &[&str] = &[
 ];
 
 fn abbreviate(iri: &str) -> String {
-    if let Some(name) = iri_name(iri) {
-        return name.into_owned();
+    if iri.starts_with(KB_NS) {
+        return crate::vocab::display_name(iri).into_owned();
     }
     for (prefix, ns) in [("rdf", RDF), ("rdfs", RDFS), ("owl", OWL), ("xsd", XSD)] {
         if let Some(local) = iri.strip_prefix(ns) {

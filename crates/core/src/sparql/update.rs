@@ -4,21 +4,22 @@
 //! agent's own graph. The operations of a request are applied in order, each to the private
 //! result of the previous ones (so a later `WHERE` sees earlier changes), and the final state
 //! is published once: one request, one atomic step, one new version. A bad triple anywhere
-//! leaves the agent untouched. Deleting a triple that is only inferred is skipped.
+//! leaves the agent untouched. As in RDF stores, a new class or property is declared on first
+//! use, and deleting a triple that is absent or only inferred does nothing. The triples are
+//! mapped as a loaded document's are, so the agent holds afterwards exactly what was inserted.
 
 use super::SparqlError;
 use super::dataset::KbDataset;
-use super::terms::{from_rdf_literal, iri_name};
-use crate::kb::change::{Triple, Value};
+use super::terms::AmbiguousName;
 use crate::kb::snapshot::Snapshot;
-use crate::kb::write::{self, Edit, Origin, Strictness};
+use crate::kb::write::{self, Edit, Strictness};
 use crate::kb::{Agent, WriteOptions};
-use crate::vocab::{KB_NS, local_name};
+use crate::load::raw::{RawTerm, RawTriple};
+use crate::vocab::{KB_NS, NameError, TermData};
 use oxrdf::{GraphName, NamedNode, NamedOrBlankNode, Term};
 use spareval::{DeleteInsertQuad, QueryEvaluator};
 use spargebra::term::{GraphName as SparGraphName, GraphNamePattern};
 use spargebra::{GraphUpdateOperation, Update};
-use std::sync::Arc;
 
 /// Runs a SPARQL Update request on an agent; returns the agent's version afterwards (one more
 /// than before when the request changed anything, unchanged otherwise).
@@ -166,50 +167,71 @@ fn operation_edits(
         }
         _ => return Err(unsupported("this operation")),
     }
-    let mut edits = Vec::with_capacity(signed.len());
-    for (n, (add, s, p, o)) in signed.into_iter().enumerate() {
-        let triple = to_triple(&s, &p, &o)?;
-        let object = match &triple.object {
-            Value::Entity(e) => local_name(e).to_string(),
-            literal => literal.to_string(),
-        };
-        let origin = Origin::File(
-            Arc::from(format!(
-                "update operation #{index}, triple #{n} ({} {} {object})",
-                local_name(&triple.subject),
-                local_name(&triple.predicate),
-            )),
-            0,
-        );
-        let stmt = write::resolve_triple(kb, &triple, &origin)?;
-        edits.push(Edit { add, stmt, origin });
-    }
-    Ok(edits)
+    signed_edits(kb, signed, index)
 }
 
-/// The text the write path reads for an IRI: a knowledge-base IRI with an encoded name is
-/// decoded; any other IRI is given whole (the naming policy keeps its local name).
-fn iri_text(iri: &str) -> String {
-    match iri_name(iri) {
-        Some(name) => format!("{KB_NS}{name}"),
-        None => iri.to_string(),
-    }
-}
-
-fn to_triple(s: &NamedOrBlankNode, p: &NamedNode, o: &Term) -> Result<Triple, SparqlError> {
-    let blank = || unsupported("blank nodes in updates");
-    let subject = match s {
-        NamedOrBlankNode::NamedNode(n) => iri_text(n.as_str()),
-        NamedOrBlankNode::BlankNode(_) => return Err(blank()),
-    };
-    let object = match o {
-        Term::NamedNode(n) => Value::Entity(iri_text(n.as_str())),
-        Term::Literal(l) => {
-            let mut lit = from_rdf_literal(l);
-            lit.lang = lit.lang.map(|t| t.to_lowercase().into());
-            Value::Literal(lit)
+/// The edits of the signed triples of operation `index`, mapped as a document of a load is
+/// (so that SPARQL sees afterwards exactly what the update asserted): a bare name `:X` that
+/// is no term's IRI stands for the one term whose local name is `X`, or is a new term; blank
+/// nodes are new terms, one per label of the request.
+fn signed_edits(
+    kb: &Snapshot,
+    signed: Vec<(bool, NamedOrBlankNode, NamedNode, Term)>,
+    index: usize,
+) -> Result<Vec<Edit>, SparqlError> {
+    let name = |iri: &str| -> Result<String, SparqlError> {
+        if !iri.starts_with(KB_NS) || kb.terms().find(&TermData::Iri(iri.into())).is_some() {
+            return Ok(iri.to_string());
         }
-        Term::BlankNode(_) => return Err(blank()),
+        let local = crate::vocab::display_name(iri);
+        match kb.terms().resolve(&local) {
+            Ok(id) => Ok(kb
+                .terms()
+                .iri_of(id)
+                .map_or_else(|| iri.to_string(), |i| i.to_string())),
+            Err(NameError::Unknown) => Ok(iri.to_string()),
+            Err(NameError::Ambiguous(iris)) => Err(SparqlError::Evaluation(
+                spareval::QueryEvaluationError::Dataset(Box::new(AmbiguousName {
+                    name: local.into_owned(),
+                    iris,
+                })),
+            )),
+        }
     };
-    Ok(Triple::with_value(subject, iri_text(p.as_str()), object))
+    let raw = |t: Term| -> Result<RawTerm, SparqlError> {
+        Ok(match t {
+            Term::NamedNode(n) => RawTerm::Iri(name(n.as_str())?),
+            Term::BlankNode(b) => RawTerm::Blank(b.into_string()),
+            Term::Literal(l) => {
+                let (value, datatype, lang) = l.destruct();
+                RawTerm::Literal {
+                    value,
+                    datatype: datatype.map(NamedNode::into_string),
+                    lang,
+                }
+            }
+        })
+    };
+    let mut adds = Vec::new();
+    let mut removes = Vec::new();
+    for (n, (add, s, p, o)) in signed.into_iter().enumerate() {
+        let triple = RawTriple {
+            subject: raw(s.into())?,
+            predicate: name(p.as_str())?,
+            object: raw(o)?,
+            line: u32::try_from(n + 1).unwrap_or(u32::MAX),
+        };
+        if add {
+            adds.push(triple)
+        } else {
+            removes.push(triple)
+        }
+    }
+    let doc = format!("update operation #{index}, triple");
+    let mut edits = crate::load::map_update(kb.terms(), &removes, &doc);
+    for e in &mut edits {
+        e.add = false;
+    }
+    edits.extend(crate::load::map_update(kb.terms(), &adds, &doc));
+    Ok(edits)
 }

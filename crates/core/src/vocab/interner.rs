@@ -10,38 +10,108 @@
 //! grow the table for ever. Permanent terms are never reclaimed (a world's table is bounded
 //! by the distinct names its published writes ever used).
 
-use super::{Literal, TermData, TermId};
+use super::{KB_NS, Literal, TermData, TermId, Voc, display_name, is_absolute, local_name};
 use rustc_hash::FxHashMap;
 use std::cell::RefCell;
 use std::fmt;
 use std::sync::{Arc, RwLock};
 
 /// The world's term table.
-#[derive(Default)]
 pub struct Interner {
     inner: RwLock<InternerInner>,
+}
+
+impl Default for Interner {
+    fn default() -> Interner {
+        let mut inner = InternerInner::default();
+        // the vocabulary the snapshots expose has a fixed id in every world
+        for v in Voc::ALL {
+            let data = TermData::Iri(v.iri().into());
+            let id = TermId::from_index(inner.terms.len());
+            inner.shown.push(shown(&data));
+            inner.terms.push(data.clone());
+            inner.index.insert(data, id);
+            debug_assert_eq!(id, v.id());
+        }
+        Interner {
+            inner: RwLock::new(inner),
+        }
+    }
 }
 
 #[derive(Default)]
 struct InternerInner {
     terms: Vec<TermData>,
+    /// How each term is shown (see [`NameReader::display`]), made once.
+    shown: Vec<Arc<str>>,
     index: FxHashMap<TermData, TermId>,
+    /// IRI terms by local name (vocabulary namespaces left out): how a bare name resolves.
+    locals: FxHashMap<Arc<str>, Vec<TermId>>,
+    /// Prefixes the loaded documents declared, for CURIEs in names.
+    prefixes: FxHashMap<Arc<str>, Arc<str>>,
     /// Tentative terms, with how many stages or overlays hold each.
     tentative: FxHashMap<TermId, u32>,
     /// Slots of given-back terms, reused first.
     free: Vec<TermId>,
 }
 
+impl InternerInner {
+    fn index_local(&mut self, data: &TermData, id: TermId) {
+        if let Some(key) = local_key(data) {
+            self.locals.entry(key).or_default().push(id);
+        }
+    }
+
+    fn unindex_local(&mut self, data: &TermData, id: TermId) {
+        if let Some(key) = local_key(data)
+            && let Some(ids) = self.locals.get_mut(&key)
+        {
+            ids.retain(|i| *i != id);
+            if ids.is_empty() {
+                self.locals.remove(&key);
+            }
+        }
+    }
+}
+
+/// The local name an IRI term is found by, if any (not for the RDF/RDFS/OWL/XSD vocabulary).
+fn local_key(data: &TermData) -> Option<Arc<str>> {
+    let TermData::Iri(iri) = data else {
+        return None;
+    };
+    if matches!(super::classify(iri), super::Named::Vocab(_)) {
+        return None;
+    }
+    Some(display_name(iri).into())
+}
+
+/// Why a name does not resolve to one term.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum NameError {
+    /// No term has that IRI or local name.
+    Unknown,
+    /// Several IRIs have that local name (sorted).
+    Ambiguous(Vec<String>),
+}
+
 /// Reads names from an [`Interner`] under one lock.
 pub struct NameReader<'a>(std::sync::RwLockReadGuard<'a, InternerInner>);
 
 impl NameReader<'_> {
-    /// The local name of an id (for a literal, its lexical form).
+    /// How an id is shown: an IRI's local name, a blank node as `_:label`, a literal's
+    /// lexical form.
     pub fn display(&self, id: TermId) -> Arc<str> {
-        match &self.0.terms[id.index()] {
-            TermData::Name(n) => n.clone(),
-            TermData::Literal(l) => l.value.clone(),
-        }
+        self.0.shown[id.index()].clone()
+    }
+}
+
+/// How a term is shown: an IRI's local name, a blank node as `_:label`, a literal's lexical
+/// form.
+fn shown(data: &TermData) -> Arc<str> {
+    match data {
+        TermData::Iri(i) => display_name(i).into(),
+        TermData::Blank(b) => format!("_:{b}").into(),
+        TermData::Literal(l) => l.value.clone(),
     }
 }
 
@@ -105,14 +175,17 @@ impl Interner {
                 let id = match w.free.pop() {
                     Some(id) => {
                         w.terms[id.index()] = data.clone();
+                        w.shown[id.index()] = shown(&data);
                         id
                     }
                     None => {
                         let id = TermId::from_index(w.terms.len());
                         w.terms.push(data.clone());
+                        w.shown.push(shown(&data));
                         id
                     }
                 };
+                w.index_local(&data, id);
                 w.index.insert(data, id);
                 if staged {
                     w.tentative.insert(id, 0);
@@ -136,9 +209,14 @@ impl Interner {
         id
     }
 
-    /// Interns a local name.
-    pub fn name(&self, name: &str) -> TermId {
-        self.intern(TermData::Name(name.into()))
+    /// Interns an IRI.
+    pub fn iri(&self, iri: &str) -> TermId {
+        self.intern(TermData::Iri(iri.into()))
+    }
+
+    /// Interns a blank node by its world-unique label.
+    pub fn blank(&self, label: &str) -> TermId {
+        self.intern(TermData::Blank(label.into()))
     }
 
     /// Interns a literal.
@@ -146,9 +224,118 @@ impl Interner {
         self.intern(TermData::Literal(lit))
     }
 
-    /// The id of a local name, if interned.
+    /// The term a name stands for: an absolute IRI as it is, a CURIE of a declared prefix
+    /// expanded, a `_:label` blank node, else a bare local name (or a dialect name, by its
+    /// local name) — which must be the local name of exactly one IRI term.
+    pub fn resolve(&self, name: &str) -> Result<TermId, NameError> {
+        let r = self.read();
+        let exact = |iri: &str| r.index.get(&TermData::Iri(iri.into())).copied();
+        if let Some(label) = name.strip_prefix("_:") {
+            return r
+                .index
+                .get(&TermData::Blank(label.into()))
+                .copied()
+                .ok_or(NameError::Unknown);
+        }
+        if is_absolute(name) {
+            return exact(name).ok_or(NameError::Unknown);
+        }
+        if let Some((prefix, rest)) = name.split_once(':')
+            && let Some(ns) = r.prefixes.get(prefix)
+            && let Some(id) = exact(&format!("{ns}{rest}"))
+        {
+            return Ok(id);
+        }
+        let local = local_name(name);
+        match r.locals.get(local).map(Vec::as_slice) {
+            None | Some([]) => Err(NameError::Unknown),
+            Some([one]) => Ok(*one),
+            Some(many) => {
+                // a name minted by kbreg wins over no one: it is the dialect's own
+                if let Some(id) = exact(&super::kb_iri(local)) {
+                    return Ok(id);
+                }
+                let mut iris: Vec<String> = many
+                    .iter()
+                    .filter_map(|id| r.terms[id.index()].iri().map(str::to_string))
+                    .collect();
+                iris.sort();
+                Err(NameError::Ambiguous(iris))
+            }
+        }
+    }
+
+    /// Every term a name may stand for: the one of an absolute IRI, of a CURIE or of a blank
+    /// node label, else every IRI term with that local name (sorted by id).
+    pub fn candidates(&self, name: &str) -> Vec<TermId> {
+        let r = self.read();
+        let exact = |data: TermData| r.index.get(&data).copied().into_iter().collect::<Vec<_>>();
+        if let Some(label) = name.strip_prefix("_:") {
+            return exact(TermData::Blank(label.into()));
+        }
+        if is_absolute(name) {
+            return exact(TermData::Iri(name.into()));
+        }
+        if let Some((prefix, rest)) = name.split_once(':')
+            && let Some(ns) = r.prefixes.get(prefix)
+        {
+            let found = exact(TermData::Iri(format!("{ns}{rest}").into()));
+            if !found.is_empty() {
+                return found;
+            }
+        }
+        let mut ids = r.locals.get(local_name(name)).cloned().unwrap_or_default();
+        ids.sort_unstable();
+        ids
+    }
+
+    /// The term of a name (see [`Interner::resolve`]), interning `http://kbreg.org/onto#NAME`
+    /// for a bare or dialect name no term has, and an absolute IRI as it is.
+    pub fn resolve_or_mint(&self, name: &str) -> Result<TermId, NameError> {
+        match self.resolve(name) {
+            Err(NameError::Unknown) if is_absolute(name) => Ok(self.iri(name)),
+            Err(NameError::Unknown) if !name.starts_with("_:") => {
+                Ok(self.iri(&super::kb_iri(local_name(name))))
+            }
+            other => other,
+        }
+    }
+
+    /// The id of a name, when it resolves to one term (see [`Interner::resolve`]).
     pub fn find_name(&self, name: &str) -> Option<TermId> {
-        self.read().index.get(&TermData::Name(name.into())).copied()
+        self.resolve(name).ok()
+    }
+
+    /// Records a prefix a document declared, for CURIEs in names (the first binding of a
+    /// prefix stays).
+    pub fn declare_prefix(&self, prefix: &str, namespace: &str) {
+        if prefix.is_empty() || !is_absolute(namespace) || namespace == KB_NS {
+            return;
+        }
+        let mut w = crate::sync::write(&self.inner);
+        w.prefixes
+            .entry(prefix.into())
+            .or_insert_with(|| namespace.into());
+    }
+
+    /// The prefixes documents declared, sorted.
+    pub fn prefixes(&self) -> Vec<(String, String)> {
+        let mut v: Vec<(String, String)> = self
+            .read()
+            .prefixes
+            .iter()
+            .map(|(p, n)| (p.to_string(), n.to_string()))
+            .collect();
+        v.sort();
+        v
+    }
+
+    /// The full IRI of an IRI term.
+    pub fn iri_of(&self, id: TermId) -> Option<Arc<str>> {
+        match &self.read().terms[id.index()] {
+            TermData::Iri(i) => Some(i.clone()),
+            _ => None,
+        }
     }
 
     /// The id of a term, if interned.
@@ -211,7 +398,8 @@ impl Interner {
             *holders -= 1;
             if *holders == 0 {
                 w.tentative.remove(id);
-                let data = std::mem::replace(&mut w.terms[id.index()], TermData::Name("".into()));
+                let data = std::mem::replace(&mut w.terms[id.index()], TermData::Blank("".into()));
+                w.unindex_local(&data, *id);
                 w.index.remove(&data);
                 w.free.push(*id);
             }
@@ -288,22 +476,66 @@ impl Drop for Tentative {
 mod tests {
     use super::*;
 
+    impl Interner {
+        fn iri_named(&self, name: &str) -> TermId {
+            self.iri(&crate::vocab::kb_iri(name))
+        }
+    }
+
+    #[test]
+    fn names_resolve_by_iri_curie_or_unique_local_name() {
+        let i = Arc::new(Interner::new());
+        let dul = i.iri("http://www.ontologydesignpatterns.org/ont/dul/DUL.owl#Collection");
+        let sumo = i.iri("http://www.ontologyportal.org/SUMO.owl#Collection");
+        let cup = i.iri("http://example.org/kitchen#Cup");
+        i.declare_prefix(
+            "dul",
+            "http://www.ontologydesignpatterns.org/ont/dul/DUL.owl#",
+        );
+        assert_eq!(i.resolve("Cup"), Ok(cup));
+        assert_eq!(i.resolve("http://example.org/kitchen#Cup"), Ok(cup));
+        assert_eq!(
+            i.resolve("kitchen#Cup"),
+            Ok(cup),
+            "a dialect name meets by local name"
+        );
+        assert_eq!(i.resolve("dul:Collection"), Ok(dul));
+        let Err(NameError::Ambiguous(both)) = i.resolve("Collection") else {
+            panic!()
+        };
+        assert_eq!(both.len(), 2);
+        assert!(both.iter().any(|b| b.contains("SUMO")));
+        assert_eq!(i.resolve("Mug"), Err(NameError::Unknown));
+        let mug = i.resolve_or_mint("Mug").unwrap();
+        assert_eq!(i.iri_of(mug).as_deref(), Some("http://kbreg.org/onto#Mug"));
+        assert_eq!(i.resolve("Mug"), Ok(mug));
+        assert_ne!(sumo, dul);
+        // the vocabulary is not found by bare names
+        assert_eq!(i.resolve("type"), Err(NameError::Unknown));
+        assert_eq!(Voc::of_id(i.iri(Voc::Label.iri())), Some(Voc::Label));
+    }
+
     #[test]
     fn a_dropped_stage_gives_its_terms_back_and_their_slots_are_reused() {
         let i = Arc::new(Interner::new());
-        let cup = i.name("cup");
+        let vocabulary = i.live();
+        let cup = i.iri_named("cup");
         {
             let _stage = i.stage();
-            assert_eq!(i.name("cup"), cup, "existing terms are found, not made");
-            i.name("fresh_1");
-            i.name("fresh_2");
-            assert_eq!(i.live(), 3);
+            assert_eq!(
+                i.iri_named("cup"),
+                cup,
+                "existing terms are found, not made"
+            );
+            i.iri_named("fresh_1");
+            i.iri_named("fresh_2");
+            assert_eq!(i.live(), vocabulary + 3);
         }
-        assert_eq!(i.live(), 1);
+        assert_eq!(i.live(), vocabulary + 1);
         assert_eq!(i.find_name("fresh_1"), None);
-        let again = i.name("other");
-        assert!(again.index() < 3, "a freed slot is reused");
-        assert_eq!(i.len(), 3);
+        let again = i.iri_named("other");
+        assert!(again.index() < vocabulary + 3, "a freed slot is reused");
+        assert_eq!(i.len(), vocabulary + 3);
         assert_eq!(&*i.display(cup), "cup");
     }
 
@@ -311,15 +543,15 @@ mod tests {
     fn committed_and_kept_terms_stay() {
         let i = Arc::new(Interner::new());
         let stage = i.stage();
-        let a = i.name("a");
+        let a = i.iri_named("a");
         stage.commit();
         let stage = i.stage();
-        let b = i.name("b");
+        let b = i.iri_named("b");
         let kept = stage.keep().expect("made a term");
-        assert_eq!(i.live(), 2);
+        assert_eq!(i.live(), Voc::ALL.len() + 2);
         // a permanent use of a kept term makes it permanent
         let stage = i.stage();
-        assert_eq!(i.name("b"), b);
+        assert_eq!(i.iri_named("b"), b);
         drop(stage);
         assert_eq!(i.find_name("b"), Some(b), "still held by the overlay");
         drop(kept);
@@ -331,17 +563,17 @@ mod tests {
     fn two_holders_of_one_tentative_term() {
         let i = Arc::new(Interner::new());
         let s1 = i.stage();
-        let x = i.name("x");
+        let x = i.iri_named("x");
         let k1 = s1.keep().unwrap();
         let s2 = i.stage();
-        assert_eq!(i.name("x"), x);
+        assert_eq!(i.iri_named("x"), x);
         let k2 = s2.keep().unwrap();
         drop(k1);
         assert_eq!(i.find_name("x"), Some(x));
         drop(k2);
         assert_eq!(i.find_name("x"), None);
         // outside any stage interning is permanent
-        let y = i.name("y");
+        let y = i.iri_named("y");
         let s = i.stage();
         drop(s);
         assert_eq!(i.find_name("y"), Some(y));

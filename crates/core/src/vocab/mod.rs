@@ -1,15 +1,26 @@
-//! Names and terms: the local-name policy, the well-known vocabulary and the interner.
+//! Names and terms: the naming policy, the well-known vocabulary and the interner.
 //!
-//! kbreg follows Ontologenius: every class, property and individual is identified by its
-//! *local name* (the text after the last `#`, `/` or `:` of whatever IRI a file used). The same
-//! local name under two namespaces is one term. Each local name `X` is exposed to SPARQL as the
-//! IRI `http://kbreg.org/onto#X` (prefix `:` and `onto:`). The RDF, RDFS, OWL and XSD vocabularies
-//! keep their own IRIs and are not interned as terms.
+//! **A term is its IRI.** Whatever IRI a file or a request used is the term's identity, and
+//! every answer gives it back (SPARQL, serialisations, `convert`). Blank nodes are terms too,
+//! under labels unique in the world. Local names stay the friendly way in: wherever a name is
+//! expected (the facts API, the console, REG requests, `:X` in SPARQL), a bare name resolves to
+//! the one IRI with that local name (the text after the last `#`, `/` or `:`); two IRIs with one
+//! local name make the bare name ambiguous, an error listing both. Full IRIs and CURIEs of
+//! declared prefixes are accepted wherever a name is.
+//!
+//! **Ontologenius' dialect** writes names that are not absolute IRIs: relative to a relative
+//! `xml:base` (`bedroom#room_B_table_0`), or under a prefix nobody declared
+//! (`expe_ontologies:isOnTopOf`). Such a name meets by its local name, as Ontologenius does:
+//! it is the one term of the world (or of the same load) with that local name when there is
+//! one, else the new term `http://kbreg.org/onto#NAME` ([`kb_iri`]). A name counts as absolute
+//! when it starts with a scheme kbreg knows (`http:`, `https:`, `urn:`, `file:`… see
+//! [`is_absolute`]); anything else is dialect. `http://kbreg.org/onto#` is also the namespace
+//! of names minted by the API, and the `:` prefix of SPARQL.
 
 mod interner;
 mod name;
 
-pub use interner::{Interner, NameReader, Stage, Tentative};
+pub use interner::{Interner, NameError, NameReader, Stage, Tentative};
 pub use name::Name;
 use std::fmt;
 use std::sync::Arc;
@@ -43,7 +54,7 @@ pub fn sparql_prologue() -> String {
         .collect()
 }
 
-/// An interned term: a local name or a literal. Cheap to copy and compare.
+/// An interned term: an IRI, a blank node or a literal. Cheap to copy and compare.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct TermId(pub u32);
 
@@ -64,10 +75,22 @@ impl TermId {
 /// What a [`TermId`] stands for.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub enum TermData {
-    /// A class, property or individual, by local name.
-    Name(Arc<str>),
+    /// A class, property, individual or vocabulary term, by IRI.
+    Iri(Arc<str>),
+    /// A blank node, by a label unique in the world.
+    Blank(Arc<str>),
     /// A literal value.
     Literal(Literal),
+}
+
+impl TermData {
+    /// The IRI, for an IRI term.
+    pub fn iri(&self) -> Option<&str> {
+        match self {
+            TermData::Iri(i) => Some(i),
+            _ => None,
+        }
+    }
 }
 
 /// A literal: lexical form and either a datatype or a language.
@@ -151,13 +174,133 @@ pub enum Vocab {
     Other,
 }
 
-/// How an IRI found in a file is understood.
+/// How an IRI found in a file or a request is understood.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Named<'a> {
     /// A well-known vocabulary term.
     Vocab(Vocab),
-    /// A term of the knowledge base, by local name.
+    /// A term of the knowledge base, as written (an absolute IRI, a dialect name, a bare
+    /// local name or a CURIE: see [`Interner::resolve`]).
     Local(&'a str),
+}
+
+/// The schemes that make a name an absolute IRI (anything else is the dialect's).
+const SCHEMES: &[&str] = &[
+    "http", "https", "urn", "file", "tag", "mailto", "ftp", "data", "uuid", "did", "ni", "ws",
+    "wss",
+];
+
+/// True when `iri` is an absolute IRI (see the module's documentation), false for the
+/// dialect's relative names and undeclared prefixes, and for bare names.
+pub fn is_absolute(iri: &str) -> bool {
+    iri.split_once(':')
+        .is_some_and(|(scheme, _)| SCHEMES.iter().any(|s| s.eq_ignore_ascii_case(scheme)))
+}
+
+/// The characters a name cannot hold in an IRI (and `%`): percent-encoded by [`kb_iri`].
+fn escaped(c: char) -> bool {
+    matches!(
+        c,
+        '\0'..=' ' | '\u{7f}' | '<' | '>' | '"' | '{' | '}' | '|' | '\\' | '^' | '`' | '%' | '#'
+    )
+}
+
+/// The IRI of a name minted by kbreg: `http://kbreg.org/onto#NAME`, with the characters an
+/// IRI cannot hold (and `%`) percent-encoded.
+pub fn kb_iri(name: &str) -> String {
+    let mut iri = String::with_capacity(KB_NS.len() + name.len());
+    iri.push_str(KB_NS);
+    if !name.chars().any(escaped) {
+        iri.push_str(name);
+        return iri;
+    }
+    for c in name.chars() {
+        if escaped(c) {
+            let mut buf = [0u8; 4];
+            for b in c.encode_utf8(&mut buf).bytes() {
+                iri.push_str(&format!("%{b:02X}"));
+            }
+        } else {
+            iri.push(c);
+        }
+    }
+    iri
+}
+
+/// The local name of an IRI, percent-decoded under kbreg's namespace (the inverse of
+/// [`kb_iri`]).
+pub fn display_name(iri: &str) -> std::borrow::Cow<'_, str> {
+    match iri.strip_prefix(KB_NS) {
+        Some(rest) if rest.contains('%') => percent_decoded(rest).map_or(rest.into(), Into::into),
+        Some(rest) => rest.into(),
+        None => local_name(iri).into(),
+    }
+}
+
+fn percent_decoded(text: &str) -> Option<String> {
+    let bytes = text.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            let hex = text.get(i + 1..i + 3)?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).ok()
+}
+
+/// The vocabulary terms that the snapshots expose as triples of their own (the rest of the
+/// vocabulary appears only in what files asserted). Each has a fixed id in every world: the
+/// interner holds them first, in this order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Voc {
+    /// `rdf:type`
+    Type,
+    /// `rdfs:label`
+    Label,
+    /// `rdfs:subClassOf`
+    SubClassOf,
+    /// `rdfs:subPropertyOf`
+    SubPropertyOf,
+    /// `owl:inverseOf`
+    InverseOf,
+}
+
+impl Voc {
+    /// Every one, in id order.
+    pub const ALL: [Voc; 5] = [
+        Voc::Type,
+        Voc::Label,
+        Voc::SubClassOf,
+        Voc::SubPropertyOf,
+        Voc::InverseOf,
+    ];
+
+    /// The full IRI.
+    pub fn iri(self) -> &'static str {
+        match self {
+            Voc::Type => "http://www.w3.org/1999/02/22-rdf-syntax-ns#type",
+            Voc::Label => "http://www.w3.org/2000/01/rdf-schema#label",
+            Voc::SubClassOf => "http://www.w3.org/2000/01/rdf-schema#subClassOf",
+            Voc::SubPropertyOf => "http://www.w3.org/2000/01/rdf-schema#subPropertyOf",
+            Voc::InverseOf => "http://www.w3.org/2002/07/owl#inverseOf",
+        }
+    }
+
+    /// Its id, the same in every world.
+    pub fn id(self) -> TermId {
+        TermId(self as u32)
+    }
+
+    /// The vocabulary term of an id, if it is one.
+    pub fn of_id(id: TermId) -> Option<Voc> {
+        Voc::ALL.get(id.index()).copied()
+    }
 }
 
 /// The local name of an IRI: the text after the last `#`, else after the last `/`, else after
@@ -175,7 +318,9 @@ pub fn local_name(iri: &str) -> &str {
     iri
 }
 
-/// Classifies an IRI (or Ontologenius IRI text) as vocabulary or local name.
+/// Classifies an IRI (or a name, or dialect IRI text) as vocabulary or a term of the
+/// knowledge base. The dialect's spellings of OWL's roots (`expe_ontologies#Thing`) are the
+/// roots.
 pub fn classify(iri: &str) -> Named<'_> {
     for ns in [RDF, RDFS, OWL, XSD] {
         if let Some(name) = iri.strip_prefix(ns) {
@@ -187,11 +332,30 @@ pub fn classify(iri: &str) -> Named<'_> {
             return Named::Vocab(vocab_term(name));
         }
     }
-    let name = local_name(iri);
-    if matches!(name, "topObjectProperty" | "topDataProperty" | "Thing") {
+    if !is_absolute(iri)
+        && matches!(
+            local_name(iri),
+            "topObjectProperty" | "topDataProperty" | "Thing"
+        )
+    {
         return Named::Vocab(Vocab::Top);
     }
-    Named::Local(name)
+    Named::Local(iri)
+}
+
+/// The full IRI of a vocabulary term written `rdf:x`, `rdfs:x`, `owl:x` or `xsd:x`, or as a
+/// full IRI already.
+pub fn vocab_iri(text: &str) -> Option<String> {
+    for ns in [RDF, RDFS, OWL, XSD] {
+        if text.starts_with(ns) {
+            return Some(text.to_string());
+        }
+    }
+    PREFIXES[2..].iter().find_map(|(prefix, ns)| {
+        text.strip_prefix(prefix)
+            .and_then(|r| r.strip_prefix(':'))
+            .map(|name| format!("{ns}{name}"))
+    })
 }
 
 fn vocab_term(name: &str) -> Vocab {
@@ -260,7 +424,10 @@ mod tests {
             classify("expe_ontologies#topDataProperty"),
             Named::Vocab(Vocab::Top)
         );
-        assert_eq!(classify("living_room#box_l_0"), Named::Local("box_l_0"));
+        assert_eq!(
+            classify("living_room#box_l_0"),
+            Named::Local("living_room#box_l_0")
+        );
     }
 
     #[test]
@@ -280,9 +447,39 @@ mod tests {
     #[test]
     fn interning_is_idempotent() {
         let i = Interner::new();
-        let a = i.name("cup");
-        assert_eq!(i.name("cup"), a);
+        let a = i.iri(&kb_iri("cup"));
+        assert_eq!(i.iri(&kb_iri("cup")), a);
         assert_ne!(i.literal(Literal::string("cup")), a);
         assert_eq!(&*i.display(a), "cup");
+    }
+
+    #[test]
+    fn names_round_trip_through_kb_iris() {
+        for name in ["cup_1", "a b", "100%", "é/x", "a:b"] {
+            let iri = kb_iri(name);
+            assert!(oxrdf::NamedNode::new(&iri).is_ok(), "{iri}");
+            assert_eq!(display_name(&iri), name);
+        }
+        assert_eq!(display_name("http://example.org/x#cup"), "cup");
+    }
+
+    #[test]
+    fn absolute_iris_and_dialect_names() {
+        for a in [
+            "http://x/y",
+            "https://a#b",
+            "urn:x:y",
+            "file:///tmp/a.owl#c",
+        ] {
+            assert!(is_absolute(a), "{a}");
+        }
+        for d in [
+            "bedroom#room_B_table_0",
+            "expe_ontologies:isOnTopOf",
+            "cup",
+            "#b2",
+        ] {
+            assert!(!is_absolute(d), "{d}");
+        }
     }
 }

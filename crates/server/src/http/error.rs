@@ -59,6 +59,7 @@ impl From<KbError> for Problem {
     fn from(e: KbError) -> Problem {
         let status = match &e {
             KbError::UnknownAgent(_) | KbError::UnknownEntity { .. } => StatusCode::NOT_FOUND,
+            KbError::AmbiguousName { .. } => StatusCode::BAD_REQUEST,
             KbError::AgentExists(_) | KbError::VersionConflict { .. } => StatusCode::CONFLICT,
             KbError::BadAgentName(_) | KbError::BadStatement { .. } | KbError::Load { .. } => {
                 StatusCode::BAD_REQUEST

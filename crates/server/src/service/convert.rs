@@ -149,7 +149,7 @@ pub fn literal_pb(l: &Literal) -> pb::Literal {
 pub fn value_pb(kb: &Snapshot, id: TermId) -> pb::Value {
     let kind = match kb.terms().get(id) {
         TermData::Literal(l) => pb::value::Kind::Literal(literal_pb(&l)),
-        TermData::Name(n) => pb::value::Kind::Entity(n.to_string()),
+        _ => pb::value::Kind::Entity(kb.unique_name(id)),
     };
     pb::Value { kind: Some(kind) }
 }

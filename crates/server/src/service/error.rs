@@ -20,6 +20,7 @@ use tonic::{Code, Status};
 pub fn kb(e: KbError) -> Status {
     let code = match &e {
         KbError::UnknownAgent(_) | KbError::UnknownEntity { .. } => Code::NotFound,
+        KbError::AmbiguousName { .. } => Code::InvalidArgument,
         KbError::AgentExists(_) => Code::AlreadyExists,
         KbError::VersionConflict { .. } => Code::FailedPrecondition,
         // only shutdown cancels a write whose caller is still there to hear it

@@ -6,7 +6,6 @@ use super::error::{self, invalid};
 use super::limits::check_answer;
 use super::pb::{self, sparql_server::Sparql};
 use super::{Call, Core, Shared, handle, handle_write, view};
-use kbreg_core::sparql::iri_name;
 use kbreg_core::sparql::{self as kbsparql, QueryOutcome, ResultFormat};
 use prost::Message;
 use tonic::{Request, Response, Status};
@@ -18,7 +17,7 @@ fn term(t: &oxrdf::Term) -> pb::Term {
     use pb::term::Kind;
     match t {
         oxrdf::Term::NamedNode(n) => pb::Term {
-            name: iri_name(n.as_str()).unwrap_or_default().into_owned(),
+            name: kbreg_core::vocab::display_name(n.as_str()).into_owned(),
             kind: Some(Kind::Iri(n.as_str().to_string())),
         },
         oxrdf::Term::BlankNode(b) => pb::Term {
