@@ -456,3 +456,34 @@ fn descriptions_separate_asserted_from_inferred() {
     assert!(c.types[0].asserted);
     assert!(c.types.iter().filter(|t| !t.asserted).count() >= 2);
 }
+
+/// A property both symmetric and transitive relates each thing to the others, never to
+/// itself (Ontologenius never adds `x p x`; REG once said "the cube next to the cube").
+#[test]
+fn symmetric_and_transitive_give_no_self_loops() {
+    let w = World::new();
+    let a = w.create_agent("a").unwrap();
+    a.load_text(
+        "@prefix : <http://kbreg.org/onto#> .\n@prefix owl: <http://www.w3.org/2002/07/owl#> .\n\
+         :isNextTo a owl:ObjectProperty, owl:SymmetricProperty, owl:TransitiveProperty .\n\
+         :a :isNextTo :b .\n:b :isNextTo :c .\n",
+        "ttl",
+        "row.ttl",
+    )
+    .unwrap();
+    let kb = a.snapshot();
+    let next = kb.find("isNextTo").unwrap();
+    let id = |n: &str| kb.find(n).unwrap();
+    for x in ["a", "b", "c"] {
+        assert!(!kb.holds(id(x), next, id(x)), "{x} next to itself");
+        for y in ["a", "b", "c"].into_iter().filter(|y| *y != x) {
+            assert!(kb.holds(id(x), next, id(y)), "{x} next to {y}");
+        }
+    }
+    // and removing a link keeps it so
+    a.apply(&[Change::Remove(Triple::new("b", "isNextTo", "c"))])
+        .unwrap();
+    let kb = a.snapshot();
+    assert!(!kb.holds(id("a"), next, id("a")));
+    assert!(!kb.holds(id("a"), next, id("c")));
+}

@@ -271,8 +271,10 @@ impl<'a, 'r> Mapper<'a, 'r> {
     /// The statements of one triple (none for a triple that cannot be one, e.g. a literal
     /// subject).
     fn statements(&mut self, t: &RawTriple, lists: &Lists<'_>, mut emit: impl FnMut(Stmt)) {
-        let Some(Mapped::Term(s)) = self.term(&t.subject) else {
-            return;
+        let (s, vocab_subject) = match self.term(&t.subject) {
+            Some(Mapped::Term(s)) => (s, false),
+            Some(Mapped::Vocab(_, s)) => (s, true),
+            None => return,
         };
         let pred = classify(&t.predicate);
         let Some(o) = self.term(&t.object) else {
@@ -288,10 +290,21 @@ impl<'a, 'r> Mapper<'a, 'r> {
             },
         };
         let plain = Stmt::Plain(s, p, o.id());
+        if vocab_subject || matches!(self.terms.get(s), TermData::Literal(_)) {
+            // about the vocabulary itself (`rdfs:label a owl:AnnotationProperty`): kept as
+            // written, the reasoner's vocabulary is its own
+            emit(plain);
+            return;
+        }
         let is_literal = |id: TermId| matches!(self.terms.get(id), TermData::Literal(_));
         let is_blank = |id: TermId| matches!(self.terms.get(id), TermData::Blank(_));
+        // Ontologenius' own terms (`onto:label`, a muted label: findable, never spoken;
+        // `onto:probability` of a statement) are kept as written, not reasoned or referred with
+        let ontologenius = t.predicate.contains("ontologenius#");
         match (&pred, &o) {
-            (Named::Local(_), Mapped::Term(o)) if !self.annotations.contains(&p) => {
+            (Named::Local(_), Mapped::Term(o))
+                if !self.annotations.contains(&p) && !ontologenius =>
+            {
                 emit(Stmt::Relation(s, p, *o));
             }
             (Named::Local(_), _) => emit(plain),

@@ -203,7 +203,7 @@ struct Property {
     /// Whether a nested node element was the object.
     has_object: bool,
     /// Reification IRI from `rdf:ID`.
-    reify: Option<String>,
+    reify: Option<Reification>,
 }
 
 /// An open `parseType="Collection"` property element.
@@ -215,7 +215,7 @@ struct Collection {
     /// Line of the property element.
     line: u32,
     /// Reification IRI from `rdf:ID`.
-    reify: Option<String>,
+    reify: Option<Reification>,
     /// Last list cell made and the line of its item.
     last: Option<(RawTerm, u32)>,
 }
@@ -448,16 +448,23 @@ impl<'a> Parser<'a> {
         predicate: String,
         object: RawTerm,
         line: u32,
-        reify: Option<String>,
+        reify: Option<Reification>,
     ) {
-        if let Some(id) = reify {
-            let statement = RawTerm::Iri(id);
+        if let Some(Reification { node, probability }) = reify {
             let rdf_statement = RawTerm::Iri(RDF_STATEMENT.to_owned());
-            self.emit(statement.clone(), RDF_TYPE, rdf_statement, line);
-            self.emit(statement.clone(), RDF_SUBJECT, subject.clone(), line);
+            self.emit(node.clone(), RDF_TYPE, rdf_statement, line);
+            self.emit(node.clone(), RDF_SUBJECT, subject.clone(), line);
             let predicate_iri = RawTerm::Iri(predicate.clone());
-            self.emit(statement.clone(), RDF_PREDICATE, predicate_iri, line);
-            self.emit(statement, RDF_OBJECT, object.clone(), line);
+            self.emit(node.clone(), RDF_PREDICATE, predicate_iri, line);
+            self.emit(node.clone(), RDF_OBJECT, object.clone(), line);
+            if let Some(p) = probability {
+                let value = RawTerm::Literal {
+                    value: p,
+                    datatype: Some(XSD_DOUBLE.to_owned()),
+                    lang: None,
+                };
+                self.emit(node, ONTOLOGENIUS_PROBABILITY, value, line);
+            }
         }
         self.triples.push(RawTriple {
             subject,
@@ -761,10 +768,26 @@ impl<'a> Parser<'a> {
         } else {
             iri
         };
-        let reify = attributes
+        // Ontologenius' `onto:probability` is the probability of this statement: kept on its
+        // reification, never as a property attribute of the object
+        let mut attributes = attributes;
+        let probability = attributes
+            .properties
+            .iter()
+            .position(|(p, _)| p.ends_with(ONTOLOGENIUS_PROBABILITY_SUFFIX))
+            .map(|i| attributes.properties.remove(i).1);
+        let node = attributes
             .id
             .as_deref()
-            .map(|id| id_iri(scope.base.as_deref(), id));
+            .map(|id| RawTerm::Iri(id_iri(scope.base.as_deref(), id)));
+        let reify = match (node, probability) {
+            (None, None) => None,
+            (Some(node), probability) => Some(Reification { node, probability }),
+            (None, probability) => Some(Reification {
+                node: self.fresh_blank(),
+                probability,
+            }),
+        };
         let head = Head {
             subject,
             predicate,
@@ -996,6 +1019,22 @@ impl<'a> Parser<'a> {
 }
 
 /// Subject, predicate, line and reification of a property element being started.
+/// The statement a property element makes, as a node of its own: `rdf:ID` names it, and
+/// Ontologenius' `onto:probability` is said of it.
+#[derive(Debug, Clone)]
+struct Reification {
+    /// The statement's node (the `rdf:ID` IRI, or a fresh blank node).
+    node: RawTerm,
+    /// `onto:probability`, as written.
+    probability: Option<String>,
+}
+
+/// Ontologenius' probability of a statement: the predicate kbreg keeps it under.
+const ONTOLOGENIUS_PROBABILITY: &str = "ontologenius#probability";
+/// How the attribute's expanded name ends, whatever IRI `onto:` was bound to.
+const ONTOLOGENIUS_PROBABILITY_SUFFIX: &str = "ontologenius#probability";
+const XSD_DOUBLE: &str = "http://www.w3.org/2001/XMLSchema#double";
+
 struct Head {
     /// Subject of the statement.
     subject: RawTerm,
@@ -1004,7 +1043,7 @@ struct Head {
     /// Line of the property element.
     line: u32,
     /// Reification IRI from `rdf:ID`.
-    reify: Option<String>,
+    reify: Option<Reification>,
 }
 
 /// Where in the unescaped text a reference error is, and what it is, in words.

@@ -201,8 +201,18 @@ fn consequences(kb: &Snapshot, a: Atom, out: &mut Vec<Atom>) {
             out.push(Atom::c(a.o, a.p, a.s));
         }
         if info.transitive {
-            out.extend(kb.objects(a.o, a.p).map(|x| Atom::d(a.s, a.p, x)));
-            out.extend(kb.subjects(a.p, a.s).map(|y| Atom::d(y, a.p, a.o)));
+            // no `x p x` from transitivity (with symmetry, every `a p b` would give one):
+            // Ontologenius never adds them, and REG would say "the cube next to the cube"
+            out.extend(
+                kb.objects(a.o, a.p)
+                    .filter(|x| *x != a.s)
+                    .map(|x| Atom::d(a.s, a.p, x)),
+            );
+            out.extend(
+                kb.subjects(a.p, a.s)
+                    .filter(|y| *y != a.o)
+                    .map(|y| Atom::d(y, a.p, a.o)),
+            );
         }
     }
     for (r, chain) in &info.in_chains {
@@ -273,7 +283,7 @@ fn derivable(kb: &Snapshot, a: Atom) -> bool {
         if info.symmetric && kb.fact_flags(a.o, a.p, a.s) & DIRECT != 0 {
             return true;
         }
-        if info.transitive && kb.objects(a.s, a.p).any(|x| kb.holds(x, a.p, a.o)) {
+        if info.transitive && a.s != a.o && kb.objects(a.s, a.p).any(|x| kb.holds(x, a.p, a.o)) {
             return true;
         }
         return info

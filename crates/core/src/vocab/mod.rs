@@ -322,15 +322,8 @@ pub fn local_name(iri: &str) -> &str {
 /// knowledge base. The dialect's spellings of OWL's roots (`expe_ontologies#Thing`) are the
 /// roots.
 pub fn classify(iri: &str) -> Named<'_> {
-    for ns in [RDF, RDFS, OWL, XSD] {
-        if let Some(name) = iri.strip_prefix(ns) {
-            return Named::Vocab(vocab_term(name));
-        }
-    }
-    for (prefix, _) in &PREFIXES[2..] {
-        if let Some(name) = iri.strip_prefix(prefix).and_then(|r| r.strip_prefix(':')) {
-            return Named::Vocab(vocab_term(name));
-        }
+    if let Some(full) = vocab_iri(iri) {
+        return Named::Vocab(vocab_term(&full));
     }
     if !is_absolute(iri)
         && matches!(
@@ -358,26 +351,43 @@ pub fn vocab_iri(text: &str) -> Option<String> {
     })
 }
 
-fn vocab_term(name: &str) -> Vocab {
-    match name {
-        "type" => Vocab::Type,
-        "subClassOf" => Vocab::SubClassOf,
-        "subPropertyOf" => Vocab::SubPropertyOf,
-        "inverseOf" => Vocab::InverseOf,
-        "label" => Vocab::Label,
-        "propertyChainAxiom" => Vocab::PropertyChain,
-        "Class" => Vocab::Class,
-        "ObjectProperty" => Vocab::ObjectProperty,
-        "DatatypeProperty" => Vocab::DatatypeProperty,
-        "SymmetricProperty" => Vocab::SymmetricProperty,
-        "TransitiveProperty" => Vocab::TransitiveProperty,
-        "NamedIndividual" => Vocab::NamedIndividual,
-        "Thing" | "topObjectProperty" | "topDataProperty" => Vocab::Top,
-        "first" => Vocab::First,
-        "rest" => Vocab::Rest,
-        "nil" => Vocab::Nil,
-        _ => Vocab::Other,
+/// The vocabulary term of a full RDF/RDFS/OWL/XSD IRI (each in its own namespace:
+/// `rdfs:type` is not `rdf:type`).
+fn vocab_term(iri: &str) -> Vocab {
+    let in_ns = |ns: &str| iri.strip_prefix(ns);
+    if let Some(name) = in_ns(RDF) {
+        return match name {
+            "type" => Vocab::Type,
+            "first" => Vocab::First,
+            "rest" => Vocab::Rest,
+            "nil" => Vocab::Nil,
+            _ => Vocab::Other,
+        };
     }
+    if let Some(name) = in_ns(RDFS) {
+        return match name {
+            "subClassOf" => Vocab::SubClassOf,
+            "subPropertyOf" => Vocab::SubPropertyOf,
+            "label" => Vocab::Label,
+            "Class" => Vocab::Class,
+            _ => Vocab::Other,
+        };
+    }
+    if let Some(name) = in_ns(OWL) {
+        return match name {
+            "inverseOf" => Vocab::InverseOf,
+            "propertyChainAxiom" => Vocab::PropertyChain,
+            "Class" => Vocab::Class,
+            "ObjectProperty" => Vocab::ObjectProperty,
+            "DatatypeProperty" => Vocab::DatatypeProperty,
+            "SymmetricProperty" => Vocab::SymmetricProperty,
+            "TransitiveProperty" => Vocab::TransitiveProperty,
+            "NamedIndividual" => Vocab::NamedIndividual,
+            "Thing" | "topObjectProperty" | "topDataProperty" => Vocab::Top,
+            _ => Vocab::Other,
+        };
+    }
+    Vocab::Other
 }
 
 /// Maps an Ontologenius datatype text (`int`, `float#float`, `rdf#int`, `real`, full XSD IRIs)
