@@ -51,11 +51,56 @@ pub struct LoadArgs {
 
 impl LoadArgs {
     /// A world with one agent holding the files.
+    /// A world with one agent holding the files; what the load did is said on standard
+    /// error when there is more to say than "read" (imports, names met by local name, triples
+    /// left out).
     pub fn world(&self) -> anyhow::Result<(kbreg_core::World, std::sync::Arc<kbreg_core::Agent>)> {
         let world = kbreg_core::World::new();
-        let agent = world.create_agent_from(&self.agent, &[], &self.files)?;
+        let (edits, report) = kbreg_core::load::read_files(world.terms(), &self.files)?;
+        let agent = world.create_agent_with(&self.agent, edits, &Default::default())?;
+        if let Some(summary) = load_summary(&report) {
+            eprintln!("{summary}");
+        }
         Ok((world, agent))
     }
+}
+
+/// One paragraph on what a load did beyond reading its files, if anything.
+pub fn load_summary(report: &kbreg_core::LoadReport) -> Option<String> {
+    let mut notes = Vec::new();
+    if !report.imports_followed.is_empty() {
+        notes.push(format!(
+            "{} owl:imports followed to local files",
+            report.imports_followed.len()
+        ));
+    }
+    if !report.imports_missing.is_empty() {
+        notes.push(format!(
+            "owl:imports with no local file (not loaded): {}",
+            report.imports_missing.join(", ")
+        ));
+    }
+    if !report.merged.is_empty() {
+        let names: Vec<&str> = report.merged.keys().map(String::as_str).take(8).collect();
+        notes.push(format!(
+            "{} dialect names met a term of another namespace by local name ({}{})",
+            report.merged.len(),
+            names.join(", "),
+            if report.merged.len() > 8 { ", …" } else { "" }
+        ));
+    }
+    if !report.ignored.is_empty() {
+        let left: usize = report.ignored.values().sum();
+        notes.push(format!("{left} triples left out (a literal as subject)"));
+    }
+    (!notes.is_empty()).then(|| {
+        format!(
+            "loaded {} files, {} triples kept; {}",
+            report.files.len(),
+            report.statements,
+            notes.join("; ")
+        )
+    })
 }
 
 /// Parses arguments and runs the subcommand.

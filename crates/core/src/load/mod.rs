@@ -3,6 +3,7 @@
 //! [`crate::vocab`] to a [`Stmt`].
 
 mod entities;
+mod imports;
 mod map;
 pub(crate) mod raw;
 pub(crate) mod rdfxml;
@@ -27,6 +28,10 @@ pub struct LoadReport {
     /// Dialect names (relative, or under an undeclared prefix) that met a term of another
     /// namespace by their local name, with how many times.
     pub merged: BTreeMap<String, usize>,
+    /// `owl:imports` followed: the imported IRI and the local file read for it.
+    pub imports_followed: Vec<(String, PathBuf)>,
+    /// `owl:imports` no local file was found for (nothing is downloaded).
+    pub imports_missing: Vec<String>,
 }
 
 /// Extensions read when a directory is given.
@@ -63,17 +68,74 @@ pub fn expand_paths(paths: &[PathBuf]) -> Result<Vec<PathBuf>, KbError> {
     Ok(files)
 }
 
-/// Reads files (or directories) into edits for one atomic batch.
+/// Reads files (or directories) into edits for one atomic batch, following their
+/// `owl:imports` to local files (see [`imports`]).
 pub fn read_files(terms: &Interner, paths: &[PathBuf]) -> Result<(Vec<Edit>, LoadReport), KbError> {
-    let mut report = LoadReport::default();
-    let mut parsed = Vec::new();
+    read_files_within(terms, paths, &|_| true)
+}
+
+/// [`read_files`], following imports only to files `allowed` accepts (their real paths): a
+/// server confines what a client's load may read.
+pub fn read_files_within(
+    terms: &Interner,
+    paths: &[PathBuf],
+    allowed: &dyn Fn(&Path) -> bool,
+) -> Result<(Vec<Edit>, LoadReport), KbError> {
+    let mut batch = Batch::default();
     for file in expand_paths(paths)? {
-        parsed.push((file.display().to_string(), parse_file(&file)?));
-        report.files.push(file);
+        batch.add(file)?;
+    }
+    while let Some((iri, from)) = batch.pending.pop_front() {
+        if batch.headers.contains(&iri) {
+            continue; // one of this load's files
+        }
+        let local = imports::candidates(&iri, &from)
+            .into_iter()
+            .filter_map(|c| c.canonicalize().ok())
+            .find(|c| c.is_file() && allowed(c));
+        match local {
+            Some(file) if batch.read.contains(&file) => {}
+            Some(file) => {
+                batch.report.imports_followed.push((iri, file.clone()));
+                batch.add(file)?;
+            }
+            None if !batch.report.imports_missing.contains(&iri) => {
+                batch.report.imports_missing.push(iri);
+            }
+            None => {}
+        }
     }
     let mut edits = Vec::new();
-    map_parsed(terms, &parsed, &mut edits, &mut report);
-    Ok((edits, report))
+    map_parsed(terms, &batch.parsed, &mut edits, &mut batch.report);
+    Ok((edits, batch.report))
+}
+
+/// The files of one load as they are read, with the imports still to follow.
+#[derive(Default)]
+struct Batch {
+    parsed: Vec<(String, Parsed)>,
+    /// Real paths read.
+    read: Vec<PathBuf>,
+    /// The ontology IRIs the files read name themselves with.
+    headers: Vec<String>,
+    /// (imported IRI, importing file).
+    pending: std::collections::VecDeque<(String, PathBuf)>,
+    report: LoadReport,
+}
+
+impl Batch {
+    fn add(&mut self, file: PathBuf) -> Result<(), KbError> {
+        let doc = parse_file(&file)?;
+        let (imports, names) = imports::imports_and_headers(&doc.triples);
+        self.headers.extend(names);
+        self.pending
+            .extend(imports.into_iter().map(|i| (i, file.clone())));
+        self.read
+            .push(file.canonicalize().unwrap_or_else(|_| file.clone()));
+        self.parsed.push((file.display().to_string(), doc));
+        self.report.files.push(file);
+        Ok(())
+    }
 }
 
 /// Reads text (in the format named by `extension`: `ttl`, `nt`, `owl`…) into edits.
@@ -157,6 +219,16 @@ pub fn parse_file(path: &Path) -> Result<Parsed, KbError> {
 
 /// Parses text given a format hint (a file extension).
 pub fn parse_text(text: &str, extension: &str) -> Result<Parsed, raw::ParseError> {
+    if let Some(format) = unsupported_format(text) {
+        return Err(raw::ParseError {
+            line: 1,
+            message: format!(
+                "this is {format}, which kbreg does not read: convert it to RDF/XML or Turtle \
+                 first (e.g. `robot convert --input FILE --output FILE.owl`, or Protégé's \
+                 Save as)"
+            ),
+        });
+    }
     let xml = match extension {
         "owl" | "rdf" | "xml" => true,
         "ttl" | "nt" => false,
@@ -170,6 +242,30 @@ pub fn parse_text(text: &str, extension: &str) -> Result<Parsed, raw::ParseError
     } else {
         parse_turtle(text)
     }
+}
+
+/// The OWL syntaxes that are not RDF, recognised by how they start.
+fn unsupported_format(text: &str) -> Option<&'static str> {
+    let start = text
+        .trim_start_matches('\u{feff}')
+        .lines()
+        .map(str::trim)
+        .find(|l| {
+            !l.is_empty()
+                && !l.starts_with('#')
+                && !l.starts_with("<?xml")
+                && !l.starts_with("<!--")
+        })?;
+    if start.starts_with("Prefix(") || start.starts_with("Ontology(") {
+        return Some("OWL functional syntax");
+    }
+    if start.starts_with("<Ontology") || (start.starts_with("<!DOCTYPE Ontology")) {
+        return Some("OWL/XML");
+    }
+    if start.starts_with("Prefix:") || start.starts_with("Ontology:") {
+        return Some("OWL Manchester syntax");
+    }
+    None
 }
 
 /// The base of relative IRIs in Turtle (`<#x>` is `http://kbreg.org/onto#x`, a kbreg name).

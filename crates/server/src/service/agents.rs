@@ -27,7 +27,8 @@ fn read_sources(
         .resolve(paths)
         .map_err(|(i, m)| Status::permission_denied(format!("paths[{i}]: {m}")))?;
     let (mut edits, report) =
-        load::read_files(terms, &files).map_err(|e| error::at("paths", error::kb(e)))?;
+        load::read_files_within(terms, &files, &|f| core.config.allow_load.allows(f))
+            .map_err(|e| error::at("paths", error::kb(e)))?;
     let mut summary = summary(report);
     for (i, doc) in documents.iter().enumerate() {
         let field = format!("documents[{i}]");
@@ -58,6 +59,10 @@ fn read_sources(
         for (k, n) in report.ignored {
             *summary.ignored.entry(k).or_default() += n as u64;
         }
+        for (k, n) in report.merged {
+            *summary.merged.entry(k).or_default() += n as u64;
+        }
+        summary.imports_missing.extend(report.imports_missing);
     }
     Ok((edits, summary))
 }
@@ -67,6 +72,13 @@ fn summary(r: LoadReport) -> pb::LoadSummary {
         sources: r.files.iter().map(|f| f.display().to_string()).collect(),
         statements: r.statements as u64,
         ignored: r.ignored.into_iter().map(|(k, n)| (k, n as u64)).collect(),
+        merged: r.merged.into_iter().map(|(k, n)| (k, n as u64)).collect(),
+        imports_followed: r
+            .imports_followed
+            .iter()
+            .map(|(iri, f)| format!("{iri} -> {}", f.display()))
+            .collect(),
+        imports_missing: r.imports_missing,
     }
 }
 

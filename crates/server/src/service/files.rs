@@ -72,7 +72,9 @@ impl AllowedDirs {
         Ok(files)
     }
 
-    fn allows(&self, real: &Path) -> bool {
+    /// True when a real path lies under an allowed directory (imports a load follows are
+    /// checked with it too).
+    pub fn allows(&self, real: &Path) -> bool {
         self.0.iter().any(|d| real.starts_with(d))
     }
 }

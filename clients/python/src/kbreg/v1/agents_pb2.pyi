@@ -31,8 +31,15 @@ class AgentInfo(_message.Message):
     def __init__(self, name: _Optional[str] = ..., version: _Optional[int] = ..., asserted_facts: _Optional[int] = ..., visible_facts: _Optional[int] = ..., language: _Optional[str] = ...) -> None: ...
 
 class LoadSummary(_message.Message):
-    __slots__ = ("sources", "statements", "ignored")
+    __slots__ = ("sources", "statements", "ignored", "merged", "imports_followed", "imports_missing")
     class IgnoredEntry(_message.Message):
+        __slots__ = ("key", "value")
+        KEY_FIELD_NUMBER: _ClassVar[int]
+        VALUE_FIELD_NUMBER: _ClassVar[int]
+        key: str
+        value: int
+        def __init__(self, key: _Optional[str] = ..., value: _Optional[int] = ...) -> None: ...
+    class MergedEntry(_message.Message):
         __slots__ = ("key", "value")
         KEY_FIELD_NUMBER: _ClassVar[int]
         VALUE_FIELD_NUMBER: _ClassVar[int]
@@ -42,10 +49,16 @@ class LoadSummary(_message.Message):
     SOURCES_FIELD_NUMBER: _ClassVar[int]
     STATEMENTS_FIELD_NUMBER: _ClassVar[int]
     IGNORED_FIELD_NUMBER: _ClassVar[int]
+    MERGED_FIELD_NUMBER: _ClassVar[int]
+    IMPORTS_FOLLOWED_FIELD_NUMBER: _ClassVar[int]
+    IMPORTS_MISSING_FIELD_NUMBER: _ClassVar[int]
     sources: _containers.RepeatedScalarFieldContainer[str]
     statements: int
     ignored: _containers.ScalarMap[str, int]
-    def __init__(self, sources: _Optional[_Iterable[str]] = ..., statements: _Optional[int] = ..., ignored: _Optional[_Mapping[str, int]] = ...) -> None: ...
+    merged: _containers.ScalarMap[str, int]
+    imports_followed: _containers.RepeatedScalarFieldContainer[str]
+    imports_missing: _containers.RepeatedScalarFieldContainer[str]
+    def __init__(self, sources: _Optional[_Iterable[str]] = ..., statements: _Optional[int] = ..., ignored: _Optional[_Mapping[str, int]] = ..., merged: _Optional[_Mapping[str, int]] = ..., imports_followed: _Optional[_Iterable[str]] = ..., imports_missing: _Optional[_Iterable[str]] = ...) -> None: ...
 
 class CreateAgentRequest(_message.Message):
     __slots__ = ("name", "fork_of", "paths", "documents")
