@@ -1,6 +1,6 @@
 //! Reading ontology files into the write path: Turtle, N-Triples, RDF/XML (Protégé's and the
 //! Ontologenius-flavoured dialect), each statement mapped by the naming policy of
-//! [`crate::vocab`] to a [`Stmt`].
+//! [`crate::vocab`] to a [`Stmt`](crate::kb::Stmt).
 
 mod entities;
 mod imports;
@@ -69,7 +69,7 @@ pub fn expand_paths(paths: &[PathBuf]) -> Result<Vec<PathBuf>, KbError> {
 }
 
 /// Reads files (or directories) into edits for one atomic batch, following their
-/// `owl:imports` to local files (see [`imports`]).
+/// `owl:imports` to local files (the importing file's directory, a Protégé catalog, the files of the same load; nothing is downloaded).
 pub fn read_files(terms: &Interner, paths: &[PathBuf]) -> Result<(Vec<Edit>, LoadReport), KbError> {
     read_files_within(terms, paths, &|_| true)
 }
