@@ -63,6 +63,7 @@
 
 mod cancel;
 pub mod corpus;
+pub(crate) mod grammar;
 pub mod kb;
 pub mod load;
 mod num;

@@ -111,7 +111,7 @@ pub(crate) fn named(kb: &Snapshot, index: &RegIndex, target: TermId) -> RegAnswe
     let label = index
         .nameable
         .get(&target)
-        .map(|l| String::from(&**l))
+        .map(|l| realise::name_phrase(kb, target, l))
         .unwrap_or_default();
     RegAnswer {
         named: true,

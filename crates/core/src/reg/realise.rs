@@ -1,14 +1,18 @@
 //! Reading an expression: the order of its triples, the names of its variables, and its
-//! English rendering ("the pen in the blue cup", "a white small circular object").
+//! English rendering ("the pen in the blue cup", "a white small circular object", "the shelf
+//! to the left of the other shelf"), in the grammar of [`crate::grammar`] that the
+//! interpreter reads.
 
 use super::bits::Bits;
 use super::index::RegIndex;
 use super::problem::{Problem, variable};
 use super::search::Key;
+use crate::grammar::english;
+use crate::grammar::phrases::LiteralPhrase;
+pub use crate::grammar::phrases::PropertyWords;
 use crate::kb::snapshot::Snapshot;
 use crate::reg::matcher::{Pred, Slot};
 use crate::vocab::{Name, TermId};
-use std::sync::Arc;
 
 /// An expression prepared for reading.
 pub struct Reading<'a> {
@@ -22,7 +26,7 @@ pub struct Reading<'a> {
     /// Bindings of each variable.
     proj: &'a [Bits],
     /// For each key, the adjective it is said as, if it is one.
-    adjectives: Vec<Option<&'a str>>,
+    adjectives: Vec<Option<String>>,
 }
 
 impl<'a> Reading<'a> {
@@ -106,54 +110,97 @@ impl<'a> Reading<'a> {
             .collect()
     }
 
-    /// The noun of a variable: the label of its class (chosen or from the context), else
-    /// "one".
-    fn noun(&self, v: usize) -> &'a str {
+    /// The class a variable is said as: the one chosen for it, else the context's.
+    fn class_of(&self, v: usize) -> Option<TermId> {
         let e = self.vars[v];
         let typed = self
             .keys
             .iter()
             .find(|k| k.s == e && k.p.is_none())
             .map(|k| k.o);
-        let from_context = || {
+        typed.or_else(|| {
             self.problem.context.iter().find_map(|p| match (p.s, p.p) {
                 (Slot::Var(x), Pred::Type(c)) if x == v => Some(c),
                 _ => None,
             })
-        };
-        typed
-            .or_else(from_context)
-            .and_then(|c| self.index.usable_classes.get(&c))
-            .map_or("one", |l| l)
+        })
     }
 
-    /// The label of a value said as an adjective ("blue" for `hasColor blue`).
-    fn adjective(&self, k: &Key) -> Option<&'a str> {
+    /// The noun of a variable: the label of its class (chosen or from the context) in the
+    /// noun's case, else "one".
+    fn noun(&self, v: usize) -> String {
+        self.class_of(v)
+            .and_then(|c| {
+                let label = self.index.usable_classes.get(&c)?;
+                Some(english::noun_form(label, &self.kb.name(c)))
+            })
+            .unwrap_or_else(|| "one".to_string())
+    }
+
+    /// The word a triple is said as before the noun, if it is one: the label of a value
+    /// ("blue" for `hasColor blue`), or a rank's adjective ("leftmost" for `isLeftMost 1`).
+    fn adjective(&self, k: &Key) -> Option<String> {
         let p = k.p?;
-        if self.var_of(k.o).is_some() || !self.index.words(self.kb, p).adjective {
+        if self.var_of(k.o).is_some() {
             return None;
         }
-        self.index.nameable.get(&k.o).map(|l| &**l)
+        let words = self.index.words(self.kb, p);
+        if self.kb.is_literal(k.o) {
+            return match words.literal_phrase(&self.kb.name(k.o)) {
+                LiteralPhrase::Adjective(w) => Some(w),
+                LiteralPhrase::Said(_) => None,
+            };
+        }
+        if !words.adjective {
+            return None;
+        }
+        let label = self.index.nameable.get(&k.o)?;
+        Some(english::common_word_form(label))
     }
 
-    fn write_object(&self, o: TermId, visited: &mut Bits, out: &mut String) {
-        if let Some(w) = self.var_of(o) {
-            return self.write_noun_phrase(w, visited, out);
+    /// Writes a relation's words and its object: a landmark's noun phrase, a name ("the
+    /// office", "Bob"), or a literal in the property's words ("with a volume of 24").
+    fn write_relation(&self, k: &Key, noun: &str, visited: &mut Bits, out: &mut String) {
+        let p = k.p.expect("a relation");
+        let words = self.index.words(self.kb, p);
+        out.push(' ');
+        if let Some(w) = self.var_of(k.o) {
+            out.push_str(&words.phrase);
+            out.push(' ');
+            return self.write_noun_phrase(w, Some(noun), visited, out);
         }
-        match self.index.nameable.get(&o) {
-            Some(l) => out.push_str(l),
-            None => out.push_str(&self.kb.name(o)),
+        if self.kb.is_literal(k.o) {
+            if let LiteralPhrase::Said(words) = words.literal_phrase(&self.kb.name(k.o)) {
+                out.push_str(&words);
+            }
+            return;
+        }
+        out.push_str(&words.phrase);
+        out.push(' ');
+        match self.index.nameable.get(&k.o) {
+            Some(label) => out.push_str(&name_phrase(self.kb, k.o, label)),
+            None => out.push_str(&self.kb.name(k.o)),
         }
     }
 
     /// Writes the noun phrase of a variable: determiner, adjectives in the order the search
-    /// chose them (the most telling first), noun, then each relation and its object.
-    fn write_noun_phrase(&self, v: usize, visited: &mut Bits, out: &mut String) {
+    /// chose them (the most telling first), noun, then each relation and its object in the
+    /// same order, except that a landmark with relations of its own comes last, so that its
+    /// relations end the phrase. A landmark said with the noun of the phrase it modifies and
+    /// no adjective of its own is the "other" one ("the shelf to the left of the other
+    /// shelf").
+    fn write_noun_phrase(
+        &self,
+        v: usize,
+        parent_noun: Option<&str>,
+        visited: &mut Bits,
+        out: &mut String,
+    ) {
         let unique = self.proj.get(v).is_some_and(|d| d.count() == 1);
         let noun = self.noun(v);
         if visited.get(v) {
             out.push_str(if unique { "the " } else { "a " });
-            out.push_str(noun);
+            out.push_str(&noun);
             return;
         }
         visited.set(v);
@@ -164,118 +211,74 @@ impl<'a> Reading<'a> {
                 .zip(&self.adjectives)
                 .filter(move |(k, _)| k.s == e)
         };
-        let first = own().find_map(|(_, a)| *a).unwrap_or(noun);
-        out.push_str(
-            match (unique, first.starts_with(['a', 'e', 'i', 'o', 'u'])) {
-                (true, _) => "the",
-                (false, true) => "an",
-                (false, false) => "a",
-            },
-        );
-        for adjective in own().filter_map(|(_, a)| *a) {
+        let adjectives: Vec<&str> = own().filter_map(|(_, a)| a.as_deref()).collect();
+        let other = adjectives.is_empty() && parent_noun == Some(noun.as_str());
+        let first = if other {
+            "other"
+        } else {
+            adjectives.first().copied().unwrap_or(&noun)
+        };
+        match (unique, other) {
+            (true, _) => out.push_str("the"),
+            (false, true) => out.push_str("an"),
+            (false, false) => out.push_str(english::indefinite_article(first)),
+        }
+        if other {
+            if unique {
+                out.push(' ');
+            }
+            out.push_str("other");
+        }
+        for adjective in &adjectives {
             out.push(' ');
             out.push_str(adjective);
         }
         out.push(' ');
-        out.push_str(noun);
-        for (k, _) in own().filter(|(k, a)| k.p.is_some() && a.is_none()) {
-            let p = k.p.expect("relation");
-            out.push(' ');
-            out.push_str(&self.index.words(self.kb, p).phrase);
-            out.push(' ');
-            self.write_object(k.o, visited, out);
-        }
-    }
-}
-
-/// How a property is said: its phrase, and whether its values read as adjectives.
-#[derive(Debug, Clone)]
-pub struct PropertyWords {
-    /// Its label, else the label of its nearest labelled super-property, else its name split
-    /// (`isReachableBy` → "reachable by", `hasVolume` → "with volume").
-    pub phrase: Arc<str>,
-    /// An unlabelled `has…` property (`hasColor`): its nameable values are said before the
-    /// noun ("the blue cup").
-    pub adjective: bool,
-}
-
-impl PropertyWords {
-    /// The words of a property in a language.
-    pub fn of(kb: &Snapshot, p: TermId, lang: &str) -> PropertyWords {
-        let name = kb.name(p);
-        let labels = kb
-            .schema()
-            .nearest_property_values(p, |q| kb.label_in(q, lang));
-        let phrase = match labels.first() {
-            Some(l) => (*l).into(),
-            None => name_phrase(&name).into(),
+        out.push_str(&noun);
+        let relations = || {
+            own()
+                .filter(|(k, a)| k.p.is_some() && a.is_none())
+                .map(|(k, _)| k)
         };
-        PropertyWords {
-            phrase,
-            adjective: kb.label_in(p, lang).is_none() && name.starts_with("has"),
+        let heavy = |k: &&Key| self.var_of(k.o).is_some_and(|w| self.has_relations(w));
+        for k in relations().filter(|k| !heavy(k)) {
+            self.write_relation(k, &noun, visited, out);
         }
+        for k in relations().filter(heavy) {
+            self.write_relation(k, &noun, visited, out);
+        }
+    }
+
+    /// True when a variable has relations of its own (said after its noun).
+    fn has_relations(&self, v: usize) -> bool {
+        let e = self.vars[v];
+        self.keys
+            .iter()
+            .zip(&self.adjectives)
+            .any(|(k, a)| k.s == e && k.p.is_some() && a.is_none())
     }
 }
 
-/// The words of a property name: `isReachableBy` → "reachable by", `hasVolume` → "with
-/// volume", `containerHasIn` and `hasIn` → "containing".
-fn name_phrase(name: &str) -> String {
-    let words = split_camel(name);
-    // a domain noun before `has` (`containerHasIn`, `roomHasIn`) adds nothing
-    let words = match words.iter().position(|w| w == "has") {
-        Some(i) => &words[i..],
-        None => &words[..],
-    };
-    match words {
-        [has, rest @ ..] if has == "has" && rest == ["in"] => "containing".to_string(),
-        [has, rest @ ..] if has == "has" && !rest.is_empty() => format!("with {}", rest.join(" ")),
-        [is, rest @ ..] if is == "is" && !rest.is_empty() => rest.join(" "),
-        _ => words.join(" "),
-    }
+/// How a nameable individual is said: its label, with "the" when it needs one ("the
+/// office"), not for people ("bob") nor for labels that have it ("the red area").
+pub(crate) fn name_phrase(kb: &Snapshot, e: TermId, label: &str) -> String {
+    english::name_phrase(label, is_person(kb, e))
 }
 
-/// `isReachableBy` → `["is", "reachable", "by"]`.
-fn split_camel(name: &str) -> Vec<String> {
-    let mut words = Vec::new();
-    let mut cur = String::new();
-    for c in name.chars() {
-        if (c.is_uppercase() || c == '_') && !cur.is_empty() {
-            words.push(std::mem::take(&mut cur));
-        }
-        if c != '_' {
-            cur.extend(c.to_lowercase());
-        }
-    }
-    if !cur.is_empty() {
-        words.push(cur);
-    }
-    words
+/// True when an individual is an agent or a person (named without an article).
+pub(crate) fn is_person(kb: &Snapshot, e: TermId) -> bool {
+    kb.types(e).iter().any(|c| {
+        english::is_person_class(&kb.name(*c))
+            || kb
+                .labels(*c)
+                .iter()
+                .any(|l| english::is_person_class(&l.text))
+    })
 }
 
 /// The English rendering of an expression.
 pub fn render(reading: &Reading<'_>) -> String {
     let mut out = String::with_capacity(64);
-    reading.write_noun_phrase(0, &mut Bits::empty(reading.vars.len()), &mut out);
+    reading.write_noun_phrase(0, None, &mut Bits::empty(reading.vars.len()), &mut out);
     out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::split_camel;
-
-    #[test]
-    fn property_names_read_as_phrases() {
-        use super::name_phrase;
-        assert_eq!(name_phrase("isReachableBy"), "reachable by");
-        assert_eq!(name_phrase("hasVolume"), "with volume");
-        assert_eq!(name_phrase("containerHasIn"), "containing");
-        assert_eq!(name_phrase("isRightMost"), "right most");
-        assert_eq!(name_phrase("behind"), "behind");
-    }
-
-    #[test]
-    fn camel_case_splits() {
-        assert_eq!(split_camel("isReachableBy"), vec!["is", "reachable", "by"]);
-        assert_eq!(split_camel("isOnTopOf"), vec!["is", "on", "top", "of"]);
-    }
 }

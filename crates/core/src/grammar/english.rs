@@ -1,0 +1,495 @@
+//! The rules of the English kbreg speaks and reads, independent of any knowledge base: the
+//! article of a word, the case of a noun, the article of a name, numbers, the variants of
+//! spatial phrases, adjective synonyms, gradable adjectives and the function words.
+
+/// `a` or `an` before a word, by its first sound: "an orange cube", "a unique", "an hour",
+/// "an 8", "an LED", "a TV".
+pub fn indefinite_article(word: &str) -> &'static str {
+    if starts_with_vowel_sound(word) {
+        "an"
+    } else {
+        "a"
+    }
+}
+
+fn starts_with_vowel_sound(word: &str) -> bool {
+    let first = word.split([' ', '-']).next().unwrap_or(word);
+    let lower = first.to_lowercase();
+    let Some(c) = lower.chars().next() else {
+        return false;
+    };
+    if c.is_ascii_digit() {
+        // "an 8", "an 11", "an 18", "an 80": the numbers whose name starts with a vowel
+        let digits: String = lower.chars().take_while(char::is_ascii_digit).collect();
+        return digits.starts_with('8') || digits == "11" || digits == "18";
+    }
+    let acronym = first.chars().count() >= 2 && first.chars().all(|c| c.is_ascii_uppercase());
+    if acronym {
+        // letters spelt out: "an LED", "an SUV", "a TV"
+        return "AEFHILMNORSX".contains(first.chars().next().unwrap_or('T'));
+    }
+    const AN_EXCEPTIONS: &[&str] = &["hour", "honest", "honour", "honor", "heir"];
+    const A_EXCEPTIONS: &[&str] = &[
+        "uni", "use", "usu", "uti", "ure", "eu", "one", "once", "ewe", "ufo", "uk",
+    ];
+    if AN_EXCEPTIONS.iter().any(|p| lower.starts_with(p)) {
+        return true;
+    }
+    if A_EXCEPTIONS.iter().any(|p| lower.starts_with(p)) {
+        return false;
+    }
+    matches!(c, 'a' | 'e' | 'i' | 'o' | 'u')
+}
+
+/// The noun a class is said as, from its label: the label's case is kept, except that a
+/// capital that only starts a sentence-case label goes ("Designed artifact" → "designed
+/// artifact") and a label that is an acronym's letters in lower case takes the class name's
+/// capitals back ("tv" for `TV` → "TV").
+pub fn noun_form(label: &str, class_name: &str) -> String {
+    let acronym = class_name.chars().count() >= 2
+        && class_name
+            .chars()
+            .all(|c| c.is_ascii_uppercase() || c.is_ascii_digit());
+    if acronym && label.eq_ignore_ascii_case(class_name) {
+        return class_name.to_string();
+    }
+    common_word_form(label)
+}
+
+/// A common word's case: a capital that only starts a sentence-case word goes ("Task" →
+/// "task", "Designed artifact" → "designed artifact"); acronyms and mixed case stay ("TV",
+/// "PR2", "iPhone").
+pub fn common_word_form(label: &str) -> String {
+    let mut words = label.split(' ');
+    let first = words.next().unwrap_or("");
+    let mut chars = first.chars();
+    let sentence_case = chars.next().is_some_and(char::is_uppercase)
+        && chars.clone().count() > 0
+        && chars.all(|c| !c.is_uppercase());
+    if !sentence_case {
+        return label.to_string();
+    }
+    let mut out: String = first.chars().flat_map(char::to_lowercase).collect();
+    for w in words {
+        out.push(' ');
+        out.push_str(w);
+    }
+    out
+}
+
+/// The article a definite description takes in the speaker's language: "the" (only English
+/// is spoken; other languages' labels are said as they are).
+pub const DEFINITE: &str = "the";
+
+/// How a named individual is said: its label, with "the" when the label is a common noun
+/// phrase ("office" → "the office", "living room" → "the living room"); without it when the
+/// label has a determiner already ("the red area"), is a proper name (a capital: "Bob",
+/// "PR2"), a number ("1") or names a person (`person`: an agent, whatever the case of its
+/// label).
+pub fn name_phrase(label: &str, person: bool) -> String {
+    if person || !needs_article(label) {
+        label.to_string()
+    } else {
+        format!("{DEFINITE} {label}")
+    }
+}
+
+/// True when a name's label reads as a common noun phrase that needs "the".
+pub fn needs_article(label: &str) -> bool {
+    let first = label.split_whitespace().next().unwrap_or("");
+    let lower = first.to_lowercase();
+    if DETERMINERS.contains(&lower.as_str()) {
+        return false;
+    }
+    match first.chars().next() {
+        None => false,
+        Some(c) if c.is_uppercase() || c.is_ascii_digit() => false,
+        Some(c) => c.is_alphabetic(),
+    }
+}
+
+/// Class names and labels whose instances are people or agents, named without an article.
+pub fn is_person_class(word: &str) -> bool {
+    const PERSONS: &[&str] = &[
+        "agent", "human", "person", "people", "robot", "man", "woman", "child", "user",
+    ];
+    PERSONS.contains(&word.to_lowercase().as_str())
+}
+
+/// Determiners that open a noun phrase.
+pub const DETERMINERS: &[&str] = &["the", "a", "an", "this", "that", "these", "those"];
+
+/// A determiner: definite (`the`, `this`, `that`) or indefinite (`a`, `an`, `any`, `some`).
+pub fn determiner(word: &str) -> Option<bool> {
+    match word {
+        "the" | "this" | "that" | "these" | "those" => Some(true),
+        "a" | "an" | "any" | "some" => Some(false),
+        _ => None,
+    }
+}
+
+/// The head noun that stands for any class ("the red one").
+pub const ONE: &[&str] = &["one", "ones", "thing", "things"];
+
+/// Words that mark a second thing of the noun just said ("the other cube", "another one").
+pub fn other(word: &str) -> Option<bool> {
+    match word {
+        "other" => Some(true),
+        "another" => Some(false),
+        _ => None,
+    }
+}
+
+/// Relative pronouns that open a clause on the noun before ("the cube that is …").
+pub const RELATIVES: &[&str] = &["that", "which", "who", "whose"];
+
+/// Forms of "to be" (and its contractions, split by the tokenizer) after a relative pronoun.
+pub const COPULAS: &[&str] = &["is", "are", "'s", "s", "was", "were"];
+
+/// Words that say where a thing is without adding to it ("the cup placed on the table").
+pub const FILLERS: &[&str] = &[
+    "located",
+    "placed",
+    "situated",
+    "sitting",
+    "lying",
+    "standing",
+    "put",
+    "positioned",
+    "kept",
+    "just",
+    "right",
+    "directly",
+    "please",
+];
+
+/// Words that join two modifiers of one noun phrase ("in the red area and to the left of …").
+pub const CONJUNCTIONS: &[&str] = &["and"];
+
+/// An ordinal: its position, 1-based, with `-1` for "last" ("the first", "the second one").
+pub fn ordinal(word: &str) -> Option<i32> {
+    const ORDINALS: &[&str] = &[
+        "first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth",
+        "tenth",
+    ];
+    if word == "last" {
+        return Some(-1);
+    }
+    if let Some(i) = ORDINALS.iter().position(|o| *o == word) {
+        return i32::try_from(i + 1).ok();
+    }
+    let digits = word
+        .strip_suffix("st")
+        .or_else(|| word.strip_suffix("nd"))
+        .or_else(|| word.strip_suffix("rd"))
+        .or_else(|| word.strip_suffix("th"))?;
+    digits.parse().ok().filter(|n| *n > 0)
+}
+
+const NUMBER_WORDS: &[&str] = &[
+    "zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
+    "eleven", "twelve",
+];
+
+/// A whole number as a word, up to twelve ("four"); larger ones as digits.
+pub fn number_text(n: i64) -> String {
+    usize::try_from(n)
+        .ok()
+        .and_then(|i| NUMBER_WORDS.get(i))
+        .map_or_else(|| n.to_string(), |w| (*w).to_string())
+}
+
+/// A number written as digits ("4", "2.5", "-1") or as a word ("four").
+pub fn parse_number(word: &str) -> Option<f64> {
+    if let Some(i) = NUMBER_WORDS.iter().position(|w| *w == word) {
+        return Some(i as f64);
+    }
+    if !word.starts_with(|c: char| c.is_ascii_digit() || c == '-' || c == '+' || c == '.') {
+        return None;
+    }
+    word.parse::<f64>().ok().filter(|x| x.is_finite())
+}
+
+/// Groups of phrases that say the same relation. The first of a group is said when the
+/// ontology's own phrase is one of the group's ill-formed variants (see [`well_formed`]); the
+/// interpreter reads every member of the group as any other.
+pub const PHRASE_GROUPS: &[&[&str]] = &[
+    &[
+        "to the left of",
+        "left of",
+        "on the left of",
+        "at the left of",
+        "at left of",
+        "to the left side of",
+        "on the left side of",
+    ],
+    &[
+        "to the right of",
+        "right of",
+        "on the right of",
+        "at the right of",
+        "at right of",
+        "to the right side of",
+        "on the right side of",
+    ],
+    &["on top of", "on", "upon", "atop", "on the top of", "over"],
+    &["in", "inside", "inside of", "within", "into"],
+    &["under", "below", "beneath", "underneath"],
+    &["behind", "in back of", "at the back of"],
+    &["in front of", "at the front of"],
+    &["next to", "beside", "near", "close to"],
+    &["containing", "holding", "with inside"],
+    &["reachable by", "within reach of", "that can be reached by"],
+];
+
+/// Phrases an ontology may give that are not English; said as the first phrase of their
+/// group instead ("at left of" → "to the left of").
+const ILL_FORMED: &[&str] = &[
+    "at left of",
+    "at right of",
+    "left of",
+    "right of",
+    "at the left of",
+    "at the right of",
+];
+
+/// The phrase to say for a phrase an ontology gives: itself, unless it is an ill-formed
+/// variant of a group ("at left of" → "to the left of").
+pub fn well_formed(phrase: &str) -> String {
+    let lower = phrase.to_lowercase();
+    if !ILL_FORMED.contains(&lower.as_str()) {
+        return phrase.to_string();
+    }
+    PHRASE_GROUPS
+        .iter()
+        .find(|g| g.contains(&lower.as_str()))
+        .map_or_else(|| phrase.to_string(), |g| g[0].to_string())
+}
+
+/// Every phrase read as `phrase`: its group, or itself alone.
+pub fn phrase_variants(phrase: &str) -> Vec<String> {
+    let lower = phrase.to_lowercase();
+    match PHRASE_GROUPS.iter().find(|g| g.contains(&lower.as_str())) {
+        Some(g) => g.iter().map(|s| (*s).to_string()).collect(),
+        None => vec![lower],
+    }
+}
+
+/// The phrase of a well-known property name, when the ontology labels it in no language
+/// kbreg can use: the defaults of English (`atLeftOf` → "to the left of").
+pub fn default_phrase(property: &str) -> Option<&'static str> {
+    Some(match property {
+        "atLeftOf" | "isLeftOf" | "leftOf" | "isAtLeftOf" | "toTheLeftOf" => "to the left of",
+        "atRightOf" | "isRightOf" | "rightOf" | "isAtRightOf" | "toTheRightOf" => "to the right of",
+        "isOnTopOf" | "onTopOf" | "isOn" => "on",
+        "isUnder" | "under" | "isBelow" => "under",
+        "inFrontOf" | "isInFrontOf" => "in front of",
+        "behind" | "isBehind" => "behind",
+        "isNextTo" | "nextTo" | "isBeside" => "next to",
+        "isIn" | "isInside" | "isInContainer" => "in",
+        "hasIn" | "containerHasIn" | "roomHasIn" | "contains" => "containing",
+        "isReachableBy" => "reachable by",
+        _ => return None,
+    })
+}
+
+/// Adjectives read as another one of the vocabulary ("big" as "large").
+pub fn adjective_synonyms(word: &str) -> &'static [&'static str] {
+    match word {
+        "big" | "huge" | "great" => &["large", "big"],
+        "large" => &["big"],
+        "little" | "tiny" => &["small", "little"],
+        "small" => &["little"],
+        "gray" => &["grey"],
+        "grey" => &["gray"],
+        "round" => &["circular", "round"],
+        "circular" => &["round"],
+        "colour" => &["color"],
+        "color" => &["colour"],
+        _ => &[],
+    }
+}
+
+/// A dimension a gradable adjective measures, by the nouns of the properties that hold it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Dimension {
+    /// "small", "big", "large".
+    Size,
+    /// "short", "tall", "low", "high".
+    Height,
+    /// "light", "heavy".
+    Weight,
+    /// "short", "long".
+    Length,
+    /// "narrow", "wide".
+    Width,
+}
+
+impl Dimension {
+    /// The dimension a property noun measures ("diameter" → size).
+    pub fn of_noun(noun: &str) -> Option<Dimension> {
+        Some(match noun {
+            "size" | "diameter" | "volume" | "radius" | "dimension" => Dimension::Size,
+            "height" => Dimension::Height,
+            "weight" | "mass" => Dimension::Weight,
+            "length" => Dimension::Length,
+            "width" | "breadth" => Dimension::Width,
+            _ => return None,
+        })
+    }
+}
+
+/// A gradable adjective: the dimension it measures and whether it picks the largest value
+/// ("big", "bigger", "biggest") or the smallest ("small"). The positive, comparative and
+/// superlative forms all pick the extreme among the candidates ("the small apple" is the
+/// smallest apple the speaker sees).
+pub fn gradable(word: &str) -> Option<(Dimension, bool)> {
+    const WORDS: &[(&[&str], Dimension, bool)] = &[
+        (
+            &[
+                "small", "smaller", "smallest", "little", "tiny", "tinier", "tiniest",
+            ],
+            Dimension::Size,
+            false,
+        ),
+        (
+            &[
+                "big", "bigger", "biggest", "large", "larger", "largest", "huge", "huger", "hugest",
+            ],
+            Dimension::Size,
+            true,
+        ),
+        (
+            &["tall", "taller", "tallest", "high", "higher", "highest"],
+            Dimension::Height,
+            true,
+        ),
+        (&["low", "lower", "lowest"], Dimension::Height, false),
+        (&["heavy", "heavier", "heaviest"], Dimension::Weight, true),
+        (&["light", "lighter", "lightest"], Dimension::Weight, false),
+        (&["long", "longer", "longest"], Dimension::Length, true),
+        (&["short", "shorter", "shortest"], Dimension::Length, false),
+        (&["wide", "wider", "widest"], Dimension::Width, true),
+        (
+            &["narrow", "narrower", "narrowest"],
+            Dimension::Width,
+            false,
+        ),
+    ];
+    WORDS
+        .iter()
+        .find(|(ws, _, _)| ws.contains(&word))
+        .map(|(_, d, max)| (*d, *max))
+}
+
+/// The plural of a noun's last word ("cube" → "cubes", "box" → "boxes", "shelf" →
+/// "shelves"), for reading.
+pub fn plural(noun: &str) -> String {
+    let (head, last) = match noun.rsplit_once(' ') {
+        Some((h, l)) => (format!("{h} "), l),
+        None => (String::new(), noun),
+    };
+    let p = if let Some(stem) = last.strip_suffix("lf") {
+        format!("{stem}lves")
+    } else if last.ends_with(['s', 'x', 'z']) || last.ends_with("ch") || last.ends_with("sh") {
+        format!("{last}es")
+    } else if last.ends_with('y') && !last.ends_with(['a', 'e', 'o', 'u']) {
+        format!("{}ies", &last[..last.len() - 1])
+    } else {
+        format!("{last}s")
+    };
+    format!("{head}{p}")
+}
+
+/// Verbs in the third person that a property name may be ("follows", "precedes"): such a
+/// phrase is said in a relative clause ("the task that follows the task").
+pub fn is_verb_phrase(phrase: &str) -> bool {
+    const NOT_VERBS: &[&str] = &[
+        "is", "has", "was", "its", "this", "across", "towards", "besides", "plus", "minus", "as",
+        "us", "upon",
+    ];
+    let first = phrase.split(' ').next().unwrap_or("");
+    first.len() > 3
+        && first.ends_with('s')
+        && !first.ends_with("ss")
+        && !first.ends_with("us")
+        && !first.ends_with("is")
+        && !first.ends_with("ous")
+        && !NOT_VERBS.contains(&first)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn articles_follow_the_first_sound() {
+        assert_eq!(indefinite_article("orange cube"), "an");
+        assert_eq!(indefinite_article("cube"), "a");
+        assert_eq!(indefinite_article("unique box"), "a");
+        assert_eq!(indefinite_article("hour"), "an");
+        assert_eq!(indefinite_article("8"), "an");
+        assert_eq!(indefinite_article("18"), "an");
+        assert_eq!(indefinite_article("1"), "a");
+        assert_eq!(indefinite_article("LED"), "an");
+        assert_eq!(indefinite_article("TV"), "a");
+        assert_eq!(indefinite_article("other cube"), "an");
+    }
+
+    #[test]
+    fn nouns_keep_their_case_but_not_a_sentence_capital() {
+        assert_eq!(noun_form("tv", "TV"), "TV");
+        assert_eq!(
+            noun_form("Designed artifact", "DesignedArtifact"),
+            "designed artifact"
+        );
+        assert_eq!(noun_form("cube", "Cube"), "cube");
+        assert_eq!(noun_form("PR2", "Pr2"), "PR2");
+        assert_eq!(noun_form("coat hanger", "CoatHanger"), "coat hanger");
+    }
+
+    #[test]
+    fn names_take_the_article_they_need() {
+        assert_eq!(name_phrase("office", false), "the office");
+        assert_eq!(name_phrase("living room", false), "the living room");
+        assert_eq!(name_phrase("the red area", false), "the red area");
+        assert_eq!(name_phrase("Bob", false), "Bob");
+        assert_eq!(name_phrase("bob", true), "bob");
+        assert_eq!(name_phrase("1", false), "1");
+    }
+
+    #[test]
+    fn ill_formed_phrases_are_said_well_and_every_variant_is_read() {
+        assert_eq!(well_formed("at left of"), "to the left of");
+        assert_eq!(well_formed("in front of"), "in front of");
+        assert_eq!(well_formed("on"), "on");
+        assert!(phrase_variants("on").contains(&"on top of".to_string()));
+        assert_eq!(phrase_variants("with the digit"), ["with the digit"]);
+    }
+
+    #[test]
+    fn numbers_and_ordinals_read_as_words_or_digits() {
+        assert_eq!(parse_number("four"), Some(4.0));
+        assert_eq!(parse_number("2.5"), Some(2.5));
+        assert_eq!(parse_number("cube"), None);
+        assert_eq!(number_text(5), "five");
+        assert_eq!(number_text(24), "24");
+        assert_eq!(ordinal("second"), Some(2));
+        assert_eq!(ordinal("3rd"), Some(3));
+        assert_eq!(ordinal("last"), Some(-1));
+        assert_eq!(ordinal("fist"), None);
+    }
+
+    #[test]
+    fn plurals_and_verbs() {
+        assert_eq!(plural("cube"), "cubes");
+        assert_eq!(plural("box"), "boxes");
+        assert_eq!(plural("shelf"), "shelves");
+        assert_eq!(plural("coat hanger"), "coat hangers");
+        assert!(is_verb_phrase("follows"));
+        assert!(is_verb_phrase("overlaps"));
+        assert!(!is_verb_phrase("in"));
+        assert!(!is_verb_phrase("across"));
+        assert!(!is_verb_phrase("reachable by"));
+    }
+}
