@@ -71,6 +71,7 @@ pub mod reason;
 pub mod reg;
 pub mod sparql;
 pub mod sync;
+pub mod understand;
 pub mod vocab;
 
 pub use cancel::Cancel;

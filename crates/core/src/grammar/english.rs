@@ -131,15 +131,6 @@ pub fn determiner(word: &str) -> Option<bool> {
 /// The head noun that stands for any class ("the red one").
 pub const ONE: &[&str] = &["one", "ones", "thing", "things"];
 
-/// Words that mark a second thing of the noun just said ("the other cube", "another one").
-pub fn other(word: &str) -> Option<bool> {
-    match word {
-        "other" => Some(true),
-        "another" => Some(false),
-        _ => None,
-    }
-}
-
 /// Relative pronouns that open a clause on the noun before ("the cube that is …").
 pub const RELATIVES: &[&str] = &["that", "which", "who", "whose"];
 
@@ -238,7 +229,7 @@ pub const PHRASE_GROUPS: &[&[&str]] = &[
     &["behind", "in back of", "at the back of"],
     &["in front of", "at the front of"],
     &["next to", "beside", "near", "close to"],
-    &["containing", "holding", "with inside"],
+    &["containing", "holding", "contains", "holds"],
     &["reachable by", "within reach of", "that can be reached by"],
 ];
 
@@ -339,48 +330,42 @@ impl Dimension {
     }
 }
 
-/// A gradable adjective: the dimension it measures and whether it picks the largest value
-/// ("big", "bigger", "biggest") or the smallest ("small"). The positive, comparative and
-/// superlative forms all pick the extreme among the candidates ("the small apple" is the
-/// smallest apple the speaker sees).
-pub fn gradable(word: &str) -> Option<(Dimension, bool)> {
-    const WORDS: &[(&[&str], Dimension, bool)] = &[
-        (
-            &[
-                "small", "smaller", "smallest", "little", "tiny", "tinier", "tiniest",
-            ],
-            Dimension::Size,
-            false,
-        ),
-        (
-            &[
-                "big", "bigger", "biggest", "large", "larger", "largest", "huge", "huger", "hugest",
-            ],
-            Dimension::Size,
-            true,
-        ),
-        (
-            &["tall", "taller", "tallest", "high", "higher", "highest"],
-            Dimension::Height,
-            true,
-        ),
-        (&["low", "lower", "lowest"], Dimension::Height, false),
-        (&["heavy", "heavier", "heaviest"], Dimension::Weight, true),
-        (&["light", "lighter", "lightest"], Dimension::Weight, false),
-        (&["long", "longer", "longest"], Dimension::Length, true),
-        (&["short", "shorter", "shortest"], Dimension::Length, false),
-        (&["wide", "wider", "widest"], Dimension::Width, true),
-        (
-            &["narrow", "narrower", "narrowest"],
-            Dimension::Width,
-            false,
-        ),
-    ];
-    WORDS
-        .iter()
-        .find(|(ws, _, _)| ws.contains(&word))
-        .map(|(_, d, max)| (*d, *max))
-}
+/// Gradable adjectives: their forms, the dimension they measure and whether they pick the
+/// largest value ("big", "bigger", "biggest") or the smallest ("small"). The positive,
+/// comparative and superlative forms all pick the extreme among the candidates ("the small
+/// apple" is the smallest apple the speaker sees).
+pub const GRADABLES: &[(&[&str], Dimension, bool)] = &[
+    (
+        &[
+            "small", "smaller", "smallest", "little", "tiny", "tinier", "tiniest",
+        ],
+        Dimension::Size,
+        false,
+    ),
+    (
+        &[
+            "big", "bigger", "biggest", "large", "larger", "largest", "huge", "huger", "hugest",
+        ],
+        Dimension::Size,
+        true,
+    ),
+    (
+        &["tall", "taller", "tallest", "high", "higher", "highest"],
+        Dimension::Height,
+        true,
+    ),
+    (&["low", "lower", "lowest"], Dimension::Height, false),
+    (&["heavy", "heavier", "heaviest"], Dimension::Weight, true),
+    (&["light", "lighter", "lightest"], Dimension::Weight, false),
+    (&["long", "longer", "longest"], Dimension::Length, true),
+    (&["short", "shorter", "shortest"], Dimension::Length, false),
+    (&["wide", "wider", "widest"], Dimension::Width, true),
+    (
+        &["narrow", "narrower", "narrowest"],
+        Dimension::Width,
+        false,
+    ),
+];
 
 /// The plural of a noun's last word ("cube" → "cubes", "box" → "boxes", "shelf" →
 /// "shelves"), for reading.

@@ -158,28 +158,34 @@ impl<'a> Reading<'a> {
         Some(english::common_word_form(label))
     }
 
-    /// Writes a relation's words and its object: a landmark's noun phrase, a name ("the
-    /// office", "Bob"), or a literal in the property's words ("with a volume of 24").
-    fn write_relation(&self, k: &Key, noun: &str, visited: &mut Bits, out: &mut String) {
-        let p = k.p.expect("a relation");
+    /// Writes the words of property `p` and its object `o`: a landmark's noun phrase, a name
+    /// ("the office", "Bob"), or a literal in the property's words ("with a volume of 24").
+    fn write_relation(
+        &self,
+        p: TermId,
+        o: TermId,
+        noun: &str,
+        visited: &mut Bits,
+        out: &mut String,
+    ) {
         let words = self.index.words(self.kb, p);
         out.push(' ');
-        if let Some(w) = self.var_of(k.o) {
+        if let Some(w) = self.var_of(o) {
             out.push_str(&words.phrase);
             out.push(' ');
             return self.write_noun_phrase(w, Some(noun), visited, out);
         }
-        if self.kb.is_literal(k.o) {
-            if let LiteralPhrase::Said(words) = words.literal_phrase(&self.kb.name(k.o)) {
+        if self.kb.is_literal(o) {
+            if let LiteralPhrase::Said(words) = words.literal_phrase(&self.kb.name(o)) {
                 out.push_str(&words);
             }
             return;
         }
         out.push_str(&words.phrase);
         out.push(' ');
-        match self.index.nameable.get(&k.o) {
-            Some(label) => out.push_str(&name_phrase(self.kb, k.o, label)),
-            None => out.push_str(&self.kb.name(k.o)),
+        match self.index.nameable.get(&o) {
+            Some(label) => out.push_str(&name_phrase(self.kb, o, label)),
+            None => out.push_str(&self.kb.name(o)),
         }
     }
 
@@ -237,15 +243,32 @@ impl<'a> Reading<'a> {
         out.push_str(&noun);
         let relations = || {
             own()
-                .filter(|(k, a)| k.p.is_some() && a.is_none())
-                .map(|(k, _)| k)
+                .filter(|(_, a)| a.is_none())
+                .filter_map(|(k, _)| Some((k.p?, k.o)))
         };
-        let heavy = |k: &&Key| self.var_of(k.o).is_some_and(|w| self.has_relations(w));
-        for k in relations().filter(|k| !heavy(k)) {
-            self.write_relation(k, &noun, visited, out);
+        let heavy =
+            |(_, o): &(TermId, TermId)| self.var_of(*o).is_some_and(|w| self.has_relations(w));
+        for (p, o) in relations().filter(|k| !heavy(k)) {
+            self.write_relation(p, o, &noun, visited, out);
         }
-        for k in relations().filter(heavy) {
-            self.write_relation(k, &noun, visited, out);
+        for (p, o) in relations().filter(heavy) {
+            self.write_relation(p, o, &noun, visited, out);
+        }
+        // a context variable the expression says more of is introduced by its context
+        // relation ("the TV on the shelf to the left of the drawer", `?0 isOnTopOf ?1` given)
+        for pat in &self.problem.context {
+            if let (Slot::Var(a), Pred::Prop(p), Slot::Var(w)) = (pat.s, pat.p, pat.o)
+                && a == v
+                && w != v
+                && w < self.vars.len()
+                && !visited.get(w)
+                && self
+                    .keys
+                    .iter()
+                    .any(|k| k.s == self.vars[w] && k.p.is_some())
+            {
+                self.write_relation(p, self.vars[w], &noun, visited, out);
+            }
         }
     }
 

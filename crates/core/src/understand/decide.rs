@@ -1,0 +1,317 @@
+//! From what was heard to an outcome: every reading evaluated; the readings that fit the
+//! words best kept ("the" promises one thing: a reading where the target and each "the"
+//! landmark are one individual beats one where they are not); their candidates, one
+//! (resolved) or several (ambiguous); and when nothing matches, the parts that matched
+//! nothing and what matches without them.
+
+use super::evaluate::Evaluator;
+use super::lexicon::Lexicon;
+use super::parse::parse;
+use super::reading::{Part, Reading, from_triples, readings};
+use super::tokens::{Token, tokenize};
+use super::{Description, MAX_WORDS, Outcome, UnderstandError, Unread};
+use crate::kb::snapshot::Snapshot;
+use crate::reg::bits::Bits;
+use crate::vocab::TermId;
+
+/// The most readings of one description.
+const MAX_READINGS: usize = 512;
+/// The readings searched for the closest candidates, and the drop sets tried in each.
+const RELAXED_READINGS: usize = 8;
+const MAX_DROPS: usize = 300;
+/// The most closest candidates reported.
+const MAX_CLOSEST: usize = 10;
+
+/// A description as heard: its words, its readings (best attachment first), the words not
+/// read.
+#[derive(Debug)]
+pub(crate) struct Heard {
+    pub tokens: Vec<Token>,
+    pub readings: Vec<Reading>,
+    pub unread: Vec<Unread>,
+}
+
+impl Heard {
+    /// Reads a description with the speaker's vocabulary; `field` names triples in errors.
+    pub fn read(
+        kb: &Snapshot,
+        lex: &Lexicon,
+        description: &Description,
+        field: &str,
+    ) -> Result<Heard, UnderstandError> {
+        match description {
+            Description::Triples(triples) => {
+                if triples.is_empty() {
+                    return Err(UnderstandError::Invalid(format!("{field}: is empty")));
+                }
+                Ok(Heard {
+                    tokens: Vec::new(),
+                    readings: vec![from_triples(kb, lex, triples, field)?],
+                    unread: Vec::new(),
+                })
+            }
+            Description::Text(text) => {
+                let tokens = tokenize(text);
+                if tokens.iter().all(|t| t.norm == ",") {
+                    return Err(UnderstandError::Invalid(
+                        "the description has no words".into(),
+                    ));
+                }
+                if tokens.len() > MAX_WORDS {
+                    return Err(UnderstandError::Invalid(format!(
+                        "the description has {} words; at most {MAX_WORDS} are read",
+                        tokens.len()
+                    )));
+                }
+                let parsed = parse(lex, &tokens);
+                let mut all: Vec<Reading> = Vec::new();
+                for p in &parsed.parses {
+                    for r in readings(p, lex) {
+                        if all.len() >= MAX_READINGS {
+                            break;
+                        }
+                        if !all.iter().any(|q| same(q, &r)) {
+                            all.push(r);
+                        }
+                    }
+                }
+                all.sort_by_key(|r| r.score);
+                let unread = parsed
+                    .dropped
+                    .iter()
+                    .map(|t| Unread {
+                        word: t.text.clone(),
+                        offset: t.offset,
+                        unknown: !lex.knows(&t.norm),
+                    })
+                    .collect();
+                Ok(Heard {
+                    tokens: parsed.tokens,
+                    readings: all,
+                    unread,
+                })
+            }
+        }
+    }
+
+    /// The words of a part ("green", "in the red area"), or its triple.
+    pub fn words(&self, part: &Part) -> String {
+        if !part.text.is_empty() {
+            return part.text.clone();
+        }
+        let mut idx = part.tokens.clone();
+        idx.sort_unstable();
+        idx.dedup();
+        idx.iter()
+            .filter_map(|i| self.tokens.get(*i))
+            .map(|t| t.text.as_str())
+            .filter(|w| *w != ",")
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+
+    /// True when the description said "a" of its target.
+    pub fn indefinite(&self) -> bool {
+        self.readings.first().is_some_and(|r| !r.definite[0])
+    }
+}
+
+/// Two readings that say the same.
+fn same(a: &Reading, b: &Reading) -> bool {
+    a.nvars == b.nvars
+        && a.patterns == b.patterns
+        && a.fixed == b.fixed
+        && a.gradables == b.gradables
+}
+
+/// A candidate: the entity, a witness binding of the reading's variables, the reading.
+pub(crate) type Found = (TermId, Vec<TermId>, usize);
+
+/// The outcome of a description.
+#[derive(Debug)]
+pub(crate) struct Decision {
+    pub outcome: Outcome,
+    /// The candidates, by name.
+    pub candidates: Vec<Found>,
+    /// The first of the readings that fit best (for nothing: the first reading).
+    pub best: Option<usize>,
+    /// For nothing: the words of the parts that matched nothing.
+    pub unmatched: Vec<String>,
+    /// For nothing: what matches without them.
+    pub closest: Vec<TermId>,
+}
+
+/// Decides what a description designates, its target among `restrict` when given.
+pub(crate) fn decide(
+    kb: &Snapshot,
+    heard: &Heard,
+    ev: &Evaluator<'_>,
+    restrict: Option<&Bits>,
+) -> Decision {
+    let none = |r: &Reading| vec![false; r.parts.len()];
+    let evaluated: Vec<_> = heard
+        .readings
+        .iter()
+        .map(|r| ev.evaluate(r, &none(r), restrict))
+        .collect();
+    let fits: Vec<Option<u8>> = evaluated
+        .iter()
+        .zip(&heard.readings)
+        .map(|(e, r)| e.fit(r))
+        .collect();
+    let Some(best_fit) = fits.iter().flatten().max().copied() else {
+        let (unmatched, closest) = relax(kb, heard, ev, restrict);
+        return Decision {
+            outcome: Outcome::Nothing,
+            candidates: Vec::new(),
+            best: (!heard.readings.is_empty()).then_some(0),
+            unmatched,
+            closest,
+        };
+    };
+    let mut candidates: Vec<Found> = Vec::new();
+    let mut best = None;
+    for (i, (e, fit)) in evaluated.iter().zip(&fits).enumerate() {
+        if *fit != Some(best_fit) {
+            continue;
+        }
+        best.get_or_insert(i);
+        for (x, binding) in &e.candidates {
+            if !candidates.iter().any(|(y, _, _)| y == x) {
+                candidates.push((*x, binding.clone(), i));
+            }
+        }
+    }
+    candidates.sort_by_key(|(x, _, _)| kb.name(*x));
+    Decision {
+        outcome: if candidates.len() == 1 {
+            Outcome::Resolved
+        } else {
+            Outcome::Ambiguous
+        },
+        candidates,
+        best,
+        unmatched: Vec::new(),
+        closest: Vec::new(),
+    }
+}
+
+/// The parts whose removal lets something match (the fewest; the target's noun last), and
+/// what then matches.
+fn relax(
+    kb: &Snapshot,
+    heard: &Heard,
+    ev: &Evaluator<'_>,
+    restrict: Option<&Bits>,
+) -> (Vec<String>, Vec<TermId>) {
+    for size in 1..=2 {
+        for with_noun in [false, true] {
+            // (reading, the constraints left out, their words, what then matches)
+            let mut found: Vec<(usize, Vec<usize>, String, Vec<TermId>)> = Vec::new();
+            for (ri, r) in heard.readings.iter().enumerate().take(RELAXED_READINGS) {
+                for drop in combinations(r.parts.len(), size).take(MAX_DROPS) {
+                    let noun = drop.iter().any(|i| r.parts[*i].target_noun);
+                    if noun != with_noun {
+                        continue;
+                    }
+                    let mut dropped = vec![false; r.parts.len()];
+                    drop.iter().for_each(|i| dropped[*i] = true);
+                    let e = ev.evaluate(r, &dropped, restrict);
+                    if e.candidates.is_empty() {
+                        continue;
+                    }
+                    let words: Vec<String> =
+                        drop.iter().map(|i| heard.words(&r.parts[*i])).collect();
+                    let left_out = constraints(r, &drop);
+                    let matched = e.candidates.into_iter().map(|(x, _)| x).collect();
+                    found.push((ri, left_out, words.join(" and "), matched));
+                }
+            }
+            // a part inside another that is enough says more precisely what did not match
+            let precise: Vec<&(usize, Vec<usize>, String, Vec<TermId>)> = found
+                .iter()
+                .filter(|(r, c, _, _)| {
+                    !found.iter().any(|(r2, c2, _, _)| {
+                        r == r2 && c2.len() < c.len() && c2.iter().all(|x| c.contains(x))
+                    })
+                })
+                .collect();
+            if precise.is_empty() {
+                continue;
+            }
+            let mut unmatched: Vec<String> = Vec::new();
+            let mut closest: Vec<TermId> = Vec::new();
+            for (_, _, words, matched) in precise {
+                if !unmatched.contains(words) {
+                    unmatched.push(words.clone());
+                }
+                for x in matched {
+                    if !closest.contains(x) {
+                        closest.push(*x);
+                    }
+                }
+            }
+            closest.sort_by_key(|x| kb.name(*x));
+            closest.truncate(MAX_CLOSEST);
+            return (unmatched, closest);
+        }
+    }
+    (Vec::new(), Vec::new())
+}
+
+/// The constraints the parts of `drop` hold, as one list (patterns, then names, then
+/// gradables, offset so that they do not mix).
+fn constraints(r: &Reading, drop: &[usize]) -> Vec<usize> {
+    let mut out: Vec<usize> = Vec::new();
+    let (np, nf) = (r.patterns.len(), r.fixed.len());
+    for i in drop {
+        let p = &r.parts[*i];
+        out.extend(&p.patterns);
+        out.extend(p.fixed.iter().map(|f| f + np));
+        out.extend(p.gradables.iter().map(|g| g + np + nf));
+        if p.impossible {
+            out.push(usize::MAX - i);
+        }
+    }
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
+/// The subsets of `0..n` of a size, in lexicographic order.
+fn combinations(n: usize, k: usize) -> impl Iterator<Item = Vec<usize>> {
+    let mut current: Option<Vec<usize>> = (k <= n && k > 0).then(|| (0..k).collect());
+    std::iter::from_fn(move || {
+        let out = current.clone()?;
+        let c = current.as_mut()?;
+        let mut i = k;
+        loop {
+            if i == 0 {
+                current = None;
+                break;
+            }
+            i -= 1;
+            if c[i] < n - k + i {
+                c[i] += 1;
+                for j in i + 1..k {
+                    c[j] = c[j - 1] + 1;
+                }
+                break;
+            }
+        }
+        Some(out)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::combinations;
+
+    #[test]
+    fn combinations_are_all_subsets_of_a_size() {
+        let pairs: Vec<Vec<usize>> = combinations(3, 2).collect();
+        assert_eq!(pairs, [vec![0, 1], vec![0, 2], vec![1, 2]]);
+        assert_eq!(combinations(2, 3).count(), 0);
+        assert_eq!(combinations(4, 1).count(), 4);
+    }
+}

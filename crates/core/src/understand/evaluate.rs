@@ -1,0 +1,231 @@
+//! A reading on the speaker's beliefs, with REG's matcher: the individuals each variable can
+//! be, gradable adjectives applied to what the rest leaves ("the small apple" is the smallest
+//! of the apples the speaker sees there), a witness binding for each candidate (every phrase
+//! a different thing: "the other book"), and how well a reading fits what the speaker said ("the" promises one).
+
+use super::lexicon::Lexicon;
+use super::reading::Reading;
+use crate::kb::snapshot::Snapshot;
+use crate::reg::RegIndex;
+use crate::reg::bits::Bits;
+use crate::reg::matcher::{Matcher, Pattern};
+use crate::vocab::TermId;
+
+/// The most candidates checked one by one (a witness binding each); past it, the rest are
+/// kept unchecked.
+pub(crate) const MAX_CHECKED: usize = 256;
+/// The most values one witness search tries.
+const MAX_WITNESS_STEPS: usize = 2_000;
+
+/// Evaluates readings on one snapshot.
+pub(crate) struct Evaluator<'a> {
+    kb: &'a Snapshot,
+    index: &'a RegIndex,
+    matcher: Matcher<'a>,
+}
+
+/// A reading's answer: each variable's possible individuals (dense indices), and the
+/// candidates with a witness binding (entity per variable).
+#[derive(Debug, Clone)]
+pub(crate) struct Evaluated {
+    pub domains: Vec<Bits>,
+    pub candidates: Vec<(TermId, Vec<TermId>)>,
+}
+
+impl Evaluated {
+    /// How well the reading fits the words: 3 when the target and every landmark said with
+    /// "the" are one individual each, 2 when the target is, 1 when the landmarks are, 0
+    /// otherwise; `None` when nothing matches.
+    pub fn fit(&self, r: &Reading) -> Option<u8> {
+        if self.candidates.is_empty() {
+            return None;
+        }
+        let unique_target = self.candidates.len() == 1 || !r.definite[0];
+        let unique_landmarks = (1..r.nvars)
+            .filter(|v| r.definite[*v])
+            .all(|v| self.domains[v].count() <= 1);
+        Some(2 * u8::from(unique_target) + u8::from(unique_landmarks))
+    }
+}
+
+impl<'a> Evaluator<'a> {
+    /// An evaluator over a snapshot and its REG index.
+    pub fn new(kb: &'a Snapshot, index: &'a RegIndex) -> Evaluator<'a> {
+        Evaluator {
+            kb,
+            index,
+            matcher: Matcher::new(kb, index),
+        }
+    }
+
+    /// Evaluates a reading without the parts `dropped` says, the target restricted to
+    /// `restrict` when given.
+    pub fn evaluate(&self, r: &Reading, dropped: &[bool], restrict: Option<&Bits>) -> Evaluated {
+        let off = |select: fn(&super::reading::Part) -> &Vec<usize>, i: usize| {
+            r.parts
+                .iter()
+                .zip(dropped)
+                .any(|(p, d)| *d && select(p).contains(&i))
+        };
+        let impossible = r
+            .parts
+            .iter()
+            .zip(dropped)
+            .any(|(p, d)| !*d && p.impossible);
+        let patterns: Vec<Pattern> = r
+            .patterns
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !off(|p| &p.patterns, *i))
+            .map(|(_, p)| *p)
+            .collect();
+        let mut domains = self.matcher.unary_domains(r.nvars, &patterns);
+        for (i, (v, id)) in r.fixed.iter().enumerate() {
+            if !off(|p| &p.fixed, i) {
+                domains[*v].and_with(&self.index.bits_of([*id]));
+            }
+        }
+        if let Some(only) = restrict {
+            domains[0].and_with(only);
+        }
+        if impossible {
+            domains.iter_mut().for_each(Bits::clear_all);
+        }
+        self.matcher.project(&mut domains, &patterns);
+        for (i, g) in r.gradables.iter().enumerate() {
+            if off(|p| &p.gradables, i) {
+                continue;
+            }
+            domains[g.var] = self.extreme(&domains[g.var], &g.properties, g.max);
+            self.matcher.project(&mut domains, &patterns);
+        }
+        let candidates = self.candidates(r, &domains, &patterns);
+        Evaluated {
+            domains,
+            candidates,
+        }
+    }
+
+    /// The individuals of `domain` with the largest (smallest) value of the measures.
+    fn extreme(&self, domain: &Bits, properties: &[TermId], max: bool) -> Bits {
+        let valued: Vec<(usize, f64)> = domain
+            .iter()
+            .filter_map(|x| {
+                let values = Lexicon::numbers(self.kb, self.index.universe[x], properties);
+                let best = if max {
+                    values.into_iter().reduce(f64::max)
+                } else {
+                    values.into_iter().reduce(f64::min)
+                };
+                best.map(|v| (x, v))
+            })
+            .collect();
+        let best = if max {
+            valued.iter().map(|(_, v)| *v).reduce(f64::max)
+        } else {
+            valued.iter().map(|(_, v)| *v).reduce(f64::min)
+        };
+        let mut out = Bits::empty(self.index.len());
+        for (x, v) in valued {
+            if Some(v) == best {
+                out.set(x);
+            }
+        }
+        out
+    }
+
+    /// The target's candidates, each with a witness binding.
+    fn candidates(
+        &self,
+        r: &Reading,
+        domains: &[Bits],
+        patterns: &[Pattern],
+    ) -> Vec<(TermId, Vec<TermId>)> {
+        let mut out = Vec::new();
+        if domains.iter().any(Bits::is_empty) {
+            return out;
+        }
+        for (i, x) in domains[0].iter().enumerate() {
+            let e = self.index.universe[x];
+            if i >= MAX_CHECKED {
+                out.push((e, Vec::new()));
+                continue;
+            }
+            if let Some(binding) = self.witness(r, domains, patterns, x) {
+                out.push((e, binding));
+            }
+        }
+        out
+    }
+
+    /// One binding of every variable with the target at `x`, each variable a different
+    /// individual (REG never says two phrases for one thing, and people do not either: "the
+    /// other book"): a depth-first search over the projected domains, bounded; past the
+    /// bound the candidate is kept with the binding found so far.
+    fn witness(
+        &self,
+        r: &Reading,
+        domains: &[Bits],
+        patterns: &[Pattern],
+        x: usize,
+    ) -> Option<Vec<TermId>> {
+        let mut doms = domains.to_vec();
+        doms[0] = self.single(x);
+        self.matcher.project(&mut doms, patterns);
+        if doms.iter().any(Bits::is_empty) {
+            return None;
+        }
+        let mut chosen = vec![x];
+        let mut steps = 0usize;
+        let found = self.extend(r.nvars, &doms, patterns, &mut chosen, &mut steps);
+        if found || steps > MAX_WITNESS_STEPS {
+            // out of steps: the first values of the domains stand in for the rest
+            for d in doms.iter().skip(chosen.len()) {
+                chosen.push(d.iter().next().unwrap_or(x));
+            }
+            return Some(chosen.into_iter().map(|d| self.index.universe[d]).collect());
+        }
+        None
+    }
+
+    fn single(&self, y: usize) -> Bits {
+        let mut b = Bits::empty(self.index.len());
+        b.set(y);
+        b
+    }
+
+    /// Extends `chosen` (the first variables' values) to every variable; false when no
+    /// extension exists (or the steps ran out).
+    fn extend(
+        &self,
+        n: usize,
+        doms: &[Bits],
+        patterns: &[Pattern],
+        chosen: &mut Vec<usize>,
+        steps: &mut usize,
+    ) -> bool {
+        let v = chosen.len();
+        if v == n {
+            return true;
+        }
+        let values: Vec<usize> = doms[v].iter().filter(|y| !chosen.contains(y)).collect();
+        for y in values {
+            *steps += 1;
+            if *steps > MAX_WITNESS_STEPS {
+                return false;
+            }
+            let mut trial = doms.to_vec();
+            trial[v] = self.single(y);
+            self.matcher.project(&mut trial, patterns);
+            if trial.iter().any(Bits::is_empty) {
+                continue;
+            }
+            chosen.push(y);
+            if self.extend(n, &trial, patterns, chosen, steps) {
+                return true;
+            }
+            chosen.pop();
+        }
+        false
+    }
+}

@@ -1,0 +1,477 @@
+//! The speaker's vocabulary, read from their beliefs in one language with the grammar the
+//! realiser speaks ([`crate::grammar`]): the nouns of classes (the realiser's nouns, their
+//! plurals, other classes' labels), the names of individuals, the adjectives of values (the
+//! labels of what adjective properties hold, their synonyms, ranks such as "leftmost"),
+//! gradable adjectives over measures ("small" over a diameter), every phrase of every
+//! property ([`PropertyWords::readings`]) and the function words.
+
+use super::tokens::{Token, words};
+use crate::grammar::english::{self, Dimension};
+use crate::grammar::phrases::{LiteralPhrase, LiteralWords, PropertyWords};
+use crate::kb::snapshot::Snapshot;
+use crate::reg::RegIndex;
+use crate::vocab::TermId;
+use rustc_hash::{FxHashMap, FxHashSet};
+use std::sync::Arc;
+
+/// What a sequence of words can mean.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum Meaning {
+    /// A determiner: definite or not.
+    Det(bool),
+    /// "other" (definite) or "another".
+    Other(bool),
+    /// "one": a head noun of any class.
+    One,
+    /// "first", "second", "last" (-1).
+    Ordinal(i32),
+    /// A class noun: the classes it may name.
+    Noun(Vec<TermId>),
+    /// A name: the individuals it may name.
+    Name(Vec<TermId>),
+    /// An adjective: the (property, value) pairs it may say.
+    Adjective(Vec<(TermId, TermId)>),
+    /// A gradable adjective over measures: largest or smallest value of these properties.
+    Gradable { max: bool, properties: Vec<TermId> },
+    /// A phrase before an entity: the properties it may say.
+    Phrase(Vec<TermId>),
+    /// A phrase before a literal value: the properties, each with the words after the value.
+    LiteralPhrase(Vec<(TermId, Vec<String>)>),
+    /// "that", "which".
+    Relative,
+    /// "is", "are", "'s".
+    Copula,
+    /// "located", "placed": nothing to read.
+    Filler,
+    /// "and".
+    And,
+    /// ",".
+    Comma,
+}
+
+/// One entry: its words and what they mean.
+#[derive(Debug, Clone)]
+pub(crate) struct Entry {
+    pub words: Vec<String>,
+    pub meaning: Meaning,
+}
+
+/// A literal value a property holds in the speaker's beliefs.
+#[derive(Debug, Clone)]
+pub(crate) struct LiteralValue {
+    pub term: TermId,
+    pub lexical: Arc<str>,
+    pub number: Option<f64>,
+}
+
+/// The vocabulary of one snapshot in one language.
+#[derive(Debug, Default)]
+pub(crate) struct Lexicon {
+    entries: FxHashMap<String, Vec<Entry>>,
+    /// The literal values of each property that has some (lifted facts included).
+    literals: FxHashMap<TermId, Vec<LiteralValue>>,
+    /// Individuals that adjective properties hold (colours, sizes): said as adjectives,
+    /// never the thing an utterance is about.
+    values: FxHashSet<TermId>,
+    /// Every word of every entry.
+    known: FxHashSet<String>,
+}
+
+impl Lexicon {
+    /// The meanings of the words starting at `at`: (number of words, meaning).
+    pub fn matches<'a>(&'a self, tokens: &[Token], at: usize) -> Vec<(usize, &'a Meaning)> {
+        let Some(entries) = tokens.get(at).and_then(|t| self.entries.get(&t.norm)) else {
+            return Vec::new();
+        };
+        entries
+            .iter()
+            .filter(|e| {
+                e.words.len() <= tokens.len() - at
+                    && e.words.iter().zip(&tokens[at..]).all(|(w, t)| *w == t.norm)
+            })
+            .map(|e| (e.words.len(), &e.meaning))
+            .collect()
+    }
+
+    /// True when adjective properties hold this individual (a colour, a size).
+    pub fn is_value(&self, id: TermId) -> bool {
+        self.values.contains(&id)
+    }
+
+    /// True when some entry starts with this word.
+    pub fn knows(&self, word: &str) -> bool {
+        self.known.contains(word) || english::parse_number(word).is_some()
+    }
+
+    /// The literal values of a property equal to a number or a word.
+    pub fn literal_values(&self, p: TermId, text: &str, number: Option<f64>) -> Vec<TermId> {
+        self.literals
+            .get(&p)
+            .map(|vs| {
+                vs.iter()
+                    .filter(|v| {
+                        v.lexical.eq_ignore_ascii_case(text)
+                            || number.is_some_and(|n| v.number == Some(n))
+                    })
+                    .map(|v| v.term)
+                    .collect()
+            })
+            .unwrap_or_default()
+    }
+
+    /// The numeric values an individual holds for some of these properties.
+    pub fn numbers(kb: &Snapshot, e: TermId, properties: &[TermId]) -> Vec<f64> {
+        let ent = kb.entity(e);
+        properties
+            .iter()
+            .flat_map(|p| ent.out_with(*p))
+            .filter(|edge| kb.is_literal(edge.o))
+            .filter_map(|edge| kb.name(edge.o).parse::<f64>().ok())
+            .collect()
+    }
+
+    fn add(&mut self, text: &str, meaning: Meaning) {
+        let ws = words(text);
+        if ws.is_empty() {
+            return;
+        }
+        self.add_words(ws, meaning);
+    }
+
+    fn add_words(&mut self, ws: Vec<String>, meaning: Meaning) {
+        self.known.extend(ws.iter().cloned());
+        let list = self.entries.entry(ws[0].clone()).or_default();
+        // one entry per (words, kind): merge the alternatives of the same kind
+        for e in list.iter_mut() {
+            if e.words == ws && merge(&mut e.meaning, &meaning) {
+                return;
+            }
+        }
+        list.push(Entry { words: ws, meaning });
+    }
+
+    fn has_adjective(&self, word: &str) -> bool {
+        self.entries.get(word).is_some_and(|es| {
+            es.iter()
+                .any(|e| e.words.len() == 1 && matches!(e.meaning, Meaning::Adjective(_)))
+        })
+    }
+
+    /// Builds the vocabulary of a snapshot from its REG index (the realiser's nouns and
+    /// names, in the index's language).
+    pub fn build(kb: &Snapshot, index: &RegIndex) -> Lexicon {
+        let lang: &str = &index.language;
+        let mut lex = Lexicon::default();
+        lex.function_words();
+        lex.nouns(kb, index, lang);
+        lex.names(kb, lang);
+        let mut properties: Vec<TermId> = kb.schema().properties().map(|(p, _)| p).collect();
+        properties.sort_unstable();
+        let said: FxHashMap<TermId, Arc<PropertyWords>> = properties
+            .iter()
+            .map(|p| (*p, index.words(kb, *p)))
+            .collect();
+        lex.values(kb, lang, &properties, &said);
+        for p in &properties {
+            for r in &said[p].readings {
+                lex.add(r, Meaning::Phrase(vec![*p]));
+            }
+            if lex.literals.contains_key(p) {
+                for (before, after) in said[p].literal_readings() {
+                    lex.add(&before, Meaning::LiteralPhrase(vec![(*p, words(&after))]));
+                }
+            }
+        }
+        lex.keep_most_general_phrases(kb);
+        lex
+    }
+
+    fn function_words(&mut self) {
+        for d in ["the", "this", "that", "these", "those"] {
+            self.add(d, Meaning::Det(true));
+        }
+        for d in ["a", "an", "any", "some"] {
+            self.add(d, Meaning::Det(false));
+        }
+        self.add("other", Meaning::Other(true));
+        self.add("another", Meaning::Other(false));
+        for w in english::ONE {
+            self.add(w, Meaning::One);
+        }
+        for w in [
+            "first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth",
+            "tenth", "last", "1st", "2nd", "3rd", "4th", "5th",
+        ] {
+            if let Some(n) = english::ordinal(w) {
+                self.add(w, Meaning::Ordinal(n));
+            }
+        }
+        for w in english::RELATIVES {
+            self.add(w, Meaning::Relative);
+        }
+        for w in english::COPULAS {
+            self.add_words(vec![(*w).to_string()], Meaning::Copula);
+        }
+        for w in english::FILLERS {
+            self.add(w, Meaning::Filler);
+        }
+        for w in english::CONJUNCTIONS {
+            self.add(w, Meaning::And);
+        }
+        self.add_words(vec![",".into()], Meaning::Comma);
+    }
+
+    /// Class nouns: the realiser's (usable classes, in the noun's case) and their plurals,
+    /// then every other class label, then the names of unlabelled classes, split.
+    fn nouns(&mut self, kb: &Snapshot, index: &RegIndex, lang: &str) {
+        let mut classes: Vec<TermId> = kb.schema().classes().map(|(c, _)| c).collect();
+        classes.sort_unstable();
+        for c in &classes {
+            let name = kb.name(*c);
+            let mut said: Vec<String> = kb
+                .labels(*c)
+                .iter()
+                .filter(|l| &*l.lang == lang)
+                .map(|l| english::noun_form(&l.text, &name))
+                .collect();
+            if let Some(l) = index.usable_classes.get(c) {
+                said.insert(0, english::noun_form(l, &name));
+            }
+            for noun in said {
+                self.add(&noun, Meaning::Noun(vec![*c]));
+                self.add(&english::plural(&noun), Meaning::Noun(vec![*c]));
+            }
+        }
+        for c in &classes {
+            if kb.labels(*c).iter().any(|l| &*l.lang == lang) {
+                continue;
+            }
+            let noun = crate::grammar::phrases::split_camel(&kb.name(*c)).join(" ");
+            let ws = words(&noun);
+            let taken = self
+                .entries
+                .get(ws.first().map_or("", String::as_str))
+                .is_some_and(|es| es.iter().any(|e| e.words == ws));
+            if !taken && !ws.is_empty() {
+                self.add_words(ws, Meaning::Noun(vec![*c]));
+            }
+        }
+    }
+
+    /// Names: every label of an individual, with and without its determiner ("the red
+    /// area", "red area").
+    fn names(&mut self, kb: &Snapshot, lang: &str) {
+        for id in kb.individuals() {
+            for l in kb.labels(id).iter().filter(|l| &*l.lang == lang) {
+                let ws = words(&l.text);
+                if ws.is_empty() {
+                    continue;
+                }
+                if ws.len() > 1 && english::determiner(&ws[0]).is_some() {
+                    self.add_words(ws[1..].to_vec(), Meaning::Name(vec![id]));
+                }
+                self.add_words(ws, Meaning::Name(vec![id]));
+            }
+        }
+    }
+
+    /// Adjectives (the labels of the values adjective properties hold, and of the individuals
+    /// of the same classes), ranks ("leftmost"), synonyms, gradable adjectives; and the
+    /// literal values of every property.
+    fn values(
+        &mut self,
+        kb: &Snapshot,
+        lang: &str,
+        properties: &[TermId],
+        words: &FxHashMap<TermId, Arc<PropertyWords>>,
+    ) {
+        let adjective: FxHashSet<TermId> = properties
+            .iter()
+            .copied()
+            .filter(|p| words[p].adjective)
+            .collect();
+        let mut held: FxHashMap<TermId, FxHashSet<TermId>> = FxHashMap::default();
+        let mut value_classes: FxHashMap<TermId, FxHashSet<TermId>> = FxHashMap::default();
+        let individuals: Vec<TermId> = kb.individuals().collect();
+        for x in &individuals {
+            for edge in &kb.entity(*x).out {
+                if kb.is_literal(edge.o) {
+                    let list = self.literals.entry(edge.p).or_default();
+                    if !list.iter().any(|v| v.term == edge.o) {
+                        let lexical = kb.name(edge.o);
+                        list.push(LiteralValue {
+                            term: edge.o,
+                            number: lexical.parse().ok(),
+                            lexical,
+                        });
+                    }
+                } else if adjective.contains(&edge.p) {
+                    held.entry(edge.o).or_default().insert(edge.p);
+                    value_classes
+                        .entry(edge.p)
+                        .or_default()
+                        .extend(kb.entity(edge.o).asserted_types.iter().copied());
+                }
+            }
+        }
+        self.values = held.keys().copied().collect();
+        let schema = kb.schema();
+        for v in &individuals {
+            let mut props: Vec<TermId> = held.get(v).into_iter().flatten().copied().collect();
+            if props.is_empty() {
+                let types = &kb.entity(*v).asserted_types;
+                props = value_classes
+                    .iter()
+                    .filter(|(_, cs)| types.iter().any(|t| cs.contains(t)))
+                    .map(|(p, _)| *p)
+                    .collect();
+            }
+            props.sort_unstable();
+            let roots = most_general(schema, &props);
+            if roots.is_empty() {
+                continue;
+            }
+            for l in kb.labels(*v).iter().filter(|l| &*l.lang == lang) {
+                let pairs = roots.iter().map(|p| (*p, *v)).collect();
+                self.add(
+                    &english::common_word_form(&l.text),
+                    Meaning::Adjective(pairs),
+                );
+            }
+        }
+        for p in properties {
+            let LiteralWords::Rank(word) = &words[p].literal else {
+                continue;
+            };
+            let ones: Vec<(TermId, TermId)> = self
+                .literals
+                .get(p)
+                .into_iter()
+                .flatten()
+                .filter(|v| v.number == Some(1.0))
+                .map(|v| (*p, v.term))
+                .collect();
+            if ones.is_empty()
+                || !matches!(words[p].literal_phrase("1"), LiteralPhrase::Adjective(_))
+            {
+                continue;
+            }
+            self.add(word, Meaning::Adjective(ones.clone()));
+            if let Some(stem) = word.strip_suffix("most") {
+                self.add(&format!("{stem} most"), Meaning::Adjective(ones));
+            }
+        }
+        self.synonyms();
+        self.gradables(properties, words);
+    }
+
+    /// Adjective synonyms of the vocabulary's one-word adjectives ("big" for "large").
+    fn synonyms(&mut self) {
+        let mut found: Vec<(String, Meaning)> = Vec::new();
+        for es in self.entries.values() {
+            for e in es {
+                if let (Meaning::Adjective(_), [w]) = (&e.meaning, e.words.as_slice()) {
+                    for s in english::adjective_synonyms(w) {
+                        found.push(((*s).to_string(), e.meaning.clone()));
+                    }
+                }
+            }
+        }
+        found.sort_by(|a, b| a.0.cmp(&b.0));
+        for (s, m) in found {
+            if !self.has_adjective(&s) {
+                self.add_words(vec![s], m);
+            }
+        }
+    }
+
+    /// Gradable adjectives over the measures with numeric values ("small" over `hasDiameter`),
+    /// for the words that are not adjectives of the vocabulary already.
+    fn gradables(&mut self, properties: &[TermId], words: &FxHashMap<TermId, Arc<PropertyWords>>) {
+        let mut by_dimension: FxHashMap<Dimension, Vec<TermId>> = FxHashMap::default();
+        for p in properties {
+            let LiteralWords::Measure(noun) = &words[p].literal else {
+                continue;
+            };
+            let numeric = self
+                .literals
+                .get(p)
+                .is_some_and(|vs| vs.iter().any(|v| v.number.is_some()));
+            let last = noun.rsplit(' ').next().unwrap_or(noun);
+            if let (true, Some(d)) = (numeric, Dimension::of_noun(last)) {
+                by_dimension.entry(d).or_default().push(*p);
+            }
+        }
+        for (forms, dimension, max) in english::GRADABLES {
+            let Some(props) = by_dimension.get(dimension) else {
+                continue;
+            };
+            for w in *forms {
+                if !self.has_adjective(w) {
+                    self.add(
+                        w,
+                        Meaning::Gradable {
+                            max: *max,
+                            properties: props.clone(),
+                        },
+                    );
+                }
+            }
+        }
+    }
+
+    /// A phrase read as a property and as one of its sub-properties reads as the most general
+    /// ("in": `isIn`, whose facts include `isInRoom`'s).
+    fn keep_most_general_phrases(&mut self, kb: &Snapshot) {
+        for es in self.entries.values_mut() {
+            for e in es.iter_mut() {
+                if let Meaning::Phrase(ps) = &mut e.meaning {
+                    *ps = most_general(kb.schema(), ps);
+                }
+            }
+        }
+    }
+}
+
+/// The properties of a list that have no super-property in it.
+fn most_general(schema: &crate::kb::schema::Schema, props: &[TermId]) -> Vec<TermId> {
+    props
+        .iter()
+        .copied()
+        .filter(|p| {
+            !props
+                .iter()
+                .any(|q| q != p && schema.is_sub_property(*p, *q))
+        })
+        .collect()
+}
+
+/// Merges the alternatives of `b` into `a` when both are of the same kind.
+fn merge(a: &mut Meaning, b: &Meaning) -> bool {
+    fn union<T: PartialEq + Clone>(a: &mut Vec<T>, b: &[T]) {
+        for x in b {
+            if !a.contains(x) {
+                a.push(x.clone());
+            }
+        }
+    }
+    match (a, b) {
+        (Meaning::Noun(a), Meaning::Noun(b)) | (Meaning::Name(a), Meaning::Name(b)) => {
+            union(a, b);
+            true
+        }
+        (Meaning::Phrase(a), Meaning::Phrase(b)) => {
+            union(a, b);
+            true
+        }
+        (Meaning::Adjective(a), Meaning::Adjective(b)) => {
+            union(a, b);
+            true
+        }
+        (Meaning::LiteralPhrase(a), Meaning::LiteralPhrase(b)) => {
+            union(a, b);
+            true
+        }
+        (a, b) => a == b,
+    }
+}

@@ -1,0 +1,354 @@
+//! Understanding a description in the *speaker's* perspective (Buisan 2021, ch. 5, the
+//! director task after Keysar): a description — English in the grammar the realiser speaks,
+//! or triples with variables as REG returns them — is read with the speaker's vocabulary,
+//! evaluated on the speaker's beliefs with REG's matcher, and answered as *resolved* (one
+//! entity), *ambiguous* (the candidates, each with a binding, an expression that tells it
+//! from the others in the speaker's beliefs, and the question "Do you mean A or B?") or
+//! *nothing* (which part matched nothing, and the closest candidates). Words it cannot read
+//! are reported, never guessed.
+//!
+//! A clarification dialogue is stateless: every answer carries a [`Dialogue`] (what was said,
+//! the candidates in the order the question listed them) that goes back with the person's
+//! reply ([`Interpreter::reply`]: "the red one", "the one in the red area", "the first", or a
+//! pointing gesture as an entity), until one entity remains.
+//!
+//! ```
+//! use kbreg_core::World;
+//! use kbreg_core::reg::RegEngine;
+//! use kbreg_core::understand::{Description, InterpretRequest, Interpreter, Outcome, Reply};
+//!
+//! let world = World::new();
+//! let human = world.create_agent("human")?;
+//! human.load_text(
+//!     r#"@prefix : <http://kbreg.org/onto#> .
+//!        @prefix rdfs: <http://www.w3.org/2000/01/rdf-schema#> .
+//!        :Cube rdfs:label "cube"@en .  :red rdfs:label "red"@en .  :blue rdfs:label "blue"@en .
+//!        :c1 a :Cube ; :hasColor :red .  :c2 a :Cube ; :hasColor :blue ."#,
+//!     "ttl",
+//!     "scene.ttl",
+//! )?;
+//! let (engine, interpreter) = (RegEngine::new(), Interpreter::new());
+//! let kb = human.snapshot();
+//! let heard = interpreter.interpret(&engine, &kb, &InterpretRequest::text("the cube"))?;
+//! assert_eq!(heard.outcome, Outcome::Ambiguous);
+//! assert_eq!(heard.question, "Do you mean the red cube or the blue cube?");
+//! let reply = Reply::text(heard.context.clone(), "the red one");
+//! let heard = interpreter.reply(&engine, &kb, &reply)?;
+//! assert_eq!(heard.outcome, Outcome::Resolved);
+//! assert_eq!(heard.candidates[0].entity, "c1");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod clarify;
+mod decide;
+mod evaluate;
+mod lexicon;
+mod parse;
+mod reading;
+mod report;
+mod tokens;
+
+use crate::kb::KbError;
+use crate::kb::change::Triple;
+use crate::kb::snapshot::Snapshot;
+use crate::reg::{Name, RegAnswer, RegEngine, RegError, RegIndex, RegRequest};
+use lexicon::Lexicon;
+use std::collections::BTreeMap;
+use std::sync::{Arc, Mutex};
+
+/// The longest description read, in words: longer ones are refused, not cut.
+pub const MAX_WORDS: usize = 64;
+
+/// What can make an interpretation request invalid.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum UnderstandError {
+    /// An unknown entity.
+    #[error(transparent)]
+    Kb(#[from] KbError),
+    /// A clarification's REG request is invalid (its options).
+    #[error(transparent)]
+    Reg(#[from] RegError),
+    /// The request is malformed; the message names the bad part.
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// A description to interpret.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Description {
+    /// English in the grammar the realiser speaks, or one of its ordinary variants ("the cube
+    /// that is to the left of the blue one", "the big book").
+    Text(String),
+    /// Triples with variables as REG returns them (`?0` the target, else the first
+    /// variable): (`?0`, `isA`, `Cube`), (`?0`, `isInArea`, `area_red`).
+    Triples(Vec<Triple>),
+}
+
+/// A request to interpret a description in the speaker's beliefs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InterpretRequest {
+    /// What the speaker said.
+    pub description: Description,
+    /// The language of the words (default: the agent's working language).
+    pub language: Option<String>,
+    /// How clarification expressions are searched: the costs, usable properties, budget and
+    /// options of this REG request (its target, context and symbols are the interpreter's).
+    pub clarify: RegRequest,
+    /// The most candidates a question names (default 4; 0 asks no question).
+    pub max_alternatives: usize,
+}
+
+impl InterpretRequest {
+    /// A request for an English description, with the defaults.
+    pub fn text(text: impl Into<String>) -> InterpretRequest {
+        InterpretRequest::new(Description::Text(text.into()))
+    }
+
+    /// A request for a description, with the defaults.
+    pub fn new(description: Description) -> InterpretRequest {
+        InterpretRequest {
+            description,
+            language: None,
+            clarify: RegRequest::default(),
+            max_alternatives: 4,
+        }
+    }
+}
+
+/// What was said so far in a clarification dialogue, to send back with the reply.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+pub struct Dialogue {
+    /// The description so far as triples with variables (`?0` the target): the context of
+    /// the next question's expressions.
+    #[serde(serialize_with = "triples_as_text")]
+    pub triples: Vec<Triple>,
+    /// The entities still in question, in the order the question listed them ("the first").
+    pub candidates: Vec<String>,
+    /// Turns so far (the first interpretation is turn 1).
+    pub turn: u32,
+}
+
+/// A person's reply to a clarification question.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Answer {
+    /// Words: "the red one", "the one in the red area", "the first".
+    Text(String),
+    /// A pointing gesture: the entity pointed at.
+    Entity(String),
+}
+
+/// A reply with the dialogue it answers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reply {
+    /// The dialogue the last answer carried.
+    pub context: Dialogue,
+    /// What the person answered.
+    pub answer: Answer,
+    /// The language, the clarification options and the most alternatives, as in
+    /// [`InterpretRequest`].
+    pub language: Option<String>,
+    /// See [`InterpretRequest::clarify`].
+    pub clarify: RegRequest,
+    /// See [`InterpretRequest::max_alternatives`].
+    pub max_alternatives: usize,
+}
+
+impl Reply {
+    /// A reply in words, with the defaults.
+    pub fn text(context: Dialogue, text: impl Into<String>) -> Reply {
+        Reply::new(context, Answer::Text(text.into()))
+    }
+
+    /// A reply, with the defaults.
+    pub fn new(context: Dialogue, answer: Answer) -> Reply {
+        Reply {
+            context,
+            answer,
+            language: None,
+            clarify: RegRequest::default(),
+            max_alternatives: 4,
+        }
+    }
+}
+
+/// How an interpretation came out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum Outcome {
+    /// One entity.
+    Resolved,
+    /// Several candidates: see the question.
+    Ambiguous,
+    /// No entity matches.
+    Nothing,
+}
+
+/// One entity the description may designate.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Candidate {
+    /// The entity.
+    pub entity: Name,
+    /// Variable → entity, for the description's other variables (`?1` → `area_red`).
+    pub bindings: BTreeMap<String, Name>,
+    /// When ambiguous: the cheapest expression in the speaker's beliefs that tells it from
+    /// the other candidates, with the description as context (only the missing relations);
+    /// `None` past the question's alternatives.
+    pub expression: Option<RegAnswer>,
+}
+
+/// A word that was not read, and why.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+pub struct Unread {
+    /// The word as written.
+    pub word: String,
+    /// Its byte offset in the text.
+    pub offset: usize,
+    /// True when the word is not in the speaker's vocabulary; false when it is, but no
+    /// reading of the description could take it there.
+    pub unknown: bool,
+}
+
+/// The answer to an interpretation.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Interpretation {
+    /// Resolved, ambiguous or nothing.
+    pub outcome: Outcome,
+    /// The description as read, as triples with variables (the first best reading; gradable
+    /// adjectives and "other" are not triples).
+    #[serde(serialize_with = "triples_as_text")]
+    pub understood: Vec<Triple>,
+    /// The candidates: one when resolved, several when ambiguous (in the question's order),
+    /// none for nothing.
+    pub candidates: Vec<Candidate>,
+    /// The question to ask when ambiguous ("Do you mean the cube in the red area or the cube
+    /// in the black area?"), else empty.
+    pub question: String,
+    /// True when the description said "a" (any candidate will do).
+    pub indefinite: bool,
+    /// Words not read.
+    pub unread: Vec<Unread>,
+    /// For nothing: the parts no entity matches ("green", "in the red area").
+    pub unmatched: Vec<String>,
+    /// For nothing: what matches once those parts are left out.
+    pub closest: Vec<Name>,
+    /// What to send back with the reply.
+    pub context: Dialogue,
+    /// The agent version it was computed on.
+    pub version: u64,
+    /// A sentence for people: the outcome and why.
+    pub message: String,
+}
+
+/// Interprets descriptions; caches each snapshot's vocabulary by content stamp and language
+/// (overlays' are built afresh), like [`RegEngine`] caches REG indexes.
+#[derive(Debug, Default)]
+pub struct Interpreter {
+    cache: Mutex<Vec<Cached>>,
+}
+
+/// A vocabulary, by content stamp and language.
+type Cached = (u64, Arc<str>, Arc<Lexicon>);
+
+const CACHE_SIZE: usize = 16;
+
+impl Interpreter {
+    /// A new interpreter.
+    pub fn new() -> Interpreter {
+        Interpreter::default()
+    }
+
+    fn lexicon(&self, kb: &Snapshot, index: &RegIndex) -> Arc<Lexicon> {
+        if kb.overlay_origin().is_some() {
+            return Arc::new(Lexicon::build(kb, index));
+        }
+        let mut cache = crate::sync::lock(&self.cache);
+        if let Some((_, _, lex)) = cache
+            .iter()
+            .find(|(s, l, _)| *s == kb.stamp() && *l == index.language)
+        {
+            return lex.clone();
+        }
+        let lex = Arc::new(Lexicon::build(kb, index));
+        if cache.len() >= CACHE_SIZE {
+            cache.remove(0);
+        }
+        cache.push((kb.stamp(), index.language.clone(), lex.clone()));
+        lex
+    }
+
+    fn setup(
+        &self,
+        engine: &RegEngine,
+        kb: &Arc<Snapshot>,
+        language: Option<&str>,
+    ) -> (Arc<RegIndex>, Arc<Lexicon>) {
+        let language = language.unwrap_or_else(|| kb.language()).to_string();
+        let index = engine.index(kb, &language);
+        let lex = self.lexicon(kb, &index);
+        (index, lex)
+    }
+
+    /// Interprets a description in the beliefs of its speaker (`kb`).
+    pub fn interpret(
+        &self,
+        engine: &RegEngine,
+        kb: &Arc<Snapshot>,
+        req: &InterpretRequest,
+    ) -> Result<Interpretation, UnderstandError> {
+        let (index, lex) = self.setup(engine, kb, req.language.as_deref());
+        let heard = decide::Heard::read(kb, &lex, &req.description, "triples")?;
+        let options =
+            clarify::Options::of(&req.clarify, req.language.as_deref(), req.max_alternatives);
+        let ctx = clarify::Turn {
+            engine,
+            kb,
+            index: &index,
+            options: &options,
+        };
+        Ok(ctx.first(&heard))
+    }
+
+    /// Interprets a reply to a clarification question, with the dialogue it answers.
+    pub fn reply(
+        &self,
+        engine: &RegEngine,
+        kb: &Arc<Snapshot>,
+        req: &Reply,
+    ) -> Result<Interpretation, UnderstandError> {
+        let (index, lex) = self.setup(engine, kb, req.language.as_deref());
+        let options =
+            clarify::Options::of(&req.clarify, req.language.as_deref(), req.max_alternatives);
+        let ctx = clarify::Turn {
+            engine,
+            kb,
+            index: &index,
+            options: &options,
+        };
+        ctx.reply(&lex, &req.context, &req.answer)
+    }
+}
+
+/// Triples as `[subject, predicate, object]` strings, for JSON.
+fn triples_as_text<S: serde::Serializer>(triples: &[Triple], s: S) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeSeq;
+    let mut seq = s.serialize_seq(Some(triples.len()))?;
+    for t in triples {
+        seq.serialize_element(&[t.subject.clone(), t.predicate.clone(), t.object.to_string()])?;
+    }
+    seq.end()
+}
+
+/// The REG request for a clarification expression: the template's options, with this
+/// target, context and symbols.
+fn clarification_request(
+    template: &RegRequest,
+    target: &str,
+    context: Vec<Triple>,
+    symbols: BTreeMap<String, String>,
+) -> RegRequest {
+    RegRequest {
+        target: target.to_string(),
+        context,
+        symbols,
+        ..template.clone()
+    }
+}
