@@ -14,6 +14,7 @@ const PROTOS: &[&str] = &[
     "kbreg/v1/sparql.proto",
     "kbreg/v1/diff.proto",
     "kbreg/v1/reg.proto",
+    "kbreg/v1/interpret.proto",
 ];
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

@@ -3,6 +3,7 @@
 mod bench;
 mod console;
 mod convert;
+mod interpret;
 mod query;
 mod reg;
 mod serve;
@@ -27,6 +28,8 @@ enum Command {
     Query(query::QueryArgs),
     /// Referring-expression generation for one target or every instance of a class.
     Reg(reg::RegArgs),
+    /// Interpret a description in the speaker's beliefs; ask which one when it is ambiguous.
+    Interpret(interpret::InterpretArgs),
     /// Write an agent's asserted statements (schema, types, relations, labels) as Turtle.
     Convert(convert::ConvertArgs),
     /// Write the GRE3D3 scene annotation as one Turtle ontology per scene.
@@ -65,6 +68,7 @@ pub fn main() -> ExitCode {
         Command::Console(args) => console::run(args),
         Command::Query(args) => query::run(args),
         Command::Reg(args) => reg::run(args),
+        Command::Interpret(args) => interpret::run(args),
         Command::Convert(args) => convert::run(args),
         Command::ConvertGre3d3(args) => convert::run_gre3d3(args),
         Command::Bench(args) => bench::run(args),

@@ -375,13 +375,10 @@ fn defects(kb: &Snapshot, text: &str) -> Vec<String> {
             found.push(format!("“{phrase}”"));
         }
     }
-    if let Some(i) = words
-        .iter()
-        .position(|w| *w == "most" || w.ends_with("most"))
+    if let Some(i) = words.iter().position(|w| w.ends_with("most"))
+        && words.get(i + 1).is_some_and(|w| w.parse::<f64>().is_ok())
     {
-        if words.get(i + 1).is_some_and(|w| w.parse::<f64>().is_ok()) {
-            found.push("a rank read raw".into());
-        }
+        found.push("a rank read raw".into());
     }
     // names that need "the", said without it
     let has_values = |x| {

@@ -6,6 +6,9 @@ use kbreg_core::kb::diff::{Fact, diff};
 use kbreg_core::reason::explain::{explain_fact, explain_type};
 use kbreg_core::reg::{RegAnswer, RegEngine, RegRequest};
 use kbreg_core::sparql::{self, ResultFormat};
+use kbreg_core::understand::{
+    Answer, Dialogue, InterpretRequest, Interpretation, Interpreter, Reply,
+};
 use kbreg_core::{Change, Snapshot, World};
 use std::fmt::Write as _;
 
@@ -23,6 +26,10 @@ pub trait Backend {
     fn diff(&self, a: &str, b: &str, entity: Option<&str>) -> Result<String>;
     /// A referring expression.
     fn reg(&self, agent: &str, req: &RegRequest) -> Result<RegAnswer>;
+    /// A description interpreted in the agent's beliefs (the agent is the speaker).
+    fn interpret(&self, agent: &str, text: &str) -> Result<Interpretation>;
+    /// A reply to a clarification question, with the dialogue it answers.
+    fn reply(&self, agent: &str, context: &Dialogue, answer: &Answer) -> Result<Interpretation>;
     /// A SPARQL query, written in a format.
     fn query(&self, agent: &str, text: &str, format: ResultFormat) -> Result<String>;
     /// A SPARQL update; returns the new version.
@@ -35,6 +42,7 @@ pub trait Backend {
 pub struct Embedded {
     world: World,
     engine: RegEngine,
+    interpreter: Interpreter,
 }
 
 impl Embedded {
@@ -43,6 +51,7 @@ impl Embedded {
         Embedded {
             world,
             engine: RegEngine::new(),
+            interpreter: Interpreter::new(),
         }
     }
 
@@ -178,6 +187,18 @@ impl Backend for Embedded {
 
     fn reg(&self, agent: &str, req: &RegRequest) -> Result<RegAnswer> {
         Ok(self.engine.refer(&self.snapshot(agent)?, req)?)
+    }
+
+    fn interpret(&self, agent: &str, text: &str) -> Result<Interpretation> {
+        let req = InterpretRequest::text(text);
+        let kb = self.snapshot(agent)?;
+        Ok(self.interpreter.interpret(&self.engine, &kb, &req)?)
+    }
+
+    fn reply(&self, agent: &str, context: &Dialogue, answer: &Answer) -> Result<Interpretation> {
+        let req = Reply::new(context.clone(), answer.clone());
+        let kb = self.snapshot(agent)?;
+        Ok(self.interpreter.reply(&self.engine, &kb, &req)?)
     }
 
     fn query(&self, agent: &str, text: &str, format: ResultFormat) -> Result<String> {

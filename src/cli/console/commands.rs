@@ -4,6 +4,7 @@ use super::backend::Backend;
 use anyhow::{Context, Result, anyhow, bail};
 use kbreg_core::reg::RegRequest;
 use kbreg_core::sparql::ResultFormat;
+use kbreg_core::understand::{Answer, Dialogue, Outcome as Heard};
 use kbreg_core::{Change, Triple};
 use std::time::{Duration, Instant};
 
@@ -31,6 +32,14 @@ pub const COMMANDS: &[(&str, &str)] = &[
         "reg TARGET [context S P O[, S P O]…] [symbols ?1=ID[, ?2=ID]…] — a referring expression",
     ),
     (
+        "interpret",
+        "interpret TEXT — what the current agent, as speaker, means by TEXT",
+    ),
+    (
+        "reply",
+        "reply TEXT|@ENTITY — answer the last interpretation's question (@ points)",
+    ),
+    (
         "format",
         "format table|json|csv|tsv|xml — how query results are shown",
     ),
@@ -45,6 +54,8 @@ pub struct Console {
     pub agent: String,
     format: ResultFormat,
     last: Duration,
+    /// The dialogue of the last ambiguous interpretation, with its agent.
+    dialogue: Option<(String, Dialogue)>,
 }
 
 /// What a line asked for.
@@ -91,6 +102,7 @@ impl Console {
             agent,
             format: ResultFormat::Table,
             last: Duration::ZERO,
+            dialogue: None,
         }
     }
 
@@ -175,6 +187,7 @@ impl Console {
                     .map(Outcome::Print)
             }
             "reg" => self.reg(rest).map(Outcome::Print),
+            "interpret" | "reply" => self.interpret(word, rest).map(Outcome::Print),
             "format" => {
                 self.format = rest.parse().map_err(|e| anyhow!("format: {e}"))?;
                 print(format!("results as {rest}"))
@@ -256,6 +269,36 @@ impl Console {
             ));
         }
         Ok(out.trim_end().to_string())
+    }
+}
+
+impl Console {
+    /// `interpret TEXT` starts a dialogue on the current agent; `reply TEXT|@ENTITY`
+    /// answers its last question.
+    fn interpret(&mut self, word: &str, rest: &str) -> Result<String> {
+        if rest.is_empty() {
+            bail!("{word} TEXT");
+        }
+        let heard = if word == "interpret" {
+            self.backend.interpret(&self.agent, rest)?
+        } else {
+            let (agent, context) = self
+                .dialogue
+                .as_ref()
+                .context("no question to reply to (`interpret` first)")?;
+            let answer = match rest.strip_prefix('@') {
+                Some(e) => Answer::Entity(e.trim().to_string()),
+                None => Answer::Text(rest.to_string()),
+            };
+            self.backend.reply(agent, context, &answer)?
+        };
+        self.dialogue = match heard.outcome {
+            Heard::Resolved => None,
+            Heard::Nothing if word == "interpret" => None,
+            // ambiguous, or a reply that matched none: the dialogue goes on
+            _ => Some((self.agent.clone(), heard.context.clone())),
+        };
+        Ok(heard.report().trim_end().to_string())
     }
 }
 

@@ -7,6 +7,7 @@
 mod backend;
 mod commands;
 mod editor;
+mod interpret_wire;
 mod remote;
 mod wire;
 

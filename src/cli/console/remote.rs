@@ -6,15 +6,18 @@
 //! description says whether a fact is inferred, not by which rule (the API has no proofs).
 
 use super::backend::{Backend, diff_text};
+use super::interpret_wire::{context_pb, interpretation};
 use super::wire::{answer, change_pb, format_pb, options_pb, outcome, triple_text, value_text};
 use anyhow::{Context, Result, anyhow};
 use kbreg_core::Change;
 use kbreg_core::reg::{RegAnswer, RegRequest};
 use kbreg_core::sparql::{self, ResultFormat};
+use kbreg_core::understand::{Answer, Dialogue, Interpretation};
 use kbreg_server::service::pb;
 use pb::agents_client::AgentsClient;
 use pb::belief_diff_client::BeliefDiffClient;
 use pb::facts_client::FactsClient;
+use pb::interpret_client::InterpretClient;
 use pb::reg_client::RegClient;
 use pb::sparql_client::SparqlClient;
 use std::fmt::Write as _;
@@ -187,6 +190,32 @@ impl Backend for Remote {
         let r = self.call(client.refer(r))?;
         let a = r.answer.context("the server sent no answer")?;
         Ok(answer(a, r.version))
+    }
+
+    fn interpret(&self, agent: &str, text: &str) -> Result<Interpretation> {
+        let req = pb::InterpretRequest {
+            agent: agent.into(),
+            description: Some(pb::interpret_request::Description::Text(text.into())),
+            ..Default::default()
+        };
+        let mut client = InterpretClient::new(self.channel.clone());
+        interpretation(self.call(client.interpret(req))?)
+    }
+
+    fn reply(&self, agent: &str, context: &Dialogue, answer: &Answer) -> Result<Interpretation> {
+        use pb::reply_request::Answer as A;
+        let answer = match answer {
+            Answer::Text(t) => A::Text(t.clone()),
+            Answer::Entity(e) => A::Entity(e.clone()),
+        };
+        let req = pb::ReplyRequest {
+            agent: agent.into(),
+            context: Some(context_pb(context)),
+            answer: Some(answer),
+            ..Default::default()
+        };
+        let mut client = InterpretClient::new(self.channel.clone());
+        interpretation(self.call(client.reply(req))?)
     }
 
     fn query(&self, agent: &str, text: &str, format: ResultFormat) -> Result<String> {

@@ -51,12 +51,7 @@ impl Interpretation {
     /// (entity, expression, bindings), the question, the words not read.
     pub fn report(&self) -> String {
         let mut out = String::new();
-        let outcome = match self.outcome {
-            Outcome::Resolved => "resolved",
-            Outcome::Ambiguous => "ambiguous",
-            Outcome::Nothing => "nothing",
-        };
-        let _ = writeln!(out, "{outcome}: {}", self.message);
+        let _ = writeln!(out, "{}", self.message);
         if !self.understood.is_empty() {
             let triples: Vec<String> = self.understood.iter().map(ToString::to_string).collect();
             let _ = writeln!(out, "  understood: {}", triples.join(", "));

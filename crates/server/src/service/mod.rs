@@ -12,6 +12,7 @@ mod cursors;
 mod diff;
 mod error;
 mod facts;
+mod interpret;
 mod limits;
 mod reg;
 mod sparql;
@@ -59,6 +60,7 @@ impl Default for Config {
 pub struct Core {
     world: World,
     engine: RegEngine,
+    interpreter: kbreg_core::understand::Interpreter,
     cursors: cursors::Cursors,
     config: Config,
 }
@@ -72,6 +74,7 @@ impl Core {
         Arc::new(Core {
             world,
             engine: RegEngine::new(),
+            interpreter: kbreg_core::understand::Interpreter::new(),
             cursors: cursors::Cursors::new(config.cursor_ttl, config.max_cursors),
             config,
         })
@@ -221,7 +224,8 @@ pub async fn serve(
 ) -> Result<(), tonic::transport::Error> {
     use pb::{
         agents_server::AgentsServer, belief_diff_server::BeliefDiffServer,
-        facts_server::FactsServer, reg_server::RegServer, sparql_server::SparqlServer,
+        facts_server::FactsServer, interpret_server::InterpretServer, reg_server::RegServer,
+        sparql_server::SparqlServer,
     };
     let max = core.config.max_message_bytes;
     let (health, health_service) = tonic_health::server::health_reporter();
@@ -232,6 +236,9 @@ pub async fn serve(
         .set_serving::<BeliefDiffServer<diff::Service>>()
         .await;
     health.set_serving::<RegServer<reg::Service>>().await;
+    health
+        .set_serving::<InterpretServer<interpret::Service>>()
+        .await;
     let reflection = |b: tonic_reflection::server::Builder<'static>| {
         b.register_encoded_file_descriptor_set(pb::FILE_DESCRIPTOR_SET)
             .register_encoded_file_descriptor_set(tonic_health::pb::FILE_DESCRIPTOR_SET)
@@ -261,6 +268,7 @@ pub async fn serve(
         .add_service(limited!(SparqlServer, sparql::Service(core.clone())))
         .add_service(limited!(BeliefDiffServer, diff::Service(core.clone())))
         .add_service(limited!(RegServer, reg::Service(core.clone())))
+        .add_service(limited!(InterpretServer, interpret::Service(core.clone())))
         .serve_with_incoming_shutdown(incoming, shutdown)
         .await
 }

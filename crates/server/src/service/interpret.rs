@@ -1,0 +1,259 @@
+//! `kbreg.v1.Interpret`: a description interpreted in the speaker's beliefs (or an overlay of
+//! them), and the replies of a clarification dialogue, whose context travels in the request
+//! and the answer (the server keeps nothing).
+
+use super::convert::{answer_pb, literal_pb, reg_request, triple};
+use super::error::{self, invalid};
+use super::pb::{self, interpret_server::Interpret};
+use super::{Core, Deadline, Shared, handle, view};
+use kbreg_core::reg::RegRequest;
+use kbreg_core::understand::{
+    Answer, Description, Dialogue, InterpretRequest, Interpretation, Outcome, Reply,
+    UnderstandError,
+};
+use kbreg_core::{Triple, Value};
+use tonic::{Request, Response, Status};
+
+/// The Interpret service.
+pub struct Service(pub Shared);
+
+/// The default number of candidates a question names.
+const MAX_ALTERNATIVES: usize = 4;
+
+/// An interpretation error: the library's message names the field.
+fn understand(e: UnderstandError) -> Status {
+    match e {
+        UnderstandError::Kb(k) => error::kb(k),
+        UnderstandError::Reg(r) => error::at("clarify.reg", error::reg(r)),
+        UnderstandError::Invalid(m) => Status::invalid_argument(m),
+    }
+}
+
+/// The clarification options sent as `field`: a REG template (its context must be empty) and
+/// the most alternatives.
+fn clarify(
+    o: Option<&pb::ClarifyOptions>,
+    field: &str,
+    deadline: Option<Deadline>,
+) -> Result<(RegRequest, usize), Status> {
+    let reg = o.and_then(|o| o.reg.as_ref());
+    if let Some(r) = reg {
+        if !r.context.is_empty() {
+            return Err(invalid(
+                &format!("{field}.reg.context"),
+                "must be empty: the description is the context",
+            ));
+        }
+        if !r.symbols.is_empty() {
+            return Err(invalid(
+                &format!("{field}.reg.symbols"),
+                "must be empty: the description's variables are bound by the interpreter",
+            ));
+        }
+    }
+    let template = reg_request("", reg, &format!("{field}.reg"), deadline.map(|d| d.search))?;
+    let max = o
+        .and_then(|o| o.max_alternatives)
+        .map_or(MAX_ALTERNATIVES, |n| {
+            usize::try_from(n).unwrap_or(usize::MAX)
+        });
+    Ok((template, max))
+}
+
+fn language(l: &str) -> Option<String> {
+    Some(l.trim().to_string()).filter(|l| !l.is_empty())
+}
+
+fn interpret(
+    core: &Core,
+    r: pb::InterpretRequest,
+    deadline: Option<Deadline>,
+) -> Result<pb::InterpretResponse, Status> {
+    use pb::interpret_request::Description as D;
+    let description = match &r.description {
+        None => {
+            return Err(invalid(
+                "description",
+                "is missing (set `text` or `triples`)",
+            ));
+        }
+        Some(D::Text(t)) if t.trim().is_empty() => return Err(invalid("text", "is empty")),
+        Some(D::Text(t)) => Description::Text(t.clone()),
+        Some(D::Triples(ts)) => Description::Triples(triples(&ts.triples, "triples")?),
+    };
+    let kb = view(
+        core,
+        &r.agent,
+        r.overlay.as_ref(),
+        r.expected_version,
+        "overlay",
+    )?;
+    let (template, max_alternatives) = clarify(r.clarify.as_ref(), "clarify", deadline)?;
+    let req = InterpretRequest {
+        description,
+        language: language(&r.language),
+        clarify: template,
+        max_alternatives,
+    };
+    let heard = core
+        .interpreter
+        .interpret(&core.engine, &kb, &req)
+        .map_err(understand)?;
+    Ok(response(&heard))
+}
+
+fn reply(
+    core: &Core,
+    r: pb::ReplyRequest,
+    deadline: Option<Deadline>,
+) -> Result<pb::InterpretResponse, Status> {
+    use pb::reply_request::Answer as A;
+    let answer = match &r.answer {
+        None => return Err(invalid("answer", "is missing (set `text` or `entity`)")),
+        Some(A::Text(t)) if t.trim().is_empty() => return Err(invalid("text", "is empty")),
+        Some(A::Entity(e)) if e.trim().is_empty() => return Err(invalid("entity", "is empty")),
+        Some(A::Text(t)) => Answer::Text(t.clone()),
+        Some(A::Entity(e)) => Answer::Entity(e.trim().to_string()),
+    };
+    let Some(context) = &r.context else {
+        return Err(invalid(
+            "context",
+            "is missing (send the context of the last answer)",
+        ));
+    };
+    let context = Dialogue {
+        triples: triples(&context.triples, "context.triples")?,
+        candidates: context.candidates.clone(),
+        turn: context.turn,
+    };
+    let kb = view(
+        core,
+        &r.agent,
+        r.overlay.as_ref(),
+        r.expected_version,
+        "overlay",
+    )?;
+    let (template, max_alternatives) = clarify(r.clarify.as_ref(), "clarify", deadline)?;
+    let req = Reply {
+        context,
+        answer,
+        language: language(&r.language),
+        clarify: template,
+        max_alternatives,
+    };
+    let heard = core
+        .interpreter
+        .reply(&core.engine, &kb, &req)
+        .map_err(understand)?;
+    Ok(response(&heard))
+}
+
+fn triples(ts: &[pb::Triple], field: &str) -> Result<Vec<Triple>, Status> {
+    ts.iter()
+        .enumerate()
+        .map(|(i, t)| triple(t, &format!("{field}[{i}]")))
+        .collect()
+}
+
+/// A triple of a description, as sent back.
+fn triple_pb(t: &Triple) -> pb::Triple {
+    let kind = match &t.object {
+        Value::Entity(e) => pb::value::Kind::Entity(e.clone()),
+        Value::Literal(l) => pb::value::Kind::Literal(literal_pb(l)),
+    };
+    pb::Triple {
+        subject: t.subject.clone(),
+        predicate: t.predicate.clone(),
+        object: Some(pb::Value { kind: Some(kind) }),
+    }
+}
+
+/// An interpretation, as sent back.
+fn response(i: &Interpretation) -> pb::InterpretResponse {
+    let outcome = match i.outcome {
+        Outcome::Resolved => pb::Outcome::Resolved,
+        Outcome::Ambiguous => pb::Outcome::Ambiguous,
+        Outcome::Nothing => pb::Outcome::Nothing,
+    };
+    pb::InterpretResponse {
+        version: i.version,
+        outcome: outcome.into(),
+        candidates: i
+            .candidates
+            .iter()
+            .map(|c| pb::Candidate {
+                entity: c.entity.to_string(),
+                bindings: c
+                    .bindings
+                    .iter()
+                    .map(|(v, e)| (v.clone(), e.to_string()))
+                    .collect(),
+                expression: c.expression.as_ref().map(answer_pb),
+            })
+            .collect(),
+        question: i.question.clone(),
+        understood: i.understood.iter().map(triple_pb).collect(),
+        indefinite: i.indefinite,
+        unread: i
+            .unread
+            .iter()
+            .map(|u| pb::UnreadWord {
+                word: u.word.clone(),
+                offset: u32::try_from(u.offset).unwrap_or(u32::MAX),
+                unknown: u.unknown,
+            })
+            .collect(),
+        unmatched: i.unmatched.clone(),
+        closest: i.closest.iter().map(ToString::to_string).collect(),
+        context: Some(pb::DialogueContext {
+            triples: i.context.triples.iter().map(triple_pb).collect(),
+            candidates: i.context.candidates.clone(),
+            turn: i.context.turn,
+        }),
+        message: i.message.clone(),
+    }
+}
+
+#[tonic::async_trait]
+impl Interpret for Service {
+    async fn interpret(
+        &self,
+        request: Request<pb::InterpretRequest>,
+    ) -> Result<Response<pb::InterpretResponse>, Status> {
+        handle(&self.0, request, interpret).await
+    }
+
+    async fn reply(
+        &self,
+        request: Request<pb::ReplyRequest>,
+    ) -> Result<Response<pb::InterpretResponse>, Status> {
+        handle(&self.0, request, reply).await
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clarification_options_keep_their_context_to_the_interpreter() {
+        let o = pb::ClarifyOptions {
+            reg: Some(pb::RegOptions {
+                context: vec![pb::Triple {
+                    subject: "?0".into(),
+                    predicate: "isIn".into(),
+                    object: None,
+                }],
+                ..Default::default()
+            }),
+            max_alternatives: Some(2),
+        };
+        let e = clarify(Some(&o), "clarify", None).unwrap_err();
+        assert_eq!(
+            e.message(),
+            "clarify.reg.context: must be empty: the description is the context"
+        );
+        let (_, max) = clarify(None, "clarify", None).unwrap();
+        assert_eq!(max, MAX_ALTERNATIVES);
+    }
+}
