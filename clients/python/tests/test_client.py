@@ -56,7 +56,7 @@ def test_context_and_symbols(kb):
     e = kb.refer("human_0", "C12", context=[("?0", "isInArea", "?1")], symbols={"?1": "area_white"})
     assert e.success
     assert "isInArea" not in [t.predicate for t in e.triples]
-    assert e.text == "the blue cube with the digit 2"
+    assert e.text == "the blue cube with the digit 2 in the white area"
 
 
 def test_batch_rank_and_next(kb):

@@ -4,6 +4,8 @@
   Python values in and out;
 - `REGHandler`: the drop-in for HATP/EHDA planners' REG handler (planned states become
   overlays: nothing is written);
+- `Receiver`: the robot as receiver, interpreting what a person says in their beliefs and
+  asking "Do you mean A or B?" until one entity remains;
 - `add`, `remove`, `replace`: the changes of an update or an overlay;
 - `kbreg.v1`: the generated protobuf and gRPC stubs, for everything else.
 """
@@ -31,6 +33,7 @@ from kbreg.errors import (
 )
 from kbreg.values import Literal, add, remove, replace
 from kbreg.reg_handler import REGAnswer, REGHandler, state_overlay
+from kbreg.receiver import Interpretation, Pointing, Receiver
 
 __all__ = [
     "AgentInfo",
@@ -44,13 +47,16 @@ __all__ = [
     "ExpressionTriple",
     "FailedPrecondition",
     "Fact",
+    "Interpretation",
     "InvalidArgument",
     "KbregError",
     "Literal",
     "NotFound",
+    "Pointing",
     "QueryResult",
     "REGAnswer",
     "REGHandler",
+    "Receiver",
     "ResourceExhausted",
     "Unavailable",
     "add",

@@ -355,6 +355,22 @@ class Client:
         r = self._call(self._reg.Rank, req, timeout)
         return [_expression(a, r.version) for a in r.answers]
 
+    # -- understanding (see kbreg.receiver)
+
+    def interpret(self, agent: str, text: Optional[str] = None, **kwargs):
+        """Interprets a description in the speaker `agent`'s beliefs: a `kbreg.receiver`
+        Interpretation (resolved, ambiguous with its question, or nothing)."""
+        from kbreg.receiver import interpret
+
+        return interpret(self, agent, text, **kwargs)
+
+    def reply(self, agent: str, context, answer, **kwargs):
+        """Interprets the reply to an interpretation's question (`context`: that interpretation,
+        or its context); `answer` is words or `kbreg.Pointing(entity)`."""
+        from kbreg.receiver import reply
+
+        return reply(self, agent, context, answer, **kwargs)
+
     @staticmethod
     def _options(context, symbols, options: Mapping[str, Any]) -> reg_pb2.RegOptions:
         unknown = set(options) - set(_OPTION_NAMES)

@@ -110,7 +110,9 @@ impl<'a> Reading<'a> {
             .collect()
     }
 
-    /// The class a variable is said as: the one chosen for it, else the context's.
+    /// The class a variable is said as: the one chosen for it, else the context's, else
+    /// (for a context variable, which REG does not type) the most specific usable class of
+    /// the entity it is bound to.
     fn class_of(&self, v: usize) -> Option<TermId> {
         let e = self.vars[v];
         let typed = self
@@ -118,12 +120,17 @@ impl<'a> Reading<'a> {
             .iter()
             .find(|k| k.s == e && k.p.is_none())
             .map(|k| k.o);
-        typed.or_else(|| {
+        let context = || {
             self.problem.context.iter().find_map(|p| match (p.s, p.p) {
                 (Slot::Var(x), Pred::Type(c)) if x == v => Some(c),
                 _ => None,
             })
-        })
+        };
+        let bound = || {
+            let e = self.problem.var_entities.get(v).copied().flatten()?;
+            self.index.typing_classes(self.kb, e).first().copied()
+        };
+        typed.or_else(context).or_else(bound)
     }
 
     /// The noun of a variable: the label of its class (chosen or from the context) in the
