@@ -403,3 +403,28 @@ fn the_small_apple_is_the_smallest_the_speaker_sees() {
     assert_eq!(a.expression.text, "the apple with a diameter of 6.0");
     assert_eq!(entities(&ear.hear(&human, &a.expression.text)), ["a2"]);
 }
+
+#[test]
+fn not_takes_away_what_it_denies() {
+    let ear = Ear::new();
+    let kb = load(&[
+        ontologies().join("common/tabletop.ttl"),
+        ontologies().join("sorting"),
+    ]);
+    // four red cubes; C2 is the one in the red area
+    let heard = ear.hear(&kb, "the red cube that is not in the red area");
+    assert_eq!(entities(&heard), ["C11", "C5", "C8"]);
+    let heard = ear.hear(&kb, "the red cube not in the black area");
+    assert_eq!(entities(&heard), ["C2", "C5"]);
+    let heard = ear.hear(&kb, "the cube in the white area that isn't red or blue");
+    assert!(
+        !entities(&heard).contains(&"C5".to_string()),
+        "{}",
+        heard.report()
+    );
+    // the "not" said of the area would change nothing: it is the cube's
+    let heard = ear.hear(&kb, "the cube in the red area that is not green");
+    assert_eq!(entities(&heard), ["C10", "C2", "C3"]);
+    // what is denied is no triple of the description
+    assert!(heard.understood.iter().all(|t| t.predicate != "hasColor"));
+}

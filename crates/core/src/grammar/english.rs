@@ -154,6 +154,10 @@ pub const FILLERS: &[&str] = &[
     "please",
 ];
 
+/// Words that deny the modifier after them ("the cube that is not red"; `isn't` is split
+/// into `is` `n't`).
+pub const NEGATIONS: &[&str] = &["not", "n't"];
+
 /// Words that join two modifiers of one noun phrase ("in the red area and to the left of …").
 pub const CONJUNCTIONS: &[&str] = &["and"];
 

@@ -348,7 +348,7 @@ impl Turn<'_> {
 fn bindings(kb: &Snapshot, r: &Reading, binding: &[TermId]) -> BTreeMap<String, Name> {
     let names = r.var_names(kb);
     (1..r.nvars)
-        .filter(|v| names[*v].starts_with('?'))
+        .filter(|v| names[*v].starts_with('?') && !r.hidden(*v))
         .filter_map(|v| Some((names[v].clone(), Name::from(kb.name(*binding.get(v)?)))))
         .collect()
 }

@@ -169,12 +169,37 @@ pub(crate) fn decide(
             closest,
         };
     };
+    let mut tied: Vec<usize> = (0..fits.len())
+        .filter(|i| fits[*i] == Some(best_fit))
+        .collect();
+    let disagree = tied.windows(2).any(|w| {
+        let names = |i: usize| {
+            evaluated[i]
+                .candidates
+                .iter()
+                .map(|c| c.0)
+                .collect::<Vec<_>>()
+        };
+        names(w[0]) != names(w[1])
+    });
+    if disagree {
+        // readings that fit alike and disagree: the speaker meant every word to count
+        let vacuous: Vec<usize> = tied
+            .iter()
+            .map(|i| vacuous_parts(&heard.readings[*i], ev, restrict))
+            .collect();
+        let least = vacuous.iter().copied().min().unwrap_or(0);
+        tied = tied
+            .into_iter()
+            .zip(vacuous)
+            .filter(|(_, v)| *v == least)
+            .map(|(i, _)| i)
+            .collect();
+    }
     let mut candidates: Vec<Found> = Vec::new();
     let mut best = None;
-    for (i, (e, fit)) in evaluated.iter().zip(&fits).enumerate() {
-        if *fit != Some(best_fit) {
-            continue;
-        }
+    for i in tied {
+        let e = &evaluated[i];
         best.get_or_insert(i);
         for (x, binding) in &e.candidates {
             if !candidates.iter().any(|(y, _, _)| y == x) {
@@ -194,6 +219,19 @@ pub(crate) fn decide(
         unmatched: Vec::new(),
         closest: Vec::new(),
     }
+}
+
+/// How many parts of a reading change nothing ("the cube in the red area that is not green"
+/// with "not green" said of the area): the target's candidates are the same without them.
+fn vacuous_parts(r: &Reading, ev: &Evaluator<'_>, restrict: Option<&Bits>) -> usize {
+    let all = ev.target(r, &vec![false; r.parts.len()], restrict);
+    (0..r.parts.len())
+        .filter(|i| {
+            let mut dropped = vec![false; r.parts.len()];
+            dropped[*i] = true;
+            ev.target(r, &dropped, restrict) == all
+        })
+        .count()
 }
 
 /// The parts whose removal lets something match (the fewest; the target's noun last), and

@@ -4,7 +4,7 @@
 //! a different thing: "the other book"), and how well a reading fits what the speaker said ("the" promises one).
 
 use super::lexicon::Lexicon;
-use super::reading::Reading;
+use super::reading::{Part, Reading};
 use crate::kb::snapshot::Snapshot;
 use crate::reg::RegIndex;
 use crate::reg::bits::Bits;
@@ -42,7 +42,7 @@ impl Evaluated {
         }
         let unique_target = self.candidates.len() == 1 || !r.definite[0];
         let unique_landmarks = (1..r.nvars)
-            .filter(|v| r.definite[*v])
+            .filter(|v| r.definite[*v] && !r.hidden(*v))
             .all(|v| self.domains[v].count() <= 1);
         Some(2 * u8::from(unique_target) + u8::from(unique_landmarks))
     }
@@ -61,7 +61,28 @@ impl<'a> Evaluator<'a> {
     /// Evaluates a reading without the parts `dropped` says, the target restricted to
     /// `restrict` when given.
     pub fn evaluate(&self, r: &Reading, dropped: &[bool], restrict: Option<&Bits>) -> Evaluated {
-        let off = |select: fn(&super::reading::Part) -> &Vec<usize>, i: usize| {
+        let (domains, patterns) = self.domains(r, dropped, restrict);
+        let candidates = self.candidates(r, &domains, &patterns);
+        Evaluated {
+            domains,
+            candidates,
+        }
+    }
+
+    /// The target's possible individuals (no witness search).
+    pub fn target(&self, r: &Reading, dropped: &[bool], restrict: Option<&Bits>) -> Bits {
+        let (mut domains, _) = self.domains(r, dropped, restrict);
+        domains.swap_remove(0)
+    }
+
+    /// Every variable's possible individuals, and the patterns in force.
+    fn domains(
+        &self,
+        r: &Reading,
+        dropped: &[bool],
+        restrict: Option<&Bits>,
+    ) -> (Vec<Bits>, Vec<Pattern>) {
+        let off = |select: fn(&Part) -> &Vec<usize>, i: usize| {
             r.parts
                 .iter()
                 .zip(dropped)
@@ -71,17 +92,15 @@ impl<'a> Evaluator<'a> {
             .parts
             .iter()
             .zip(dropped)
-            .any(|(p, d)| !*d && p.impossible);
-        let patterns: Vec<Pattern> = r
-            .patterns
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| !off(|p| &p.patterns, *i))
-            .map(|(_, p)| *p)
+            .any(|(p, d)| !*d && p.impossible && !r.denied_part(p));
+        let active = |i: usize| !off(|p| &p.patterns, i);
+        let patterns: Vec<Pattern> = (0..r.patterns.len())
+            .filter(|i| active(*i) && !r.denied(*i, false))
+            .map(|i| r.patterns[i])
             .collect();
         let mut domains = self.matcher.unary_domains(r.nvars, &patterns);
         for (i, (v, id)) in r.fixed.iter().enumerate() {
-            if !off(|p| &p.fixed, i) {
+            if !off(|p| &p.fixed, i) && !r.denied(i, true) {
                 domains[*v].and_with(&self.index.bits_of([*id]));
             }
         }
@@ -91,6 +110,25 @@ impl<'a> Evaluator<'a> {
         if impossible {
             domains.iter_mut().for_each(Bits::clear_all);
         }
+        // "not": what the denied part holds of its subject is taken away
+        for (part, d) in r.parts.iter().zip(dropped) {
+            if *d || !part.negated || part.impossible {
+                continue;
+            }
+            let denied: Vec<Pattern> = part
+                .patterns
+                .iter()
+                .filter(|i| active(**i))
+                .map(|i| r.patterns[*i])
+                .collect();
+            let mut holds = self.matcher.unary_domains(r.nvars, &denied);
+            for i in &part.fixed {
+                let (v, id) = r.fixed[*i];
+                holds[v].and_with(&self.index.bits_of([id]));
+            }
+            self.matcher.project(&mut holds, &denied);
+            domains[part.subject].and_not(&holds[part.subject]);
+        }
         self.matcher.project(&mut domains, &patterns);
         for (i, g) in r.gradables.iter().enumerate() {
             if off(|p| &p.gradables, i) {
@@ -99,11 +137,7 @@ impl<'a> Evaluator<'a> {
             domains[g.var] = self.extreme(&domains[g.var], &g.properties, g.max);
             self.matcher.project(&mut domains, &patterns);
         }
-        let candidates = self.candidates(r, &domains, &patterns);
-        Evaluated {
-            domains,
-            candidates,
-        }
+        (domains, patterns)
     }
 
     /// The individuals of `domain` with the largest (smallest) value of the measures.
@@ -177,7 +211,7 @@ impl<'a> Evaluator<'a> {
         }
         let mut chosen = vec![x];
         let mut steps = 0usize;
-        let found = self.extend(r.nvars, &doms, patterns, &mut chosen, &mut steps);
+        let found = self.extend(r, r.nvars, &doms, patterns, &mut chosen, &mut steps);
         if found || steps > MAX_WITNESS_STEPS {
             // out of steps: the first values of the domains stand in for the rest
             for d in doms.iter().skip(chosen.len()) {
@@ -198,6 +232,7 @@ impl<'a> Evaluator<'a> {
     /// extension exists (or the steps ran out).
     fn extend(
         &self,
+        r: &Reading,
         n: usize,
         doms: &[Bits],
         patterns: &[Pattern],
@@ -207,6 +242,15 @@ impl<'a> Evaluator<'a> {
         let v = chosen.len();
         if v == n {
             return true;
+        }
+        if r.hidden(v) {
+            // said only under a "not": no binding to find
+            chosen.push(chosen[0]);
+            if self.extend(r, n, doms, patterns, chosen, steps) {
+                return true;
+            }
+            chosen.pop();
+            return false;
         }
         let values: Vec<usize> = doms[v].iter().filter(|y| !chosen.contains(y)).collect();
         for y in values {
@@ -221,7 +265,7 @@ impl<'a> Evaluator<'a> {
                 continue;
             }
             chosen.push(y);
-            if self.extend(n, &trial, patterns, chosen, steps) {
+            if self.extend(r, n, &trial, patterns, chosen, steps) {
                 return true;
             }
             chosen.pop();

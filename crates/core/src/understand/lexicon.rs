@@ -45,6 +45,8 @@ pub(crate) enum Meaning {
     Filler,
     /// "and".
     And,
+    /// "not", "n't".
+    Not,
     /// ",".
     Comma,
 }
@@ -219,6 +221,9 @@ impl Lexicon {
             self.add(w, Meaning::And);
         }
         self.add_words(vec![",".into()], Meaning::Comma);
+        for w in english::NEGATIONS {
+            self.add_words(vec![(*w).to_string()], Meaning::Not);
+        }
     }
 
     /// Class nouns: the realiser's (usable classes, in the noun's case) and their plurals,

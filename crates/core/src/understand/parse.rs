@@ -3,7 +3,7 @@
 //! ```text
 //! description := chunk link*          (or link* alone: "in the red area", a reply)
 //! chunk       := [det] [other] (ordinal | adjective | gradable)* (noun | "one" | name | ε)
-//! link        := [","] ["and"] [relative [copula]] filler* phrase chunk     "to the left of the box"
+//! link        := [","] ["and"] [relative [copula]] ["not"] filler* phrase chunk  "to the left of the box"
 //!              | … literal-phrase number [words]                            "among the four leftmost"
 //!              | … relative copula (adjective | gradable)                   "that is red"
 //! ```
@@ -92,6 +92,18 @@ pub(crate) enum LinkKind {
 pub(crate) struct Link {
     pub kind: LinkKind,
     pub tokens: Vec<usize>,
+    /// Said with "not" ("the cube that is not red", "not in the red area").
+    pub negated: bool,
+}
+
+/// How a link opens: its words before the phrase (", and that is not").
+#[derive(Debug, Clone)]
+struct Opening {
+    at: usize,
+    relative: bool,
+    copula: bool,
+    negated: bool,
+    words: Vec<usize>,
 }
 
 /// One reading of the words: chunks (the first is what the description is about) and links
@@ -229,38 +241,40 @@ impl Parser<'_> {
     /// `next_chunk`).
     fn link(&mut self, pos: usize, next_chunk: usize) -> Vec<(Link, Option<Chunk>, usize)> {
         let mut out = Vec::new();
-        let mut starts = vec![(pos, false, false, Vec::new())];
-        // optional ", " / "and", then a relative pronoun and a copula, then fillers
+        let mut starts = vec![Opening {
+            at: pos,
+            relative: false,
+            copula: false,
+            negated: false,
+            words: Vec::new(),
+        }];
+        // optional ", " / "and", then a relative pronoun and a copula, "not", fillers
         let mut i = 0;
         while i < starts.len() && starts.len() < 32 {
-            let (at, relative, copula, words) = starts[i].clone();
-            for (n, m) in self.at(at) {
-                let with = |w: &Vec<usize>| {
-                    let mut w = w.clone();
-                    w.extend(at..at + n);
-                    w
-                };
+            let o = starts[i].clone();
+            for (n, m) in self.at(o.at) {
+                let mut next = o.clone();
+                next.at = o.at + n;
+                next.words.extend(o.at..o.at + n);
                 match m {
-                    Meaning::Comma | Meaning::And if !relative => {
-                        starts.push((at + n, false, false, with(&words)));
-                    }
-                    Meaning::Relative if !relative => {
-                        starts.push((at + n, true, false, with(&words)));
-                    }
-                    Meaning::Copula if relative && !copula => {
-                        starts.push((at + n, true, true, with(&words)));
-                    }
-                    Meaning::Filler => starts.push((at + n, relative, copula, with(&words))),
-                    _ => {}
+                    Meaning::Comma | Meaning::And if !o.relative && !o.negated => {}
+                    Meaning::Relative if !o.relative && !o.negated => next.relative = true,
+                    Meaning::Copula if o.relative && !o.copula => next.copula = true,
+                    Meaning::Not if !o.negated => next.negated = true,
+                    Meaning::Filler => {}
+                    _ => continue,
                 }
+                starts.push(next);
             }
             i += 1;
         }
-        for (at, relative, copula, words) in starts {
-            self.furthest = self.furthest.max(at);
+        for o in starts {
+            self.furthest = self.furthest.max(o.at);
+            let at = o.at;
             for (n, m) in self.at(at) {
-                let mut tokens = words.clone();
+                let mut tokens = o.words.clone();
                 tokens.extend(at..at + n);
+                let mut links = Vec::new();
                 match m {
                     Meaning::Phrase(properties) => {
                         for (chunk, end) in self.chunks(at + n, false) {
@@ -271,22 +285,27 @@ impl Parser<'_> {
                             let link = Link {
                                 kind,
                                 tokens: tokens.clone(),
+                                negated: false,
                             };
-                            out.push((link, Some(chunk), end));
+                            links.push((link, Some(chunk), end));
                         }
                     }
                     Meaning::LiteralPhrase(list) => {
-                        out.extend(self.literal(at + n, &list, &tokens));
+                        links.extend(self.literal(at + n, &list, &tokens));
                     }
-                    Meaning::Adjective(pairs) if relative && copula => {
+                    Meaning::Adjective(pairs) if o.relative && o.copula => {
                         let quality = Quality::Values(pairs);
-                        out.push((predicate(quality, &tokens, at, n), None, at + n));
+                        links.push((predicate(quality, &tokens, at, n), None, at + n));
                     }
-                    Meaning::Gradable { max, properties } if relative && copula => {
+                    Meaning::Gradable { max, properties } if o.relative && o.copula => {
                         let quality = Quality::Gradable { max, properties };
-                        out.push((predicate(quality, &tokens, at, n), None, at + n));
+                        links.push((predicate(quality, &tokens, at, n), None, at + n));
                     }
                     _ => {}
+                }
+                for (mut link, chunk, end) in links {
+                    link.negated = o.negated;
+                    out.push((link, chunk, end));
                 }
             }
         }
@@ -330,7 +349,12 @@ impl Parser<'_> {
                     text: t.norm.clone(),
                     number,
                 };
-                (Link { kind, tokens }, None, end)
+                let link = Link {
+                    kind,
+                    tokens,
+                    negated: false,
+                };
+                (link, None, end)
             })
             .collect()
     }
@@ -449,5 +473,6 @@ fn predicate(quality: Quality, tokens: &[usize], at: usize, n: usize) -> Link {
     Link {
         kind: LinkKind::Predicate(adjective),
         tokens: tokens.to_vec(),
+        negated: false,
     }
 }

@@ -40,6 +40,10 @@ pub(crate) struct Part {
     pub impossible: bool,
     /// The noun of the thing the description is about: dropped last.
     pub target_noun: bool,
+    /// Said with "not": what it holds is taken away from its subject's candidates.
+    pub negated: bool,
+    /// The variable the part is said of.
+    pub subject: usize,
 }
 
 /// A reference to evaluate.
@@ -58,6 +62,17 @@ pub(crate) struct Reading {
     /// How far modifiers were attached from the phrase right before them (0: each to the
     /// nearest).
     pub score: u32,
+}
+
+impl Part {
+    /// True when the part holds pattern `i` (or, with `fixed`, name `i`).
+    fn holds(&self, i: usize, fixed: bool) -> bool {
+        if fixed {
+            self.fixed.contains(&i)
+        } else {
+            self.patterns.contains(&i)
+        }
+    }
 }
 
 /// A sense chosen for each of a reading's ambiguous words.
@@ -312,6 +327,8 @@ impl Reading {
         let link = &parse.links[l];
         let mut part = Part {
             tokens: link.tokens.clone(),
+            negated: link.negated,
+            subject: s,
             ..Part::default()
         };
         match &link.kind {
@@ -375,14 +392,47 @@ impl Reading {
         part
     }
 
+    /// True when pattern `i` (or name `i`, with `fixed`) is said under a "not".
+    pub fn denied(&self, i: usize, fixed: bool) -> bool {
+        self.parts.iter().any(|p| p.negated && p.holds(i, fixed))
+    }
+
+    /// True when part `p` is said under a "not" (it is one, or inside one).
+    pub fn denied_part(&self, p: &Part) -> bool {
+        p.negated
+            || (!p.tokens.is_empty()
+                && self
+                    .parts
+                    .iter()
+                    .any(|q| q.negated && p.tokens.iter().all(|t| q.tokens.contains(t))))
+    }
+
+    /// True when variable `v` appears only under a "not" ("the cube not on the table": the
+    /// table).
+    pub fn hidden(&self, v: usize) -> bool {
+        let in_pattern = |p: &Pattern| p.s == Slot::Var(v) || p.o == Slot::Var(v);
+        v != 0
+            && !self
+                .patterns
+                .iter()
+                .enumerate()
+                .any(|(i, p)| in_pattern(p) && !self.denied(i, false))
+            && !self
+                .fixed
+                .iter()
+                .enumerate()
+                .any(|(i, (x, _))| *x == v && !self.denied(i, true))
+    }
+
     /// The variable names of the reading's triples: `?0` for the target, `?1`… for the other
-    /// variables in order, the entity's name for a named one.
+    /// variables in order, the entity's name for a named one (empty for a hidden one).
     pub fn var_names(&self, kb: &Snapshot) -> Vec<String> {
         let mut next = 1;
         (0..self.nvars)
             .map(|v| match self.fixed.iter().find(|(x, _)| *x == v) {
                 Some((_, id)) => kb.name(*id).to_string(),
                 None if v == 0 => "?0".to_string(),
+                None if self.hidden(v) => String::new(),
                 None => {
                     next += 1;
                     format!("?{}", next - 1)
@@ -391,7 +441,8 @@ impl Reading {
             .collect()
     }
 
-    /// The reading's patterns as triples with variables, in REG's form (`?0 isA Cube`).
+    /// The reading's patterns as triples with variables, in REG's form (`?0 isA Cube`); what
+    /// is said under a "not" is not a triple.
     pub fn triples(&self, kb: &Snapshot) -> Vec<Triple> {
         let names = self.var_names(kb);
         let slot = |s: Slot| match s {
@@ -403,7 +454,9 @@ impl Reading {
         };
         self.patterns
             .iter()
-            .map(|p| {
+            .enumerate()
+            .filter(|(i, _)| !self.denied(*i, false))
+            .map(|(_, p)| {
                 let subject = match slot(p.s) {
                     Value::Entity(e) => e,
                     Value::Literal(l) => l.value.to_string(),

@@ -48,7 +48,8 @@ pub fn tokenize(text: &str) -> Vec<Token> {
     out
 }
 
-/// Pushes a word, splitting a trailing `'s` (`that's` → `that` `'s`) and dropping quotes.
+/// Pushes a word, splitting a trailing `'s` or `n't` (`that's` → `that` `'s`, `isn't` → `is`
+/// `n't`) and dropping quotes.
 fn push_word(out: &mut Vec<Token>, word: &str, offset: usize) {
     let trimmed = word.trim_matches('\'');
     if trimmed.is_empty() {
@@ -57,20 +58,22 @@ fn push_word(out: &mut Vec<Token>, word: &str, offset: usize) {
     let lead = word.len() - word.trim_start_matches('\'').len();
     let offset = offset + lead;
     let lower = trimmed.to_lowercase();
-    if let Some(stem) = lower.strip_suffix("'s")
-        && !stem.is_empty()
-    {
-        out.push(Token {
-            text: trimmed[..stem.len()].to_string(),
-            norm: stem.to_string(),
-            offset,
-        });
-        out.push(Token {
-            text: "'s".into(),
-            norm: "'s".into(),
-            offset: offset + stem.len(),
-        });
-        return;
+    for suffix in ["'s", "n't"] {
+        if let Some(stem) = lower.strip_suffix(suffix)
+            && !stem.is_empty()
+        {
+            out.push(Token {
+                text: trimmed[..stem.len()].to_string(),
+                norm: stem.to_string(),
+                offset,
+            });
+            out.push(Token {
+                text: trimmed[stem.len()..].to_string(),
+                norm: suffix.to_string(),
+                offset: offset + stem.len(),
+            });
+            return;
+        }
     }
     out.push(Token {
         text: trimmed.to_string(),
@@ -97,6 +100,7 @@ mod tests {
             ]
         );
         assert_eq!(words("-1 and 4."), ["-1", "and", "4"]);
+        assert_eq!(words("it isn't"), ["it", "is", "n't"]);
         let t = tokenize("the  TV");
         assert_eq!(t[1].text, "TV");
         assert_eq!(t[1].offset, 5);
