@@ -5,6 +5,7 @@
 use anyhow::Context;
 use kbreg_core::World;
 use kbreg_server::http;
+use kbreg_server::net::{ConnectionLimits, LimitedListener};
 use kbreg_server::service::{self, Config};
 use std::io::IsTerminal;
 use std::net::SocketAddr;
@@ -43,7 +44,39 @@ pub struct ServeArgs {
     /// no authentication).
     #[arg(long, requires = "http")]
     http_public: bool,
+    /// The longest any call may run, in seconds (gRPC and HTTP alike; a gRPC client's shorter
+    /// deadline applies first): its work is stopped then and a write not yet applied is
+    /// abandoned.
+    #[arg(long, default_value_t = 30.0, value_name = "SECONDS")]
+    query_timeout: f64,
+    /// The most search nodes one REG call may expand (a request may ask for fewer); a target
+    /// that needs more is answered `budget_exhausted`.
+    #[arg(long, default_value_t = service::DEFAULT_REG_MAX_NODES, value_name = "N")]
+    reg_max_nodes: usize,
+    /// A directory whose files clients may name in `CreateAgent`/`Load` (repeatable). Without
+    /// it, clients can send documents inline only: the server reads no file a client names.
+    #[arg(long = "allow-load", value_name = "DIR")]
+    allow_load: Vec<PathBuf>,
+    /// The most connections each listener keeps open at once (more are closed on arrival;
+    /// keep it under the process' open-file limit).
+    #[arg(long, default_value_t = 512, value_name = "N")]
+    max_connections: usize,
+    /// Seconds after which a connection on which nothing moved is closed (clients reconnect).
+    #[arg(long, default_value_t = 120.0, value_name = "SECONDS")]
+    idle_timeout: f64,
+    /// A host name the SPARQL endpoint answers for besides the loopback ones (repeatable;
+    /// against DNS rebinding). With `--http-public` and none given: any.
+    #[arg(long = "http-allow-host", value_name = "NAME", requires = "http")]
+    http_allow_hosts: Vec<String>,
+    /// An origin (`https://host[:port]`) whose browser requests the SPARQL endpoint accepts
+    /// besides its own (repeatable); other cross-origin requests are refused.
+    #[arg(long = "http-allow-origin", value_name = "ORIGIN", requires = "http")]
+    http_allow_origins: Vec<String>,
 }
+
+/// How long the calls in progress get to finish after Ctrl-C or SIGTERM (they are cancelled
+/// at once; this bounds what ignores it, like a load being read).
+const SHUTDOWN_GRACE: Duration = Duration::from_secs(10);
 
 /// The bundled scene: (name, Turtle), loaded into `robot` and `human_0`.
 const BUNDLED: &[(&str, &str)] = &[
@@ -129,13 +162,13 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
         .with_writer(std::io::stderr)
         .with_ansi(std::io::stderr().is_terminal())
         .init();
-    if !(args.cursor_ttl.is_finite() && args.cursor_ttl > 0.0) {
-        anyhow::bail!("--cursor-ttl must be a positive number of seconds");
-    }
     let config = Config {
-        cursor_ttl: Duration::from_secs_f64(args.cursor_ttl),
+        cursor_ttl: seconds(args.cursor_ttl, "--cursor-ttl")?,
         max_cursors: args.max_cursors,
         max_message_bytes: args.max_message_mib.saturating_mul(1 << 20),
+        call_timeout: seconds(args.query_timeout, "--query-timeout")?,
+        reg_max_nodes: args.reg_max_nodes,
+        allow_load: service::AllowedDirs::new(&args.allow_load).context("--allow-load")?,
     };
     if let Some(addr) = args.http
         && !addr.ip().is_loopback()
@@ -146,11 +179,29 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
              authentication; add --http-public to serve it beyond this machine"
         );
     }
+    if !args.addr.ip().is_loopback() {
+        tracing::warn!(
+            addr = %args.addr,
+            "gRPC listens beyond loopback without authentication: anyone who can reach this \
+             address may read and write every agent"
+        );
+    }
+    let limits = ConnectionLimits {
+        max_connections: args.max_connections.max(1),
+        idle_timeout: seconds(args.idle_timeout, "--idle-timeout")?,
+    };
+    let policy = http::Policy {
+        hosts: args.http_allow_hosts.clone(),
+        public: args.http.is_some_and(|a| !a.ip().is_loopback()),
+        origins: args.http_allow_origins.clone(),
+        // the work's own limit, and time to read the body and send the answer
+        timeout: config.call_timeout + Duration::from_secs(5),
+    };
     let world = world(&args)?;
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()?;
-    runtime.block_on(async {
+    let code = runtime.block_on(async {
         let listener = tokio::net::TcpListener::bind(args.addr)
             .await
             .with_context(|| format!("cannot listen on {}", args.addr))?;
@@ -162,6 +213,8 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
             ),
             None => None,
         };
+        let listener = LimitedListener::new(listener, limits);
+        let http_listener = http_listener.map(|l| LimitedListener::new(l, limits));
         let addr = listener.local_addr()?;
         println!("kbreg listening on {addr}");
         if let Some(l) = &http_listener {
@@ -169,12 +222,19 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
         }
         tracing::info!(%addr, agents = ?world.agent_names(), "serving kbreg.v1");
         let core = service::Core::new(world, config);
-        // one signal stops both servers
+        // one signal stops both servers, and cancels every call in progress
         let (stop, stopped) = tokio::sync::watch::channel(false);
+        let on_signal = core.clone();
         tokio::spawn(async move {
             shutdown_signal().await;
+            on_signal.shut_down();
             let _ = stop.send(true);
         });
+        let mut signalled = stopped.clone();
+        let grace = async move {
+            let _ = signalled.wait_for(|s| *s).await;
+            tokio::time::sleep(SHUTDOWN_GRACE).await;
+        };
         let until_stopped = move || {
             let mut stopped = stopped.clone();
             async move {
@@ -186,15 +246,35 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
             match http_listener {
                 Some(l) => {
                     tracing::info!(addr = %l.local_addr()?, "serving the SPARQL 1.1 Protocol");
-                    http::serve(core.clone(), l, until_stopped()).await
+                    http::serve(core.clone(), l, policy, until_stopped()).await
                 }
                 None => Ok(()),
             }
         };
-        tokio::try_join!(async { grpc.await.context("gRPC server") }, async {
-            web.await.context("HTTP server")
-        })?;
+        let servers = async {
+            tokio::try_join!(async { grpc.await.context("gRPC server") }, async {
+                web.await.context("HTTP server")
+            })
+        };
+        tokio::select! {
+            done = servers => { done?; }
+            () = grace => tracing::warn!(
+                "calls still running {} s after the signal: stopping anyway",
+                SHUTDOWN_GRACE.as_secs()
+            ),
+        }
         tracing::info!("stopped");
         anyhow::Ok(ExitCode::SUCCESS)
-    })
+    });
+    // blocking work that ignored its cancellation must not keep the process alive
+    runtime.shutdown_timeout(Duration::from_secs(1));
+    code
+}
+
+/// A positive duration given in seconds by `flag`.
+fn seconds(value: f64, flag: &str) -> anyhow::Result<Duration> {
+    if !(value.is_finite() && value > 0.0) {
+        anyhow::bail!("{flag} must be a positive number of seconds");
+    }
+    Ok(Duration::from_secs_f64(value))
 }

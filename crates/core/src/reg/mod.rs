@@ -29,6 +29,11 @@ pub use search::Search;
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex};
 
+/// The node budget of a search when its caller sets none: the CLI, the console, the bench and
+/// the server start from it (each has a flag to change it). Some 100 MB of search state at
+/// most; a target whose search needs more is answered `budget_exhausted`.
+pub const DEFAULT_MAX_NODES: usize = 100_000;
+
 /// What can make a REG request invalid.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RegError {
@@ -89,6 +94,10 @@ pub struct RegAnswer {
     pub nodes: usize,
     /// True when the search stopped on its node budget or deadline.
     pub budget_exhausted: bool,
+    /// True when no (further) expression exists: a first answer that is a failure because no
+    /// description refers to the target, or a next-best call after the last alternative. The
+    /// expression is then the best partial one. Never set with `budget_exhausted`.
+    pub exhausted: bool,
     /// The version of the agent the answer was computed on.
     pub version: u64,
     /// True when the target was named by its own label.

@@ -8,15 +8,17 @@
 //! module says exactly which triples).
 
 pub(crate) mod dataset;
+mod nesting;
 pub(crate) mod results;
 pub(crate) mod terms;
 mod update;
 
 use dataset::KbDataset;
 pub use dataset::{AGENT_NS, agent_graph_iri};
+pub use nesting::MAX_NESTING;
 pub use results::{ResultFormat, display_term, write_results};
 pub use terms::{from_rdf_literal, iri_name};
-pub use update::update;
+pub use update::{update, update_with};
 
 use crate::kb::KbError;
 use crate::kb::snapshot::Snapshot;
@@ -41,9 +43,40 @@ pub enum SparqlError {
     /// The knowledge base refused an update.
     #[error(transparent)]
     Kb(#[from] KbError),
+    /// The request nests brackets deeper than the parser can safely go; refused unparsed.
+    #[error(
+        "SPARQL request nested too deeply: more than {limit} levels of (), {{}} or [] \
+         (line {line}, column {column})"
+    )]
+    TooDeep {
+        /// The limit ([`MAX_NESTING`]).
+        limit: usize,
+        /// 1-based line where the limit is crossed.
+        line: usize,
+        /// 1-based column where the limit is crossed.
+        column: usize,
+    },
+    /// The result grew past the caller's bound before it was complete.
+    #[error("the result is larger than {limit} bytes: add a LIMIT (or select fewer variables)")]
+    TooLarge {
+        /// The bound, in bytes of terms' text.
+        limit: usize,
+    },
     /// A well-formed request kbreg does not support (names the operation).
     #[error("unsupported SPARQL: {0}")]
     Unsupported(String),
+}
+
+impl SparqlError {
+    /// True when the request stopped because its [`crate::Cancel`] was set (evaluation or
+    /// commit), not because of anything in it.
+    pub fn is_cancelled(&self) -> bool {
+        matches!(
+            self,
+            SparqlError::Evaluation(spareval::QueryEvaluationError::Cancelled)
+                | SparqlError::Kb(KbError::Cancelled(_))
+        )
+    }
 }
 
 /// The parser with kbreg's prefixes declared.
@@ -81,16 +114,27 @@ pub enum QueryOutcome {
 pub struct Query {
     inner: spargebra::Query,
     cancel: Option<crate::Cancel>,
+    max_bytes: Option<usize>,
 }
 
 impl Query {
     /// Parses a query (the kbreg prefixes need no declaration).
     pub fn parse(text: &str) -> Result<Query, SparqlError> {
+        nesting::check(text)?;
         let inner = parser().parse_query(text).map_err(SparqlError::Syntax)?;
         Ok(Query {
             inner,
             cancel: None,
+            max_bytes: None,
         })
+    }
+
+    /// The same query, stopped with [`SparqlError::TooLarge`] as soon as its result's terms
+    /// hold more than `max_bytes` bytes of text: a result too large to send is never built
+    /// whole.
+    pub fn with_max_bytes(mut self, max_bytes: usize) -> Query {
+        self.max_bytes = Some(max_bytes);
+        self
     }
 
     /// The same query, stopped (with [`SparqlError::Evaluation`], cancelled) as soon as
@@ -156,13 +200,17 @@ impl Query {
                     .collect(),
             );
         }
+        let mut size = ResultSize::new(self.max_bytes);
         match prepared.execute(dataset).map_err(SparqlError::Evaluation)? {
             QueryResults::Solutions(solutions) => {
                 let variables: Vec<oxrdf::Variable> = solutions.variables().to_vec();
                 let mut rows = Vec::new();
                 for solution in solutions {
                     let solution = solution.map_err(SparqlError::Evaluation)?;
-                    rows.push(variables.iter().map(|v| solution.get(v).cloned()).collect());
+                    let row: Vec<Option<oxrdf::Term>> =
+                        variables.iter().map(|v| solution.get(v).cloned()).collect();
+                    size.add(row.iter().flatten())?;
+                    rows.push(row);
                 }
                 Ok(QueryOutcome::Solutions {
                     variables: variables.iter().map(|v| v.as_str().to_string()).collect(),
@@ -170,11 +218,17 @@ impl Query {
                 })
             }
             QueryResults::Boolean(b) => Ok(QueryOutcome::Boolean(b)),
-            QueryResults::Graph(triples) => Ok(QueryOutcome::Graph(
-                triples
-                    .collect::<Result<_, _>>()
-                    .map_err(SparqlError::Evaluation)?,
-            )),
+            QueryResults::Graph(triples) => {
+                let mut out = Vec::new();
+                for t in triples {
+                    let t = t.map_err(SparqlError::Evaluation)?;
+                    let subject = oxrdf::Term::from(t.subject.clone());
+                    let predicate = oxrdf::Term::from(t.predicate.clone());
+                    size.add([&subject, &predicate, &t.object])?;
+                    out.push(t);
+                }
+                Ok(QueryOutcome::Graph(out))
+            }
         }
     }
 }
@@ -182,6 +236,47 @@ impl Query {
 impl fmt::Display for Query {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         self.inner.fmt(f)
+    }
+}
+
+/// The text a result holds so far, against an optional bound.
+struct ResultSize {
+    bytes: usize,
+    limit: Option<usize>,
+}
+
+impl ResultSize {
+    fn new(limit: Option<usize>) -> ResultSize {
+        ResultSize { bytes: 0, limit }
+    }
+
+    /// Counts the terms of one row (or triple); an error past the bound.
+    fn add<'t>(
+        &mut self,
+        terms: impl IntoIterator<Item = &'t oxrdf::Term>,
+    ) -> Result<(), SparqlError> {
+        let Some(limit) = self.limit else {
+            return Ok(());
+        };
+        for t in terms {
+            self.bytes = self.bytes.saturating_add(term_bytes(t));
+        }
+        // each row costs a little framing even when its terms are short
+        self.bytes = self.bytes.saturating_add(4);
+        if self.bytes > limit {
+            return Err(SparqlError::TooLarge { limit });
+        }
+        Ok(())
+    }
+}
+
+fn term_bytes(t: &oxrdf::Term) -> usize {
+    match t {
+        oxrdf::Term::NamedNode(n) => n.as_str().len(),
+        oxrdf::Term::BlankNode(b) => b.as_str().len(),
+        oxrdf::Term::Literal(l) => l.value().len() + l.datatype().as_str().len(),
+        #[allow(unreachable_patterns)]
+        _ => 64,
     }
 }
 

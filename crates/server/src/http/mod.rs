@@ -15,10 +15,14 @@
 //! pool; a panic there is a 500, never a dropped connection.
 
 mod error;
+mod guard;
 mod negotiate;
 mod protocol;
 
-use crate::service::Shared;
+pub use guard::Policy;
+
+use crate::net::LimitedListener;
+use crate::service::{Call, Shared};
 use axum::Router;
 use axum::body::Bytes;
 use axum::extract::{DefaultBodyLimit, Path, State};
@@ -31,10 +35,10 @@ use kbreg_core::sparql::{self, QueryOutcome, agent_graph_iri};
 use protocol::Operation;
 use std::future::Future;
 use std::sync::Arc;
-use tokio::net::TcpListener;
 
-/// The routes over the shared state.
-pub fn router(core: Shared) -> Router {
+/// The routes over the shared state, behind the `Host`/`Origin` checks and time limit of
+/// `policy`.
+pub fn router(core: Shared, policy: Policy) -> Router {
     let limit = core.config().max_message_bytes;
     let sparql = || {
         get(endpoint)
@@ -58,22 +62,50 @@ pub fn router(core: Shared) -> Router {
         })
         .layer(DefaultBodyLimit::max(limit))
         .with_state(core)
+        .layer(axum::middleware::from_fn_with_state(
+            Arc::new(policy),
+            guard::guard,
+        ))
 }
 
-/// Serves the endpoint on `listener` until `shutdown` resolves.
+/// How long a client may take to send a request's headers.
+const HEADER_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(10);
+
+/// The largest request head (request line and headers: a URL carrying a query included).
+const MAX_HEAD_BYTES: usize = 64 * 1024;
+
+/// Serves the endpoint on `listener` until `shutdown` resolves, then lets the requests in
+/// progress finish (they are cancelled by the service's shutdown).
 pub async fn serve(
     core: Shared,
-    listener: TcpListener,
+    listener: LimitedListener,
+    policy: Policy,
     shutdown: impl Future<Output = ()> + Send + 'static,
 ) -> std::io::Result<()> {
-    use axum::serve::ListenerExt;
-    // small answers: without TCP_NODELAY a keep-alive client waits for a delayed ACK
-    let listener = listener.tap_io(|tcp| {
-        let _ = tcp.set_nodelay(true);
-    });
-    axum::serve(listener, router(core))
-        .with_graceful_shutdown(shutdown)
-        .await
+    use hyper_util::rt::{TokioIo, TokioTimer};
+    use hyper_util::service::TowerToHyperService;
+    let app = router(core, policy);
+    let graceful = hyper_util::server::graceful::GracefulShutdown::new();
+    tokio::pin!(shutdown);
+    loop {
+        let (io, _) = tokio::select! {
+            accepted = listener.accept() => accepted,
+            () = &mut shutdown => break,
+        };
+        let connection = hyper::server::conn::http1::Builder::new()
+            .timer(TokioTimer::new())
+            .header_read_timeout(HEADER_TIMEOUT)
+            .max_buf_size(MAX_HEAD_BYTES)
+            .serve_connection(TokioIo::new(io), TowerToHyperService::new(app.clone()));
+        let connection = graceful.watch(connection);
+        tokio::spawn(async move {
+            if let Err(e) = connection.await {
+                tracing::debug!("http connection: {e}");
+            }
+        });
+    }
+    graceful.shutdown().await;
+    Ok(())
 }
 
 async fn index(State(core): State<Shared>) -> String {
@@ -113,26 +145,15 @@ async fn endpoint(
         .get(header::ACCEPT)
         .and_then(|v| v.to_str().ok())
         .map(str::to_string);
-    let work = move || match agent {
-        Some(name) => on_agent(&core, &name, op, accept.as_deref()),
-        None => on_dataset(&core, op, accept.as_deref()),
+    let shared = Arc::clone(&core);
+    let work = move |call: &Call| match agent {
+        Some(name) => on_agent(&shared, &name, op, accept.as_deref(), call),
+        None => on_dataset(&shared, op, accept.as_deref(), call),
     };
-    match tokio::task::spawn_blocking(work).await {
+    match core.run_call(core.call(None), work).await {
         Ok(Ok(response)) => response,
         Ok(Err(problem)) => problem.into_response(),
-        Err(e) => {
-            let what = if e.is_panic() {
-                "panicked"
-            } else {
-                "was cancelled"
-            };
-            tracing::error!("an HTTP request {what}: {e}");
-            Problem::new(
-                StatusCode::INTERNAL_SERVER_ERROR,
-                format!("internal error: the request {what} (a bug, logged by the server)"),
-            )
-            .into_response()
-        }
+        Err(stopped) => Problem::from(stopped).into_response(),
     }
 }
 
@@ -142,6 +163,7 @@ fn on_agent(
     name: &str,
     op: Operation,
     accept: Option<&str>,
+    call: &Call,
 ) -> Result<Response, Problem> {
     let agent = core.world().agent(name)?;
     match op {
@@ -152,8 +174,10 @@ fn on_agent(
         } => {
             let kb = agent.snapshot();
             let named = [(agent_graph_iri(name), &*kb)];
-            let outcome =
-                sparql::query_graphs(Some(&kb), &named, &text, &default_graphs, &named_graphs)?;
+            let outcome = sparql::Query::parse(&text)?
+                .with_cancel(call.cancel.clone())
+                .with_max_bytes(core.config().max_message_bytes)
+                .run_graphs(Some(&kb), &named, &default_graphs, &named_graphs)?;
             let mut response = answer(&outcome, accept)?;
             set_version(&mut response, kb.version());
             Ok(response)
@@ -165,7 +189,7 @@ fn on_agent(
                      reads and writes the agent's own graph",
                 ));
             }
-            let version = sparql::update(&agent, &text)?;
+            let version = sparql::update_with(&agent, &text, &call.write_options(None))?;
             tracing::debug!(agent = name, version, "sparql update over http");
             let mut response = format!("agent `{name}` at version {version}\n").into_response();
             set_version(&mut response, version);
@@ -175,7 +199,12 @@ fn on_agent(
 }
 
 /// A request on the dataset of every agent (on the blocking pool).
-fn on_dataset(core: &Shared, op: Operation, accept: Option<&str>) -> Result<Response, Problem> {
+fn on_dataset(
+    core: &Shared,
+    op: Operation,
+    accept: Option<&str>,
+    call: &Call,
+) -> Result<Response, Problem> {
     let Operation::Query {
         text,
         default_graphs,
@@ -197,7 +226,10 @@ fn on_dataset(core: &Shared, op: Operation, accept: Option<&str>) -> Result<Resp
         .collect();
     let named: Vec<(String, &Snapshot)> =
         snapshots.iter().map(|(g, s)| (g.clone(), &**s)).collect();
-    let outcome = sparql::query_graphs(None, &named, &text, &default_graphs, &named_graphs)?;
+    let outcome = sparql::Query::parse(&text)?
+        .with_cancel(call.cancel.clone())
+        .with_max_bytes(core.config().max_message_bytes)
+        .run_graphs(None, &named, &default_graphs, &named_graphs)?;
     answer(&outcome, accept)
 }
 

@@ -4,25 +4,30 @@
 use super::convert::agent_info;
 use super::error::{self, invalid};
 use super::pb::{self, agents_server::Agents};
-use super::{Core, Deadline, Shared, handle};
+use super::{Call, Core, Shared, handle};
 use kbreg_core::kb::{Edit, Strictness};
 use kbreg_core::load::{self, LoadReport};
-use kbreg_core::vocab::Interner;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use tonic::{Request, Response, Status};
 
 /// The Agents service.
 pub struct Service(pub Shared);
 
-/// Reads server-side paths and inline documents into one batch of edits.
+/// Reads server-side paths (confined to the allowed directories) and inline documents into
+/// one batch of edits.
 fn read_sources(
-    terms: &Interner,
+    core: &Core,
     paths: &[String],
     documents: &[pb::Document],
 ) -> Result<(Vec<Edit>, pb::LoadSummary), Status> {
-    let paths: Vec<PathBuf> = paths.iter().map(PathBuf::from).collect();
+    let terms = core.world.terms();
+    let files = core
+        .config
+        .allow_load
+        .resolve(paths)
+        .map_err(|(i, m)| Status::permission_denied(format!("paths[{i}]: {m}")))?;
     let (mut edits, report) =
-        load::read_files(terms, &paths).map_err(|e| error::at("paths", error::kb(e)))?;
+        load::read_files(terms, &files).map_err(|e| error::at("paths", error::kb(e)))?;
     let mut summary = summary(report);
     for (i, doc) in documents.iter().enumerate() {
         let field = format!("documents[{i}]");
@@ -76,7 +81,7 @@ fn required(name: &str, field: &str) -> Result<String, Status> {
 fn create(
     core: &Core,
     r: pb::CreateAgentRequest,
-    _: Option<Deadline>,
+    call: &Call,
 ) -> Result<pb::CreateAgentResponse, Status> {
     let name = required(&r.name, "name")?;
     let world = &core.world;
@@ -84,22 +89,22 @@ fn create(
         if !r.paths.is_empty() || !r.documents.is_empty() {
             return Err(invalid("fork_of", "excludes paths and documents"));
         }
-        let agent = world.fork(&r.fork_of, &name).map_err(error::kb)?;
+        let agent = world
+            .fork_with(&r.fork_of, &name, &call.write_options(None))
+            .map_err(error::kb)?;
         tracing::info!(agent = %name, fork_of = %r.fork_of, "agent forked");
         return Ok(pb::CreateAgentResponse {
             agent: Some(agent_info(&agent)),
             loaded: Some(pb::LoadSummary::default()),
         });
     }
-    let (edits, loaded) = read_sources(world.terms(), &r.paths, &r.documents)?;
-    let agent = world.create_agent(&name).map_err(error::kb)?;
-    if !edits.is_empty()
-        && let Err(e) = agent.apply_edits(edits, Strictness::Lenient)
-    {
-        // Nothing half-made stays behind.
-        let _ = world.delete_agent(&name);
-        return Err(error::kb(e));
-    }
+    // the names of documents that fail to load are given back
+    let stage = world.terms().stage();
+    let (edits, loaded) = read_sources(core, &r.paths, &r.documents)?;
+    let agent = world
+        .create_agent_with(&name, edits, &call.write_options(None))
+        .map_err(error::kb)?;
+    stage.commit();
     tracing::info!(agent = %name, version = agent.version(), "agent created");
     Ok(pb::CreateAgentResponse {
         agent: Some(agent_info(&agent)),
@@ -110,19 +115,17 @@ fn create(
 fn delete(
     core: &Core,
     r: pb::DeleteAgentRequest,
-    _: Option<Deadline>,
+    call: &Call,
 ) -> Result<pb::DeleteAgentResponse, Status> {
     let name = required(&r.name, "name")?;
-    core.world.delete_agent(&name).map_err(error::kb)?;
+    core.world
+        .delete_agent_with(&name, &call.write_options(None))
+        .map_err(error::kb)?;
     tracing::info!(agent = %name, "agent deleted");
     Ok(pb::DeleteAgentResponse {})
 }
 
-fn list(
-    core: &Core,
-    _: pb::ListAgentsRequest,
-    _: Option<Deadline>,
-) -> Result<pb::ListAgentsResponse, Status> {
+fn list(core: &Core, _: pb::ListAgentsRequest, _: &Call) -> Result<pb::ListAgentsResponse, Status> {
     let world = &core.world;
     let agents = world
         .agent_names()
@@ -133,22 +136,20 @@ fn list(
     Ok(pb::ListAgentsResponse { agents })
 }
 
-fn get(core: &Core, r: pb::GetAgentRequest, _: Option<Deadline>) -> Result<pb::AgentInfo, Status> {
+fn get(core: &Core, r: pb::GetAgentRequest, _: &Call) -> Result<pb::AgentInfo, Status> {
     let name = required(&r.name, "name")?;
     let agent = core.world.agent(&name).map_err(error::kb)?;
     Ok(agent_info(&agent))
 }
 
-fn load_into(
-    core: &Core,
-    r: pb::LoadRequest,
-    _: Option<Deadline>,
-) -> Result<pb::LoadResponse, Status> {
+fn load_into(core: &Core, r: pb::LoadRequest, call: &Call) -> Result<pb::LoadResponse, Status> {
     let agent = core.world.agent(&r.agent).map_err(error::kb)?;
-    let (edits, loaded) = read_sources(core.world.terms(), &r.paths, &r.documents)?;
+    let stage = core.world.terms().stage();
+    let (edits, loaded) = read_sources(core, &r.paths, &r.documents)?;
     let version = agent
-        .apply_edits(edits, Strictness::Lenient)
+        .apply_edits(edits, Strictness::Lenient, &call.write_options(None))
         .map_err(error::kb)?;
+    stage.commit();
     tracing::info!(agent = %r.agent, version, sources = loaded.sources.len(), "loaded");
     Ok(pb::LoadResponse {
         agent: Some(agent_info(&agent)),

@@ -22,6 +22,8 @@ pub fn kb(e: KbError) -> Status {
         KbError::UnknownAgent(_) | KbError::UnknownEntity { .. } => Code::NotFound,
         KbError::AgentExists(_) => Code::AlreadyExists,
         KbError::VersionConflict { .. } => Code::FailedPrecondition,
+        // only shutdown cancels a write whose caller is still there to hear it
+        KbError::Cancelled(_) => Code::Unavailable,
         KbError::BadAgentName(_) | KbError::BadStatement { .. } | KbError::Load { .. } => {
             Code::InvalidArgument
         }
@@ -56,7 +58,21 @@ pub fn reg(e: RegError) -> Status {
 pub fn sparql(e: SparqlError) -> Status {
     match e {
         SparqlError::Kb(k) => kb(k),
+        e @ SparqlError::TooLarge { .. } => Status::resource_exhausted(e.to_string()),
+        e if e.is_cancelled() => {
+            Status::unavailable("the request was cancelled (the server is stopping)")
+        }
         other => Status::invalid_argument(other.to_string()),
+    }
+}
+
+/// A piece of a request quoted in an error, cut to 200 characters (a client may send a
+/// megabyte-long name; its error need not carry it back).
+pub fn clip(text: &str) -> std::borrow::Cow<'_, str> {
+    const MAX: usize = 200;
+    match text.char_indices().nth(MAX) {
+        None => text.into(),
+        Some((at, _)) => format!("{}… ({} bytes)", &text[..at], text.len()).into(),
     }
 }
 

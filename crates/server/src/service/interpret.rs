@@ -5,7 +5,7 @@
 use super::convert::{answer_pb, literal_pb, reg_request, triple};
 use super::error::{self, invalid};
 use super::pb::{self, interpret_server::Interpret};
-use super::{Core, Deadline, Shared, handle, view};
+use super::{Call, Core, Shared, handle, view};
 use kbreg_core::reg::RegRequest;
 use kbreg_core::understand::{
     Answer, Description, Dialogue, InterpretRequest, Interpretation, Outcome, Reply,
@@ -34,7 +34,7 @@ fn understand(e: UnderstandError) -> Status {
 fn clarify(
     o: Option<&pb::ClarifyOptions>,
     field: &str,
-    deadline: Option<Deadline>,
+    call: &Call,
 ) -> Result<(RegRequest, usize), Status> {
     let reg = o.and_then(|o| o.reg.as_ref());
     if let Some(r) = reg {
@@ -51,7 +51,7 @@ fn clarify(
             ));
         }
     }
-    let template = reg_request("", reg, &format!("{field}.reg"), deadline.map(|d| d.search))?;
+    let template = reg_request("", reg, &format!("{field}.reg"), call.budget())?;
     let max = o
         .and_then(|o| o.max_alternatives)
         .map_or(MAX_ALTERNATIVES, |n| {
@@ -67,7 +67,7 @@ fn language(l: &str) -> Option<String> {
 fn interpret(
     core: &Core,
     r: pb::InterpretRequest,
-    deadline: Option<Deadline>,
+    call: &Call,
 ) -> Result<pb::InterpretResponse, Status> {
     use pb::interpret_request::Description as D;
     let description = match &r.description {
@@ -88,7 +88,7 @@ fn interpret(
         r.expected_version,
         "overlay",
     )?;
-    let (template, max_alternatives) = clarify(r.clarify.as_ref(), "clarify", deadline)?;
+    let (template, max_alternatives) = clarify(r.clarify.as_ref(), "clarify", call)?;
     let req = InterpretRequest {
         description,
         language: language(&r.language),
@@ -105,7 +105,7 @@ fn interpret(
 fn reply(
     core: &Core,
     r: pb::ReplyRequest,
-    deadline: Option<Deadline>,
+    call: &Call,
 ) -> Result<pb::InterpretResponse, Status> {
     use pb::reply_request::Answer as A;
     let answer = match &r.answer {
@@ -133,7 +133,7 @@ fn reply(
         r.expected_version,
         "overlay",
     )?;
-    let (template, max_alternatives) = clarify(r.clarify.as_ref(), "clarify", deadline)?;
+    let (template, max_alternatives) = clarify(r.clarify.as_ref(), "clarify", call)?;
     let req = Reply {
         context,
         answer,
@@ -248,12 +248,13 @@ mod tests {
             }),
             max_alternatives: Some(2),
         };
-        let e = clarify(Some(&o), "clarify", None).unwrap_err();
+        let call = Call::new(std::time::Duration::from_secs(1), 1000);
+        let e = clarify(Some(&o), "clarify", &call).unwrap_err();
         assert_eq!(
             e.message(),
             "clarify.reg.context: must be empty: the description is the context"
         );
-        let (_, max) = clarify(None, "clarify", None).unwrap();
+        let (_, max) = clarify(None, "clarify", &call).unwrap();
         assert_eq!(max, MAX_ALTERNATIVES);
     }
 }
