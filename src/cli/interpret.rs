@@ -5,7 +5,7 @@ use super::LoadArgs;
 use kbreg_core::Triple;
 use kbreg_core::reg::{Budget, RegEngine, RegRequest};
 use kbreg_core::understand::{
-    Answer, Description, InterpretRequest, Interpretation, Interpreter, Outcome, Reply,
+    Answer, Description, InterpretRequest, Interpretation, Interpreter, Options, Outcome, Reply,
 };
 use std::process::ExitCode;
 
@@ -69,11 +69,14 @@ pub fn run(args: InterpretArgs) -> anyhow::Result<ExitCode> {
         ..RegRequest::default()
     };
     let (engine, interpreter) = (RegEngine::new(), Interpreter::new());
+    let options = Options {
+        language: args.lang.clone(),
+        clarify,
+        max_alternatives: args.max_alternatives,
+    };
     let req = InterpretRequest {
         description,
-        language: args.lang.clone(),
-        clarify: clarify.clone(),
-        max_alternatives: args.max_alternatives,
+        options: options.clone(),
     };
     let mut heard = interpreter.interpret(&engine, &kb, &req)?;
     show(&heard, args.json)?;
@@ -88,9 +91,7 @@ pub fn run(args: InterpretArgs) -> anyhow::Result<ExitCode> {
         let reply = Reply {
             context: heard.context.clone(),
             answer,
-            language: args.lang.clone(),
-            clarify: clarify.clone(),
-            max_alternatives: args.max_alternatives,
+            options: options.clone(),
         };
         heard = interpreter.reply(&engine, &kb, &reply)?;
         show(&heard, args.json)?;

@@ -10,8 +10,8 @@ use super::lexicon::Lexicon;
 use super::reading::{Reading, from_triples};
 use super::report::message;
 use super::{
-    Answer, Candidate, Description, Dialogue, Interpretation, Outcome, UnderstandError, Unread,
-    clarification_request,
+    Answer, Candidate, Description, Dialogue, Interpretation, Options, Outcome, UnderstandError,
+    Unread, clarification_request,
 };
 use crate::kb::change::{Triple, Value};
 use crate::kb::snapshot::Snapshot;
@@ -23,22 +23,22 @@ use std::sync::Arc;
 /// The most candidates REG is run for (the question names the cheapest of them).
 const MAX_EXPRESSED: usize = 12;
 
-/// How clarification expressions are searched.
-pub(crate) struct Options {
-    template: RegRequest,
+/// How clarification expressions are searched: the options' REG request in their language.
+pub(crate) struct Template {
+    request: RegRequest,
     max_alternatives: usize,
 }
 
-impl Options {
-    /// The options of a request: its REG template in its language.
-    pub fn of(template: &RegRequest, language: Option<&str>, max_alternatives: usize) -> Options {
-        let mut template = template.clone();
-        if template.language.is_none() {
-            template.language = language.map(str::to_string);
+impl Template {
+    /// The template of a request's options.
+    pub fn of(options: &Options) -> Template {
+        let mut request = options.clarify.clone();
+        if request.language.is_none() {
+            request.language = options.language.clone();
         }
-        Options {
-            template,
-            max_alternatives,
+        Template {
+            request,
+            max_alternatives: options.max_alternatives,
         }
     }
 }
@@ -48,7 +48,7 @@ pub(crate) struct Turn<'a> {
     pub engine: &'a RegEngine,
     pub kb: &'a Arc<Snapshot>,
     pub index: &'a RegIndex,
-    pub options: &'a Options,
+    pub template: &'a Template,
 }
 
 impl Turn<'_> {
@@ -280,7 +280,7 @@ impl Turn<'_> {
                 bindings: BTreeMap::new(),
                 expression: None,
             };
-            if n >= MAX_EXPRESSED || self.options.max_alternatives == 0 {
+            if n >= MAX_EXPRESSED || self.template.max_alternatives == 0 {
                 rest.push(candidate);
                 continue;
             }
@@ -301,7 +301,7 @@ impl Turn<'_> {
                 .unwrap_or(std::cmp::Ordering::Equal)
                 .then_with(|| a.entity.cmp(&b.entity))
         });
-        let listed = expressed.len().min(self.options.max_alternatives);
+        let listed = expressed.len().min(self.template.max_alternatives);
         let mut texts: Vec<String> = Vec::new();
         let mut unreferable = false;
         let mut out: Vec<Candidate> = Vec::new();
@@ -328,13 +328,13 @@ impl Turn<'_> {
         let kb = self.kb;
         let target = kb.name(x).to_string();
         let plain =
-            clarification_request(&self.options.template, &target, Vec::new(), BTreeMap::new());
+            clarification_request(&self.template.request, &target, Vec::new(), BTreeMap::new());
         let with_context = context.map(|(r, binding)| {
             let symbols = bindings(kb, r, binding)
                 .into_iter()
                 .map(|(v, e)| (v, e.to_string()))
                 .collect();
-            clarification_request(&self.options.template, &target, r.triples(kb), symbols)
+            clarification_request(&self.template.request, &target, r.triples(kb), symbols)
         });
         let req = with_context.as_ref().unwrap_or(&plain);
         self.engine

@@ -84,11 +84,9 @@ pub enum Description {
     Triples(Vec<Triple>),
 }
 
-/// A request to interpret a description in the speaker's beliefs.
+/// How a description or a reply is read and clarified (the same for both).
 #[derive(Debug, Clone, PartialEq)]
-pub struct InterpretRequest {
-    /// What the speaker said.
-    pub description: Description,
+pub struct Options {
     /// The language of the words (default: the agent's working language).
     pub language: Option<String>,
     /// How clarification expressions are searched: the costs, usable properties, budget and
@@ -96,6 +94,25 @@ pub struct InterpretRequest {
     pub clarify: RegRequest,
     /// The most candidates a question names (default 4; 0 asks no question).
     pub max_alternatives: usize,
+}
+
+impl Default for Options {
+    fn default() -> Options {
+        Options {
+            language: None,
+            clarify: RegRequest::default(),
+            max_alternatives: 4,
+        }
+    }
+}
+
+/// A request to interpret a description in the speaker's beliefs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InterpretRequest {
+    /// What the speaker said.
+    pub description: Description,
+    /// How it is read and clarified.
+    pub options: Options,
 }
 
 impl InterpretRequest {
@@ -108,9 +125,7 @@ impl InterpretRequest {
     pub fn new(description: Description) -> InterpretRequest {
         InterpretRequest {
             description,
-            language: None,
-            clarify: RegRequest::default(),
-            max_alternatives: 4,
+            options: Options::default(),
         }
     }
 }
@@ -144,13 +159,8 @@ pub struct Reply {
     pub context: Dialogue,
     /// What the person answered.
     pub answer: Answer,
-    /// The language, the clarification options and the most alternatives, as in
-    /// [`InterpretRequest`].
-    pub language: Option<String>,
-    /// See [`InterpretRequest::clarify`].
-    pub clarify: RegRequest,
-    /// See [`InterpretRequest::max_alternatives`].
-    pub max_alternatives: usize,
+    /// How it is read and the next question asked.
+    pub options: Options,
 }
 
 impl Reply {
@@ -164,9 +174,7 @@ impl Reply {
         Reply {
             context,
             answer,
-            language: None,
-            clarify: RegRequest::default(),
-            max_alternatives: 4,
+            options: Options::default(),
         }
     }
 }
@@ -275,16 +283,25 @@ impl Interpreter {
         lex
     }
 
-    fn setup(
+    /// A turn of a dialogue on the speaker's beliefs, with its vocabulary.
+    fn turn<'a, R>(
         &self,
-        engine: &RegEngine,
-        kb: &Arc<Snapshot>,
-        language: Option<&str>,
-    ) -> (Arc<RegIndex>, Arc<Lexicon>) {
-        let language = language.unwrap_or_else(|| kb.language()).to_string();
-        let index = engine.index(kb, &language);
+        engine: &'a RegEngine,
+        kb: &'a Arc<Snapshot>,
+        options: &Options,
+        f: impl FnOnce(&clarify::Turn<'_>, &Lexicon) -> R,
+    ) -> R {
+        let language = options.language.as_deref().unwrap_or_else(|| kb.language());
+        let index = engine.index(kb, language);
         let lex = self.lexicon(kb, &index);
-        (index, lex)
+        let template = clarify::Template::of(options);
+        let turn = clarify::Turn {
+            engine,
+            kb,
+            index: &index,
+            template: &template,
+        };
+        f(&turn, &lex)
     }
 
     /// Interprets a description in the beliefs of its speaker (`kb`).
@@ -294,17 +311,10 @@ impl Interpreter {
         kb: &Arc<Snapshot>,
         req: &InterpretRequest,
     ) -> Result<Interpretation, UnderstandError> {
-        let (index, lex) = self.setup(engine, kb, req.language.as_deref());
-        let heard = decide::Heard::read(kb, &lex, &req.description, "triples")?;
-        let options =
-            clarify::Options::of(&req.clarify, req.language.as_deref(), req.max_alternatives);
-        let ctx = clarify::Turn {
-            engine,
-            kb,
-            index: &index,
-            options: &options,
-        };
-        Ok(ctx.first(&heard))
+        self.turn(engine, kb, &req.options, |turn, lex| {
+            let heard = decide::Heard::read(kb, lex, &req.description, "triples")?;
+            Ok(turn.first(&heard))
+        })
     }
 
     /// Interprets a reply to a clarification question, with the dialogue it answers.
@@ -314,16 +324,9 @@ impl Interpreter {
         kb: &Arc<Snapshot>,
         req: &Reply,
     ) -> Result<Interpretation, UnderstandError> {
-        let (index, lex) = self.setup(engine, kb, req.language.as_deref());
-        let options =
-            clarify::Options::of(&req.clarify, req.language.as_deref(), req.max_alternatives);
-        let ctx = clarify::Turn {
-            engine,
-            kb,
-            index: &index,
-            options: &options,
-        };
-        ctx.reply(&lex, &req.context, &req.answer)
+        self.turn(engine, kb, &req.options, |turn, lex| {
+            turn.reply(lex, &req.context, &req.answer)
+        })
     }
 }
 

@@ -69,6 +69,21 @@ pub(crate) struct Chunk {
     pub tokens: Vec<usize>,
 }
 
+impl Chunk {
+    /// A chunk with nothing said yet.
+    fn empty() -> Chunk {
+        Chunk {
+            definite: None,
+            other: false,
+            ordinal: None,
+            adjectives: Vec::new(),
+            head: Head::None,
+            head_tokens: Vec::new(),
+            tokens: Vec::new(),
+        }
+    }
+}
+
 /// What a link says of the chunk it modifies.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) enum LinkKind {
@@ -196,17 +211,8 @@ impl Parser<'_> {
             self.links(end, parse);
         }
         // a description without a head of its own ("in the red area", a reply)
-        let empty = Chunk {
-            definite: None,
-            other: false,
-            ordinal: None,
-            adjectives: Vec::new(),
-            head: Head::None,
-            head_tokens: Vec::new(),
-            tokens: Vec::new(),
-        };
         let parse = Parse {
-            chunks: vec![empty],
+            chunks: vec![Chunk::empty()],
             links: Vec::new(),
         };
         if self.parses.is_empty() {
@@ -363,15 +369,7 @@ impl Parser<'_> {
     /// (whose head is never a value such as a colour).
     fn chunks(&mut self, pos: usize, target: bool) -> Vec<(Chunk, usize)> {
         let empty = Partial {
-            chunk: Chunk {
-                definite: None,
-                other: false,
-                ordinal: None,
-                adjectives: Vec::new(),
-                head: Head::None,
-                head_tokens: Vec::new(),
-                tokens: Vec::new(),
-            },
+            chunk: Chunk::empty(),
             premodified: false,
         };
         let mut out = Vec::new();

@@ -6,12 +6,12 @@ use super::convert::{answer_pb, literal_pb, reg_request, triple};
 use super::error::{self, invalid};
 use super::pb::{self, interpret_server::Interpret};
 use super::{Call, Core, Shared, handle, view};
-use kbreg_core::reg::RegRequest;
 use kbreg_core::understand::{
-    Answer, Description, Dialogue, InterpretRequest, Interpretation, Outcome, Reply,
+    Answer, Description, Dialogue, InterpretRequest, Interpretation, Options, Outcome, Reply,
     UnderstandError,
 };
-use kbreg_core::{Triple, Value};
+use kbreg_core::{Snapshot, Triple, Value};
+use std::sync::Arc;
 use tonic::{Request, Response, Status};
 
 /// The Interpret service.
@@ -29,39 +29,80 @@ fn understand(e: UnderstandError) -> Status {
     }
 }
 
-/// The clarification options sent as `field`: a REG template (its context must be empty) and
-/// the most alternatives.
-fn clarify(
-    o: Option<&pb::ClarifyOptions>,
-    field: &str,
-    call: &Call,
-) -> Result<(RegRequest, usize), Status> {
+/// The reading options of a request: its language and its clarification options (a REG
+/// template, whose context must be empty, and the most alternatives).
+fn options(language: &str, o: Option<&pb::ClarifyOptions>, call: &Call) -> Result<Options, Status> {
     let reg = o.and_then(|o| o.reg.as_ref());
     if let Some(r) = reg {
         if !r.context.is_empty() {
             return Err(invalid(
-                &format!("{field}.reg.context"),
+                "clarify.reg.context",
                 "must be empty: the description is the context",
             ));
         }
         if !r.symbols.is_empty() {
             return Err(invalid(
-                &format!("{field}.reg.symbols"),
+                "clarify.reg.symbols",
                 "must be empty: the description's variables are bound by the interpreter",
             ));
         }
     }
-    let template = reg_request("", reg, &format!("{field}.reg"), call.budget())?;
-    let max = o
+    let clarify = reg_request("", reg, "clarify.reg", call.budget())?;
+    let max_alternatives = o
         .and_then(|o| o.max_alternatives)
         .map_or(MAX_ALTERNATIVES, |n| {
             usize::try_from(n).unwrap_or(usize::MAX)
         });
-    Ok((template, max))
+    Ok(Options {
+        language: Some(language.trim().to_string()).filter(|l| !l.is_empty()),
+        clarify,
+        max_alternatives,
+    })
 }
 
-fn language(l: &str) -> Option<String> {
-    Some(l.trim().to_string()).filter(|l| !l.is_empty())
+/// What both calls carry besides their own part: the speaker, the state, how to read.
+trait Reading {
+    fn agent(&self) -> &str;
+    fn overlay(&self) -> Option<&pb::Overlay>;
+    fn expected_version(&self) -> Option<u64>;
+    fn language(&self) -> &str;
+    fn clarify(&self) -> Option<&pb::ClarifyOptions>;
+}
+
+macro_rules! reading {
+    ($request:ty) => {
+        impl Reading for $request {
+            fn agent(&self) -> &str {
+                &self.agent
+            }
+            fn overlay(&self) -> Option<&pb::Overlay> {
+                self.overlay.as_ref()
+            }
+            fn expected_version(&self) -> Option<u64> {
+                self.expected_version
+            }
+            fn language(&self) -> &str {
+                &self.language
+            }
+            fn clarify(&self) -> Option<&pb::ClarifyOptions> {
+                self.clarify.as_ref()
+            }
+        }
+    };
+}
+reading!(pb::InterpretRequest);
+reading!(pb::ReplyRequest);
+
+/// The speaker's beliefs a request reads, and how it reads them.
+fn prepare(core: &Core, r: &impl Reading, call: &Call) -> Result<(Arc<Snapshot>, Options), Status> {
+    let kb = view(
+        core,
+        r.agent(),
+        r.overlay(),
+        r.expected_version(),
+        "overlay",
+    )?;
+    Ok((kb, options(r.language(), r.clarify(), call)?))
 }
 
 fn interpret(
@@ -81,19 +122,10 @@ fn interpret(
         Some(D::Text(t)) => Description::Text(t.clone()),
         Some(D::Triples(ts)) => Description::Triples(triples(&ts.triples, "triples")?),
     };
-    let kb = view(
-        core,
-        &r.agent,
-        r.overlay.as_ref(),
-        r.expected_version,
-        "overlay",
-    )?;
-    let (template, max_alternatives) = clarify(r.clarify.as_ref(), "clarify", call)?;
+    let (kb, options) = prepare(core, &r, call)?;
     let req = InterpretRequest {
         description,
-        language: language(&r.language),
-        clarify: template,
-        max_alternatives,
+        options,
     };
     let heard = core
         .interpreter
@@ -102,11 +134,7 @@ fn interpret(
     Ok(response(&heard))
 }
 
-fn reply(
-    core: &Core,
-    r: pb::ReplyRequest,
-    call: &Call,
-) -> Result<pb::InterpretResponse, Status> {
+fn reply(core: &Core, r: pb::ReplyRequest, call: &Call) -> Result<pb::InterpretResponse, Status> {
     use pb::reply_request::Answer as A;
     let answer = match &r.answer {
         None => return Err(invalid("answer", "is missing (set `text` or `entity`)")),
@@ -126,20 +154,11 @@ fn reply(
         candidates: context.candidates.clone(),
         turn: context.turn,
     };
-    let kb = view(
-        core,
-        &r.agent,
-        r.overlay.as_ref(),
-        r.expected_version,
-        "overlay",
-    )?;
-    let (template, max_alternatives) = clarify(r.clarify.as_ref(), "clarify", call)?;
+    let (kb, options) = prepare(core, &r, call)?;
     let req = Reply {
         context,
         answer,
-        language: language(&r.language),
-        clarify: template,
-        max_alternatives,
+        options,
     };
     let heard = core
         .interpreter
@@ -249,12 +268,13 @@ mod tests {
             max_alternatives: Some(2),
         };
         let call = Call::new(std::time::Duration::from_secs(1), 1000);
-        let e = clarify(Some(&o), "clarify", &call).unwrap_err();
+        let e = options("", Some(&o), &call).unwrap_err();
         assert_eq!(
             e.message(),
             "clarify.reg.context: must be empty: the description is the context"
         );
-        let (_, max) = clarify(None, "clarify", &call).unwrap();
-        assert_eq!(max, MAX_ALTERNATIVES);
+        let o = options(" en ", None, &call).unwrap();
+        assert_eq!(o.max_alternatives, MAX_ALTERNATIVES);
+        assert_eq!(o.language.as_deref(), Some("en"));
     }
 }
