@@ -10,6 +10,10 @@
 //! private copy that is never published. SPARQL ([`sparql::query`], [`sparql::update`]) and REG
 //! ([`RegEngine`]) read snapshots and overlays alike.
 //!
+//! The other way round, [`understand`] reads a description (English in the grammar REG's texts
+//! are written in, or REG's triples with variables) in the *speaker's* beliefs: one entity,
+//! the candidates and the question "Do you mean A or B?", or what matched nothing.
+//!
 //! The crate knows nothing of transports: the gRPC service, the SPARQL endpoint and the
 //! command line (`kbreg-server`, `kbreg`) are adapters over it.
 //!
