@@ -14,6 +14,7 @@ mod diff;
 mod error;
 mod facts;
 mod files;
+mod interpret;
 mod limits;
 mod reg;
 mod sparql;
@@ -79,6 +80,7 @@ pub const DEFAULT_REG_MAX_NODES: usize = kbreg_core::reg::DEFAULT_MAX_NODES;
 pub struct Core {
     world: World,
     engine: RegEngine,
+    interpreter: kbreg_core::understand::Interpreter,
     cursors: cursors::Cursors,
     config: Config,
     inflight: call::Inflight,
@@ -93,6 +95,7 @@ impl Core {
         Arc::new(Core {
             world,
             engine: RegEngine::new(),
+            interpreter: kbreg_core::understand::Interpreter::new(),
             cursors: cursors::Cursors::new(config.cursor_ttl, config.max_cursors),
             config,
             inflight: call::Inflight::default(),
@@ -243,7 +246,8 @@ pub async fn serve(
 ) -> Result<(), tonic::transport::Error> {
     use pb::{
         agents_server::AgentsServer, belief_diff_server::BeliefDiffServer,
-        facts_server::FactsServer, reg_server::RegServer, sparql_server::SparqlServer,
+        facts_server::FactsServer, interpret_server::InterpretServer, reg_server::RegServer,
+        sparql_server::SparqlServer,
     };
     let max = core.config.max_message_bytes;
     let (health, health_service) = tonic_health::server::health_reporter();
@@ -254,6 +258,9 @@ pub async fn serve(
         .set_serving::<BeliefDiffServer<diff::Service>>()
         .await;
     health.set_serving::<RegServer<reg::Service>>().await;
+    health
+        .set_serving::<InterpretServer<interpret::Service>>()
+        .await;
     let reflection = |b: tonic_reflection::server::Builder<'static>| {
         b.register_encoded_file_descriptor_set(pb::FILE_DESCRIPTOR_SET)
             .register_encoded_file_descriptor_set(tonic_health::pb::FILE_DESCRIPTOR_SET)
@@ -286,6 +293,7 @@ pub async fn serve(
         .add_service(limited!(SparqlServer, sparql::Service(core.clone())))
         .add_service(limited!(BeliefDiffServer, diff::Service(core.clone())))
         .add_service(limited!(RegServer, reg::Service(core.clone())))
+        .add_service(limited!(InterpretServer, interpret::Service(core.clone())))
         .serve_with_incoming_shutdown(crate::net::incoming(listener), shutdown)
         .await
 }
