@@ -449,7 +449,7 @@ impl Reading {
             Slot::Var(v) => Value::entity(names[v].as_str()),
             Slot::Const(c) => match kb.terms().get(c) {
                 TermData::Literal(l) => Value::Literal(l),
-                TermData::Name(n) => Value::entity(&*n),
+                _ => Value::entity(kb.unique_name(c)),
             },
         };
         self.patterns
