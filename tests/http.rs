@@ -859,3 +859,22 @@ fn slow_headers_and_idle_connections_are_closed() {
     }
     assert!(s.get(&query_url(ROBOT, "ASK {}"), None).boolean());
 }
+
+#[test]
+fn a_get_without_a_query_describes_the_service() {
+    let s = Server::start_with_http(&[]);
+    let r = s.get("/sparql", None);
+    assert_eq!(r.status, 200, "{r:?}");
+    assert_eq!(r.content_type(), "text/turtle");
+    assert!(r.body.contains("sd:Service") && r.body.contains("http://kbreg.org/agent/robot"));
+    assert!(
+        !r.body.contains("SPARQL11Update"),
+        "the dataset endpoint is read-only"
+    );
+    let r = s.get(ROBOT, None);
+    assert!(
+        r.body.contains("sd:SPARQL11Update") && r.body.contains(ROBOT),
+        "{}",
+        r.body
+    );
+}

@@ -912,3 +912,15 @@ fn nesting_at_the_limit_runs_and_beyond_it_is_refused() {
         .unwrap();
     handle.join().expect("no stack overflow");
 }
+
+#[test]
+fn relative_iris_in_requests_resolve_against_the_request_base() {
+    let (_w, a) = robot();
+    update(&a, "INSERT DATA { <#cube_7> <#isOnTopOf> :table_1 }").unwrap();
+    let kb = a.snapshot();
+    assert!(ask(&kb, "ASK { :cube_7 :isOnTopOf <#table_1> }"));
+    assert!(ask(
+        &kb,
+        "BASE <http://example.org/t> ASK { <#cube_1> <#isOnTopOf> <#table_1> }"
+    ));
+}

@@ -80,6 +80,11 @@ impl SparqlError {
 }
 
 /// The parser with kbreg's prefixes declared.
+/// The base of relative IRIs in requests, as in loaded Turtle: `<#cup>` is the kbreg name
+/// `cup` (a `BASE` in the request replaces it).
+pub const REQUEST_BASE: &str = "http://kbreg.org/onto";
+
+/// The parser with kbreg's prefixes declared and [`REQUEST_BASE`] as base.
 fn parser() -> SparqlParser {
     static PARSER: LazyLock<SparqlParser> = LazyLock::new(|| {
         crate::vocab::PREFIXES
@@ -89,6 +94,8 @@ fn parser() -> SparqlParser {
                     .with_prefix(*prefix, *ns)
                     .expect("the vocabulary namespaces are valid IRIs")
             })
+            .with_base_iri(REQUEST_BASE)
+            .expect("the request base is a valid IRI")
     });
     PARSER.clone()
 }

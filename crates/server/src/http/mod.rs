@@ -14,6 +14,7 @@
 //! `negotiate`, errors answered by `error`. The library's work runs on tokio's blocking
 //! pool; a panic there is a 500, never a dropped connection.
 
+mod description;
 mod error;
 mod guard;
 mod negotiate;
@@ -139,7 +140,8 @@ async fn endpoint(
         return Problem::from(e).into_response();
     }
     let op = match protocol::operation(&method, uri.query(), &headers, &body) {
-        Ok(op) => op,
+        Ok(None) => return describe(&core, agent.as_deref(), &uri, &headers),
+        Ok(Some(op)) => op,
         Err(p) => return p.into_response(),
     };
     let accept = headers
@@ -156,6 +158,26 @@ async fn endpoint(
         Ok(Err(problem)) => problem.into_response(),
         Err(stopped) => Problem::from(stopped).into_response(),
     }
+}
+
+/// The service description of the endpoint the request reached.
+fn describe(core: &Shared, agent: Option<&str>, uri: &Uri, headers: &HeaderMap) -> Response {
+    let host = headers
+        .get(header::HOST)
+        .and_then(|h| h.to_str().ok())
+        .unwrap_or("localhost");
+    let endpoint = format!("http://{host}{}", uri.path());
+    let graphs: Vec<String> = core
+        .world()
+        .agent_names()
+        .iter()
+        .map(|n| agent_graph_iri(n))
+        .collect();
+    (
+        [(header::CONTENT_TYPE, "text/turtle; charset=utf-8")],
+        description::service_description(&endpoint, agent, &graphs),
+    )
+        .into_response()
 }
 
 /// A request on one agent (on the blocking pool).

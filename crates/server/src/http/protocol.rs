@@ -101,13 +101,14 @@ fn values(params: &[(String, String)], name: &str) -> Vec<String> {
         .collect()
 }
 
-/// The operation a request asks for.
+/// The operation a request asks for; `None` for a `GET` with no parameter at all, which asks
+/// for the endpoint's service description.
 pub fn operation(
     method: &Method,
     query_string: Option<&str>,
     headers: &HeaderMap,
     body: &[u8],
-) -> Result<Operation, Problem> {
+) -> Result<Option<Operation>, Problem> {
     let mut params = decode_form(query_string.unwrap_or(""), "the URL's query string")?;
     let direct = if method == Method::GET || method == Method::HEAD {
         if params.iter().any(|(k, _)| k == "update") {
@@ -147,6 +148,9 @@ pub fn operation(
         .flat_map(|p| values(&params, p))
         .collect();
     match (queries.len(), updates.len()) {
+        (0, 0) if (method == Method::GET || method == Method::HEAD) && params.is_empty() => {
+            Ok(None)
+        }
         (0, 0) => Err(Problem::bad_request(
             "no `query` or `update` parameter (and no application/sparql-query or \
              application/sparql-update body)",
@@ -157,20 +161,20 @@ pub fn operation(
         )),
         (1, 0) => {
             let [default_graphs, named_graphs] = dataset;
-            Ok(Operation::Query {
+            Ok(Some(Operation::Query {
                 text: queries.remove(0),
                 default_graphs,
                 named_graphs,
-            })
+            }))
         }
         (0, 1) if dataset.iter().any(|d| !d.is_empty()) => Err(Problem::bad_request(
             "default-graph-uri and named-graph-uri apply to queries; an update takes \
              using-graph-uri and using-named-graph-uri",
         )),
-        (0, 1) => Ok(Operation::Update {
+        (0, 1) => Ok(Some(Operation::Update {
             text: updates.remove(0),
             using_graphs: using,
-        }),
+        })),
         (q, 0) => Err(Problem::bad_request(format!(
             "{q} queries in one request: send one"
         ))),
@@ -206,11 +210,11 @@ mod tests {
     fn the_three_ways_of_asking_a_query() {
         let none = HeaderMap::new();
         let op = operation(&Method::GET, Some("query=ASK%20%7B%7D"), &none, b"").unwrap();
-        assert_eq!(op, query("ASK {}"));
+        assert_eq!(op, Some(query("ASK {}")));
         let op = operation(&Method::POST, None, &typed(FORM), b"query=ASK+%7B%7D").unwrap();
-        assert_eq!(op, query("ASK {}"));
+        assert_eq!(op, Some(query("ASK {}")));
         let op = operation(&Method::POST, None, &typed(QUERY), b"ASK {}").unwrap();
-        assert_eq!(op, query("ASK {}"));
+        assert_eq!(op, Some(query("ASK {}")));
     }
 
     #[test]
@@ -224,21 +228,21 @@ mod tests {
         .unwrap();
         assert_eq!(
             op,
-            Operation::Query {
+            Some(Operation::Query {
                 text: "ASK {}".into(),
                 default_graphs: vec!["http://a".into()],
                 named_graphs: vec!["http://b".into(), "http://c".into()],
-            }
+            })
         );
     }
 
     #[test]
     fn updates_by_form_or_directly() {
         let op = operation(&Method::POST, None, &typed(FORM), b"update=CLEAR+ALL").unwrap();
-        let want = Operation::Update {
+        let want = Some(Operation::Update {
             text: "CLEAR ALL".into(),
             using_graphs: vec![],
-        };
+        });
         assert_eq!(op, want);
         let op = operation(&Method::POST, None, &typed(UPDATE), b"CLEAR ALL").unwrap();
         assert_eq!(op, want);
@@ -247,8 +251,8 @@ mod tests {
     #[test]
     fn bad_requests_are_refused_with_their_status() {
         let none = HeaderMap::new();
-        let status = |r: Result<Operation, Problem>| r.unwrap_err().status;
-        // two queries, an update by GET, nothing at all
+        let status = |r: Result<Option<Operation>, Problem>| r.unwrap_err().status;
+        // two queries, an update by GET
         let r = operation(
             &Method::GET,
             Some("query=ASK%7B%7D&query=ASK%7B%7D"),
@@ -258,7 +262,9 @@ mod tests {
         assert_eq!(status(r), StatusCode::BAD_REQUEST);
         let r = operation(&Method::GET, Some("update=CLEAR%20ALL"), &none, b"");
         assert_eq!(status(r), StatusCode::BAD_REQUEST);
-        let r = operation(&Method::GET, None, &none, b"");
+        // a GET with nothing asks for the service description; a POST with nothing is a 400
+        assert_eq!(operation(&Method::GET, None, &none, b""), Ok(None));
+        let r = operation(&Method::POST, None, &typed(FORM), b"");
         assert_eq!(status(r), StatusCode::BAD_REQUEST);
         // the wrong media type, none, UTF-16
         let r = operation(&Method::POST, None, &typed("text/plain"), b"ASK {}");
