@@ -423,7 +423,8 @@ struct Outcomes {
     in_doubt: Vec<(String, usize)>,
 }
 
-/// Writes of 1–200 facts with 5–125 ms deadlines, a query and a REG call every third write.
+/// Writes of 1–200 facts (with 5–125 ms deadlines for even clients, 5 s for odd ones), a query
+/// and a REG call every third write.
 async fn load_client(ch: Channel, c: usize, until: Instant) -> Outcomes {
     let mut facts = FactsClient::new(ch.clone());
     let mut sparql = SparqlClient::new(ch.clone());
@@ -437,7 +438,12 @@ async fn load_client(ch: Channel, c: usize, until: Instant) -> Outcomes {
         let changes: Vec<pb::Change> = (0..n)
             .map(|k| add(&format!("{name}_{k}"), "isOnTopOf", "table_1"))
             .collect();
-        let deadline = Duration::from_millis(5 + ((c * 7 + i * 13) % 120) as u64);
+        // half the clients with tight deadlines, half with time enough
+        let deadline = if c % 2 == 0 {
+            Duration::from_millis(5 + ((c * 7 + i * 13) % 120) as u64)
+        } else {
+            Duration::from_secs(5)
+        };
         let request = pb::UpdateRequest {
             agent: "robot".into(),
             changes,

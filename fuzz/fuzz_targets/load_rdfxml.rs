@@ -1,0 +1,16 @@
+//! Any bytes as an RDF/XML document (the Ontologenius dialect included): a load either
+//! succeeds or fails with an error, never panics, overflows or exhausts memory.
+#![no_main]
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let world = kbreg_core::World::new();
+    let agent = world.create_agent("a").expect("a fresh world takes an agent");
+    let before = agent.version();
+    if agent.load_text(text, "owl", "fuzz.owl").is_err() {
+        assert_eq!(agent.version(), before, "a failed load changes nothing");
+    }
+});
