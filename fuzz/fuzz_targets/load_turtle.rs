@@ -7,7 +7,9 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let world = kbreg_core::World::new();
-    let agent = world.create_agent("a").expect("a fresh world takes an agent");
+    let agent = world
+        .create_agent("a")
+        .expect("a fresh world takes an agent");
     let before = agent.version();
     if agent.load_text(text, "ttl", "fuzz.ttl").is_err() {
         assert_eq!(agent.version(), before, "a failed load changes nothing");
