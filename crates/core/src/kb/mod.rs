@@ -1,20 +1,25 @@
 //! Agents' beliefs: a world of named agents, each a sequence of immutable snapshots written
 //! through one path, with forks, overlays and belief differences.
 
+pub mod asserted;
 pub mod change;
 pub mod describe;
 pub mod diff;
+pub mod journal;
 pub mod schema;
 pub mod snapshot;
 pub(crate) mod table;
 pub(crate) mod write;
 
 use crate::load;
+use asserted::Asserted;
 use change::Change;
+use journal::{Delta, Entry, Journal};
 use snapshot::{OverlayOrigin, Snapshot};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
-use std::sync::{Arc, Mutex, RwLock};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, OnceLock, RwLock, RwLockReadGuard};
 
 pub use crate::vocab::{Interner, TermId};
 pub use write::{Edit, Origin, Stmt, Strictness};
@@ -49,6 +54,9 @@ pub enum KbError {
         /// The cause.
         message: String,
     },
+    /// The world's journal could not make the change durable; nothing was published.
+    #[error("the change was not made durable, so nothing was changed: {0}")]
+    Journal(String),
     /// The agent changed since the version the caller expected.
     #[error("agent `{agent}` is at version {actual}, not the expected {expected}")]
     VersionConflict {
@@ -69,20 +77,63 @@ pub enum KbError {
     },
 }
 
+/// What a world and its agents share to make changes durable: the journal (when there is
+/// one) and the gate through which every change passes from its journal record to its
+/// publication, so that a store can take a consistent cut ([`World::cut`]).
+#[derive(Default)]
+struct Durability {
+    journal: OnceLock<Arc<dyn Journal>>,
+    gate: RwLock<()>,
+}
+
+impl std::fmt::Debug for Durability {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let journal = if self.journal.get().is_some() {
+            "a journal"
+        } else {
+            "no journal"
+        };
+        f.write_str(journal)
+    }
+}
+
+impl Durability {
+    /// Takes the gate and, when there is a journal, records a change in it through `record`
+    /// (which builds the entry only then). The caller publishes the change before dropping the
+    /// returned guard.
+    fn record(
+        &self,
+        terms: &Interner,
+        record: impl FnOnce(&dyn Journal, &Interner) -> Result<(), String>,
+    ) -> Result<RwLockReadGuard<'_, ()>, KbError> {
+        let gate = crate::sync::read(&self.gate);
+        if let Some(journal) = self.journal.get() {
+            record(&**journal, terms).map_err(KbError::Journal)?;
+        }
+        Ok(gate)
+    }
+}
+
 /// One agent: its current snapshot and the lock that serialises its writers.
 #[derive(Debug)]
 pub struct Agent {
     name: String,
     current: RwLock<Arc<Snapshot>>,
     writer: Mutex<()>,
+    /// Set (under the writer lock) when the agent is deleted: later writes through a handle
+    /// taken before are refused rather than journaled for an agent that no longer exists.
+    deleted: AtomicBool,
+    durability: Arc<Durability>,
 }
 
 impl Agent {
-    fn new(snapshot: Snapshot) -> Agent {
+    fn new(snapshot: Snapshot, durability: Arc<Durability>) -> Agent {
         Agent {
             name: snapshot.agent.to_string(),
             current: RwLock::new(Arc::new(snapshot)),
             writer: Mutex::new(()),
+            deleted: AtomicBool::new(false),
+            durability,
         }
     }
 
@@ -148,30 +199,25 @@ impl Agent {
     /// [`write::apply`] (possibly several times, each on the previous private result, as SPARQL
     /// Update does for the operations of one request). Nothing is published when `build` fails
     /// or changes nothing; otherwise the version advances by exactly one.
-    pub(crate) fn write_derived<E>(
+    pub(crate) fn write_derived<E: From<KbError>>(
         &self,
         build: impl FnOnce(&Snapshot) -> Result<Snapshot, E>,
     ) -> Result<u64, E> {
         let _w = crate::sync::lock(&self.writer);
         let base = self.snapshot();
-        let mut next = build(&base)?;
-        if next.version == base.version {
-            return Ok(base.version);
-        }
-        next.version = base.version + 1;
-        let version = next.version;
-        self.publish(next);
-        Ok(version)
+        let next = build(&base)?;
+        Ok(self.commit(&base, next)?)
     }
 
-    /// Sets the working language (for labels and realisation).
-    pub fn set_language(&self, lang: &str) {
+    /// Sets the working language (for labels and realisation); returns the new version.
+    pub fn set_language(&self, lang: &str) -> Result<u64, KbError> {
         let _w = crate::sync::lock(&self.writer);
-        let mut next = (*self.snapshot()).clone();
+        let base = self.snapshot();
+        let mut next = (*base).clone();
         next.language = lang.into();
         next.version += 1;
         next.stamp = snapshot::next_stamp();
-        self.publish(next);
+        self.commit(&base, next)
     }
 
     fn write(
@@ -193,15 +239,32 @@ impl Agent {
         }
         let edits = edits(&base)?;
         let next = write::apply(&base, edits, strictness)?;
-        let version = next.version;
-        if version != base.version {
-            self.publish(next);
-        }
-        Ok(version)
+        self.commit(&base, next)
     }
 
-    fn publish(&self, next: Snapshot) {
+    /// The end of every write, under the writer lock: `next`, built and validated from `base`,
+    /// becomes version `base + 1` — journaled first (durable before anyone sees it; a journal
+    /// error publishes nothing), then published. A `next` that changed nothing is dropped.
+    fn commit(&self, base: &Snapshot, mut next: Snapshot) -> Result<u64, KbError> {
+        if next.version == base.version {
+            return Ok(base.version);
+        }
+        if self.deleted.load(Ordering::Acquire) {
+            return Err(KbError::UnknownAgent(self.name.clone()));
+        }
+        next.version = base.version + 1;
+        let version = next.version;
+        let _gate = self.durability.record(&base.terms, |journal, terms| {
+            let delta = Delta::between(base, &next);
+            let entry = Entry::Write {
+                agent: &self.name,
+                version,
+                delta: &delta,
+            };
+            journal.commit(terms, &entry)
+        })?;
         *crate::sync::write(&self.current) = Arc::new(next);
+        Ok(version)
     }
 }
 
@@ -233,11 +296,16 @@ impl Snapshot {
     }
 }
 
-/// Named agents sharing one term table.
+/// Named agents sharing one term table, and the journal that makes their changes durable
+/// (see [`journal`]).
 #[derive(Debug, Default)]
 pub struct World {
     terms: Arc<Interner>,
     agents: RwLock<BTreeMap<String, Arc<Agent>>>,
+    durability: Arc<Durability>,
+    /// Serialises creations, forks and deletions: a name's check, its journal record and its
+    /// publication happen together.
+    admin: Mutex<()>,
 }
 
 fn valid_name(name: &str) -> bool {
@@ -258,22 +326,62 @@ impl World {
         &self.terms
     }
 
+    /// Hands every later change of this world to `journal`, which makes it durable before
+    /// it is published. A world has at most one journal: false (and no change) when it
+    /// already had one.
+    pub fn set_journal(&self, journal: Arc<dyn Journal>) -> bool {
+        self.durability.journal.set(journal).is_ok()
+    }
+
+    /// Every agent's current snapshot, taken at an instant when no change is between its
+    /// journal record and its publication: exactly the state the journal's records so far
+    /// describe. `at_cut` runs at that instant (a store starts a new log there); changes wait
+    /// while it runs.
+    pub fn cut<R>(&self, at_cut: impl FnOnce() -> R) -> (Vec<Arc<Snapshot>>, R) {
+        let _gate = crate::sync::write(&self.durability.gate);
+        let snapshots = crate::sync::read(&self.agents)
+            .values()
+            .map(|a| a.snapshot())
+            .collect();
+        (snapshots, at_cut())
+    }
+
     /// Creates an empty agent.
     pub fn create_agent(&self, name: &str) -> Result<Arc<Agent>, KbError> {
         self.insert(Snapshot::empty(name, self.terms.clone()))
     }
 
     fn insert(&self, snapshot: Snapshot) -> Result<Arc<Agent>, KbError> {
+        let _admin = crate::sync::lock(&self.admin);
+        self.publish_agent(snapshot, None)
+    }
+
+    /// Journals and publishes a new agent (a fork of `source` when given); the caller holds
+    /// the admin lock.
+    fn publish_agent(
+        &self,
+        snapshot: Snapshot,
+        source: Option<&Snapshot>,
+    ) -> Result<Arc<Agent>, KbError> {
         let name = snapshot.agent.to_string();
         if !valid_name(&name) {
             return Err(KbError::BadAgentName(name));
         }
-        let mut agents = crate::sync::write(&self.agents);
-        if agents.contains_key(&name) {
+        if crate::sync::read(&self.agents).contains_key(&name) {
             return Err(KbError::AgentExists(name));
         }
-        let agent = Arc::new(Agent::new(snapshot));
-        agents.insert(name, agent.clone());
+        let _gate = self.durability.record(&self.terms, |journal, terms| {
+            let entry = match source {
+                Some(source) => Entry::Fork {
+                    source,
+                    agent: &name,
+                },
+                None => Entry::Create(&snapshot),
+            };
+            journal.commit(terms, &entry)
+        })?;
+        let agent = Arc::new(Agent::new(snapshot, self.durability.clone()));
+        crate::sync::write(&self.agents).insert(name, agent.clone());
         Ok(agent)
     }
 
@@ -287,9 +395,27 @@ impl World {
     ) -> Result<Arc<Agent>, KbError> {
         let paths: Vec<PathBuf> = common.iter().chain(own).cloned().collect();
         let (edits, _) = load::read_files(&self.terms, &paths)?;
+        self.create_agent_with(name, edits, Strictness::Lenient)
+    }
+
+    /// Creates an agent holding already-read edits, in one atomic step: on error no agent is
+    /// created (and nothing is journaled).
+    pub fn create_agent_with(
+        &self,
+        name: &str,
+        edits: Vec<Edit>,
+        strictness: Strictness,
+    ) -> Result<Arc<Agent>, KbError> {
         let empty = Snapshot::empty(name, self.terms.clone());
-        let snap = write::apply(&empty, edits, Strictness::Lenient)?;
+        let snap = write::apply(&empty, edits, strictness)?;
         self.insert(snap)
+    }
+
+    /// Adds an agent rebuilt from its asserted state, at its version, every inference
+    /// re-materialised (a store's restart, a restore). Journaled as a creation when the
+    /// world has a journal.
+    pub fn restore(&self, asserted: &Asserted) -> Result<Arc<Agent>, KbError> {
+        self.insert(asserted.build(self.terms.clone()))
     }
 
     /// The agent of that name.
@@ -305,19 +431,30 @@ impl World {
         crate::sync::read(&self.agents).keys().cloned().collect()
     }
 
-    /// Deletes an agent (snapshots already handed out stay valid).
+    /// Deletes an agent (snapshots already handed out stay valid; writes through handles
+    /// taken before are refused).
     pub fn delete_agent(&self, name: &str) -> Result<(), KbError> {
-        crate::sync::write(&self.agents)
-            .remove(name)
-            .map(|_| ())
-            .ok_or_else(|| KbError::UnknownAgent(name.to_string()))
+        let _admin = crate::sync::lock(&self.admin);
+        let agent = self.agent(name)?;
+        let _w = crate::sync::lock(&agent.writer);
+        let _gate = self.durability.record(&self.terms, |journal, terms| {
+            journal.commit(terms, &Entry::Delete { agent: name })
+        })?;
+        agent.deleted.store(true, Ordering::Release);
+        crate::sync::write(&self.agents).remove(name);
+        Ok(())
     }
 
     /// A new agent that starts as a copy of `source`'s current beliefs. Costs one pointer per
     /// 64 entities: the records are shared until either side changes them.
     pub fn fork(&self, source: &str, name: &str) -> Result<Arc<Agent>, KbError> {
-        let mut snap = (*self.agent(source)?.snapshot()).clone();
+        let _admin = crate::sync::lock(&self.admin);
+        let source = self.agent(source)?;
+        // no write of the source between the copy and its journal record
+        let _w = crate::sync::lock(&source.writer);
+        let base = source.snapshot();
+        let mut snap = (*base).clone();
         snap.agent = name.into();
-        self.insert(snap)
+        self.publish_agent(snap, Some(&base))
     }
 }

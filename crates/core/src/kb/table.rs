@@ -56,6 +56,42 @@ impl<T: Clone + Default> Table<T> {
         Arc::make_mut(slot.get_or_insert_with(|| Arc::new(T::default())))
     }
 
+    /// The ids whose records differ between `self` and `other` (a table derived from it),
+    /// with both records: shared chunks and shared records are skipped by pointer, so the cost
+    /// follows what was copied since the clone, not the table's size.
+    pub fn changed<'a>(
+        &'a self,
+        other: &'a Table<T>,
+    ) -> impl Iterator<Item = (TermId, Option<&'a T>, Option<&'a T>)> + 'a {
+        let chunks = self.chunks.len().max(other.chunks.len());
+        (0..chunks).flat_map(move |c| {
+            let a = self.chunks.get(c).and_then(|x| x.as_ref());
+            let b = other.chunks.get(c).and_then(|x| x.as_ref());
+            let same = match (a, b) {
+                (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+                (None, None) => true,
+                _ => false,
+            };
+            let slots = if same { 0 } else { CHUNK };
+            (0..slots).filter_map(move |j| {
+                let x = a.and_then(|a| a[j].as_ref());
+                let y = b.and_then(|b| b[j].as_ref());
+                let differ = match (x, y) {
+                    (Some(x), Some(y)) => !Arc::ptr_eq(x, y),
+                    (None, None) => false,
+                    _ => true,
+                };
+                differ.then(|| {
+                    (
+                        TermId::from_index((c << CHUNK_BITS) | j),
+                        x.map(|r| &**r),
+                        y.map(|r| &**r),
+                    )
+                })
+            })
+        })
+    }
+
     /// True when two tables share the record of `id` (no copy happened since a clone).
     #[cfg(test)]
     pub fn shares(&self, other: &Table<T>, id: TermId) -> bool {
@@ -104,5 +140,10 @@ mod tests {
         assert_eq!(a.get(TermId(4)), None);
         let ids: Vec<u32> = b.iter().map(|(i, _)| i.0).collect();
         assert_eq!(ids, vec![3, 700]);
+        let changed: Vec<_> = a.changed(&b).map(|(i, x, y)| (i.0, x, y)).collect();
+        assert_eq!(changed, vec![(3, Some(&vec![1]), Some(&vec![1, 9]))]);
+        b.get_mut(TermId(5000)).push(4);
+        let changed: Vec<u32> = a.changed(&b).map(|(i, ..)| i.0).collect();
+        assert_eq!(changed, vec![3, 5000]);
     }
 }

@@ -55,6 +55,7 @@ impl From<KbError> for Problem {
             KbError::BadAgentName(_) | KbError::BadStatement { .. } | KbError::Load { .. } => {
                 StatusCode::BAD_REQUEST
             }
+            KbError::Journal(_) => StatusCode::SERVICE_UNAVAILABLE,
         };
         Problem::new(status, e.to_string())
     }

@@ -25,6 +25,8 @@ pub fn kb(e: KbError) -> Status {
         KbError::BadAgentName(_) | KbError::BadStatement { .. } | KbError::Load { .. } => {
             Code::InvalidArgument
         }
+        // the store failed: the write was refused, the server must be looked at
+        KbError::Journal(_) => Code::Unavailable,
     };
     Status::new(code, e.to_string())
 }
