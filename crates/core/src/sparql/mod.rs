@@ -15,7 +15,7 @@ mod update;
 use dataset::KbDataset;
 pub use dataset::{AGENT_NS, agent_graph_iri};
 pub use results::{ResultFormat, display_term, write_results};
-pub use terms::{from_rdf_literal, iri_name};
+pub use terms::{from_rdf_literal, iri_name, name_iri, to_rdf_literal};
 pub use update::update;
 
 use crate::kb::KbError;

@@ -1,0 +1,187 @@
+//! Files of checksummed frames: a header (what the file is, the format, its number), then
+//! frames of `[length u32][CRC-32 u32][payload]`, little-endian. Scanning a file says where
+//! its valid frames end and why the rest is not valid: an unfinished last write (a *torn
+//! tail*: a frame cut short by the end of the file, or a last frame whose checksum fails) or
+//! damage (a bad frame followed by more data).
+
+use std::io::{self, Write};
+
+/// The kind of a file, its first eight bytes.
+pub(crate) const LOG_MAGIC: &[u8; 8] = b"KBREGLOG";
+/// A checkpoint's first eight bytes.
+pub(crate) const CHECKPOINT_MAGIC: &[u8; 8] = b"KBREGCKP";
+/// The format version this code writes and reads.
+pub(crate) const FORMAT: u32 = 1;
+/// Header length: magic, format, file number.
+pub(crate) const HEADER: usize = 8 + 4 + 8;
+/// No frame is larger (a corrupt length beyond it is damage, not a frame).
+const MAX_FRAME: usize = 1 << 31;
+
+/// A file header.
+pub(crate) fn header(magic: &[u8; 8], number: u64) -> Vec<u8> {
+    let mut h = Vec::with_capacity(HEADER);
+    h.extend_from_slice(magic);
+    h.extend_from_slice(&FORMAT.to_le_bytes());
+    h.extend_from_slice(&number.to_le_bytes());
+    h
+}
+
+/// Checks a header; returns the file's number.
+pub(crate) fn check_header(data: &[u8], magic: &[u8; 8]) -> Result<u64, String> {
+    if data.len() < HEADER {
+        return Err(format!(
+            "the file is {} bytes, shorter than its header",
+            data.len()
+        ));
+    }
+    if &data[..8] != magic {
+        return Err("the file does not start like a kbreg store file".into());
+    }
+    let format = u32::from_le_bytes(data[8..12].try_into().unwrap_or_default());
+    if format != FORMAT {
+        return Err(format!(
+            "the file is in store format {format}; this kbreg reads format {FORMAT}"
+        ));
+    }
+    Ok(u64::from_le_bytes(
+        data[12..20].try_into().unwrap_or_default(),
+    ))
+}
+
+/// Appends one frame holding `payload` (never empty: an empty frame would read like zeroed
+/// space).
+pub(crate) fn put(out: &mut Vec<u8>, payload: &[u8]) {
+    debug_assert!(!payload.is_empty());
+    let len = u32::try_from(payload.len()).expect("a record under 4 GiB");
+    out.extend_from_slice(&len.to_le_bytes());
+    out.extend_from_slice(&crc32fast::hash(payload).to_le_bytes());
+    out.extend_from_slice(payload);
+}
+
+/// Writes one frame.
+pub(crate) fn write(out: &mut impl Write, payload: &[u8]) -> io::Result<()> {
+    let mut buf = Vec::with_capacity(payload.len() + 8);
+    put(&mut buf, payload);
+    out.write_all(&buf)
+}
+
+/// What follows the last valid frame.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) enum Tail {
+    /// Nothing: the file ends with a valid frame.
+    Clean,
+    /// An unfinished last write of `len` bytes at `at`.
+    Torn { at: usize, len: usize },
+    /// Damage at `at`.
+    Corrupt { at: usize, why: String },
+}
+
+/// The valid frames of a file (after its header), with their offsets, and what follows them.
+pub(crate) struct Scan<'a> {
+    pub(crate) frames: Vec<(usize, &'a [u8])>,
+    pub(crate) end: usize,
+    pub(crate) tail: Tail,
+}
+
+/// Scans the frames of `data` from `HEADER` on.
+pub(crate) fn scan(data: &[u8]) -> Scan<'_> {
+    let mut frames = Vec::new();
+    let mut at = HEADER.min(data.len());
+    let tail = loop {
+        let rest = &data[at..];
+        if rest.is_empty() {
+            break Tail::Clean;
+        }
+        let torn = Tail::Torn {
+            at,
+            len: rest.len(),
+        };
+        if rest.len() < 8 {
+            break torn;
+        }
+        let len = u32::from_le_bytes(rest[..4].try_into().unwrap_or_default()) as usize;
+        let crc = u32::from_le_bytes(rest[4..8].try_into().unwrap_or_default());
+        let whole = 8 + len;
+        let valid = len > 0
+            && len <= MAX_FRAME
+            && rest.len() >= whole
+            && crc32fast::hash(&rest[8..whole]) == crc;
+        if !valid {
+            // unfinished: cut short by the end of the file, the last frame, or zeroed space
+            // after the last write (a file system's unwritten extent)
+            let unfinished =
+                (len <= MAX_FRAME && rest.len() <= whole) || rest.iter().all(|b| *b == 0);
+            break if unfinished {
+                torn
+            } else if len == 0 || len > MAX_FRAME {
+                Tail::Corrupt {
+                    at,
+                    why: format!("a frame claims {len} bytes"),
+                }
+            } else {
+                Tail::Corrupt {
+                    at,
+                    why: "a frame's checksum does not match its contents".into(),
+                }
+            };
+        }
+        let payload = &rest[8..whole];
+        frames.push((at, payload));
+        at += 8 + len;
+    };
+    let end = match &tail {
+        Tail::Clean => data.len(),
+        Tail::Torn { at, .. } | Tail::Corrupt { at, .. } => *at,
+    };
+    Scan { frames, end, tail }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn file(payloads: &[&[u8]]) -> Vec<u8> {
+        let mut f = header(LOG_MAGIC, 3);
+        for p in payloads {
+            put(&mut f, p);
+        }
+        f
+    }
+
+    #[test]
+    fn frames_scan_back() {
+        let f = file(&[b"one", b"2", b"three"]);
+        assert_eq!(check_header(&f, LOG_MAGIC), Ok(3));
+        assert!(check_header(&f, CHECKPOINT_MAGIC).is_err());
+        let s = scan(&f);
+        assert_eq!(s.tail, Tail::Clean);
+        let got: Vec<&[u8]> = s.frames.iter().map(|(_, p)| *p).collect();
+        assert_eq!(got, vec![&b"one"[..], b"2", b"three"]);
+    }
+
+    #[test]
+    fn a_cut_last_frame_is_torn_a_bad_middle_one_is_damage() {
+        let f = file(&[b"one", b"two"]);
+        let whole = f.len();
+        for cut in HEADER + 11 + 1..whole {
+            let s = scan(&f[..cut]);
+            assert_eq!(s.frames.len(), 1, "cut at {cut}");
+            assert!(matches!(s.tail, Tail::Torn { .. }), "cut at {cut}");
+        }
+        // the last frame's contents damaged: an unfinished write
+        let mut last = f.clone();
+        last[whole - 1] ^= 1;
+        assert!(matches!(scan(&last).tail, Tail::Torn { .. }));
+        // the first frame damaged with a valid one after it: damage
+        let mut middle = f.clone();
+        middle[HEADER + 8] ^= 1;
+        let s = scan(&middle);
+        assert!(matches!(s.tail, Tail::Corrupt { at, .. } if at == HEADER));
+        // trailing zeros after the last write
+        let mut zeros = f.clone();
+        zeros.extend_from_slice(&[0; 100]);
+        let s = scan(&zeros);
+        assert_eq!(s.frames.len(), 2);
+        assert!(matches!(s.tail, Tail::Torn { at, len: 100 } if at == whole));
+    }
+}

@@ -1,0 +1,375 @@
+//! The store: what is acknowledged survives a reopen (agents, forks, versions, languages,
+//! deletions), checkpoints replace the log, an unfinished last write is set aside, damage is
+//! refused with the file and byte, one process per directory, dumps round-trip.
+
+use kbreg_core::kb::asserted::Asserted;
+use kbreg_core::{Change, Triple, World};
+use kbreg_store::Store;
+use kbreg_store::dump::{self, Format};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// A fresh directory under the system's temporary one, removed on drop.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new() -> TempDir {
+        static N: AtomicUsize = AtomicUsize::new(0);
+        let p = std::env::temp_dir().join(format!(
+            "kbreg-store-test-{}-{}",
+            std::process::id(),
+            N.fetch_add(1, Ordering::Relaxed)
+        ));
+        let _ = std::fs::remove_dir_all(&p);
+        TempDir(p)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+const SCENE: [&str; 3] = [
+    "ontologies/common/tabletop.ttl",
+    "ontologies/sorting/table.ttl",
+    "ontologies/sorting/scene.ttl",
+];
+
+fn repo(p: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(p)
+}
+
+/// Every agent's asserted state, by name, with its visible fact count.
+fn state(world: &World) -> BTreeMap<String, (Asserted, usize)> {
+    world
+        .agent_names()
+        .into_iter()
+        .map(|n| {
+            let s = world.agent(&n).unwrap().snapshot();
+            (n, (Asserted::of(&s), s.visible_count()))
+        })
+        .collect()
+}
+
+fn files(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// A store with the bundled scene in `robot` and a few writes of each kind.
+fn populated(dir: &Path) -> BTreeMap<String, (Asserted, usize)> {
+    let (world, store, report) = Store::open(dir).unwrap();
+    assert!(report.created);
+    let scene: Vec<PathBuf> = SCENE.iter().map(|p| repo(p)).collect();
+    world.create_agent_from("robot", &[], &scene).unwrap();
+    world.create_agent("scratch").unwrap();
+    world.fork("robot", "human_0").unwrap();
+    let robot = world.agent("robot").unwrap();
+    robot
+        .apply(&[
+            Change::Remove(Triple::new("C8", "isInArea", "area_black")),
+            Change::Add(Triple::new("C8", "isInArea", "area_red")),
+        ])
+        .unwrap();
+    kbreg_core::sparql::update(&robot, "INSERT DATA { :C1 rdfs:label \"le cube\"@fr }").unwrap();
+    robot
+        .load_text(
+            "@prefix : <http://kbreg.org/onto#> . @prefix owl: <http://www.w3.org/2002/07/owl#> .
+             @prefix xsd: <http://www.w3.org/2001/XMLSchema#> .
+             :hasWeight a owl:DatatypeProperty . :C1 :hasWeight \"2.5\"^^xsd:double .",
+            "ttl",
+            "weights.ttl",
+        )
+        .unwrap();
+    robot.set_language("fr").unwrap();
+    world.fork("human_0", "plan").unwrap();
+    world.delete_agent("scratch").unwrap();
+    let s = state(&world);
+    drop((world, store));
+    s
+}
+
+#[test]
+fn a_reopened_store_has_every_agent_at_its_version() {
+    let dir = TempDir::new();
+    let before = populated(&dir.0);
+    let (world, _store, report) = Store::open(&dir.0).unwrap();
+    assert!(!report.created);
+    assert_eq!(report.agents, 3);
+    assert!(report.log_records > 0);
+    assert_eq!(report.discarded, None);
+    assert_eq!(state(&world), before);
+    assert_eq!(world.agent("robot").unwrap().snapshot().language(), "fr");
+    // versions continue
+    let plan = world.agent("plan").unwrap();
+    let v = plan.version();
+    assert_eq!(
+        plan.apply(&[Change::Add(Triple::new("C2", "isInArea", "area_blue"))])
+            .unwrap(),
+        v + 1
+    );
+}
+
+#[test]
+fn a_checkpoint_replaces_the_log() {
+    let dir = TempDir::new();
+    let before = populated(&dir.0);
+    let (world, store, _) = Store::open(&dir.0).unwrap();
+    assert!(!store.checkpoint_due());
+    let report = store.checkpoint(&world).unwrap();
+    assert_eq!(report.agents, 3);
+    assert_eq!(
+        files(&dir.0),
+        vec![
+            "LOCK",
+            "checkpoint-00000000000000000001.kbreg",
+            "log-00000000000000000001.kbreg"
+        ]
+    );
+    let robot = world.agent("robot").unwrap();
+    robot
+        .apply(&[Change::Add(Triple::new("C3", "isInArea", "area_blue"))])
+        .unwrap();
+    let after = state(&world);
+    assert_ne!(after, before);
+    drop((world, store, robot));
+    let (world, _store, report) = Store::open(&dir.0).unwrap();
+    assert_eq!(
+        report.log_records,
+        1 + 1,
+        "the write and the terms it added"
+    );
+    assert_eq!(state(&world), after);
+}
+
+fn last_segment(dir: &Path) -> PathBuf {
+    let name = files(dir)
+        .into_iter()
+        .filter(|f| f.starts_with("log-"))
+        .last()
+        .unwrap();
+    dir.join(name)
+}
+
+#[test]
+fn an_unfinished_last_write_is_set_aside() {
+    let dir = TempDir::new();
+    let before = populated(&dir.0);
+    let seg = last_segment(&dir.0);
+    let len = std::fs::metadata(&seg).unwrap().len();
+    // a frame header promising more than was written
+    let mut bytes = std::fs::read(&seg).unwrap();
+    bytes.extend_from_slice(&[200, 0, 0, 0, 1, 2, 3, 4, 5, 6]);
+    std::fs::write(&seg, &bytes).unwrap();
+    let (world, store, report) = Store::open(&dir.0).unwrap();
+    assert_eq!(report.discarded, Some((seg.clone(), len, 10)));
+    assert_eq!(state(&world), before);
+    assert_eq!(std::fs::metadata(&seg).unwrap().len(), len, "cut back");
+    world
+        .agent("plan")
+        .unwrap()
+        .apply(&[Change::Add(Triple::new("C3", "isInArea", "area_blue"))])
+        .unwrap();
+    let after = state(&world);
+    drop((world, store));
+    let (world, _store, report) = Store::open(&dir.0).unwrap();
+    assert_eq!(report.discarded, None);
+    assert_eq!(state(&world), after);
+}
+
+#[test]
+fn damage_is_refused_naming_the_file_and_byte() {
+    let dir = TempDir::new();
+    populated(&dir.0);
+    let seg = last_segment(&dir.0);
+    let mut bytes = std::fs::read(&seg).unwrap();
+    bytes[40] ^= 0x55;
+    std::fs::write(&seg, &bytes).unwrap();
+    let err = Store::open(&dir.0).unwrap_err().to_string();
+    assert!(err.contains("is damaged and was not loaded"), "{err}");
+    assert!(err.contains(&seg.display().to_string()), "{err}");
+    assert!(err.contains("at byte 20"), "{err}");
+    // nothing was changed
+    assert_eq!(std::fs::read(&seg).unwrap(), bytes);
+}
+
+#[test]
+fn a_damaged_checkpoint_is_refused() {
+    let dir = TempDir::new();
+    populated(&dir.0);
+    let (world, store, _) = Store::open(&dir.0).unwrap();
+    store.checkpoint(&world).unwrap();
+    drop((world, store));
+    let ckp = dir.0.join("checkpoint-00000000000000000001.kbreg");
+    let mut bytes = std::fs::read(&ckp).unwrap();
+    let n = bytes.len();
+    bytes.truncate(n - 3);
+    std::fs::write(&ckp, &bytes).unwrap();
+    let err = Store::open(&dir.0).unwrap_err().to_string();
+    assert!(err.contains("checkpoint is damaged"), "{err}");
+}
+
+#[test]
+fn a_missing_segment_is_refused() {
+    let dir = TempDir::new();
+    populated(&dir.0);
+    let (world, store, _) = Store::open(&dir.0).unwrap();
+    // a checkpoint that failed after the log moved on leaves segments 0 and 1
+    drop((world, store));
+    let seg0 = dir.0.join("log-00000000000000000000.kbreg");
+    let seg2 = dir.0.join("log-00000000000000000002.kbreg");
+    std::fs::rename(&seg0, &seg2).unwrap();
+    let err = Store::open(&dir.0).unwrap_err().to_string();
+    assert!(err.contains("segment is missing"), "{err}");
+}
+
+#[test]
+fn one_process_per_directory_and_no_foreign_directory() {
+    let dir = TempDir::new();
+    let (_world, _store, _) = Store::open(&dir.0).unwrap();
+    let err = Store::open(&dir.0).unwrap_err().to_string();
+    assert!(err.contains("is in use by another kbreg process"), "{err}");
+    let other = TempDir::new();
+    std::fs::create_dir_all(&other.0).unwrap();
+    std::fs::write(other.0.join("notes.txt"), "mine").unwrap();
+    let err = Store::open(&other.0).unwrap_err().to_string();
+    assert!(err.contains("holds no kbreg store"), "{err}");
+}
+
+#[test]
+fn concurrent_writers_are_all_kept() {
+    let dir = TempDir::new();
+    let (world, store, _) = Store::open(&dir.0).unwrap();
+    let scene: Vec<PathBuf> = SCENE.iter().map(|p| repo(p)).collect();
+    world.create_agent_from("robot", &[], &scene).unwrap();
+    for k in 0..4 {
+        world.fork("robot", &format!("w{k}")).unwrap();
+    }
+    std::thread::scope(|s| {
+        for k in 0..8 {
+            let world = &world;
+            s.spawn(move || {
+                let agent = world.agent(&format!("w{}", k % 4)).unwrap();
+                for i in 0..40 {
+                    agent
+                        .apply(&[Change::Add(Triple::new(
+                            format!("thing_{k}_{i}"),
+                            "isInArea",
+                            "area_red",
+                        ))])
+                        .unwrap();
+                }
+            });
+        }
+        // a checkpoint in the middle of it
+        s.spawn(|| store.checkpoint(&world).unwrap());
+    });
+    let before = state(&world);
+    assert_eq!(
+        world.agent("w0").unwrap().version(),
+        world.agent("robot").unwrap().version() + 80
+    );
+    drop((world, store));
+    let (world, _store, _) = Store::open(&dir.0).unwrap();
+    assert_eq!(state(&world), before);
+}
+
+fn nquads(dir: &Path) -> (Vec<String>, Vec<String>) {
+    let mut out = Vec::new();
+    dump::dump(dir, Format::NQuads, &mut out).unwrap();
+    let text = String::from_utf8(out).unwrap();
+    let (header, mut body): (Vec<String>, Vec<String>) = text
+        .lines()
+        .map(str::to_string)
+        .partition(|l| l.starts_with('#'));
+    body.sort();
+    (header[1..].to_vec(), body)
+}
+
+#[test]
+fn a_dump_restores_to_the_same_agents() {
+    let dir = TempDir::new();
+    let before = populated(&dir.0);
+    let mut trig = Vec::new();
+    let report = dump::dump(&dir.0, Format::TriG, &mut trig).unwrap();
+    assert_eq!(report.agents, 3);
+    let trig = String::from_utf8(trig).unwrap();
+    assert!(trig.contains("# agent robot version "), "{trig}");
+    assert!(
+        trig.contains("<http://kbreg.org/agent/plan> {"),
+        "{}",
+        &trig[..2000]
+    );
+    assert!(trig.contains("\"le cube\"@fr"));
+    let copy = TempDir::new();
+    let restored = dump::restore(&copy.0, &trig, "dump.trig").unwrap();
+    assert_eq!(restored.agents.len(), 3);
+    assert_eq!(nquads(&copy.0), nquads(&dir.0));
+    let (world, _store, _) = Store::open(&copy.0).unwrap();
+    let after = state(&world);
+    for (name, (asserted, visible)) in &before {
+        let (a, v) = &after[name];
+        assert_eq!(
+            (a.version, &a.language, a.stmts.len(), v),
+            (
+                asserted.version,
+                &asserted.language,
+                asserted.stmts.len(),
+                visible
+            ),
+            "{name}"
+        );
+    }
+    // a restore never overwrites a store
+    let err = dump::restore(&copy.0, &trig, "dump.trig")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("already holds a store"), "{err}");
+}
+
+#[test]
+fn a_dump_beside_a_running_writer_is_a_consistent_cut() {
+    let dir = TempDir::new();
+    let (world, store, _) = Store::open(&dir.0).unwrap();
+    let scene: Vec<PathBuf> = SCENE.iter().map(|p| repo(p)).collect();
+    world.create_agent_from("robot", &[], &scene).unwrap();
+    let robot = world.agent("robot").unwrap();
+    let base = robot.version();
+    std::thread::scope(|s| {
+        s.spawn(|| {
+            for i in 0..150 {
+                // each write adds two facts: a cut has both or neither
+                robot
+                    .apply(&[
+                        Change::Add(Triple::new(format!("x{i}"), "isInArea", "area_red")),
+                        Change::Add(Triple::new(format!("x{i}"), "isInArea", "area_blue")),
+                    ])
+                    .unwrap();
+                if i % 50 == 25 {
+                    store.checkpoint(&world).unwrap();
+                }
+            }
+        });
+        for _ in 0..10 {
+            let (header, body) = nquads(&dir.0);
+            let version: u64 = header[0]
+                .split_whitespace()
+                .nth(4)
+                .unwrap()
+                .parse()
+                .unwrap();
+            let written = body
+                .iter()
+                .filter(|l| l.contains("onto#x") && l.contains("onto#isInArea"))
+                .count();
+            assert_eq!(written as u64, 2 * (version - base), "{header:?}");
+        }
+    });
+}
