@@ -743,7 +743,14 @@ fn head_requests_and_the_body_limit() {
 #[test]
 fn a_public_address_needs_http_public() {
     let out = Command::new(env!("CARGO_BIN_EXE_kbreg"))
-        .args(["serve", "--addr", "127.0.0.1:0", "--http", "0.0.0.0:0"])
+        .args([
+            "serve",
+            "--in-memory",
+            "--addr",
+            "127.0.0.1:0",
+            "--http",
+            "0.0.0.0:0",
+        ])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .output()

@@ -3,6 +3,7 @@
 mod bench;
 mod console;
 mod convert;
+mod dump;
 mod query;
 mod reg;
 mod serve;
@@ -36,6 +37,10 @@ enum Command {
     Bench(bench::BenchArgs),
     /// The gRPC service (kbreg.v1) with health and reflection, until Ctrl-C or SIGTERM.
     Serve(serve::ServeArgs),
+    /// Write a durable store's agents as TriG or N-Quads (also beside a running server).
+    Dump(dump::DumpArgs),
+    /// Make a new durable store from a dump.
+    Restore(dump::RestoreArgs),
 }
 
 /// Files and the agent they load into, shared by several subcommands.
@@ -69,6 +74,8 @@ pub fn main() -> ExitCode {
         Command::ConvertGre3d3(args) => convert::run_gre3d3(args),
         Command::Bench(args) => bench::run(args),
         Command::Serve(args) => serve::run(args),
+        Command::Dump(args) => dump::run_dump(args),
+        Command::Restore(args) => dump::run_restore(args),
     };
     match result {
         Ok(code) => code,

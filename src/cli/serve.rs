@@ -6,10 +6,13 @@ use anyhow::Context;
 use kbreg_core::World;
 use kbreg_server::http;
 use kbreg_server::service::{self, Config};
+use kbreg_store::Store;
 use std::io::IsTerminal;
 use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 /// Arguments of `kbreg serve`.
@@ -43,6 +46,26 @@ pub struct ServeArgs {
     /// no authentication).
     #[arg(long, requires = "http")]
     http_public: bool,
+    #[command(flatten)]
+    durability: Durability,
+}
+
+/// Where the agents live (issue 12): a durable store by default.
+#[derive(clap::Args, Debug)]
+struct Durability {
+    /// The durable store's directory: every acknowledged write is on disk there, and a
+    /// restart restores every agent at its version. Default: `$KBREG_DATA`, else
+    /// `$XDG_DATA_HOME/kbreg`, else `~/.local/share/kbreg`. Created when missing.
+    #[arg(long, value_name = "DIR", conflicts_with = "in_memory")]
+    data: Option<PathBuf>,
+    /// Keep the agents in memory only: nothing is written, everything is lost at exit.
+    #[arg(long)]
+    in_memory: bool,
+    /// Load the startup agents (`--agent`, or the bundled ones) from their files again,
+    /// replacing what the store has of them. Without it, a startup agent the store already
+    /// has is kept as stored.
+    #[arg(long)]
+    reload: bool,
 }
 
 /// The bundled scene: (name, Turtle), loaded into `robot` and `human_0`.
@@ -63,20 +86,53 @@ const BUNDLED: &[(&str, &str)] = &[
 
 const DEFAULT_AGENTS: [&str; 2] = ["robot", "human_0"];
 
-/// Builds the world the server starts with.
-fn world(args: &ServeArgs) -> anyhow::Result<World> {
-    let world = World::new();
+/// Whether a startup agent is loaded from its files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Seed {
+    /// Every startup agent (in memory, or `--reload`): replacing what the store has.
+    All,
+    /// Those the store lacks (`--agent` on an existing store).
+    Missing,
+    /// None: the implicit bundled agents on a store that exists (it may have deleted them).
+    None,
+}
+
+/// Loads the startup agents into `world`: `--agent` and `--common`, or the bundled scene.
+/// Each agent is created in one step (one journal record), so a crash never leaves half of
+/// one behind.
+fn seed(world: &World, args: &ServeArgs, seed: Seed) -> anyhow::Result<()> {
+    let wanted = |name: &str| -> anyhow::Result<bool> {
+        let exists = world.agent(name).is_ok();
+        match (seed, exists) {
+            (Seed::None, _) | (Seed::Missing, true) => {
+                tracing::info!(agent = name, "agent kept from the store");
+                Ok(false)
+            }
+            (Seed::All, true) => {
+                world.delete_agent(name)?;
+                Ok(true)
+            }
+            (_, false) => Ok(true),
+        }
+    };
     if args.common.is_empty() && args.agents.is_empty() {
         for name in DEFAULT_AGENTS {
-            let agent = world.create_agent(name)?;
-            for (file, text) in BUNDLED {
-                agent
-                    .load_text(text, "ttl", file)
-                    .with_context(|| format!("bundled {file}"))?;
+            if !wanted(name)? {
+                continue;
             }
+            let mut edits = Vec::new();
+            for (file, text) in BUNDLED {
+                let (more, _) = kbreg_core::load::read_text(world.terms(), text, "ttl", file)
+                    .with_context(|| format!("bundled {file}"))?;
+                edits.extend(more);
+            }
+            world.create_agent_with(name, edits, kbreg_core::kb::Strictness::Lenient)?;
+            tracing::info!(
+                agent = name,
+                "agent loaded from the bundled cube-sorting scene"
+            );
         }
-        tracing::info!("agents robot and human_0 on the bundled cube-sorting scene");
-        return Ok(world);
+        return Ok(());
     }
     let specs: Vec<String> = if args.agents.is_empty() {
         DEFAULT_AGENTS.iter().map(|s| s.to_string()).collect()
@@ -88,12 +144,89 @@ fn world(args: &ServeArgs) -> anyhow::Result<World> {
             Some((n, paths)) => (n.trim(), paths.split(',').map(PathBuf::from).collect()),
             None => (spec.trim(), Vec::new()),
         };
+        if !wanted(name)? {
+            continue;
+        }
         let agent = world
             .create_agent_from(name, &args.common, &own)
             .with_context(|| format!("--agent {spec}"))?;
         tracing::info!(agent = name, version = agent.version(), "agent loaded");
     }
-    Ok(world)
+    Ok(())
+}
+
+/// The default data directory: `$KBREG_DATA`, `$XDG_DATA_HOME/kbreg`, `~/.local/share/kbreg`.
+pub(crate) fn default_data_dir() -> PathBuf {
+    let var = |k: &str| {
+        std::env::var_os(k)
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from)
+    };
+    var("KBREG_DATA")
+        .or_else(|| var("XDG_DATA_HOME").map(|d| d.join("kbreg")))
+        .or_else(|| var("HOME").map(|h| h.join(".local/share/kbreg")))
+        .unwrap_or_else(|| PathBuf::from("kbreg-data"))
+}
+
+/// The world the server starts with, and the store that keeps it (none with `--in-memory`).
+fn world(args: &ServeArgs) -> anyhow::Result<(World, Option<Arc<Store>>)> {
+    let d = &args.durability;
+    if d.in_memory {
+        let world = World::new();
+        seed(&world, args, Seed::All)?;
+        tracing::warn!("--in-memory: nothing is written; every change is lost at exit");
+        return Ok((world, None));
+    }
+    let dir = d.data.clone().unwrap_or_else(default_data_dir);
+    let (world, store, report) = Store::open(&dir)?;
+    tracing::info!(
+        dir = %dir.display(),
+        created = report.created,
+        agents = report.agents,
+        statements = report.statements,
+        log_records = report.log_records,
+        read_ms = report.read_time.as_millis(),
+        rebuild_ms = report.rebuild_time.as_millis(),
+        "durable store opened (--in-memory for none)"
+    );
+    if let Some((file, at, len)) = &report.discarded {
+        tracing::warn!(
+            file = %file.display(),
+            at,
+            len,
+            "set aside an unfinished write at the end of the log (it was never acknowledged)"
+        );
+    }
+    let implicit = args.common.is_empty() && args.agents.is_empty();
+    let mode = match (d.reload, report.created, implicit) {
+        (true, ..) | (false, true, _) => Seed::All,
+        (false, false, true) => Seed::None,
+        (false, false, false) => Seed::Missing,
+    };
+    seed(&world, args, mode)?;
+    Ok((world, Some(store)))
+}
+
+/// Folds the log into a checkpoint whenever it has grown enough, until `stopped`.
+fn checkpointer(core: service::Shared, store: Arc<Store>, stopped: Arc<AtomicBool>) {
+    while !stopped.load(Ordering::Relaxed) {
+        std::thread::sleep(Duration::from_millis(500));
+        if store.checkpoint_due() {
+            checkpoint(&core, &store);
+        }
+    }
+}
+
+fn checkpoint(core: &service::Shared, store: &Store) {
+    match store.checkpoint(core.world()) {
+        Ok(r) => tracing::info!(
+            agents = r.agents,
+            bytes = r.bytes,
+            ms = r.time.as_millis(),
+            "checkpoint written"
+        ),
+        Err(e) => tracing::error!("checkpoint failed (the log is kept): {e}"),
+    }
 }
 
 /// Resolves on Ctrl-C or SIGTERM.
@@ -146,7 +279,7 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
              authentication; add --http-public to serve it beyond this machine"
         );
     }
-    let world = world(&args)?;
+    let (world, store) = world(&args)?;
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()?;
@@ -169,6 +302,11 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
         }
         tracing::info!(%addr, agents = ?world.agent_names(), "serving kbreg.v1");
         let core = service::Core::new(world, config);
+        let stop_checkpoints = Arc::new(AtomicBool::new(false));
+        if let Some(store) = &store {
+            let (core, store, stop) = (core.clone(), store.clone(), stop_checkpoints.clone());
+            std::thread::spawn(move || checkpointer(core, store, stop));
+        }
         // one signal stops both servers
         let (stop, stopped) = tokio::sync::watch::channel(false);
         tokio::spawn(async move {
@@ -194,6 +332,11 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
         tokio::try_join!(async { grpc.await.context("gRPC server") }, async {
             web.await.context("HTTP server")
         })?;
+        stop_checkpoints.store(true, Ordering::Relaxed);
+        if let Some(store) = &store {
+            // the next start reads one checkpoint instead of replaying the log
+            checkpoint(&core, store);
+        }
         tracing::info!("stopped");
         anyhow::Ok(ExitCode::SUCCESS)
     })

@@ -26,11 +26,23 @@ impl Server {
         Server::spawn(true, extra)
     }
 
+    /// `kbreg serve` on a free port keeping its agents in the store at `dir`.
+    pub fn start_on(dir: &std::path::Path, extra: &[&str]) -> Server {
+        let dir = dir.to_str().expect("a UTF-8 path");
+        let mut args = vec!["--data", dir];
+        args.extend_from_slice(extra);
+        Server::spawn(false, &args)
+    }
+
     fn spawn(http: bool, extra: &[&str]) -> Server {
         let mut cmd = Command::new(env!("CARGO_BIN_EXE_kbreg"));
         cmd.args(["serve", "--addr", "127.0.0.1:0"]);
         if http {
             cmd.args(["--http", "127.0.0.1:0"]);
+        }
+        if !extra.contains(&"--data") {
+            // tests run side by side: none of them shares the default store
+            cmd.arg("--in-memory");
         }
         let mut child = cmd
             .args(extra)
@@ -64,9 +76,37 @@ impl Server {
     }
 }
 
+impl Server {
+    /// Kills the server with SIGKILL (no shutdown, no final checkpoint) and waits for it.
+    pub fn kill(mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
 impl Drop for Server {
     fn drop(&mut self) {
         let _ = self.child.kill();
         let _ = self.child.wait();
+    }
+}
+
+/// A fresh directory under the system's temporary one, removed on drop.
+pub struct TempDir(pub std::path::PathBuf);
+
+impl TempDir {
+    /// A new, not yet created, directory named after `what`.
+    pub fn new(what: &str) -> TempDir {
+        static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let p = std::env::temp_dir().join(format!("kbreg-{what}-{}-{n}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&p);
+        TempDir(p)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
     }
 }

@@ -21,7 +21,7 @@ def address():
     binary = os.environ.get("KBREG_BIN")
     if not binary:
         pytest.skip("set KBREG_ADDR (a running `kbreg serve`) or KBREG_BIN (the kbreg binary)")
-    proc = subprocess.Popen([binary, "serve", "--addr", "127.0.0.1:0"], stdout=subprocess.PIPE, text=True)
+    proc = subprocess.Popen([binary, "serve", "--in-memory", "--addr", "127.0.0.1:0"], stdout=subprocess.PIPE, text=True)
     line = proc.stdout.readline().strip()
     assert line.startswith("kbreg listening on "), line
     yield line.removeprefix("kbreg listening on ")

@@ -256,7 +256,10 @@ fn add_terms(r: &mut Recovered, first: u64, terms: Vec<TermData>) -> Result<(), 
     for (i, t) in terms.iter().take(skip).enumerate() {
         let known = &r.terms[first + i];
         if known != t {
-            return Err(format!("term #{} is {t:?} here and {known:?} before", first + i));
+            return Err(format!(
+                "term #{} is {t:?} here and {known:?} before",
+                first + i
+            ));
         }
     }
     r.terms.extend(terms.into_iter().skip(skip));

@@ -152,8 +152,7 @@ fn a_checkpoint_replaces_the_log() {
 fn last_segment(dir: &Path) -> PathBuf {
     let name = files(dir)
         .into_iter()
-        .filter(|f| f.starts_with("log-"))
-        .last()
+        .rfind(|f| f.starts_with("log-"))
         .unwrap();
     dir.join(name)
 }

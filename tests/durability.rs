@@ -1,0 +1,277 @@
+//! Every acknowledged write survives `kill -9`: a client streams writes (fact updates, SPARQL
+//! updates, agent creations and forks) from several tasks and logs each acknowledged one;
+//! the server is killed with SIGKILL at a random moment and restarted on the same data
+//! directory; every acknowledged write must be there, the write in flight at the kill either
+//! whole or absent, and versions must continue. `KBREG_KILL_ROUNDS` kill points (2 by
+//! default; `.ci/run` asks for more), the random seed printed.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, SystemTime};
+mod support;
+use kbreg_server::pb;
+use pb::agents_client::AgentsClient;
+use pb::facts_client::FactsClient;
+use pb::sparql_client::SparqlClient;
+use support::{Server, TempDir};
+use tonic::transport::Channel;
+
+const WRITERS: usize = 4;
+
+/// What the client knows of one agent it writes.
+#[derive(Debug, Clone, Default)]
+struct Known {
+    /// Markers whose write was acknowledged.
+    acked: BTreeSet<String>,
+    /// The marker of a write sent but not acknowledged (the kill came first).
+    in_flight: Option<String>,
+    /// The version the agent was created (or forked) at.
+    created_at: u64,
+    /// The version the last acknowledged write returned.
+    last_version: u64,
+}
+
+#[derive(Default)]
+struct Log {
+    agents: BTreeMap<String, Known>,
+    /// Forks acknowledged: name → the markers its source had acknowledged then.
+    forks: BTreeMap<String, BTreeSet<String>>,
+}
+
+/// A small deterministic generator (xorshift), seeded from the clock and printed.
+struct Rng(u64);
+
+impl Rng {
+    fn below(&mut self, n: u64) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0 % n
+    }
+}
+
+fn entity(name: &str) -> Option<pb::Value> {
+    Some(pb::Value {
+        kind: Some(pb::value::Kind::Entity(name.into())),
+    })
+}
+
+fn add(s: &str, p: &str, o: &str) -> pb::Change {
+    pb::Change {
+        kind: Some(pb::change::Kind::Add(pb::Triple {
+            subject: s.into(),
+            predicate: p.into(),
+            object: entity(o),
+        })),
+    }
+}
+
+/// The markers an agent holds in `area_red`, and those typed `Cube`.
+async fn markers(ch: &Channel, agent: &str) -> (BTreeSet<String>, BTreeSet<String>) {
+    let mut sparql = SparqlClient::new(ch.clone());
+    let mut select = async |q: &str| -> BTreeSet<String> {
+        let r = sparql
+            .query(pb::QueryRequest {
+                agent: agent.into(),
+                query: q.into(),
+                ..Default::default()
+            })
+            .await
+            .unwrap_or_else(|e| panic!("query on {agent}: {e}"))
+            .into_inner();
+        let Some(pb::query_response::Result::Solutions(s)) = r.result else {
+            panic!("not solutions")
+        };
+        s.rows
+            .into_iter()
+            .map(|row| row.values[0].name.clone())
+            .filter(|n| n.starts_with("m_"))
+            .collect()
+    };
+    let red = select("SELECT ?x WHERE { ?x :isInArea :area_red }").await;
+    let cubes = select("SELECT ?x WHERE { ?x a :Cube }").await;
+    (red, cubes)
+}
+
+async fn version(ch: &Channel, agent: &str) -> Option<u64> {
+    AgentsClient::new(ch.clone())
+        .get_agent(pb::GetAgentRequest { name: agent.into() })
+        .await
+        .ok()
+        .map(|r| r.into_inner().version)
+}
+
+/// One writer: creates its agent (round 0), then writes until the server dies.
+async fn writer(ch: Channel, k: usize, round: usize, log: Arc<Mutex<Log>>) {
+    let mut facts = FactsClient::new(ch.clone());
+    let mut sparql = SparqlClient::new(ch.clone());
+    let mut agents = AgentsClient::new(ch);
+    let agent = format!("w{k}");
+    if round == 0 {
+        let req = if k.is_multiple_of(2) {
+            pb::CreateAgentRequest {
+                name: agent.clone(),
+                fork_of: "robot".into(),
+                ..Default::default()
+            }
+        } else {
+            pb::CreateAgentRequest {
+                name: agent.clone(),
+                paths: vec![
+                    concat!(
+                        env!("CARGO_MANIFEST_DIR"),
+                        "/ontologies/common/tabletop.ttl"
+                    )
+                    .into(),
+                    concat!(env!("CARGO_MANIFEST_DIR"), "/ontologies/sorting/table.ttl").into(),
+                ],
+                ..Default::default()
+            }
+        };
+        let Ok(r) = agents.create_agent(req).await else {
+            return;
+        };
+        let v = r.into_inner().agent.unwrap().version;
+        log.lock().unwrap().agents.insert(
+            agent.clone(),
+            Known {
+                created_at: v,
+                last_version: v,
+                ..Known::default()
+            },
+        );
+    }
+    for i in 0.. {
+        let marker = format!("m_{round}_{k}_{i}");
+        if !log.lock().unwrap().agents.contains_key(&agent) {
+            return;
+        }
+        if i % 7 == 3 {
+            let fork = format!("f_{round}_{k}_{i}");
+            let req = pb::CreateAgentRequest {
+                name: fork.clone(),
+                fork_of: agent.clone(),
+                ..Default::default()
+            };
+            if agents.create_agent(req).await.is_err() {
+                return;
+            }
+            let mut l = log.lock().unwrap();
+            let source = l.agents[&agent].acked.clone();
+            l.forks.insert(fork, source);
+            continue;
+        }
+        log.lock()
+            .unwrap()
+            .agents
+            .get_mut(&agent)
+            .unwrap()
+            .in_flight = Some(marker.clone());
+        let version = if i % 2 == 0 {
+            facts
+                .update(pb::UpdateRequest {
+                    agent: agent.clone(),
+                    changes: vec![
+                        add(&marker, "isInArea", "area_red"),
+                        add(&marker, "isA", "Cube"),
+                    ],
+                    expected_version: None,
+                })
+                .await
+                .map(|r| r.into_inner().version)
+        } else {
+            sparql
+                .update(pb::SparqlUpdateRequest {
+                    agent: agent.clone(),
+                    update: format!("INSERT DATA {{ :{marker} :isInArea :area_red ; a :Cube }}"),
+                })
+                .await
+                .map(|r| r.into_inner().version)
+        };
+        let Ok(version) = version else { return };
+        let mut l = log.lock().unwrap();
+        let known = l.agents.get_mut(&agent).unwrap();
+        assert_eq!(
+            version,
+            known.last_version + 1,
+            "{agent}: one version per write"
+        );
+        known.last_version = version;
+        known.acked.insert(marker);
+        known.in_flight = None;
+    }
+}
+
+/// After a restart: every acknowledged write is there, the one in flight whole or absent,
+/// nothing else, and versions continue.
+async fn check(ch: &Channel, log: &mut Log) {
+    for (agent, known) in &mut log.agents {
+        let (red, cubes) = markers(ch, agent).await;
+        assert_eq!(red, cubes, "{agent}: a write is all or nothing");
+        let mut expected = known.acked.clone();
+        if let Some(m) = known.in_flight.take()
+            && red.contains(&m)
+        {
+            // written and flushed, but the acknowledgement was lost with the server
+            expected.insert(m);
+            known.last_version += 1;
+        }
+        assert_eq!(red, expected, "{agent}: exactly the acknowledged writes");
+        known.acked = expected;
+        let v = version(ch, agent).await.unwrap();
+        assert_eq!(v, known.last_version, "{agent}: the version where it was");
+        assert_eq!(v, known.created_at + known.acked.len() as u64, "{agent}");
+    }
+    for (fork, source) in &log.forks {
+        let (red, _) = markers(ch, fork).await;
+        assert_eq!(&red, source, "fork {fork} holds what its source held");
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 4)]
+async fn acknowledged_writes_survive_kill_9() {
+    let rounds: usize = std::env::var("KBREG_KILL_ROUNDS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(2);
+    let now = SystemTime::now()
+        .duration_since(SystemTime::UNIX_EPOCH)
+        .unwrap();
+    let seed = (now.as_secs() << 32) ^ u64::from(now.subsec_nanos()) | 1;
+    let mut rng = Rng(seed);
+    println!("seed {seed}, {rounds} kill points");
+    let dir = TempDir::new("kill9");
+    let log = Arc::new(Mutex::new(Log::default()));
+    let mut total = 0;
+    for round in 0..rounds {
+        let server = Server::start_on(&dir.0, &[]);
+        let ch = server.channel().await;
+        let mut known = std::mem::take(&mut *log.lock().unwrap());
+        check(&ch, &mut known).await;
+        *log.lock().unwrap() = known;
+        // versions continue: the next write gets the next version
+        let tasks: Vec<_> = (0..WRITERS)
+            .map(|k| tokio::spawn(writer(ch.clone(), k, round, log.clone())))
+            .collect();
+        let delay = 300 + rng.below(1200);
+        tokio::time::sleep(Duration::from_millis(delay)).await;
+        server.kill();
+        for t in tasks {
+            t.await.unwrap();
+        }
+        let l = log.lock().unwrap();
+        let acked: usize = l.agents.values().map(|k| k.acked.len()).sum();
+        println!(
+            "round {round}: killed after {delay} ms; {} acknowledged writes so far, {} forks",
+            acked,
+            l.forks.len()
+        );
+        assert!(acked > total, "round {round} acknowledged some writes");
+        total = acked;
+    }
+    let server = Server::start_on(&dir.0, &[]);
+    let ch = server.channel().await;
+    let mut known = std::mem::take(&mut *log.lock().unwrap());
+    check(&ch, &mut known).await;
+    println!("{total} acknowledged writes, all present after {rounds} kills");
+}
