@@ -220,6 +220,13 @@ impl Store {
         &self.dir
     }
 
+    /// Flushes done since the store was opened, and the records (writes, creations, forks,
+    /// deletions, term additions) they made durable: group commit at work when the second is
+    /// larger.
+    pub fn flush_counts(&self) -> (u64, u64) {
+        self.log.flush_counts()
+    }
+
     /// True when the log has grown enough since the last checkpoint (past
     /// [`MIN_CHECKPOINT_LOG`] and past the last checkpoint's size) that folding it would
     /// shorten the next restart.

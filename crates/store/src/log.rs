@@ -66,6 +66,8 @@ struct State {
     failed: Option<String>,
     /// Log bytes since the last checkpoint.
     since_checkpoint: u64,
+    /// Flushes done, and the records they made durable.
+    flushes: u64,
 }
 
 /// Where a log opened on disk stands.
@@ -96,6 +98,7 @@ impl Log {
                 terms_logged: at.terms_logged,
                 failed: None,
                 since_checkpoint: at.since_checkpoint,
+                flushes: 0,
             }),
             flushed: Condvar::new(),
         }
@@ -143,6 +146,7 @@ impl Log {
             match written {
                 Ok(()) => {
                     st.last_flushed = upto;
+                    st.flushes += 1;
                     st.len += batch.len() as u64;
                     st.since_checkpoint += batch.len() as u64;
                 }
@@ -184,6 +188,13 @@ impl Log {
         st.len = frame::HEADER as u64;
         st.since_checkpoint = 0;
         Ok(n)
+    }
+
+    /// (flushes, records flushed) since the log was opened: how many writes each flush
+    /// acknowledged.
+    pub(crate) fn flush_counts(&self) -> (u64, u64) {
+        let st = lock(&self.state);
+        (st.flushes, st.last_flushed)
     }
 
     /// Log bytes written since the last checkpoint.
