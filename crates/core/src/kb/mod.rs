@@ -54,9 +54,6 @@ pub enum KbError {
         /// The cause.
         message: String,
     },
-    /// The world's journal could not make the change durable; nothing was published.
-    #[error("the change was not made durable, so nothing was changed: {0}")]
-    Journal(String),
     /// The agent changed since the version the caller expected.
     #[error("agent `{agent}` is at version {actual}, not the expected {expected}")]
     VersionConflict {
@@ -67,6 +64,13 @@ pub enum KbError {
         /// The agent's version.
         actual: u64,
     },
+    /// The write was cancelled (its deadline passed, its client went away, the server is
+    /// stopping) before its commit point: nothing of it was applied.
+    #[error("the write to agent `{0}` was cancelled before it was applied: nothing changed")]
+    Cancelled(String),
+    /// The world's journal could not make the change durable; nothing was published.
+    #[error("the change was not made durable, so nothing was changed: {0}")]
+    Journal(String),
     /// An entity the agent knows nothing of.
     #[error("agent `{agent}` knows no entity `{entity}`")]
     UnknownEntity {
@@ -75,6 +79,16 @@ pub enum KbError {
         /// Entity name.
         entity: String,
     },
+}
+
+/// How a write is carried out: the version it expects, and the flag that may cancel it up to
+/// its commit point (see [`crate::Cancel`]).
+#[derive(Debug, Clone, Default)]
+pub struct WriteOptions {
+    /// Refuse the write (version conflict) unless the agent is at this version.
+    pub expected_version: Option<u64>,
+    /// Abandon the write, applying nothing, if this is cancelled before the commit point.
+    pub cancel: Option<crate::Cancel>,
 }
 
 /// What a world and its agents share to make changes durable: the journal (when there is
@@ -163,7 +177,16 @@ impl Agent {
         changes: &[Change],
         expected: Option<u64>,
     ) -> Result<u64, KbError> {
-        self.write(expected, Strictness::Strict, |kb| {
+        let options = WriteOptions {
+            expected_version: expected,
+            cancel: None,
+        };
+        self.apply_with(changes, &options)
+    }
+
+    /// Applies a batch under `options` (expected version, cancellation).
+    pub fn apply_with(&self, changes: &[Change], options: &WriteOptions) -> Result<u64, KbError> {
+        self.write(options, Strictness::Strict, |kb| {
             write::resolve_changes(kb, changes)
         })
     }
@@ -172,7 +195,7 @@ impl Agent {
     pub fn load(&self, paths: &[PathBuf]) -> Result<load::LoadReport, KbError> {
         let snap = self.snapshot();
         let (edits, report) = load::read_files(snap.terms(), paths)?;
-        self.write(None, Strictness::Lenient, |_| Ok(edits))?;
+        self.write(&WriteOptions::default(), Strictness::Lenient, |_| Ok(edits))?;
         Ok(report)
     }
 
@@ -185,13 +208,18 @@ impl Agent {
     ) -> Result<load::LoadReport, KbError> {
         let snap = self.snapshot();
         let (edits, report) = load::read_text(snap.terms(), text, extension, name)?;
-        self.write(None, Strictness::Lenient, |_| Ok(edits))?;
+        self.write(&WriteOptions::default(), Strictness::Lenient, |_| Ok(edits))?;
         Ok(report)
     }
 
-    /// Applies already resolved edits (SPARQL Update's path).
-    pub fn apply_edits(&self, edits: Vec<Edit>, strictness: Strictness) -> Result<u64, KbError> {
-        self.write(None, strictness, |_| Ok(edits))
+    /// Applies already resolved edits (documents read beforehand) under `options`.
+    pub fn apply_edits(
+        &self,
+        edits: Vec<Edit>,
+        strictness: Strictness,
+        options: &WriteOptions,
+    ) -> Result<u64, KbError> {
+        self.write(options, strictness, |_| Ok(edits))
     }
 
     /// Publishes, as one new version, a snapshot derived from the current one under the writer
@@ -201,12 +229,17 @@ impl Agent {
     /// or changes nothing; otherwise the version advances by exactly one.
     pub(crate) fn write_derived<E: From<KbError>>(
         &self,
+        options: &WriteOptions,
         build: impl FnOnce(&Snapshot) -> Result<Snapshot, E>,
     ) -> Result<u64, E> {
         let _w = crate::sync::lock(&self.writer);
         let base = self.snapshot();
-        let next = build(&base)?;
-        Ok(self.commit(&base, next)?)
+        self.check_expected(&base, options)?;
+        let mut next = build(&base)?;
+        if next.version != base.version {
+            next.version = base.version + 1;
+        }
+        Ok(self.commit(&base, next, options)?)
     }
 
     /// Sets the working language (for labels and realisation); returns the new version.
@@ -217,43 +250,56 @@ impl Agent {
         next.language = lang.into();
         next.version += 1;
         next.stamp = snapshot::next_stamp();
-        self.commit(&base, next)
+        self.commit(&base, next, &WriteOptions::default())
     }
 
     fn write(
         &self,
-        expected: Option<u64>,
+        options: &WriteOptions,
         strictness: Strictness,
         edits: impl FnOnce(&Snapshot) -> Result<Vec<Edit>, KbError>,
     ) -> Result<u64, KbError> {
         let _w = crate::sync::lock(&self.writer);
         let base = self.snapshot();
-        if let Some(expected) = expected
-            && expected != base.version
-        {
-            return Err(KbError::VersionConflict {
+        self.check_expected(&base, options)?;
+        let edits = edits(&base)?;
+        let next = write::apply(&base, edits, strictness)?;
+        self.commit(&base, next, options)
+    }
+
+    fn check_expected(&self, base: &Snapshot, options: &WriteOptions) -> Result<(), KbError> {
+        match options.expected_version {
+            Some(expected) if expected != base.version => Err(KbError::VersionConflict {
                 agent: self.name.clone(),
                 expected,
                 actual: base.version,
-            });
+            }),
+            _ => Ok(()),
         }
-        let edits = edits(&base)?;
-        let next = write::apply(&base, edits, strictness)?;
-        self.commit(&base, next)
     }
 
-    /// The end of every write, under the writer lock: `next`, built and validated from `base`,
-    /// becomes version `base + 1` — journaled first (durable before anyone sees it; a journal
-    /// error publishes nothing), then published. A `next` that changed nothing is dropped.
-    fn commit(&self, base: &Snapshot, mut next: Snapshot) -> Result<u64, KbError> {
-        if next.version == base.version {
-            return Ok(base.version);
+    /// The commit point of every write, under the writer lock: `next` (validated and built
+    /// from `base`) is published unless the write was cancelled first — journaled before it
+    /// is published (durable before anyone sees it; a journal error publishes nothing). A
+    /// write that changes nothing publishes nothing.
+    fn commit(
+        &self,
+        base: &Snapshot,
+        next: Snapshot,
+        options: &WriteOptions,
+    ) -> Result<u64, KbError> {
+        let version = next.version;
+        if version == base.version {
+            return Ok(version);
         }
         if self.deleted.load(Ordering::Acquire) {
             return Err(KbError::UnknownAgent(self.name.clone()));
         }
-        next.version = base.version + 1;
-        let version = next.version;
+        if let Some(cancel) = &options.cancel
+            && !cancel.try_commit()
+        {
+            return Err(KbError::Cancelled(self.name.clone()));
+        }
         let _gate = self.durability.record(&base.terms, |journal, terms| {
             let delta = Delta::between(base, &next);
             let entry = Entry::Write {
@@ -346,22 +392,51 @@ impl World {
         (snapshots, at_cut())
     }
 
+    /// Adds an agent rebuilt from its asserted state, at its version, every inference
+    /// re-materialised (a store's restart, a restore). Journaled as a creation when the
+    /// world has a journal.
+    pub fn restore(&self, asserted: &Asserted) -> Result<Arc<Agent>, KbError> {
+        self.insert(asserted.build(self.terms.clone()), &WriteOptions::default())
+    }
+
     /// Creates an empty agent.
     pub fn create_agent(&self, name: &str) -> Result<Arc<Agent>, KbError> {
-        self.insert(Snapshot::empty(name, self.terms.clone()))
+        self.insert(
+            Snapshot::empty(name, self.terms.clone()),
+            &WriteOptions::default(),
+        )
     }
 
-    fn insert(&self, snapshot: Snapshot) -> Result<Arc<Agent>, KbError> {
+    /// Creates an agent holding `edits` (documents read beforehand with [`load::read_files`]
+    /// or [`load::read_text`]), atomically: the agent appears with all of them or not at all,
+    /// and not if `options`' flag is cancelled before the commit point.
+    pub fn create_agent_with(
+        &self,
+        name: &str,
+        edits: Vec<Edit>,
+        options: &WriteOptions,
+    ) -> Result<Arc<Agent>, KbError> {
+        if !valid_name(name) {
+            return Err(KbError::BadAgentName(name.to_string()));
+        }
+        let empty = Snapshot::empty(name, self.terms.clone());
+        let snap = write::apply(&empty, edits, Strictness::Lenient)?;
+        self.insert(snap, options)
+    }
+
+    /// Adds an agent: the commit point of creations.
+    fn insert(&self, snapshot: Snapshot, options: &WriteOptions) -> Result<Arc<Agent>, KbError> {
         let _admin = crate::sync::lock(&self.admin);
-        self.publish_agent(snapshot, None)
+        self.publish_agent(snapshot, None, options)
     }
 
-    /// Journals and publishes a new agent (a fork of `source` when given); the caller holds
-    /// the admin lock.
+    /// The commit point of creations and forks (of `source`, when given), under the admin
+    /// lock: the name is checked, the creation journaled, then published.
     fn publish_agent(
         &self,
         snapshot: Snapshot,
         source: Option<&Snapshot>,
+        options: &WriteOptions,
     ) -> Result<Arc<Agent>, KbError> {
         let name = snapshot.agent.to_string();
         if !valid_name(&name) {
@@ -369,6 +444,11 @@ impl World {
         }
         if crate::sync::read(&self.agents).contains_key(&name) {
             return Err(KbError::AgentExists(name));
+        }
+        if let Some(cancel) = &options.cancel
+            && !cancel.try_commit()
+        {
+            return Err(KbError::Cancelled(name));
         }
         let _gate = self.durability.record(&self.terms, |journal, terms| {
             let entry = match source {
@@ -395,27 +475,7 @@ impl World {
     ) -> Result<Arc<Agent>, KbError> {
         let paths: Vec<PathBuf> = common.iter().chain(own).cloned().collect();
         let (edits, _) = load::read_files(&self.terms, &paths)?;
-        self.create_agent_with(name, edits, Strictness::Lenient)
-    }
-
-    /// Creates an agent holding already-read edits, in one atomic step: on error no agent is
-    /// created (and nothing is journaled).
-    pub fn create_agent_with(
-        &self,
-        name: &str,
-        edits: Vec<Edit>,
-        strictness: Strictness,
-    ) -> Result<Arc<Agent>, KbError> {
-        let empty = Snapshot::empty(name, self.terms.clone());
-        let snap = write::apply(&empty, edits, strictness)?;
-        self.insert(snap)
-    }
-
-    /// Adds an agent rebuilt from its asserted state, at its version, every inference
-    /// re-materialised (a store's restart, a restore). Journaled as a creation when the
-    /// world has a journal.
-    pub fn restore(&self, asserted: &Asserted) -> Result<Arc<Agent>, KbError> {
-        self.insert(asserted.build(self.terms.clone()))
+        self.create_agent_with(name, edits, &WriteOptions::default())
     }
 
     /// The agent of that name.
@@ -431,12 +491,22 @@ impl World {
         crate::sync::read(&self.agents).keys().cloned().collect()
     }
 
-    /// Deletes an agent (snapshots already handed out stay valid; writes through handles
-    /// taken before are refused).
+    /// Deletes an agent (snapshots already handed out stay valid).
     pub fn delete_agent(&self, name: &str) -> Result<(), KbError> {
+        self.delete_agent_with(name, &WriteOptions::default())
+    }
+
+    /// Deletes an agent unless `options`' flag is cancelled first (snapshots already handed
+    /// out stay valid; writes through handles taken before are refused).
+    pub fn delete_agent_with(&self, name: &str, options: &WriteOptions) -> Result<(), KbError> {
         let _admin = crate::sync::lock(&self.admin);
         let agent = self.agent(name)?;
         let _w = crate::sync::lock(&agent.writer);
+        if let Some(cancel) = &options.cancel
+            && !cancel.try_commit()
+        {
+            return Err(KbError::Cancelled(name.to_string()));
+        }
         let _gate = self.durability.record(&self.terms, |journal, terms| {
             journal.commit(terms, &Entry::Delete { agent: name })
         })?;
@@ -448,6 +518,16 @@ impl World {
     /// A new agent that starts as a copy of `source`'s current beliefs. Costs one pointer per
     /// 64 entities: the records are shared until either side changes them.
     pub fn fork(&self, source: &str, name: &str) -> Result<Arc<Agent>, KbError> {
+        self.fork_with(source, name, &WriteOptions::default())
+    }
+
+    /// [`World::fork`] unless `options`' flag is cancelled first.
+    pub fn fork_with(
+        &self,
+        source: &str,
+        name: &str,
+        options: &WriteOptions,
+    ) -> Result<Arc<Agent>, KbError> {
         let _admin = crate::sync::lock(&self.admin);
         let source = self.agent(source)?;
         // no write of the source between the copy and its journal record
@@ -455,6 +535,6 @@ impl World {
         let base = source.snapshot();
         let mut snap = (*base).clone();
         snap.agent = name.into();
-        self.publish_agent(snap, Some(&base))
+        self.publish_agent(snap, Some(&base), options)
     }
 }
