@@ -177,17 +177,27 @@ fn damaged(file: &Path, at: usize, why: impl Into<String>) -> ReadError {
     }
 }
 
-fn read_checkpoint(path: &Path, data: &[u8], n: u64, r: &mut Recovered) -> Result<(), ReadError> {
-    let number =
-        frame::check_header(data, frame::CHECKPOINT_MAGIC).map_err(|e| damaged(path, 0, e))?;
+/// Checks a file's header (its kind and number) and scans its frames.
+fn scan_file<'a>(
+    path: &Path,
+    data: &'a [u8],
+    magic: &[u8; 8],
+    n: u64,
+    what: &str,
+) -> Result<frame::Scan<'a>, ReadError> {
+    let number = frame::check_header(data, magic).map_err(|e| damaged(path, 0, e))?;
     if number != n {
         return Err(damaged(
             path,
             12,
-            format!("the file says it is checkpoint {number}"),
+            format!("the file says it is {what} {number}"),
         ));
     }
-    let scan = frame::scan(data);
+    Ok(frame::scan(data))
+}
+
+fn read_checkpoint(path: &Path, data: &[u8], n: u64, r: &mut Recovered) -> Result<(), ReadError> {
+    let scan = scan_file(path, data, frame::CHECKPOINT_MAGIC, n, "checkpoint")?;
     if let Tail::Torn { at, .. } | Tail::Corrupt { at, .. } = scan.tail {
         return Err(damaged(path, at, "the checkpoint is damaged"));
     }
@@ -273,15 +283,7 @@ fn read_segment(
     last: bool,
     r: &mut Recovered,
 ) -> Result<(), ReadError> {
-    let number = frame::check_header(data, frame::LOG_MAGIC).map_err(|e| damaged(path, 0, e))?;
-    if number != n {
-        return Err(damaged(
-            path,
-            12,
-            format!("the file says it is log segment {number}"),
-        ));
-    }
-    let scan = frame::scan(data);
+    let scan = scan_file(path, data, frame::LOG_MAGIC, n, "log segment")?;
     match scan.tail {
         Tail::Clean => {}
         Tail::Torn { at, len } if last => r.torn = Some((at as u64, len as u64)),

@@ -63,6 +63,14 @@ fn files(dir: &Path) -> Vec<String> {
     v
 }
 
+/// A new store with the bundled scene in `robot`.
+fn with_scene(dir: &Path) -> (World, std::sync::Arc<Store>) {
+    let (world, store, _) = Store::open(dir).unwrap();
+    let scene: Vec<PathBuf> = SCENE.iter().map(|p| repo(p)).collect();
+    world.create_agent_from("robot", &[], &scene).unwrap();
+    (world, store)
+}
+
 /// A store with the bundled scene in `robot` and a few writes of each kind.
 fn populated(dir: &Path) -> BTreeMap<String, (Asserted, usize)> {
     let (world, store, report) = Store::open(dir).unwrap();
@@ -245,9 +253,7 @@ fn one_process_per_directory_and_no_foreign_directory() {
 #[test]
 fn concurrent_writers_are_all_kept() {
     let dir = TempDir::new();
-    let (world, store, _) = Store::open(&dir.0).unwrap();
-    let scene: Vec<PathBuf> = SCENE.iter().map(|p| repo(p)).collect();
-    world.create_agent_from("robot", &[], &scene).unwrap();
+    let (world, store) = with_scene(&dir.0);
     for k in 0..4 {
         world.fork("robot", &format!("w{k}")).unwrap();
     }
@@ -336,9 +342,7 @@ fn a_dump_restores_to_the_same_agents() {
 #[test]
 fn a_dump_beside_a_running_writer_is_a_consistent_cut() {
     let dir = TempDir::new();
-    let (world, store, _) = Store::open(&dir.0).unwrap();
-    let scene: Vec<PathBuf> = SCENE.iter().map(|p| repo(p)).collect();
-    world.create_agent_from("robot", &[], &scene).unwrap();
+    let (world, store) = with_scene(&dir.0);
     let robot = world.agent("robot").unwrap();
     let base = robot.version();
     std::thread::scope(|s| {
