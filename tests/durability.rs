@@ -2,8 +2,10 @@
 //! updates, agent creations and forks) from several tasks and logs each acknowledged one;
 //! the server is killed with SIGKILL at a random moment and restarted on the same data
 //! directory; every acknowledged write must be there, the write in flight at the kill either
-//! whole or absent, and versions must continue. `KBREG_KILL_ROUNDS` kill points (2 by
-//! default; `.ci/run` asks for more), the random seed printed.
+//! whole or absent, and versions must continue. Between the writes, overlay queries and
+//! refused writes name fresh terms that the server gives back (their ids are reused by the
+//! next names): none of them may appear after a restart. `KBREG_KILL_ROUNDS` kill points (2
+//! by default; `.ci/run` asks for more), the random seed printed.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::sync::{Arc, Mutex};
@@ -66,7 +68,8 @@ fn add(s: &str, p: &str, o: &str) -> pb::Change {
     }
 }
 
-/// The markers an agent holds in `area_red`, and those typed `Cube`.
+/// The markers an agent holds in `area_red`, and those typed `Cube` (after checking that it
+/// holds no name a server gave back).
 async fn markers(ch: &Channel, agent: &str) -> (BTreeSet<String>, BTreeSet<String>) {
     let mut sparql = SparqlClient::new(ch.clone());
     let mut select = async |q: &str| -> BTreeSet<String> {
@@ -85,9 +88,15 @@ async fn markers(ch: &Channel, agent: &str) -> (BTreeSet<String>, BTreeSet<Strin
         s.rows
             .into_iter()
             .map(|row| row.values[0].name.clone())
-            .filter(|n| n.starts_with("m_"))
+            .filter(|n| n.starts_with("m_") || n.starts_with("ghost_"))
             .collect()
     };
+    let ghosts = select("SELECT DISTINCT ?x WHERE { { ?x ?p ?o } UNION { ?s ?p ?x } }").await;
+    let ghosts: Vec<_> = ghosts.iter().filter(|n| n.starts_with("ghost_")).collect();
+    assert!(
+        ghosts.is_empty(),
+        "{agent}: names given back came back: {ghosts:?}"
+    );
     let red = select("SELECT ?x WHERE { ?x :isInArea :area_red }").await;
     let cubes = select("SELECT ?x WHERE { ?x a :Cube }").await;
     (red, cubes)
@@ -101,11 +110,49 @@ async fn version(ch: &Channel, agent: &str) -> Option<u64> {
         .map(|r| r.into_inner().version)
 }
 
+/// Names a fresh term in an overlay query and in a refused write (both given back by the
+/// server); false when the server is gone.
+async fn name_and_give_back(ch: &Channel, agent: &str, ghost: &str) -> bool {
+    let gone = |s: &tonic::Status| {
+        matches!(
+            s.code(),
+            tonic::Code::Unavailable | tonic::Code::Unknown | tonic::Code::Cancelled
+        )
+    };
+    let overlay = SparqlClient::new(ch.clone())
+        .query(pb::QueryRequest {
+            agent: agent.into(),
+            query: format!("ASK {{ :{ghost} :isInArea :area_red }}"),
+            overlay: Some(pb::Overlay {
+                changes: vec![add(ghost, "isInArea", "area_red")],
+            }),
+            ..Default::default()
+        })
+        .await;
+    if overlay.as_ref().is_err_and(gone) {
+        return false;
+    }
+    let refused = FactsClient::new(ch.clone())
+        .update(pb::UpdateRequest {
+            agent: agent.into(),
+            changes: vec![
+                add(&format!("{ghost}_w"), "isInArea", "area_red"),
+                add(&format!("{ghost}_w"), "noSuchProperty", "area_red"),
+            ],
+            expected_version: None,
+        })
+        .await;
+    match refused {
+        Ok(_) => panic!("a write with an unknown property was accepted"),
+        Err(s) => !gone(&s),
+    }
+}
+
 /// One writer: creates its agent (round 0), then writes until the server dies.
 async fn writer(ch: Channel, k: usize, round: usize, log: Arc<Mutex<Log>>) {
     let mut facts = FactsClient::new(ch.clone());
     let mut sparql = SparqlClient::new(ch.clone());
-    let mut agents = AgentsClient::new(ch);
+    let mut agents = AgentsClient::new(ch.clone());
     let agent = format!("w{k}");
     if round == 0 {
         let req = if k.is_multiple_of(2) {
@@ -144,6 +191,10 @@ async fn writer(ch: Channel, k: usize, round: usize, log: Arc<Mutex<Log>>) {
     for i in 0.. {
         let marker = format!("m_{round}_{k}_{i}");
         if !log.lock().unwrap().agents.contains_key(&agent) {
+            return;
+        }
+        let ghost = format!("ghost_{round}_{k}_{i}");
+        if i % 3 == 1 && !name_and_give_back(&ch, &agent, &ghost).await {
             return;
         }
         if i % 7 == 3 {

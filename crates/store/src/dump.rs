@@ -9,16 +9,18 @@
 //! ```
 //!
 //! A dump reads the files without opening the store for writing, so it can run beside the
-//! server: it shows the state at one cut of the log (every write before it, none after). A
-//! restore reads the graphs through the ontology loader (the same mapping of RDF to
+//! server: it shows the state at one cut of the log (every write before it, none after).
+//! Statements are written in the order of their text, so a dump depends on the names only,
+//! never on how a process numbered them: equal stores give equal dumps. A restore reads the graphs through the ontology loader (the same mapping of RDF to
 //! statements as any file) into a new store, each agent at its version.
 
 use crate::{Store, StoreError, read_consistent};
+use kbreg_core::World;
 use kbreg_core::kb::Stmt;
 use kbreg_core::kb::asserted::Asserted;
 use kbreg_core::kb::schema::PropertyKind;
 use kbreg_core::sparql::{AGENT_NS, agent_graph_iri, name_iri, to_rdf_literal};
-use kbreg_core::vocab::{KB_NS, OWL, RDF, RDFS, TermData, TermId, XSD};
+use kbreg_core::vocab::{Interner, KB_NS, OWL, RDF, RDFS, TermData, TermId, XSD};
 use oxrdf::{BlankNode, GraphName, Literal, NamedNode, NamedOrBlankNode, Quad, Term};
 use oxttl::nquads::WriterNQuadsSerializer;
 use oxttl::trig::WriterTriGSerializer;
@@ -68,9 +70,11 @@ impl<W: Write> Sink<W> {
 
 /// The RDF form of the store's terms and statements.
 struct Rdf<'a> {
-    terms: &'a [TermData],
-    lists: usize,
+    terms: &'a Interner,
 }
+
+/// The triples of one statement.
+type Triples = Vec<(NamedOrBlankNode, NamedNode, Term)>;
 
 fn vocab(ns: &str, name: &str) -> NamedNode {
     NamedNode::new_unchecked(format!("{ns}{name}"))
@@ -78,7 +82,7 @@ fn vocab(ns: &str, name: &str) -> NamedNode {
 
 impl Rdf<'_> {
     fn term(&self, id: TermId) -> Term {
-        match &self.terms[id.index()] {
+        match &self.terms.get(id) {
             TermData::Name(n) => NamedNode::new_unchecked(name_iri(n)).into(),
             TermData::Literal(l) => to_rdf_literal(l).into(),
         }
@@ -91,8 +95,8 @@ impl Rdf<'_> {
         }
     }
 
-    /// The triples of one statement.
-    fn triples(&mut self, s: &Stmt) -> Result<Vec<(NamedOrBlankNode, NamedNode, Term)>, String> {
+    /// The triples of one statement; a property chain's list is the `chain`-th of the dump.
+    fn triples(&self, s: &Stmt, chain: usize) -> Result<Triples, String> {
         let a = |t: &str| vocab(OWL, t).into();
         let typ = || vocab(RDF, "type");
         let one = |this: &Self, x: TermId, p: NamedNode, o: Term| -> Result<_, String> {
@@ -124,8 +128,7 @@ impl Rdf<'_> {
             }
             Stmt::Relation(x, p, o) => one(self, *x, self.node(*p)?, self.term(*o)),
             Stmt::Chain(p, links) => {
-                self.lists += 1;
-                let cell = |k: usize| BlankNode::new_unchecked(format!("chain{}_{k}", self.lists));
+                let cell = |k: usize| BlankNode::new_unchecked(format!("chain{chain}_{k}"));
                 let mut out = vec![(
                     self.node(*p)?.into(),
                     vocab(OWL, "propertyChainAxiom"),
@@ -148,17 +151,36 @@ impl Rdf<'_> {
 
 /// Writes the store in `dir` (which a server may be running on) to `out`.
 pub fn dump(dir: &Path, format: Format, out: impl Write) -> Result<DumpReport, StoreError> {
-    let r = read_consistent(dir)?;
+    let (r, terms) = read_consistent(dir)?;
+    let agents: Vec<&Asserted> = r.agents.values().collect();
+    write(&dir.display().to_string(), &agents, &terms, format, out)
+}
+
+/// Writes the agents of a world, as they are now, to `out` (a dump of a running world; the
+/// agents are taken one after the other, not at one cut).
+pub fn world(world: &World, format: Format, out: impl Write) -> Result<DumpReport, StoreError> {
+    let agents: Vec<Asserted> = world
+        .agent_names()
+        .iter()
+        .filter_map(|n| world.agent(n).ok())
+        .map(|a| Asserted::of(&a.snapshot()))
+        .collect();
+    let agents: Vec<&Asserted> = agents.iter().collect();
+    write("a running world", &agents, world.terms(), format, out)
+}
+
+/// Writes a dump of `agents`, whose terms are in `terms`, under a header naming `source`.
+fn write(
+    source: &str,
+    agents: &[&Asserted],
+    terms: &Interner,
+    format: Format,
+    out: impl Write,
+) -> Result<DumpReport, StoreError> {
     let io = |e: std::io::Error| StoreError(format!("cannot write the dump: {e}"));
     let mut out = out;
-    writeln!(
-        out,
-        "# kbreg dump of {}: {} agents",
-        dir.display(),
-        r.agents.len()
-    )
-    .map_err(io)?;
-    for a in r.agents.values() {
+    writeln!(out, "# kbreg dump of {source}: {} agents", agents.len()).map_err(io)?;
+    for a in agents {
         writeln!(
             out,
             "# agent {} version {} language {} statements {}",
@@ -185,19 +207,32 @@ pub fn dump(dir: &Path, format: Format, out: impl Write) -> Result<DumpReport, S
         }
         Format::NQuads => Sink::NQuads(NQuadsSerializer::new().for_writer(out)),
     };
-    let mut rdf = Rdf {
-        terms: &r.terms,
-        lists: 0,
-    };
+    let rdf = Rdf { terms };
     let mut quads = 0;
-    for a in r.agents.values() {
+    let mut chains = 0;
+    for a in agents {
         let graph = GraphName::NamedNode(NamedNode::new_unchecked(agent_graph_iri(&a.agent)));
-        let mut stmts: Vec<&Stmt> = a.stmts.iter().collect();
-        stmts.sort_unstable();
-        for s in stmts {
-            let triples = rdf
-                .triples(s)
-                .map_err(|e| StoreError(format!("agent `{}`: {e}", a.agent)))?;
+        let failed = |e: String| StoreError(format!("agent `{}`: {e}", a.agent));
+        // in the order of their text, whatever the ids
+        let mut stmts = a
+            .stmts
+            .iter()
+            .map(|s| {
+                let triples = rdf.triples(s, 0)?;
+                let key: Vec<String> = triples
+                    .iter()
+                    .map(|(s, p, o)| format!("{s} {p} {o}"))
+                    .collect();
+                Ok((key, s, triples))
+            })
+            .collect::<Result<Vec<_>, String>>()
+            .map_err(failed)?;
+        stmts.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        for (_, s, mut triples) in stmts {
+            if matches!(s, Stmt::Chain(..)) {
+                chains += 1;
+                triples = rdf.triples(s, chains).map_err(failed)?;
+            }
             for (subject, predicate, object) in triples {
                 sink.quad(&Quad::new(subject, predicate, object, graph.clone()))
                     .map_err(io)?;
@@ -207,7 +242,7 @@ pub fn dump(dir: &Path, format: Format, out: impl Write) -> Result<DumpReport, S
     }
     sink.finish().and_then(|mut w| w.flush()).map_err(io)?;
     Ok(DumpReport {
-        agents: r.agents.len(),
+        agents: agents.len(),
         quads,
     })
 }

@@ -10,8 +10,9 @@ use std::io::{self, Write};
 pub(crate) const LOG_MAGIC: &[u8; 8] = b"KBREGLOG";
 /// A checkpoint's first eight bytes.
 pub(crate) const CHECKPOINT_MAGIC: &[u8; 8] = b"KBREGCKP";
-/// The format version this code writes and reads.
-pub(crate) const FORMAT: u32 = 1;
+/// The format version this code writes and reads. Format 2: terms as store ids defined in front of the record using them (format 1 wrote
+/// the interner's ids).
+pub(crate) const FORMAT: u32 = 2;
 /// Header length: magic, format, file number.
 pub(crate) const HEADER: usize = 8 + 4 + 8;
 /// No frame is larger (a corrupt length beyond it is damage, not a frame).
@@ -48,20 +49,37 @@ pub(crate) fn check_header(data: &[u8], magic: &[u8; 8]) -> Result<u64, String> 
     ))
 }
 
-/// Appends one frame holding `payload` (never empty: an empty frame would read like zeroed
-/// space).
-pub(crate) fn put(out: &mut Vec<u8>, payload: &[u8]) {
-    debug_assert!(!payload.is_empty());
-    let len = u32::try_from(payload.len()).expect("a record under 4 GiB");
+/// Appends one frame whose payload is `parts` end to end (never empty: an empty frame
+/// would read like zeroed space), or says why it cannot: a payload larger than a frame may
+/// be would be refused on reading.
+pub(crate) fn put(out: &mut Vec<u8>, parts: &[&[u8]]) -> Result<(), String> {
+    let size: usize = parts.iter().map(|p| p.len()).sum();
+    debug_assert!(size > 0);
+    let len = match u32::try_from(size) {
+        Ok(len) if size <= MAX_FRAME => len,
+        _ => {
+            return Err(format!(
+                "a record of {size} bytes is larger than the store's limit of {MAX_FRAME}"
+            ));
+        }
+    };
+    let mut crc = crc32fast::Hasher::new();
+    for p in parts {
+        crc.update(p);
+    }
+    out.reserve(8 + size);
     out.extend_from_slice(&len.to_le_bytes());
-    out.extend_from_slice(&crc32fast::hash(payload).to_le_bytes());
-    out.extend_from_slice(payload);
+    out.extend_from_slice(&crc.finalize().to_le_bytes());
+    for p in parts {
+        out.extend_from_slice(p);
+    }
+    Ok(())
 }
 
-/// Writes one frame.
-pub(crate) fn write(out: &mut impl Write, payload: &[u8]) -> io::Result<()> {
-    let mut buf = Vec::with_capacity(payload.len() + 8);
-    put(&mut buf, payload);
+/// Writes one frame (see [`put`]).
+pub(crate) fn write(out: &mut impl Write, parts: &[&[u8]]) -> io::Result<()> {
+    let mut buf = Vec::new();
+    put(&mut buf, parts).map_err(io::Error::other)?;
     out.write_all(&buf)
 }
 
@@ -143,7 +161,7 @@ mod tests {
     fn file(payloads: &[&[u8]]) -> Vec<u8> {
         let mut f = header(LOG_MAGIC, 3);
         for p in payloads {
-            put(&mut f, p);
+            put(&mut f, &[p]).unwrap();
         }
         f
     }

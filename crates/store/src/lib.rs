@@ -4,6 +4,10 @@
 //! latest checkpoint and the log after it and rebuilds every agent, forks included, at its
 //! version, every inference re-materialised.
 //!
+//! The store names terms by text, never by the interner's ids (which the interner reuses):
+//! each log segment and each checkpoint numbers the terms it writes by their text, and a
+//! restart maps those numbers back to text and to fresh interner ids.
+//!
 //! A data directory holds `LOCK` (one process at a time), `checkpoint-N.kbreg` (the state
 //! that log segments below `N` held) and `log-N.kbreg` segments. See [`Store::open`],
 //! [`Store::checkpoint`], and [`dump`] for TriG dumps and restores.
@@ -20,7 +24,7 @@ mod terms;
 
 use kbreg_core::World;
 use kbreg_core::kb::journal::{Entry, Journal};
-use kbreg_core::vocab::{Interner, TermId};
+use kbreg_core::vocab::Interner;
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -111,11 +115,17 @@ fn damaged_message(dir: &Path, e: recover::ReadError) -> StoreError {
 
 /// Reads a store without opening it for writing (a running server may be writing it): the
 /// state at a cut of its log. Retries when a checkpoint replaces files under it.
-pub(crate) fn read_consistent(dir: &Path) -> Result<recover::Recovered, StoreError> {
+/// Its terms are in the returned interner.
+pub(crate) fn read_consistent(dir: &Path) -> Result<(recover::Recovered, Interner), StoreError> {
     for _ in 0..20 {
-        match recover::read(dir) {
+        let terms = Interner::new();
+        match recover::read(dir, &terms) {
             Err(recover::ReadError::Vanished) => continue,
-            other => return other.map_err(|e| damaged_message(dir, e)),
+            other => {
+                return other
+                    .map(|r| (r, terms))
+                    .map_err(|e| damaged_message(dir, e));
+            }
         }
     }
     Err(damaged_message(dir, recover::ReadError::Vanished))
@@ -131,7 +141,8 @@ impl Store {
             .map_err(|e| err(format!("cannot create {}: {e}", dir.display())))?;
         let lock = lock::DirLock::take(dir).map_err(err)?;
         let started = Instant::now();
-        let r = recover::read(dir).map_err(|e| damaged_message(dir, e))?;
+        let world = World::new();
+        let r = recover::read(dir, world.terms()).map_err(|e| damaged_message(dir, e))?;
         let read_time = started.elapsed();
         let created = r.checkpoint == 0 && r.segments.is_empty();
         let io = |what: &str, p: &Path, e: std::io::Error| {
@@ -171,7 +182,7 @@ impl Store {
             }
         };
         let started = Instant::now();
-        let world = rebuild(&r).map_err(|m| {
+        rebuild(&world, &r).map_err(|m| {
             damaged_message(
                 dir,
                 recover::ReadError::Damaged {
@@ -193,7 +204,7 @@ impl Store {
                     file,
                     segment,
                     len,
-                    terms_logged: r.terms.len(),
+                    numbering: terms::Numbering::of(r.tail_terms.iter().cloned()),
                     since_checkpoint: r.log_bytes,
                 },
             ),
@@ -241,18 +252,14 @@ impl Store {
     pub fn checkpoint(&self, world: &World) -> Result<CheckpointReport, StoreError> {
         let _one = self.checkpointing.lock().unwrap_or_else(|e| e.into_inner());
         let started = Instant::now();
-        let (agents, cut) = world.cut(|| {
-            let terms = world.terms().len();
-            self.log.rotate().map(|n| (n, terms))
-        });
-        let (n, terms) = cut.map_err(StoreError)?;
-        let bytes =
-            checkpoint::write(&self.dir, n, world.terms(), terms, &agents).map_err(|e| {
-                StoreError(format!(
-                    "cannot write checkpoint {}: {e}",
-                    checkpoint::path(&self.dir, n).display()
-                ))
-            })?;
+        let (agents, cut) = world.cut(|| self.log.rotate());
+        let n = cut.map_err(StoreError)?;
+        let bytes = checkpoint::write(&self.dir, n, world.terms(), &agents).map_err(|e| {
+            StoreError(format!(
+                "cannot write checkpoint {}: {e}",
+                checkpoint::path(&self.dir, n).display()
+            ))
+        })?;
         self.checkpoint_size.store(bytes, Ordering::Relaxed);
         // the checkpoint is in place: what it holds need not be read again
         for stale in recover::held_by(&self.dir, n) {
@@ -269,20 +276,13 @@ impl Store {
 
 impl Journal for Store {
     fn commit(&self, terms: &Interner, entry: &Entry<'_>) -> Result<(), String> {
-        self.log.append(terms, &record::entry(entry))
+        self.log.append(terms, entry)
     }
 }
 
-/// A world holding what a store read: the terms interned in the store's order (so ids are
-/// the store's), every agent rebuilt, in parallel.
-fn rebuild(r: &recover::Recovered) -> Result<World, String> {
-    let world = World::new();
-    for (i, t) in r.terms.iter().enumerate() {
-        let id = world.terms().intern(t.clone());
-        if id != TermId::from_index(i) {
-            return Err(format!("term #{i} ({t:?}) repeats term #{}", id.0));
-        }
-    }
+/// Rebuilds every agent a store read into `world` (whose interner the reading used), in
+/// parallel.
+fn rebuild(world: &World, r: &recover::Recovered) -> Result<(), String> {
     let agents: Vec<_> = r.agents.values().collect();
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let chunk = agents.len().div_ceil(threads).max(1);
@@ -290,7 +290,6 @@ fn rebuild(r: &recover::Recovered) -> Result<World, String> {
         let workers: Vec<_> = agents
             .chunks(chunk)
             .map(|part| {
-                let world = &world;
                 s.spawn(move || {
                     for a in part {
                         world.restore(a).map_err(|e| e.to_string())?;
@@ -303,6 +302,5 @@ fn rebuild(r: &recover::Recovered) -> Result<World, String> {
             w.join()
                 .unwrap_or_else(|_| Err("a rebuild panicked".into()))
         })
-    })?;
-    Ok(world)
+    })
 }

@@ -5,10 +5,17 @@
 //! acknowledged only once flushed. After a failed write or flush the log cuts the file back
 //! to its last flushed length and refuses every later record (a failed flush cannot be
 //! retried safely): the server must be restarted.
+//!
+//! Each segment has its own numbering of terms ([`Numbering`]), empty when the segment
+//! starts: a record is encoded under the log's lock, so that the definitions of the store
+//! ids it is the first to use are in front of it, in its frame, and the ids follow the order
+//! of the log. Ids given to records that never reach the disk are taken back.
 
 use crate::frame;
 use crate::record;
-use kbreg_core::vocab::{Interner, TermData, TermId};
+use crate::terms::{Numbering, Translate};
+use kbreg_core::kb::journal::Entry;
+use kbreg_core::vocab::{Interner, TermData};
 use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -60,8 +67,10 @@ struct State {
     last_flushed: u64,
     /// A writer is writing and flushing.
     flushing: bool,
-    /// Terms of the world's table already in the store (log or checkpoint).
-    terms_logged: usize,
+    /// The segment's numbering of terms.
+    numbering: Numbering,
+    /// The terms numbered by queued records not yet on disk (the latest ids, in order).
+    unflushed: Vec<TermData>,
     /// Set after a failed write: every later record is refused with it.
     failed: Option<String>,
     /// Log bytes since the last checkpoint.
@@ -75,7 +84,8 @@ pub(crate) struct Position {
     pub(crate) file: File,
     pub(crate) segment: u64,
     pub(crate) len: u64,
-    pub(crate) terms_logged: usize,
+    /// The numbering the segment's records so far made.
+    pub(crate) numbering: Numbering,
     pub(crate) since_checkpoint: u64,
 }
 
@@ -95,7 +105,8 @@ impl Log {
                 last_queued: 0,
                 last_flushed: 0,
                 flushing: false,
-                terms_logged: at.terms_logged,
+                numbering: at.numbering,
+                unflushed: Vec::new(),
                 failed: None,
                 since_checkpoint: at.since_checkpoint,
                 flushes: 0,
@@ -104,23 +115,26 @@ impl Log {
         }
     }
 
-    /// Appends a record and returns once it is on disk. Terms interned since the last record
-    /// go first, so that every id the record names is in the store's table.
-    pub(crate) fn append(&self, terms: &Interner, payload: &[u8]) -> Result<(), String> {
+    /// Appends a journal entry and returns once it is on disk. `terms` is the world's
+    /// interner: the entry's ids are translated to store ids, new ones defined in front of
+    /// the record. A record that cannot be queued leaves the numbering as it was.
+    pub(crate) fn append(&self, terms: &Interner, entry: &Entry<'_>) -> Result<(), String> {
         let mut st = lock(&self.state);
         if let Some(f) = &st.failed {
             return Err(f.clone());
         }
-        let n = terms.len();
-        if n > st.terms_logged {
-            let new: Vec<TermData> = (st.terms_logged..n)
-                .map(|i| terms.get(TermId::from_index(i)))
-                .collect();
-            let rec = record::terms(st.terms_logged, &new);
-            frame::put(&mut st.queued, &rec);
-            st.terms_logged = n;
+        let mut translate = Translate::new(&mut st.numbering, terms);
+        let body = record::entry(entry, &mut |id| translate.id(id));
+        let (first, new) = translate.finish();
+        let defs = record::definitions(first, &new);
+        let State {
+            queued, numbering, ..
+        } = &mut *st;
+        if let Err(e) = frame::put(queued, &[&defs, &body]) {
+            numbering.forget(&new);
+            return Err(e);
         }
-        frame::put(&mut st.queued, payload);
+        st.unflushed.extend(new);
         st.last_queued += 1;
         let mine = st.last_queued;
         loop {
@@ -138,6 +152,7 @@ impl Log {
             st.flushing = true;
             let batch = std::mem::take(&mut st.queued);
             let upto = st.last_queued;
+            let defined = st.unflushed.len();
             let (file, at, segment) = (st.file.clone(), st.len, st.segment);
             drop(st);
             let written = (&*file).write_all(&batch).and_then(|()| file.sync_data());
@@ -146,11 +161,22 @@ impl Log {
             match written {
                 Ok(()) => {
                     st.last_flushed = upto;
+                    st.unflushed.drain(..defined);
                     st.flushes += 1;
                     st.len += batch.len() as u64;
                     st.since_checkpoint += batch.len() as u64;
                 }
                 Err(e) => {
+                    // nothing queued will reach the disk: its ids are taken back
+                    let State {
+                        numbering,
+                        unflushed,
+                        queued,
+                        ..
+                    } = &mut *st;
+                    numbering.forget(unflushed);
+                    unflushed.clear();
+                    queued.clear();
                     let path = segment_path(&self.dir, segment);
                     let undone = file.set_len(at).and_then(|()| file.sync_all());
                     let undone = match undone {
@@ -185,6 +211,9 @@ impl Log {
         })?;
         st.file = Arc::new(file);
         st.segment = n;
+        // the new segment numbers terms afresh (the checkpoint has its own numbering)
+        st.numbering = Numbering::default();
+        st.unflushed.clear();
         st.len = frame::HEADER as u64;
         st.since_checkpoint = 0;
         Ok(n)
@@ -197,8 +226,76 @@ impl Log {
         (st.flushes, st.last_flushed)
     }
 
+    /// How many terms the current segment's numbering holds, and how many of them wait
+    /// for a flush.
+    #[cfg(test)]
+    pub(crate) fn numbered(&self) -> (u64, usize) {
+        let st = lock(&self.state);
+        (st.numbering.len(), st.unflushed.len())
+    }
+
     /// Log bytes written since the last checkpoint.
     pub(crate) fn since_checkpoint(&self) -> u64 {
         lock(&self.state).since_checkpoint
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kbreg_core::World;
+
+    fn scratch(what: &str) -> PathBuf {
+        let p = std::env::temp_dir().join(format!("kbreg-log-{what}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&p);
+        std::fs::create_dir_all(&p).unwrap();
+        p
+    }
+
+    fn log_on(dir: &Path, file: File) -> Log {
+        Log::new(
+            dir,
+            Position {
+                file,
+                segment: 0,
+                len: frame::HEADER as u64,
+                numbering: Numbering::default(),
+                since_checkpoint: 0,
+            },
+        )
+    }
+
+    #[test]
+    fn a_failed_append_takes_its_term_ids_back() {
+        let world = World::new();
+        let a = world.create_agent("robot").unwrap();
+        a.load_text("<x> <p> <y> . <y> <p> <z> .", "nt", "t.nt")
+            .unwrap();
+        let snap = a.snapshot();
+        let entry = Entry::Create(&snap);
+        let dir = scratch("fail");
+        drop(create_segment(&dir, 0).unwrap());
+        // a file the log cannot write: the flush fails
+        let read_only = File::open(segment_path(&dir, 0)).unwrap();
+        let log = log_on(&dir, read_only);
+        assert!(log.append(world.terms(), &entry).is_err());
+        assert_eq!(log.numbered(), (0, 0), "the numbering is as it was");
+        assert!(
+            log.append(world.terms(), &entry).is_err(),
+            "and stays refused"
+        );
+        // a log that can write keeps the ids it gave
+        let ok = log_on(
+            &dir,
+            OpenOptions::new()
+                .append(true)
+                .open(segment_path(&dir, 0))
+                .unwrap(),
+        );
+        ok.append(world.terms(), &entry).unwrap();
+        assert_eq!(ok.numbered(), (4, 0), "x, p, y, z, each once");
+        ok.append(world.terms(), &Entry::Create(&snap)).unwrap();
+        assert_eq!(ok.numbered(), (4, 0), "known terms are not defined again");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

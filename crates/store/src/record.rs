@@ -1,10 +1,11 @@
-//! What the log and the checkpoints hold, record by record: the term table's growth, agent
-//! creations (with every asserted statement), forks, writes (as deltas of asserted
-//! statements) and deletions. Terms are written as ids of the store's term table, which
-//! grows in the world's interning order ([`crate::terms`] writes each term once).
+//! What the log and the checkpoints hold, record by record: agent creations (with every
+//! asserted statement), forks, writes (as deltas of asserted statements), deletions, a
+//! checkpoint's term table and its end. Terms are written as store ids ([`crate::terms`]):
+//! every record starts with the definitions of the ids it is the first to use (`first`, a
+//! count, the terms' texts), then its kind and its contents, all in one frame.
 
 use crate::codec::{Dec, DecodeError, Enc};
-use crate::terms::{term_from_text, term_to_text};
+use crate::terms::{Scope, term_from_text, term_to_text};
 use kbreg_core::kb::Stmt;
 use kbreg_core::kb::asserted::Asserted;
 use kbreg_core::kb::journal::{self, Delta, Entry};
@@ -19,11 +20,12 @@ const WRITE: u8 = 4;
 const DELETE: u8 = 5;
 const END: u8 = 6;
 
-/// A decoded record.
+/// A decoded record, its terms as ids of the interner being rebuilt (its definitions are in
+/// the [`Scope`] it was decoded in).
 #[derive(Debug)]
 pub(crate) enum Record {
-    /// Terms appended to the table, the first one getting id `first`.
-    Terms { first: u64, terms: Vec<TermData> },
+    /// Only definitions (a checkpoint's term table).
+    Terms,
     /// An agent created with this asserted state.
     Create(Asserted),
     /// `agent` created as a copy of `source` at `version`.
@@ -44,11 +46,10 @@ pub(crate) enum Record {
     End { agents: u64, terms: u64 },
 }
 
-/// The terms `first..` of a table.
-pub(crate) fn terms(first: usize, terms: &[TermData]) -> Vec<u8> {
+/// The definitions that go in front of a record: store ids `first..` are `terms`.
+pub(crate) fn definitions(first: u64, terms: &[TermData]) -> Vec<u8> {
     let mut e = Enc::default();
-    e.u8(TERMS);
-    e.len(first);
+    e.uint(first);
     e.len(terms.len());
     for t in terms {
         term_to_text(t, &mut e);
@@ -56,33 +57,52 @@ pub(crate) fn terms(first: usize, terms: &[TermData]) -> Vec<u8> {
     e.buf
 }
 
-/// An agent with all its asserted statements (a creation, or an agent of a checkpoint).
-pub(crate) fn agent(kb: &Snapshot) -> Vec<u8> {
+/// A record of definitions only.
+pub(crate) fn terms() -> Vec<u8> {
+    vec![TERMS]
+}
+
+/// An agent with all its asserted statements (a creation, or an agent of a checkpoint),
+/// its terms named by `ids`.
+pub(crate) fn agent(kb: &Snapshot, ids: &mut impl FnMut(TermId) -> u64) -> Vec<u8> {
     let mut e = Enc::default();
     e.u8(CREATE);
     e.str(kb.agent());
     e.uint(kb.version());
     e.str(kb.language());
     for s in journal::statements(kb) {
-        stmt(&mut e, &s);
+        stmt(&mut e, &s, ids);
     }
     e.buf
 }
 
+/// Calls `f` on every term an agent's asserted statements use (through the encoder, so
+/// that what is visited is what [`agent`] writes).
+pub(crate) fn visit_terms(kb: &Snapshot, f: &mut impl FnMut(TermId)) {
+    let mut e = Enc::default();
+    for s in journal::statements(kb) {
+        e.buf.clear();
+        stmt(&mut e, &s, &mut |t| {
+            f(t);
+            0
+        });
+    }
+}
+
 /// The end of a checkpoint.
-pub(crate) fn end(agents: usize, terms: usize) -> Vec<u8> {
+pub(crate) fn end(agents: usize, terms: u64) -> Vec<u8> {
     let mut e = Enc::default();
     e.u8(END);
     e.len(agents);
-    e.len(terms);
+    e.uint(terms);
     e.buf
 }
 
-/// A journal entry.
-pub(crate) fn entry(entry: &Entry<'_>) -> Vec<u8> {
+/// A journal entry, its terms named by `ids`.
+pub(crate) fn entry(entry: &Entry<'_>, ids: &mut impl FnMut(TermId) -> u64) -> Vec<u8> {
     let mut e = Enc::default();
     match entry {
-        Entry::Create(kb) => return agent(kb),
+        Entry::Create(kb) => return agent(kb, ids),
         Entry::Fork { source, agent } => {
             e.u8(FORK);
             e.str(source.agent());
@@ -106,10 +126,10 @@ pub(crate) fn entry(entry: &Entry<'_>) -> Vec<u8> {
             }
             e.len(delta.removed.len());
             for s in &delta.removed {
-                stmt(&mut e, s);
+                stmt(&mut e, s, ids);
             }
             for s in &delta.added {
-                stmt(&mut e, s);
+                stmt(&mut e, s, ids);
             }
         }
         Entry::Delete { agent } => {
@@ -120,72 +140,57 @@ pub(crate) fn entry(entry: &Entry<'_>) -> Vec<u8> {
     e.buf
 }
 
-fn id(e: &mut Enc, t: TermId) {
-    e.uint(u64::from(t.0));
-}
-
-fn stmt(e: &mut Enc, s: &Stmt) {
-    let pair = |e: &mut Enc, tag: u8, a: TermId, b: TermId| {
+fn stmt(e: &mut Enc, s: &Stmt, ids: &mut impl FnMut(TermId) -> u64) {
+    let mut tagged = |e: &mut Enc, tag: u8, terms: &[TermId]| {
         e.u8(tag);
-        id(e, a);
-        id(e, b);
-    };
-    let one = |e: &mut Enc, tag: u8, a: TermId| {
-        e.u8(tag);
-        id(e, a);
+        for t in terms {
+            e.uint(ids(*t));
+        }
     };
     match s {
-        Stmt::Class(c) => one(e, 0, *c),
+        Stmt::Class(c) => tagged(e, 0, &[*c]),
         Stmt::Property(p, kind) => {
-            one(e, 1, *p);
+            tagged(e, 1, &[*p]);
             e.u8(match kind {
                 PropertyKind::Object => 0,
                 PropertyKind::Data => 1,
             });
         }
-        Stmt::Individual(i) => one(e, 2, *i),
-        Stmt::SubClass(a, b) => pair(e, 3, *a, *b),
-        Stmt::SubProperty(a, b) => pair(e, 4, *a, *b),
-        Stmt::Inverse(a, b) => pair(e, 5, *a, *b),
-        Stmt::Symmetric(p) => one(e, 6, *p),
-        Stmt::Transitive(p) => one(e, 7, *p),
+        Stmt::Individual(i) => tagged(e, 2, &[*i]),
+        Stmt::SubClass(a, b) => tagged(e, 3, &[*a, *b]),
+        Stmt::SubProperty(a, b) => tagged(e, 4, &[*a, *b]),
+        Stmt::Inverse(a, b) => tagged(e, 5, &[*a, *b]),
+        Stmt::Symmetric(p) => tagged(e, 6, &[*p]),
+        Stmt::Transitive(p) => tagged(e, 7, &[*p]),
         Stmt::Chain(p, links) => {
-            one(e, 8, *p);
+            // the chain's length goes between the property and its links
+            tagged(e, 8, &[*p]);
             e.len(links.len());
             for l in links {
-                id(e, *l);
+                e.uint(ids(*l));
             }
         }
-        Stmt::Type(i, c) => pair(e, 9, *i, *c),
+        Stmt::Type(i, c) => tagged(e, 9, &[*i, *c]),
         Stmt::Label(t, l) => {
-            one(e, 10, *t);
+            tagged(e, 10, &[*t]);
             e.str(&l.lang);
             e.str(&l.text);
         }
-        Stmt::Relation(s, p, o) => {
-            pair(e, 11, *s, *p);
-            id(e, *o);
-        }
+        Stmt::Relation(s, p, o) => tagged(e, 11, &[*s, *p, *o]),
     }
 }
 
-/// Reads ids against the size of the term table at that point of the log: an id beyond it
+/// Reads store ids through the numbering they were written in: an id it does not define
 /// means the record is not what was written.
-struct Ids<'a, 'b> {
+struct Ids<'a, 'b, 'c> {
     dec: &'b mut Dec<'a>,
-    terms: usize,
+    scope: &'b Scope<'c>,
 }
 
-impl Ids<'_, '_> {
+impl Ids<'_, '_, '_> {
     fn id(&mut self) -> Result<TermId, DecodeError> {
         let v = self.dec.uint("a term id")?;
-        match usize::try_from(v) {
-            Ok(i) if i < self.terms => Ok(TermId::from_index(i)),
-            _ => Err(format!(
-                "term #{v} is not in the term table ({} terms)",
-                self.terms
-            )),
-        }
+        self.scope.id(v)
     }
 
     fn stmt(&mut self) -> Result<Stmt, DecodeError> {
@@ -226,25 +231,24 @@ impl Ids<'_, '_> {
     }
 }
 
-/// Decodes a record; `terms` is the size of the term table before it.
-pub(crate) fn decode(payload: &[u8], terms: usize) -> Result<Record, DecodeError> {
+/// Decodes a record: its definitions extend `scope`, its ids are read through it.
+pub(crate) fn decode(payload: &[u8], scope: &mut Scope<'_>) -> Result<Record, DecodeError> {
     let mut dec = Dec::new(payload);
+    let first = dec.uint("the first new term's id")?;
+    let n = dec.len("a number of new terms")?;
+    let defs = (0..n)
+        .map(|_| term_from_text(&mut dec))
+        .collect::<Result<_, _>>()?;
+    scope.define(first, defs)?;
     let record = match dec.u8("a record")? {
-        TERMS => {
-            let first = dec.uint("the first term's id")?;
-            let n = dec.len("a number of terms")?;
-            let terms = (0..n)
-                .map(|_| term_from_text(&mut dec))
-                .collect::<Result<_, _>>()?;
-            Record::Terms { first, terms }
-        }
+        TERMS => Record::Terms,
         CREATE => {
             let mut a = Asserted::empty(dec.str("an agent's name")?);
             a.version = dec.uint("a version")?;
             a.language = dec.str("a language")?.into();
             let mut ids = Ids {
                 dec: &mut dec,
-                terms,
+                scope,
             };
             while !ids.dec.at_end() {
                 a.stmts.insert(ids.stmt()?);
@@ -266,7 +270,7 @@ pub(crate) fn decode(payload: &[u8], terms: usize) -> Result<Record, DecodeError
             let removed = dec.len("a number of removals")?;
             let mut ids = Ids {
                 dec: &mut dec,
-                terms,
+                scope,
             };
             let removed = (0..removed).map(|_| ids.stmt()).collect::<Result<_, _>>()?;
             let mut added = Vec::new();
@@ -301,11 +305,30 @@ pub(crate) fn decode(payload: &[u8], terms: usize) -> Result<Record, DecodeError
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::terms::{Numbering, Translate};
+    use kbreg_core::vocab::Interner;
     use kbreg_core::{Change, Triple, World};
 
+    /// Encodes a record the way the log does: translated, its definitions in front.
+    fn logged(
+        numbering: &mut Numbering,
+        terms: &Interner,
+        body: impl FnOnce(&mut dyn FnMut(TermId) -> u64) -> Vec<u8>,
+    ) -> Vec<u8> {
+        let mut t = Translate::new(numbering, terms);
+        let body = body(&mut |id| t.id(id));
+        let (first, new) = t.finish();
+        let mut out = definitions(first, &new);
+        out.extend(body);
+        out
+    }
+
     #[test]
-    fn entries_round_trip() {
+    fn entries_round_trip_into_another_interner() {
         let w = World::new();
+        // ids the reading side will not share
+        w.terms().name("unrelated_0");
+        w.terms().name("unrelated_1");
         let a = w.create_agent("robot").unwrap();
         a.load_text(
             "@prefix : <http://example.org/> . @prefix owl: <http://www.w3.org/2002/07/owl#> .
@@ -317,35 +340,69 @@ mod tests {
         )
         .unwrap();
         let base = a.snapshot();
-        a.apply(&[Change::Remove(Triple::new("x", "p", "y"))])
-            .unwrap();
+        a.apply(&[
+            Change::Remove(Triple::new("x", "p", "y")),
+            Change::Add(Triple::new("x", "p", "z")),
+        ])
+        .unwrap();
         let delta = Delta::between(&base, &a.snapshot());
-        assert_eq!(delta.removed.len(), 1);
-        let n = w.terms().len();
-        let bytes = entry(&Entry::Write {
-            agent: "robot",
-            version: 9,
-            delta: &delta,
+        let mut numbering = Numbering::default();
+        let create = logged(&mut numbering, w.terms(), |ids| {
+            agent(&base, &mut |t| ids(t))
         });
-        match decode(&bytes, n).unwrap() {
-            Record::Write {
-                agent,
-                version,
-                delta: d,
-            } => assert_eq!((agent.as_str(), version, d), ("robot", 9, delta)),
-            other => panic!("{other:?}"),
-        }
-        match decode(&agent(&a.snapshot()), n).unwrap() {
-            Record::Create(got) => assert_eq!(got, Asserted::of(&a.snapshot())),
-            other => panic!("{other:?}"),
-        }
-        let table: Vec<TermData> = (0..n)
-            .map(|i| w.terms().get(TermId::from_index(i)))
-            .collect();
-        match decode(&terms(0, &table), 0).unwrap() {
-            Record::Terms { first: 0, terms } => assert_eq!(terms, table),
-            other => panic!("{other:?}"),
-        }
+        let write = logged(&mut numbering, w.terms(), |ids| {
+            entry(
+                &Entry::Write {
+                    agent: "robot",
+                    version: 9,
+                    delta: &delta,
+                },
+                &mut |t| ids(t),
+            )
+        });
+        let back = Interner::new();
+        let mut scope = Scope::new(&back);
+        let Record::Create(got) = decode(&create, &mut scope).unwrap() else {
+            panic!("not a creation")
+        };
+        assert_eq!(got.stmts.len(), Asserted::of(&base).stmts.len());
+        assert_eq!(
+            back.find_name("unrelated_0"),
+            None,
+            "only used terms are written"
+        );
+        let Record::Write {
+            agent,
+            version,
+            delta: d,
+        } = decode(&write, &mut scope).unwrap()
+        else {
+            panic!("not a write")
+        };
+        assert_eq!((agent.as_str(), version), ("robot", 9));
+        // the names, not the ids, are what comes back
+        let relations = |terms: &Interner, stmts: &[Stmt]| -> Vec<[String; 3]> {
+            stmts
+                .iter()
+                .filter_map(|s| match s {
+                    Stmt::Relation(s, p, o) => {
+                        Some([s, p, o].map(|t| terms.display(*t).to_string()))
+                    }
+                    _ => None,
+                })
+                .collect()
+        };
+        assert_eq!(
+            relations(&back, &d.added),
+            [["x", "p", "z"].map(String::from)]
+        );
+        assert_eq!(
+            relations(&back, &d.removed),
+            [["x", "p", "y"].map(String::from)]
+        );
+        assert_eq!(d.added.len(), delta.added.len());
+        // "z" was defined by the write, in front of it: the one new term
+        assert_eq!(scope.len() as u64, numbering.len());
     }
 
     #[test]
@@ -353,18 +410,33 @@ mod tests {
         let w = World::new();
         let a = w.create_agent("robot").unwrap();
         a.load_text("<x> <p> <y> .", "nt", "t.nt").unwrap();
-        let bytes = agent(&a.snapshot());
-        // an id beyond the table
+        let mut numbering = Numbering::default();
+        let bytes = logged(&mut numbering, w.terms(), |ids| {
+            agent(&a.snapshot(), &mut |t| ids(t))
+        });
+        // an id the record does not define
+        let body_only = agent(&a.snapshot(), &mut |id| u64::from(id.0) + 100);
+        let mut bad = definitions(0, &[]);
+        bad.extend(body_only);
+        let back = Interner::new();
         assert!(
-            decode(&bytes, 1)
+            decode(&bad, &mut Scope::new(&back))
                 .unwrap_err()
-                .contains("not in the term table")
+                .contains("is not defined")
+        );
+        // definitions that do not follow the numbering
+        let mut scope = Scope::new(&back);
+        decode(&bytes, &mut scope).unwrap();
+        assert!(
+            decode(&bytes, &mut scope)
+                .unwrap_err()
+                .contains("numbered from #0")
         );
         for cut in 0..bytes.len() {
-            let _ = decode(&bytes[..cut], w.terms().len());
+            let _ = decode(&bytes[..cut], &mut Scope::new(&back));
         }
         assert!(
-            decode(&[99], 0)
+            decode(&[0, 0, 99], &mut Scope::new(&back))
                 .unwrap_err()
                 .contains("unknown record kind")
         );

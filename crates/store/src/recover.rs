@@ -1,25 +1,31 @@
 //! Reading a store back: the latest checkpoint, then every log segment after it in order,
 //! folded into each agent's asserted state. Every inconsistency — a damaged frame, a gap
 //! between segments, a record that does not follow (a write to an unknown agent, a version
-//! that does not continue, a term id beyond the table) — stops the reading with a message
-//! naming the file and the byte; only an unfinished last write at the very end of the last
-//! segment is set aside (it was never acknowledged).
+//! that does not continue, a term id its numbering does not define) — stops the reading with
+//! a message naming the file and the byte; only an unfinished last write at the very end of
+//! the last segment is set aside (it was never acknowledged).
+//!
+//! Terms are read into the interner of the world being rebuilt: each file's store ids go to
+//! text and to that interner's ids through the file's own [`Scope`]; no id is assumed equal
+//! to any id of the process that wrote them.
 
 use crate::checkpoint;
 use crate::frame::{self, Tail};
 use crate::log::segment_path;
 use crate::record::{self, Record};
+use crate::terms::Scope;
 use kbreg_core::kb::asserted::Asserted;
-use kbreg_core::vocab::TermData;
+use kbreg_core::vocab::{Interner, TermData};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// What a store holds.
 #[derive(Debug, Default)]
 pub(crate) struct Recovered {
-    /// The term table, in id order.
-    pub(crate) terms: Vec<TermData>,
-    /// Every agent's asserted state.
+    /// The terms the last segment's numbering defines, in store id order (appending goes on
+    /// numbering after them).
+    pub(crate) tail_terms: Vec<TermData>,
+    /// Every agent's asserted state, its terms as ids of the interner read into.
     pub(crate) agents: BTreeMap<String, Asserted>,
     /// The checkpoint read (0 when none): log segments from it on were replayed.
     pub(crate) checkpoint: u64,
@@ -124,8 +130,9 @@ fn read_file(path: &Path) -> Result<Vec<u8>, ReadError> {
     })
 }
 
-/// Reads the store in `dir` (an empty or missing directory is an empty store).
-pub(crate) fn read(dir: &Path) -> Result<Recovered, ReadError> {
+/// Reads the store in `dir` (an empty or missing directory is an empty store), its terms
+/// interned in `terms` (a fresh interner: the world being rebuilt).
+pub(crate) fn read(dir: &Path, terms: &Interner) -> Result<Recovered, ReadError> {
     let listing = list(dir)?;
     if listing.checkpoints.is_empty() && listing.segments.is_empty() && listing.others > 0 {
         return Err(ReadError::Unreadable(format!(
@@ -141,7 +148,7 @@ pub(crate) fn read(dir: &Path) -> Result<Recovered, ReadError> {
         r.checkpoint = c;
         let path = checkpoint::path(dir, c);
         let data = read_file(&path)?;
-        read_checkpoint(&path, &data, c, &mut r)?;
+        read_checkpoint(&path, &data, c, terms, &mut r)?;
         for &old in &listing.checkpoints[..listing.checkpoints.len() - 1] {
             r.stale.push(checkpoint::path(dir, old));
         }
@@ -162,7 +169,7 @@ pub(crate) fn read(dir: &Path) -> Result<Recovered, ReadError> {
         }
         let last = Some(&s) == listing.segments.last();
         let data = read_file(&path)?;
-        read_segment(&path, &data, s, last, &mut r)?;
+        read_segment(&path, &data, s, last, terms, &mut r)?;
         r.segments.push(s);
         expected += 1;
     }
@@ -196,8 +203,15 @@ fn scan_file<'a>(
     Ok(frame::scan(data))
 }
 
-fn read_checkpoint(path: &Path, data: &[u8], n: u64, r: &mut Recovered) -> Result<(), ReadError> {
+fn read_checkpoint(
+    path: &Path,
+    data: &[u8],
+    n: u64,
+    terms: &Interner,
+    r: &mut Recovered,
+) -> Result<(), ReadError> {
     let scan = scan_file(path, data, frame::CHECKPOINT_MAGIC, n, "checkpoint")?;
+    let mut scope = Scope::new(terms);
     if let Tail::Torn { at, .. } | Tail::Corrupt { at, .. } = scan.tail {
         return Err(damaged(path, at, "the checkpoint is damaged"));
     }
@@ -206,10 +220,8 @@ fn read_checkpoint(path: &Path, data: &[u8], n: u64, r: &mut Recovered) -> Resul
         if ended {
             return Err(damaged(path, at, "data after the checkpoint's end"));
         }
-        match record::decode(payload, r.terms.len()).map_err(|e| damaged(path, at, e))? {
-            Record::Terms { first, terms } => {
-                add_terms(r, first, terms).map_err(|e| damaged(path, at, e))?
-            }
+        match record::decode(payload, &mut scope).map_err(|e| damaged(path, at, e))? {
+            Record::Terms => {}
             Record::Create(a) => {
                 if r.agents.contains_key(&a.agent) {
                     return Err(damaged(
@@ -221,14 +233,14 @@ fn read_checkpoint(path: &Path, data: &[u8], n: u64, r: &mut Recovered) -> Resul
                 r.agents.insert(a.agent.clone(), a);
             }
             Record::End { agents, terms } => {
-                if agents != r.agents.len() as u64 || terms != r.terms.len() as u64 {
+                if agents != r.agents.len() as u64 || terms != scope.len() as u64 {
                     return Err(damaged(
                         path,
                         at,
                         format!(
                             "the checkpoint ends with {agents} agents and {terms} terms, not the {} and {} it holds",
                             r.agents.len(),
-                            r.terms.len()
+                            scope.len()
                         ),
                     ));
                 }
@@ -253,34 +265,12 @@ fn read_checkpoint(path: &Path, data: &[u8], n: u64, r: &mut Recovered) -> Resul
     Ok(())
 }
 
-/// Appends terms `first..` to the table; the part already there (a log segment repeating
-/// terms its checkpoint holds) must be identical.
-fn add_terms(r: &mut Recovered, first: u64, terms: Vec<TermData>) -> Result<(), String> {
-    let have = r.terms.len() as u64;
-    if first > have {
-        return Err(format!("terms from #{first} on, but the table has {have}"));
-    }
-    // first <= have = the table's length, so both fit
-    let skip = usize::try_from(have - first).unwrap_or(0);
-    let first = r.terms.len() - skip;
-    for (i, t) in terms.iter().take(skip).enumerate() {
-        let known = &r.terms[first + i];
-        if known != t {
-            return Err(format!(
-                "term #{} is {t:?} here and {known:?} before",
-                first + i
-            ));
-        }
-    }
-    r.terms.extend(terms.into_iter().skip(skip));
-    Ok(())
-}
-
 fn read_segment(
     path: &Path,
     data: &[u8],
     n: u64,
     last: bool,
+    terms: &Interner,
     r: &mut Recovered,
 ) -> Result<(), ReadError> {
     let scan = scan_file(path, data, frame::LOG_MAGIC, n, "log segment")?;
@@ -298,10 +288,15 @@ fn read_segment(
     }
     r.last_end = scan.end as u64;
     r.log_bytes += (scan.end - frame::HEADER.min(scan.end)) as u64;
+    // each segment numbers its terms afresh
+    let mut scope = Scope::new(terms);
     for (at, payload) in scan.frames {
-        let rec = record::decode(payload, r.terms.len()).map_err(|e| damaged(path, at, e))?;
+        let rec = record::decode(payload, &mut scope).map_err(|e| damaged(path, at, e))?;
         apply(r, rec).map_err(|e| damaged(path, at, e))?;
         r.records += 1;
+    }
+    if last {
+        r.tail_terms = scope.texts().collect();
     }
     Ok(())
 }
@@ -309,7 +304,7 @@ fn read_segment(
 /// Folds one log record into the agents.
 fn apply(r: &mut Recovered, rec: Record) -> Result<(), String> {
     match rec {
-        Record::Terms { first, terms } => add_terms(r, first, terms)?,
+        Record::Terms => return Err("a checkpoint's term table in the log".into()),
         Record::Create(a) => {
             if r.agents.contains_key(&a.agent) {
                 return Err(format!("agent `{}` is created but exists", a.agent));

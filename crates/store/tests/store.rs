@@ -2,7 +2,6 @@
 //! deletions), checkpoints replace the log, an unfinished last write is set aside, damage is
 //! refused with the file and byte, one process per directory, dumps round-trip.
 
-use kbreg_core::kb::asserted::Asserted;
 use kbreg_core::{Change, Triple, World};
 use kbreg_store::Store;
 use kbreg_store::dump::{self, Format};
@@ -42,14 +41,46 @@ fn repo(p: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(p)
 }
 
-/// Every agent's asserted state, by name, with its visible fact count.
-fn state(world: &World) -> BTreeMap<String, (Asserted, usize)> {
+/// What an agent holds, by names (never by ids: a restart numbers terms afresh): its dump's
+/// header line (version, language, statement count), its asserted statements as N-Quads, and
+/// how many facts it shows (inferences included).
+#[derive(Debug, PartialEq, Eq)]
+struct Held {
+    header: String,
+    quads: Vec<String>,
+    visible: usize,
+}
+
+/// Every agent of a world, by name.
+fn state(world: &World) -> BTreeMap<String, Held> {
+    let mut out = Vec::new();
+    dump::world(world, Format::NQuads, &mut out).unwrap();
+    let text = String::from_utf8(out).unwrap();
     world
         .agent_names()
         .into_iter()
         .map(|n| {
-            let s = world.agent(&n).unwrap().snapshot();
-            (n, (Asserted::of(&s), s.visible_count()))
+            let header = text
+                .lines()
+                .find(|l| l.starts_with(&format!("# agent {n} ")))
+                .unwrap()
+                .to_string();
+            let graph = format!("<http://kbreg.org/agent/{n}> .");
+            let mut quads: Vec<String> = text
+                .lines()
+                .filter(|l| l.ends_with(&graph))
+                .map(str::to_string)
+                .collect();
+            quads.sort();
+            let visible = world.agent(&n).unwrap().snapshot().visible_count();
+            (
+                n,
+                Held {
+                    header,
+                    quads,
+                    visible,
+                },
+            )
         })
         .collect()
 }
@@ -72,7 +103,7 @@ fn with_scene(dir: &Path) -> (World, std::sync::Arc<Store>) {
 }
 
 /// A store with the bundled scene in `robot` and a few writes of each kind.
-fn populated(dir: &Path) -> BTreeMap<String, (Asserted, usize)> {
+fn populated(dir: &Path) -> BTreeMap<String, Held> {
     let (world, store, report) = Store::open(dir).unwrap();
     assert!(report.created);
     let scene: Vec<PathBuf> = SCENE.iter().map(|p| repo(p)).collect();
@@ -150,9 +181,8 @@ fn a_checkpoint_replaces_the_log() {
     drop((world, store, robot));
     let (world, _store, report) = Store::open(&dir.0).unwrap();
     assert_eq!(
-        report.log_records,
-        1 + 1,
-        "the write and the terms it added"
+        report.log_records, 1,
+        "the write (with the terms it was the first to use)"
     );
     assert_eq!(state(&world), after);
 }
@@ -318,20 +348,7 @@ fn a_dump_restores_to_the_same_agents() {
     assert_eq!(restored.agents.len(), 3);
     assert_eq!(nquads(&copy.0), nquads(&dir.0));
     let (world, _store, _) = Store::open(&copy.0).unwrap();
-    let after = state(&world);
-    for (name, (asserted, visible)) in &before {
-        let (a, v) = &after[name];
-        assert_eq!(
-            (a.version, &a.language, a.stmts.len(), v),
-            (
-                asserted.version,
-                &asserted.language,
-                asserted.stmts.len(),
-                visible
-            ),
-            "{name}"
-        );
-    }
+    assert_eq!(state(&world), before);
     // a restore never overwrites a store
     let err = dump::restore(&copy.0, &trig, "dump.trig")
         .unwrap_err()
@@ -375,4 +392,161 @@ fn a_dump_beside_a_running_writer_is_a_consistent_cut() {
             assert_eq!(written as u64, 2 * (version - base), "{header:?}");
         }
     });
+}
+
+/// The interner gives back the names of overlays and refused writes and reuses their ids for
+/// the next names: the store must name terms by text. Committed writes, creations and forks
+/// that take the freed ids, interleaved with overlays and refused writes naming fresh terms,
+/// a checkpoint in the middle; after a restart (from the log and from the checkpoint) every
+/// agent holds the same names as before.
+#[test]
+fn terms_whose_ids_were_reused_come_back_by_name() {
+    let dir = TempDir::new();
+    let (world, store) = with_scene(&dir.0);
+    let robot = world.agent("robot").unwrap();
+    let mut reused = 0;
+    for i in 0..40 {
+        // a hypothetical state names fresh terms, then drops them
+        let planned = robot
+            .snapshot()
+            .overlay(&[Change::Add(Triple::new(
+                format!("ghost_{i}"),
+                "isInArea",
+                format!("ghost_area_{i}"),
+            ))])
+            .unwrap();
+        let freed = world.terms().find_name(&format!("ghost_{i}")).unwrap();
+        drop(planned);
+        assert_eq!(world.terms().find_name(&format!("ghost_{i}")), None);
+        // a refused write names fresh terms too
+        let refused = robot.apply(&[
+            Change::Add(Triple::new(format!("refused_{i}"), "isInArea", "area_red")),
+            Change::Add(Triple::new(format!("refused_{i}"), "noSuchProperty", "C1")),
+        ]);
+        assert!(refused.is_err());
+        // a committed write takes a freed id
+        let kept = format!("kept_{i}");
+        match i % 4 {
+            0 => world
+                .create_agent_with(
+                    &format!("made_{i}"),
+                    kbreg_core::load::read_text(
+                        world.terms(),
+                        &format!("<{kept}> <isInArea> <area_{i}> ."),
+                        "nt",
+                        "x.nt",
+                    )
+                    .unwrap()
+                    .0,
+                    &Default::default(),
+                )
+                .map(|_| ())
+                .unwrap(),
+            1 => {
+                kbreg_core::sparql::update(
+                    &robot,
+                    &format!(
+                        "INSERT DATA {{ :{kept} :isInArea :area_{i} ; rdfs:label \"k{i}\"@en }}"
+                    ),
+                )
+                .unwrap();
+            }
+            2 => {
+                world.fork("robot", &format!("fork_{i}")).unwrap();
+                robot
+                    .apply(&[Change::Add(Triple::new(
+                        &kept,
+                        "isOnTopOf",
+                        format!("area_{i}"),
+                    ))])
+                    .unwrap();
+            }
+            _ => {
+                robot
+                    .apply(&[
+                        Change::Add(Triple::new(&kept, "isInArea", format!("area_{i}"))),
+                        Change::Remove(Triple::new(
+                            format!("kept_{}", i - 2),
+                            "isOnTopOf",
+                            format!("area_{}", i - 2),
+                        )),
+                    ])
+                    .unwrap();
+            }
+        }
+        if world.terms().find_name(&kept) == Some(freed)
+            || world.terms().find_name(&format!("area_{i}")) == Some(freed)
+        {
+            reused += 1;
+        }
+        if i == 25 {
+            store.checkpoint(&world).unwrap();
+        }
+    }
+    assert!(reused >= 20, "freed ids were reused only {reused} times");
+    let before = state(&world);
+    drop((world, store, robot));
+    // from the checkpoint and the log after it
+    let (world, store, report) = Store::open(&dir.0).unwrap();
+    assert!(report.log_records > 0);
+    assert_eq!(state(&world), before);
+    for i in 0..40 {
+        for gone in [format!("ghost_{i}"), format!("refused_{i}")] {
+            assert_eq!(
+                world.terms().find_name(&gone),
+                None,
+                "{gone} was never written"
+            );
+        }
+    }
+    // from a checkpoint alone, then a log continuing a segment across a restart
+    store.checkpoint(&world).unwrap();
+    drop((world, store));
+    let (world, store, _) = Store::open(&dir.0).unwrap();
+    assert_eq!(state(&world), before);
+    let planned = world
+        .agent("robot")
+        .unwrap()
+        .snapshot()
+        .overlay(&[Change::Add(Triple::new(
+            "late_ghost",
+            "isInArea",
+            "area_red",
+        ))])
+        .unwrap();
+    drop(planned);
+    world
+        .agent("fork_2")
+        .unwrap()
+        .apply(&[Change::Add(Triple::new("late", "isInArea", "area_late"))])
+        .unwrap();
+    let after = state(&world);
+    drop((world, store));
+    let (world, _store, _) = Store::open(&dir.0).unwrap();
+    assert_eq!(state(&world), after);
+}
+
+/// An entity with many incoming edges (past the point where a batch keeps them aside) is
+/// rebuilt whole: queries by object see every subject after a restart.
+#[test]
+fn a_crowded_entity_is_rebuilt_whole() {
+    let dir = TempDir::new();
+    let (world, store) = with_scene(&dir.0);
+    let robot = world.agent("robot").unwrap();
+    let changes: Vec<Change> = (0..600)
+        .map(|i| Change::Add(Triple::new(format!("crowd_{i}"), "isInArea", "area_red")))
+        .collect();
+    robot.apply(&changes).unwrap();
+    let subjects = |world: &World| {
+        let kb = world.agent("robot").unwrap().snapshot();
+        match kbreg_core::sparql::query(&kb, "SELECT ?x WHERE { ?x :isInArea :area_red }") {
+            Ok(kbreg_core::sparql::QueryOutcome::Solutions { rows, .. }) => rows.len(),
+            other => panic!("{other:?}"),
+        }
+    };
+    let before = subjects(&world);
+    assert!(before >= 600);
+    drop((world, store, robot));
+    let (world, _store, _) = Store::open(&dir.0).unwrap();
+    assert_eq!(subjects(&world), before);
 }
