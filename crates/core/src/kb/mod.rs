@@ -71,6 +71,14 @@ pub enum KbError {
     /// The world's journal could not make the change durable; nothing was published.
     #[error("the change was not made durable, so nothing was changed: {0}")]
     Journal(String),
+    /// The write reached its commit point too close to its caller's deadline for the
+    /// acknowledgement to arrive in time (see [`crate::Cancel::with_commit_deadline`]):
+    /// nothing of it was applied.
+    #[error(
+        "the write to agent `{0}` was ready too close to its deadline to be acknowledged in \
+         time: nothing changed (give it a longer deadline)"
+    )]
+    TooLate(String),
     /// An entity the agent knows nothing of.
     #[error("agent `{agent}` knows no entity `{entity}`")]
     UnknownEntity {
@@ -125,6 +133,15 @@ impl Durability {
             record(&**journal, terms).map_err(KbError::Journal)?;
         }
         Ok(gate)
+    }
+}
+
+/// The error of a write `cancel` stopped at its commit point.
+fn abandoned(cancel: &crate::Cancel, agent: &str) -> KbError {
+    if cancel.missed_commit_deadline() {
+        KbError::TooLate(agent.to_string())
+    } else {
+        KbError::Cancelled(agent.to_string())
     }
 }
 
@@ -309,7 +326,7 @@ impl Agent {
         if let Some(cancel) = &options.cancel
             && !cancel.try_commit()
         {
-            return Err(KbError::Cancelled(self.name.clone()));
+            return Err(abandoned(cancel, &self.name));
         }
         let _gate = self.durability.record(&base.terms, |journal, terms| {
             let delta = Delta::between(base, &next);
@@ -465,7 +482,7 @@ impl World {
         if let Some(cancel) = &options.cancel
             && !cancel.try_commit()
         {
-            return Err(KbError::Cancelled(name));
+            return Err(abandoned(cancel, &name));
         }
         let _gate = self.durability.record(&self.terms, |journal, terms| {
             let entry = match source {
@@ -525,7 +542,7 @@ impl World {
         if let Some(cancel) = &options.cancel
             && !cancel.try_commit()
         {
-            return Err(KbError::Cancelled(name.to_string()));
+            return Err(abandoned(cancel, name));
         }
         let _gate = self.durability.record(&self.terms, |journal, terms| {
             journal.commit(terms, &Entry::Delete { agent: name })

@@ -63,7 +63,9 @@ impl From<KbError> for Problem {
             KbError::BadAgentName(_) | KbError::BadStatement { .. } | KbError::Load { .. } => {
                 StatusCode::BAD_REQUEST
             }
-            KbError::Cancelled(_) | KbError::Journal(_) => StatusCode::SERVICE_UNAVAILABLE,
+            KbError::Cancelled(_) | KbError::TooLate(_) | KbError::Journal(_) => {
+                StatusCode::SERVICE_UNAVAILABLE
+            }
         };
         Problem::new(status, e.to_string())
     }
