@@ -741,7 +741,7 @@ fn head_requests_and_the_body_limit() {
 }
 
 #[test]
-fn a_public_address_needs_http_public() {
+fn a_public_address_needs_tokens_or_insecure_public() {
     let out = Command::new(env!("CARGO_BIN_EXE_kbreg"))
         .args([
             "serve",
@@ -757,6 +757,9 @@ fn a_public_address_needs_http_public() {
         .unwrap();
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("--http-public"), "{err}");
+    assert!(
+        err.contains("--tokens") && err.contains("--insecure-public"),
+        "{err}"
+    );
     assert!(out.stdout.is_empty(), "nothing was served");
 }

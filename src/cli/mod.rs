@@ -6,6 +6,7 @@ mod convert;
 mod dump;
 mod query;
 mod reg;
+mod security;
 mod serve;
 
 use clap::{Parser, Subcommand};

@@ -7,6 +7,7 @@ use kbreg_core::World;
 use kbreg_server::http;
 use kbreg_server::net::{ConnectionLimits, LimitedListener};
 use kbreg_server::service::{self, Config};
+use kbreg_server::tls;
 use kbreg_store::Store;
 use std::io::IsTerminal;
 use std::net::SocketAddr;
@@ -43,10 +44,6 @@ pub struct ServeArgs {
     /// the bound address is printed as `kbreg http on ADDR`). Off unless given.
     #[arg(long, value_name = "ADDR")]
     http: Option<SocketAddr>,
-    /// Allow `--http` on an address other than loopback (the endpoint takes updates and has
-    /// no authentication).
-    #[arg(long, requires = "http")]
-    http_public: bool,
     /// The longest any call may run, in seconds (gRPC and HTTP alike; a gRPC client's shorter
     /// deadline applies first): its work is stopped then and a write not yet applied is
     /// abandoned.
@@ -68,7 +65,7 @@ pub struct ServeArgs {
     #[arg(long, default_value_t = 120.0, value_name = "SECONDS")]
     idle_timeout: f64,
     /// A host name the SPARQL endpoint answers for besides the loopback ones (repeatable;
-    /// against DNS rebinding). With `--http-public` and none given: any.
+    /// against DNS rebinding). Beyond loopback and none given: any.
     #[arg(long = "http-allow-host", value_name = "NAME", requires = "http")]
     http_allow_hosts: Vec<String>,
     /// An origin (`https://host[:port]`) whose browser requests the SPARQL endpoint accepts
@@ -77,6 +74,8 @@ pub struct ServeArgs {
     http_allow_origins: Vec<String>,
     #[command(flatten)]
     durability: Durability,
+    #[command(flatten)]
+    security: super::security::Security,
 }
 
 /// Where the agents live (issue 12): a durable store by default.
@@ -295,6 +294,7 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
         .with_writer(std::io::stderr)
         .with_ansi(std::io::stderr().is_terminal())
         .init();
+    let secured = args.security.load(args.addr, args.http)?;
     let config = Config {
         cursor_ttl: seconds(args.cursor_ttl, "--cursor-ttl")?,
         max_cursors: args.max_cursors,
@@ -302,23 +302,8 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
         call_timeout: seconds(args.query_timeout, "--query-timeout")?,
         reg_max_nodes: args.reg_max_nodes,
         allow_load: service::AllowedDirs::new(&args.allow_load).context("--allow-load")?,
+        access: secured.access.clone(),
     };
-    if let Some(addr) = args.http
-        && !addr.ip().is_loopback()
-        && !args.http_public
-    {
-        anyhow::bail!(
-            "--http {addr} is not a loopback address: the endpoint takes updates and has no \
-             authentication; add --http-public to serve it beyond this machine"
-        );
-    }
-    if !args.addr.ip().is_loopback() {
-        tracing::warn!(
-            addr = %args.addr,
-            "gRPC listens beyond loopback without authentication: anyone who can reach this \
-             address may read and write every agent"
-        );
-    }
     let limits = ConnectionLimits {
         max_connections: args.max_connections.max(1),
         idle_timeout: seconds(args.idle_timeout, "--idle-timeout")?,
@@ -346,8 +331,16 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
             ),
             None => None,
         };
-        let listener = LimitedListener::new(listener, limits);
-        let http_listener = http_listener.map(|l| LimitedListener::new(l, limits));
+        let listener = tls::Listener::new(
+            LimitedListener::new(listener, limits),
+            secured.server_config(b"h2")?,
+        );
+        let http_tls = secured.server_config(b"http/1.1")?;
+        let http_listener =
+            http_listener.map(|l| tls::Listener::new(LimitedListener::new(l, limits), http_tls));
+        if listener.is_tls() {
+            tracing::info!("TLS on both listeners");
+        }
         let addr = listener.local_addr()?;
         println!("kbreg listening on {addr}");
         if let Some(l) = &http_listener {

@@ -3,8 +3,10 @@
 //! request, run the core's synchronous work on tokio's blocking pool under the call's deadline,
 //! and encode the answer. They share one [`service::Core`], hence one world of agents.
 
+pub mod auth;
 pub mod http;
 pub mod net;
 pub mod service;
+pub mod tls;
 
 pub use service::pb;

@@ -182,13 +182,3 @@ impl tonic::transport::server::Connected for Guarded<TcpStream> {
         self.io.connect_info()
     }
 }
-
-/// The connections of a listener as a stream, for tonic.
-pub fn incoming(
-    listener: LimitedListener,
-) -> impl futures_core::Stream<Item = io::Result<Guarded<TcpStream>>> + Send + 'static {
-    futures_util::stream::unfold(listener, |l| async move {
-        let (io, _) = l.accept().await;
-        Some((Ok(io), l))
-    })
-}

@@ -21,11 +21,11 @@ mod protocol;
 
 pub use guard::Policy;
 
-use crate::net::LimitedListener;
+use crate::auth::Grant;
 use crate::service::{Call, Shared};
 use axum::Router;
 use axum::body::Bytes;
-use axum::extract::{DefaultBodyLimit, Path, State};
+use axum::extract::{DefaultBodyLimit, Extension, Path, State};
 use axum::http::{HeaderMap, HeaderValue, Method, StatusCode, Uri, header};
 use axum::response::{IntoResponse, Response};
 use axum::routing::get;
@@ -61,6 +61,10 @@ pub fn router(core: Shared, policy: Policy) -> Router {
             )
         })
         .layer(DefaultBodyLimit::max(limit))
+        .layer(axum::middleware::from_fn_with_state(
+            Arc::new(core.config().access.clone()),
+            crate::auth::http::authenticate,
+        ))
         .with_state(core)
         .layer(axum::middleware::from_fn_with_state(
             Arc::new(policy),
@@ -78,12 +82,13 @@ const MAX_HEAD_BYTES: usize = 64 * 1024;
 /// progress finish (they are cancelled by the service's shutdown).
 pub async fn serve(
     core: Shared,
-    listener: LimitedListener,
+    listener: impl Into<crate::tls::Listener>,
     policy: Policy,
     shutdown: impl Future<Output = ()> + Send + 'static,
 ) -> std::io::Result<()> {
     use hyper_util::rt::{TokioIo, TokioTimer};
     use hyper_util::service::TowerToHyperService;
+    let listener = listener.into();
     let header_timeout = HEADER_TIMEOUT.min(listener.limits().idle_timeout);
     let app = router(core, policy);
     let graceful = hyper_util::server::graceful::GracefulShutdown::new();
@@ -109,12 +114,13 @@ pub async fn serve(
     Ok(())
 }
 
-async fn index(State(core): State<Shared>) -> String {
+async fn index(State(core): State<Shared>, grant: Option<Extension<Arc<Grant>>>) -> String {
     let mut text = String::from(
         "kbreg SPARQL 1.1 Protocol endpoint\n\n/sparql  every agent as a named graph \
          (read-only)\n",
     );
-    for name in core.world().agent_names() {
+    let names = core.world().agent_names().into_iter();
+    for name in names.filter(|n| crate::auth::grpc::visible(grant.as_deref().map(|g| &**g), n)) {
         text.push_str(&format!(
             "/agents/{name}/sparql  graph <{}>\n",
             agent_graph_iri(&name)
@@ -130,6 +136,7 @@ async fn endpoint(
     method: Method,
     uri: Uri,
     headers: HeaderMap,
+    grant: Option<Extension<Arc<Grant>>>,
     body: Bytes,
 ) -> Response {
     let agent = agent.map(|Path(name)| name);
@@ -142,6 +149,11 @@ async fn endpoint(
         Ok(op) => op,
         Err(p) => return p.into_response(),
     };
+    let update = matches!(op, Operation::Update { .. });
+    let grant = grant.as_deref().map(|g| &**g);
+    if let Err((status, why)) = crate::auth::http::check(grant, agent.as_deref(), update) {
+        return Problem::new(status, why).into_response();
+    }
     let accept = headers
         .get(header::ACCEPT)
         .and_then(|v| v.to_str().ok())

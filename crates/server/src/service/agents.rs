@@ -177,7 +177,12 @@ impl Agents for Service {
         &self,
         request: Request<pb::ListAgentsRequest>,
     ) -> Result<Response<pb::ListAgentsResponse>, Status> {
-        handle(&self.0, request, list).await
+        // a token limited to some agents lists those only
+        let grant = crate::auth::grpc::grant(&request);
+        let mut listed = handle(&self.0, request, list).await?;
+        let visible = |a: &pb::AgentInfo| crate::auth::grpc::visible(grant.as_deref(), &a.name);
+        listed.get_mut().agents.retain(visible);
+        Ok(listed)
     }
 
     async fn get_agent(

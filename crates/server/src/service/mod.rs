@@ -18,7 +18,7 @@ mod limits;
 mod reg;
 mod sparql;
 
-use crate::net::LimitedListener;
+use crate::auth::grpc::Scoped;
 pub use call::{Call, Deadline, Stopped};
 pub(crate) use error::clip;
 pub use files::AllowedDirs;
@@ -55,6 +55,8 @@ pub struct Config {
     pub reg_max_nodes: usize,
     /// The directories clients may load server-side files from (none: loading is off).
     pub allow_load: AllowedDirs,
+    /// Who may call (`--tokens`): checked on gRPC and HTTP alike.
+    pub access: crate::auth::Access,
 }
 
 impl Default for Config {
@@ -66,6 +68,7 @@ impl Default for Config {
             call_timeout: Duration::from_secs(30),
             reg_max_nodes: DEFAULT_REG_MAX_NODES,
             allow_load: AllowedDirs::default(),
+            access: crate::auth::Access::default(),
         }
     }
 }
@@ -163,7 +166,7 @@ pub async fn handle<Q, A>(
     work: fn(&Core, Q, &Call) -> Result<A, Status>,
 ) -> Result<tonic::Response<A>, Status>
 where
-    Q: Send + 'static,
+    Q: Scoped + Send + 'static,
     A: Send + 'static,
 {
     let call = core.call(Deadline::requested(&request));
@@ -178,7 +181,7 @@ pub async fn handle_write<Q, A>(
     work: fn(&Core, Q, &Call) -> Result<A, Status>,
 ) -> Result<tonic::Response<A>, Status>
 where
-    Q: Send + 'static,
+    Q: Scoped + Send + 'static,
     A: Send + 'static,
 {
     let call = core.call(Deadline::requested(&request)).as_write();
@@ -192,9 +195,10 @@ async fn handle_call<Q, A>(
     work: fn(&Core, Q, &Call) -> Result<A, Status>,
 ) -> Result<tonic::Response<A>, Status>
 where
-    Q: Send + 'static,
+    Q: Scoped + Send + 'static,
     A: Send + 'static,
 {
+    crate::auth::grpc::authorize(&request)?;
     let shared = Arc::clone(core);
     let req = request.into_inner();
     run(core, call, move |call| work(&shared, req, call))
@@ -238,7 +242,7 @@ pub fn view(
 /// Serves every service, with health and reflection, on `listener` until `shutdown` resolves.
 pub async fn serve(
     core: Shared,
-    listener: LimitedListener,
+    listener: impl Into<crate::tls::Listener>,
     shutdown: impl Future<Output = ()> + Send,
 ) -> Result<(), tonic::transport::Error> {
     use pb::{
@@ -278,6 +282,9 @@ pub async fn serve(
         .max_concurrent_streams(Some(256))
         .http2_max_header_list_size(Some(64 * 1024))
         .layer(limits::response_layer())
+        .layer(crate::auth::grpc::AuthLayer::new(
+            core.config.access.clone(),
+        ))
         .add_service(health_service)
         .add_service(reflection_v1)
         .add_service(reflection_v1alpha)
@@ -286,7 +293,7 @@ pub async fn serve(
         .add_service(limited!(SparqlServer, sparql::Service(core.clone())))
         .add_service(limited!(BeliefDiffServer, diff::Service(core.clone())))
         .add_service(limited!(RegServer, reg::Service(core.clone())))
-        .serve_with_incoming_shutdown(crate::net::incoming(listener), shutdown)
+        .serve_with_incoming_shutdown(crate::tls::incoming(listener.into()), shutdown)
         .await
 }
 
