@@ -2,6 +2,8 @@
 //! uses part of it.
 #![allow(dead_code)]
 
+pub mod certs;
+
 use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
 use tonic::transport::Channel;

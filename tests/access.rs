@@ -1,0 +1,441 @@
+//! Access control and TLS end to end: every role and agent limit on gRPC and on the SPARQL
+//! endpoint, health and reflection open, tokens never in the logs, TLS on both listeners,
+//! and no listening beyond loopback without tokens.
+
+mod support;
+use kbreg_server::pb;
+use kbreg_server::tls::client::{self, Bearer, Connection};
+use pb::agents_client::AgentsClient;
+use pb::belief_diff_client::BeliefDiffClient;
+use pb::facts_client::FactsClient;
+use pb::sparql_client::SparqlClient;
+use std::io::{Read, Write};
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::sync::Arc;
+use support::{Server, TempDir};
+use tonic::Code;
+use tonic::transport::Endpoint;
+
+const ADMIN: &str = "admin-0123456789abcdef";
+const WRITER: &str = "writer-0123456789abcdef";
+const READER: &str = "reader-0123456789abcdef";
+/// Write access to `robot` only.
+const LIMITED: &str = "limited-0123456789abcdef";
+
+fn tokens(dir: &Path) -> String {
+    std::fs::create_dir_all(dir).unwrap();
+    let path = dir.join("tokens");
+    std::fs::write(
+        &path,
+        format!(
+            "# name role agents token\n\
+             root     admin *     {ADMIN}\n\
+             planner  write *     {WRITER}\n\
+             viewer   read  *     {READER}\n\
+             robotic  write robot {LIMITED}\n"
+        ),
+    )
+    .unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+async fn connect(s: &Server, token: Option<&str>) -> Connection {
+    let endpoint = Endpoint::from_shared(format!("http://{}", s.grpc)).unwrap();
+    client::connect(endpoint, None, Bearer::new(token).unwrap())
+        .await
+        .unwrap()
+}
+
+fn code<T>(r: Result<T, tonic::Status>) -> Code {
+    match r {
+        Ok(_) => Code::Ok,
+        Err(s) => s.code(),
+    }
+}
+
+async fn query(c: &Connection, agent: &str) -> Code {
+    let r = SparqlClient::new(c.clone())
+        .query(pb::QueryRequest {
+            agent: agent.into(),
+            query: "ASK { ?s ?p ?o }".into(),
+            ..Default::default()
+        })
+        .await;
+    code(r)
+}
+
+async fn update(c: &Connection, agent: &str, marker: &str) -> Code {
+    let r = SparqlClient::new(c.clone())
+        .update(pb::SparqlUpdateRequest {
+            agent: agent.into(),
+            update: format!("INSERT DATA {{ :{marker} :isInArea :area_red }}"),
+        })
+        .await;
+    code(r)
+}
+
+async fn fork(c: &Connection, source: &str, name: &str) -> Code {
+    let r = AgentsClient::new(c.clone())
+        .create_agent(pb::CreateAgentRequest {
+            name: name.into(),
+            fork_of: source.into(),
+            ..Default::default()
+        })
+        .await;
+    code(r)
+}
+
+async fn delete(c: &Connection, name: &str) -> Code {
+    let r = AgentsClient::new(c.clone())
+        .delete_agent(pb::DeleteAgentRequest { name: name.into() })
+        .await;
+    code(r)
+}
+
+#[tokio::test]
+async fn grpc_roles_and_agent_limits() {
+    let dir = TempDir::new("access-grpc");
+    let s = Server::start(&["--tokens", &tokens(&dir.0)]);
+    let none = connect(&s, None).await;
+    let wrong = connect(&s, Some("not-a-token-of-this-server")).await;
+    let reader = connect(&s, Some(READER)).await;
+    let writer = connect(&s, Some(WRITER)).await;
+    let admin = connect(&s, Some(ADMIN)).await;
+    let limited = connect(&s, Some(LIMITED)).await;
+
+    // no token, or an unknown one
+    assert_eq!(query(&none, "robot").await, Code::Unauthenticated);
+    assert_eq!(query(&wrong, "robot").await, Code::Unauthenticated);
+    assert_eq!(update(&none, "robot", "m0").await, Code::Unauthenticated);
+    // health and reflection stay open
+    let health = tonic_health::pb::health_client::HealthClient::new(none.clone())
+        .check(tonic_health::pb::HealthCheckRequest {
+            service: String::new(),
+        })
+        .await;
+    assert_eq!(code(health), Code::Ok);
+
+    // read: queries, descriptions, diffs; no update, no load, no fork
+    assert_eq!(query(&reader, "robot").await, Code::Ok);
+    let describe = FactsClient::new(reader.clone())
+        .describe(pb::DescribeRequest {
+            agent: "robot".into(),
+            entity: "C1".into(),
+            ..Default::default()
+        })
+        .await;
+    assert_eq!(code(describe), Code::Ok);
+    assert_eq!(update(&reader, "robot", "m1").await, Code::PermissionDenied);
+    let load = AgentsClient::new(reader.clone())
+        .load(pb::LoadRequest {
+            agent: "robot".into(),
+            documents: vec![pb::Document {
+                name: "x.nt".into(),
+                content: "<a> <b> <c> .".into(),
+                ..Default::default()
+            }],
+            ..Default::default()
+        })
+        .await;
+    let denied = load.unwrap_err();
+    assert_eq!(denied.code(), Code::PermissionDenied);
+    assert!(denied.message().contains("read role"), "{denied:?}");
+    assert_eq!(
+        fork(&reader, "robot", "r_fork").await,
+        Code::PermissionDenied
+    );
+
+    // write: updates too, but no agent administration
+    assert_eq!(update(&writer, "robot", "m2").await, Code::Ok);
+    assert_eq!(
+        fork(&writer, "robot", "w_fork").await,
+        Code::PermissionDenied
+    );
+    assert_eq!(delete(&writer, "human_0").await, Code::PermissionDenied);
+
+    // admin: everything
+    assert_eq!(fork(&admin, "robot", "plan").await, Code::Ok);
+    assert_eq!(update(&admin, "plan", "m3").await, Code::Ok);
+    assert_eq!(delete(&admin, "plan").await, Code::Ok);
+
+    // limited to `robot`: its agent only, in every call that names agents
+    assert_eq!(query(&limited, "robot").await, Code::Ok);
+    assert_eq!(update(&limited, "robot", "m4").await, Code::Ok);
+    assert_eq!(query(&limited, "human_0").await, Code::PermissionDenied);
+    assert_eq!(
+        update(&limited, "human_0", "m5").await,
+        Code::PermissionDenied
+    );
+    let diff = BeliefDiffClient::new(limited.clone())
+        .diff(pb::DiffRequest {
+            first: "robot".into(),
+            second: "human_0".into(),
+            entity: "C1".into(),
+            ..Default::default()
+        })
+        .await
+        .unwrap_err();
+    assert_eq!(diff.code(), Code::PermissionDenied);
+    assert!(diff.message().contains("`human_0`"), "{diff:?}");
+    let listed = AgentsClient::new(limited.clone())
+        .list_agents(pb::ListAgentsRequest {})
+        .await
+        .unwrap()
+        .into_inner();
+    let names: Vec<String> = listed.agents.into_iter().map(|a| a.name).collect();
+    assert_eq!(names, ["robot"], "a limited token lists its agents only");
+    let all = AgentsClient::new(reader.clone())
+        .list_agents(pb::ListAgentsRequest {})
+        .await
+        .unwrap()
+        .into_inner();
+    assert_eq!(all.agents.len(), 2);
+}
+
+/// An HTTP/1.1 request over `stream`; returns (status, headers and body).
+fn exchange(mut stream: impl Read + Write, host: &str, head: &str, body: &str) -> (u16, String) {
+    let request = format!(
+        "{head}\r\nHost: {host}\r\nConnection: close\r\nContent-Length: {}\r\n\r\n{body}",
+        body.len()
+    );
+    stream.write_all(request.as_bytes()).unwrap();
+    let mut raw = Vec::new();
+    // a TLS peer may close without close_notify after `Connection: close`
+    let _ = stream.read_to_end(&mut raw);
+    let text = String::from_utf8_lossy(&raw).into_owned();
+    let status = text
+        .split_whitespace()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no status in {text:?}"));
+    (status, text)
+}
+
+fn http(addr: &str, head: &str, token: Option<&str>, body: &str) -> (u16, String) {
+    let stream = std::net::TcpStream::connect(addr).unwrap();
+    let head = match token {
+        Some(t) => format!("{head}\r\nAuthorization: Bearer {t}"),
+        None => head.to_string(),
+    };
+    exchange(stream, addr, &head, body)
+}
+
+const ASK: &str = "GET /agents/robot/sparql?query=ASK%20%7B%7D HTTP/1.1";
+
+fn post_update(agent: &str) -> String {
+    format!("POST /agents/{agent}/sparql HTTP/1.1\r\nContent-Type: application/sparql-update")
+}
+
+const INSERT: &str = "INSERT DATA { :h1 :isInArea :area_red }";
+
+#[test]
+fn http_roles_and_agent_limits() {
+    let dir = TempDir::new("access-http");
+    let s = Server::start_with_http(&["--tokens", &tokens(&dir.0)]);
+    let addr = s.http.clone().unwrap();
+    let (status, text) = http(&addr, ASK, None, "");
+    assert_eq!(status, 401, "{text}");
+    assert!(text.contains("www-authenticate: Bearer"), "{text}");
+    assert_eq!(
+        http(&addr, ASK, Some("not-a-token-of-this-server"), "").0,
+        401
+    );
+    assert_eq!(http(&addr, ASK, Some(READER), "").0, 200);
+    let (status, text) = http(&addr, &post_update("robot"), Some(READER), INSERT);
+    assert_eq!(status, 403, "{text}");
+    assert!(text.contains("needs write"), "{text}");
+    assert_eq!(
+        http(&addr, &post_update("robot"), Some(WRITER), INSERT).0,
+        200
+    );
+    // limited to robot
+    assert_eq!(
+        http(&addr, &post_update("robot"), Some(LIMITED), INSERT).0,
+        200
+    );
+    let (status, text) = http(&addr, &post_update("human_0"), Some(LIMITED), INSERT);
+    assert_eq!(status, 403, "{text}");
+    let dataset = "GET /sparql?query=ASK%20%7B%7D HTTP/1.1";
+    assert_eq!(http(&addr, dataset, Some(LIMITED), "").0, 403);
+    assert_eq!(http(&addr, dataset, Some(READER), "").0, 200);
+    let (status, index) = http(&addr, "GET / HTTP/1.1", Some(LIMITED), "");
+    assert_eq!(status, 200);
+    assert!(
+        index.contains("/agents/robot/sparql") && !index.contains("/agents/human_0/"),
+        "{index}"
+    );
+}
+
+#[test]
+fn tokens_never_reach_the_log() {
+    let dir = TempDir::new("access-log");
+    let file = tokens(&dir.0);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_kbreg"))
+        .args([
+            "serve",
+            "--in-memory",
+            "--addr",
+            "127.0.0.1:0",
+            "--http",
+            "127.0.0.1:0",
+        ])
+        .args(["--tokens", &file])
+        .env("RUST_LOG", "trace")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut out = std::io::BufReader::new(child.stdout.take().unwrap());
+    let mut line = String::new();
+    let mut addr = None;
+    while addr.is_none() {
+        line.clear();
+        std::io::BufRead::read_line(&mut out, &mut line).unwrap();
+        addr = line
+            .trim()
+            .strip_prefix("kbreg http on ")
+            .map(str::to_string);
+    }
+    let addr = addr.unwrap();
+    for token in [READER, LIMITED, "not-a-token-of-this-server"] {
+        http(&addr, ASK, Some(token), "");
+        http(&addr, &post_update("human_0"), Some(token), INSERT);
+    }
+    let _ = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status();
+    let mut log = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut log)
+        .unwrap();
+    let _ = child.wait();
+    assert!(log.contains("refused"), "the refusals are logged: {log}");
+    for secret in [READER, LIMITED, ADMIN, WRITER, "not-a-token-of-this-server"] {
+        assert!(!log.contains(secret), "a token in the log");
+    }
+}
+
+fn tls_client(ca: &Path, alpn: &[u8]) -> Arc<kbreg_server::tls::ClientConfig> {
+    client::config(ca, alpn).unwrap()
+}
+
+#[tokio::test]
+async fn tls_on_both_listeners() {
+    let dir = TempDir::new("access-tls");
+    let pki = support::certs::make(&dir.0);
+    let s = Server::start_with_http(&[
+        "--tls-cert",
+        pki.cert.to_str().unwrap(),
+        "--tls-key",
+        pki.key.to_str().unwrap(),
+        "--tokens",
+        &tokens(&dir.0),
+    ]);
+    // gRPC over TLS, with a token
+    let port = s.grpc.rsplit_once(':').unwrap().1;
+    let endpoint = Endpoint::from_shared(format!("http://localhost:{port}")).unwrap();
+    let tls = tls_client(&pki.ca, b"h2");
+    let secure = client::connect(
+        endpoint.clone(),
+        Some(tls),
+        Bearer::new(Some(READER)).unwrap(),
+    )
+    .await
+    .unwrap();
+    assert_eq!(query(&secure, "robot").await, Code::Ok);
+    assert_eq!(update(&secure, "robot", "t1").await, Code::PermissionDenied);
+    // without TLS the server does not answer
+    let plain = client::connect(endpoint, None, Bearer::new(Some(READER)).unwrap()).await;
+    if let Ok(plain) = plain {
+        assert_ne!(query(&plain, "robot").await, Code::Ok);
+    }
+    // a client that does not trust the server's CA refuses it
+    let other = support::certs::make(&dir.0.join("other"));
+    let endpoint = Endpoint::from_shared(format!("http://127.0.0.1:{port}")).unwrap();
+    let untrusted = client::connect(
+        endpoint,
+        Some(tls_client(&other.ca, b"h2")),
+        Bearer::new(Some(READER)).unwrap(),
+    )
+    .await;
+    match untrusted {
+        Err(_) => {}
+        Ok(c) => assert_ne!(query(&c, "robot").await, Code::Ok),
+    }
+    // the SPARQL endpoint over TLS
+    let addr = s.http.clone().unwrap();
+    let config = tls_client(&pki.ca, b"http/1.1");
+    let name = rustls::pki_types::ServerName::try_from("localhost").unwrap();
+    let tcp = std::net::TcpStream::connect(&addr).unwrap();
+    let conn = rustls::ClientConnection::new(config, name).unwrap();
+    let stream = rustls::StreamOwned::new(conn, tcp);
+    let (status, text) = exchange(
+        stream,
+        &addr,
+        &format!("{ASK}\r\nAuthorization: Bearer {READER}"),
+        "",
+    );
+    assert_eq!(status, 200, "{text}");
+    // plain HTTP to the TLS port gets no answer
+    let mut tcp = std::net::TcpStream::connect(&addr).unwrap();
+    tcp.set_read_timeout(Some(std::time::Duration::from_secs(5)))
+        .unwrap();
+    let _ = write!(tcp, "{ASK}\r\nHost: {addr}\r\nConnection: close\r\n\r\n");
+    let mut raw = Vec::new();
+    let _ = tcp.read_to_end(&mut raw);
+    assert!(!String::from_utf8_lossy(&raw).contains("HTTP/1.1 200"));
+}
+
+fn refused(args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_kbreg"))
+        .args(["serve", "--in-memory"])
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .output()
+        .unwrap();
+    assert!(!out.status.success(), "{args:?} was served");
+    assert!(out.stdout.is_empty(), "nothing was served");
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+#[test]
+fn no_public_listening_without_tokens() {
+    for args in [
+        &["--addr", "0.0.0.0:0"][..],
+        &["--addr", "127.0.0.1:0", "--http", "0.0.0.0:0"],
+        &["--addr", "[::]:0"],
+    ] {
+        let err = refused(args);
+        assert!(
+            err.contains("beyond loopback without --tokens") && err.contains("--insecure-public"),
+            "{err}"
+        );
+    }
+    // bad token files are refused before anything listens, naming the line
+    let dir = TempDir::new("access-bad");
+    std::fs::create_dir_all(&dir.0).unwrap();
+    let bad = dir.0.join("tokens");
+    std::fs::write(&bad, "root admin * short\n").unwrap();
+    let err = refused(&["--addr", "127.0.0.1:0", "--tokens", bad.to_str().unwrap()]);
+    assert!(
+        err.contains("tokens:1") && err.contains("shorter than 16"),
+        "{err}"
+    );
+    // a certificate without its key, or an unreadable one
+    let err = refused(&["--addr", "127.0.0.1:0", "--tls-cert", bad.to_str().unwrap()]);
+    assert!(err.contains("--tls-key"), "{err}");
+    let err = refused(&[
+        "--addr",
+        "127.0.0.1:0",
+        "--tls-cert",
+        bad.to_str().unwrap(),
+        "--tls-key",
+        bad.to_str().unwrap(),
+    ]);
+    assert!(err.contains("--tls-cert"), "{err}");
+}
