@@ -439,3 +439,56 @@ fn no_public_listening_without_tokens() {
     ]);
     assert!(err.contains("--tls-cert"), "{err}");
 }
+
+fn console(args: &[&str], token: Option<&str>, script: &str) -> (bool, String, String) {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_kbreg"));
+    cmd.arg("console").args(args).env_remove("KBREG_TOKEN");
+    if let Some(t) = token {
+        cmd.env("KBREG_TOKEN", t);
+    }
+    let mut child = cmd
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let _ = child.stdin.take().unwrap().write_all(script.as_bytes());
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn the_console_connects_with_a_token_over_tls() {
+    let dir = TempDir::new("access-console");
+    let pki = support::certs::make(&dir.0);
+    let s = Server::start(&[
+        "--tls-cert",
+        pki.cert.to_str().unwrap(),
+        "--tls-key",
+        pki.key.to_str().unwrap(),
+        "--tokens",
+        &tokens(&dir.0),
+    ]);
+    let port = s.grpc.rsplit_once(':').unwrap().1;
+    let https = format!("https://localhost:{port}");
+    let ca = pki.ca.to_str().unwrap();
+    let args = ["--connect", https.as_str(), "--tls-ca", ca];
+    let (ok, out, err) = console(&args, Some(LIMITED), "agents\n");
+    assert!(ok, "{err}");
+    assert!(out.contains("robot") && !out.contains("human_0"), "{out}");
+    // a read-only token cannot write; no token is turned away
+    let (ok, _, err) = console(&args, Some(READER), "add C1 isInArea area_red\n");
+    assert!(
+        !ok && err.contains("not allowed") && err.contains("read role"),
+        "{err}"
+    );
+    let (ok, _, err) = console(&args, None, "agents\n");
+    assert!(!ok && err.contains("valid token"), "{err}");
+    // TLS needs the CA
+    let (ok, _, err) = console(&["--connect", https.as_str()], Some(READER), "agents\n");
+    assert!(!ok && err.contains("--tls-ca"), "{err}");
+}

@@ -20,10 +20,18 @@ use std::process::ExitCode;
 /// Arguments of `kbreg console`.
 #[derive(clap::Args, Debug)]
 pub struct ConsoleArgs {
-    /// A running `kbreg serve` (`HOST:PORT`): client mode, the same commands through its gRPC
-    /// API.
+    /// A running `kbreg serve` (`HOST:PORT`, or `https://HOST:PORT` for TLS): client mode,
+    /// the same commands through its gRPC API.
     #[arg(long, value_name = "ADDR", conflicts_with_all = ["files", "agent_files"])]
     connect: Option<String>,
+    /// The bearer token sent with every call (client mode; a server started with `--tokens`
+    /// needs one). Default: `$KBREG_TOKEN` (which keeps it out of the shell's history).
+    #[arg(long, requires = "connect")]
+    token: Option<String>,
+    /// The CA certificate (PEM) that signed the server's certificate, or the server's own
+    /// self-signed one: TLS to an `https://` address.
+    #[arg(long, value_name = "FILE", requires = "connect")]
+    tls_ca: Option<PathBuf>,
     /// Ontology files or directories to load into the agent (embedded mode).
     #[arg(long = "load", short = 'l', num_args = 1..)]
     files: Vec<PathBuf>,
@@ -121,7 +129,11 @@ fn backend(args: &ConsoleArgs) -> anyhow::Result<(Box<dyn Backend>, String)> {
         let agent = args.agent.as_deref().unwrap_or(DEFAULT_AGENT).to_string();
         return Ok((Box::new(embedded(args, &agent)?), agent));
     };
-    let remote = Remote::connect(addr)?;
+    let token = args
+        .token
+        .clone()
+        .or_else(|| std::env::var("KBREG_TOKEN").ok().filter(|t| !t.is_empty()));
+    let remote = Remote::connect(addr, token.as_deref(), args.tls_ca.as_deref())?;
     let agents = remote.agents()?;
     let agent = match &args.agent {
         Some(a) if agents.contains(a) => a.clone(),

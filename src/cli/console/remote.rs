@@ -12,6 +12,7 @@ use kbreg_core::Change;
 use kbreg_core::reg::{RegAnswer, RegRequest};
 use kbreg_core::sparql::{self, ResultFormat};
 use kbreg_server::service::pb;
+use kbreg_server::tls::client::{self, Bearer, Connection};
 use pb::agents_client::AgentsClient;
 use pb::belief_diff_client::BeliefDiffClient;
 use pb::facts_client::FactsClient;
@@ -26,7 +27,7 @@ use tonic::transport::Channel;
 /// A running `kbreg serve`.
 pub struct Remote {
     runtime: tokio::runtime::Runtime,
-    channel: Channel,
+    channel: Connection,
     /// Completion names of one agent at one version.
     names: Mutex<Option<(String, u64, Vec<String>)>>,
 }
@@ -41,26 +42,43 @@ fn status_error(s: tonic::Status) -> anyhow::Error {
         .unwrap_or(m);
     match s.code() {
         tonic::Code::Unavailable => anyhow!("the server is unavailable: {m}"),
+        tonic::Code::Unauthenticated => anyhow!("the server wants a valid token (--token): {m}"),
+        tonic::Code::PermissionDenied => anyhow!("not allowed: {m}"),
         _ => anyhow!("{m}"),
     }
 }
 
 impl Remote {
-    /// Connects to `addr` (`host:port` or `http://host:port`).
-    pub fn connect(addr: &str) -> Result<Remote> {
+    /// Connects to `addr` (`host:port`, `http://host:port`, or `https://host:port` with the
+    /// CA file `tls_ca`), sending `token` with every call.
+    pub fn connect(
+        addr: &str,
+        token: Option<&str>,
+        tls_ca: Option<&std::path::Path>,
+    ) -> Result<Remote> {
         let runtime = tokio::runtime::Builder::new_current_thread()
             .enable_all()
             .build()?;
-        let uri = if addr.contains("://") {
-            addr.to_string()
-        } else {
-            format!("http://{addr}")
+        let (authority, https) = match addr.split_once("://") {
+            Some(("https", rest)) => (rest, true),
+            Some(("http", rest)) => (rest, false),
+            Some((scheme, _)) => {
+                anyhow::bail!("`{addr}`: use http:// or https://, not {scheme}://")
+            }
+            None => (addr, tls_ca.is_some()),
         };
-        let endpoint = Channel::from_shared(uri)
+        let tls = match (https, tls_ca) {
+            (true, Some(ca)) => Some(client::config(ca, b"h2").map_err(anyhow::Error::msg)?),
+            (true, None) => anyhow::bail!("TLS to {addr} needs --tls-ca FILE (the server's CA)"),
+            (false, _) => None,
+        };
+        // with TLS the connector encrypts; the URI only names the server
+        let endpoint = Channel::from_shared(format!("http://{authority}"))
             .with_context(|| format!("`{addr}` is not an address"))?
             .connect_timeout(Duration::from_secs(5));
+        let token = Bearer::new(token).map_err(anyhow::Error::msg)?;
         let channel = runtime
-            .block_on(endpoint.connect())
+            .block_on(client::connect(endpoint, tls, token))
             .with_context(|| format!("cannot connect to kbreg serve at {addr}"))?;
         Ok(Remote {
             runtime,
@@ -79,11 +97,11 @@ impl Remote {
             .map_err(status_error)
     }
 
-    fn agents_client(&self) -> AgentsClient<Channel> {
+    fn agents_client(&self) -> AgentsClient<Connection> {
         AgentsClient::new(self.channel.clone())
     }
 
-    fn sparql_client(&self) -> SparqlClient<Channel> {
+    fn sparql_client(&self) -> SparqlClient<Connection> {
         SparqlClient::new(self.channel.clone())
     }
 }

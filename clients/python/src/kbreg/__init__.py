@@ -26,7 +26,9 @@ from kbreg.errors import (
     InvalidArgument,
     KbregError,
     NotFound,
+    PermissionDenied,
     ResourceExhausted,
+    Unauthenticated,
     Unavailable,
 )
 from kbreg.values import Literal, add, remove, replace
@@ -48,10 +50,12 @@ __all__ = [
     "KbregError",
     "Literal",
     "NotFound",
+    "PermissionDenied",
     "QueryResult",
     "REGAnswer",
     "REGHandler",
     "ResourceExhausted",
+    "Unauthenticated",
     "Unavailable",
     "add",
     "reg_options",

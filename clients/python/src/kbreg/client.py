@@ -18,8 +18,9 @@ message names the bad field or entity.
 
 from __future__ import annotations
 
+import os
 import pathlib
-from typing import Any, Iterable, Mapping, Optional
+from typing import Any, Iterable, Mapping, Optional, Union
 
 import grpc
 
@@ -104,16 +105,37 @@ def reg_options(
 class Client:
     """A connection to a kbreg server. `timeout` (seconds) is the default deadline of a call;
     for a REG call the deadline also bounds the search (the answer then says
-    `budget_exhausted`)."""
+    `budget_exhausted`).
 
-    def __init__(self, address: str = "127.0.0.1:50051", timeout: Optional[float] = 30.0, max_message_mib: int = 16):
+    `token` is sent with every call (`authorization: Bearer TOKEN`; default: `$KBREG_TOKEN`)
+    for a server started with `--tokens`. `tls_ca` (a PEM file: the CA that signed the
+    server's certificate, or the certificate itself) connects over TLS; `tls_server_name`
+    overrides the name the certificate must carry (when `address` is an IP address the
+    certificate does not name)."""
+
+    def __init__(
+        self,
+        address: str = "127.0.0.1:50051",
+        timeout: Optional[float] = 30.0,
+        max_message_mib: int = 16,
+        *,
+        token: Optional[str] = None,
+        tls_ca: Optional[Union[str, pathlib.Path]] = None,
+        tls_server_name: Optional[str] = None,
+    ):
         size = max_message_mib << 20
         self.address = address
         self.timeout = timeout
-        self._channel = grpc.insecure_channel(
-            address,
-            options=[("grpc.max_send_message_length", size), ("grpc.max_receive_message_length", size)],
-        )
+        token = token if token is not None else os.environ.get("KBREG_TOKEN") or None
+        self._metadata = (("authorization", f"Bearer {token}"),) if token else None
+        options = [("grpc.max_send_message_length", size), ("grpc.max_receive_message_length", size)]
+        if tls_ca is not None:
+            if tls_server_name:
+                options.append(("grpc.ssl_target_name_override", tls_server_name))
+            credentials = grpc.ssl_channel_credentials(root_certificates=pathlib.Path(tls_ca).read_bytes())
+            self._channel = grpc.secure_channel(address, credentials, options=options)
+        else:
+            self._channel = grpc.insecure_channel(address, options=options)
         self._agents = agents_pb2_grpc.AgentsStub(self._channel)
         self._facts = facts_pb2_grpc.FactsStub(self._channel)
         self._sparql = sparql_pb2_grpc.SparqlStub(self._channel)
@@ -132,7 +154,9 @@ class Client:
 
     def _call(self, method, request, timeout: Optional[float] = None):
         try:
-            return method(request, timeout=timeout if timeout is not None else self.timeout)
+            return method(
+                request, timeout=timeout if timeout is not None else self.timeout, metadata=self._metadata
+            )
         except grpc.RpcError as e:
             raise _error(e) from None
 

@@ -43,6 +43,14 @@ class Unavailable(KbregError):
     """No server at the address (or it is shutting down)."""
 
 
+class Unauthenticated(KbregError):
+    """The server needs a token (`Client(token=...)`) and got none, or an unknown one."""
+
+
+class PermissionDenied(KbregError):
+    """The token's role or agents do not allow the call."""
+
+
 _ERRORS = {
     grpc.StatusCode.NOT_FOUND: NotFound,
     grpc.StatusCode.INVALID_ARGUMENT: InvalidArgument,
@@ -51,6 +59,8 @@ _ERRORS = {
     grpc.StatusCode.DEADLINE_EXCEEDED: DeadlineExceeded,
     grpc.StatusCode.RESOURCE_EXHAUSTED: ResourceExhausted,
     grpc.StatusCode.UNAVAILABLE: Unavailable,
+    grpc.StatusCode.UNAUTHENTICATED: Unauthenticated,
+    grpc.StatusCode.PERMISSION_DENIED: PermissionDenied,
 }
 
 
