@@ -59,10 +59,14 @@ pub(crate) fn write(
         let file = File::create(&tmp)?;
         let mut out = BufWriter::with_capacity(1 << 20, file);
         out.write_all(&frame::header(frame::CHECKPOINT_MAGIC, n))?;
-        let none = record::definitions(used.len() as u64, &[]);
+        let none = record::definitions(used.len() as u64, &[], &[]);
+        // every prefix documents declared so far (at least those of the cut: they only grow)
+        let prefixes = table.prefixes();
+        let defs = record::definitions(0, &[], &prefixes);
+        frame::write(&mut out, &[&defs, &record::terms()])?;
         for (k, chunk) in used.chunks(TERMS_PER_RECORD).enumerate() {
             let texts: Vec<TermData> = chunk.iter().map(|id| table.get(*id)).collect();
-            let defs = record::definitions((k * TERMS_PER_RECORD) as u64, &texts);
+            let defs = record::definitions((k * TERMS_PER_RECORD) as u64, &texts, &[]);
             frame::write(&mut out, &[&defs, &record::terms()])?;
         }
         for a in agents {

@@ -10,18 +10,18 @@
 //!
 //! A dump reads the files without opening the store for writing, so it can run beside the
 //! server: it shows the state at one cut of the log (every write before it, none after).
-//! Statements are written in the order of their text, so a dump depends on the names only,
-//! never on how a process numbered them: equal stores give equal dumps. A restore reads the graphs through the ontology loader (the same mapping of RDF to
+//! The triples are those the agent was given (`kbreg_core::kb::Stmt`'s asserted statements,
+//! written as they were asserted), in the order of their text, so a dump depends on the
+//! terms only, never on how a process numbered them: equal stores give equal dumps. A restore reads the graphs through the ontology loader (the same mapping of RDF to
 //! statements as any file) into a new store, each agent at its version.
 
 use crate::{Store, StoreError, read_consistent};
 use kbreg_core::World;
 use kbreg_core::kb::Stmt;
 use kbreg_core::kb::asserted::Asserted;
-use kbreg_core::kb::schema::PropertyKind;
-use kbreg_core::sparql::{AGENT_NS, agent_graph_iri, name_iri, to_rdf_literal};
-use kbreg_core::vocab::{Interner, KB_NS, OWL, RDF, RDFS, TermData, TermId, XSD};
-use oxrdf::{BlankNode, GraphName, Literal, NamedNode, NamedOrBlankNode, Quad, Term};
+use kbreg_core::sparql::{AGENT_NS, agent_graph_iri, term_of};
+use kbreg_core::vocab::{Interner, KB_NS, OWL, RDF, RDFS, TermId, XSD};
+use oxrdf::{GraphName, Literal, NamedNode, NamedOrBlankNode, Quad, Term};
 use oxttl::nquads::WriterNQuadsSerializer;
 use oxttl::trig::WriterTriGSerializer;
 use oxttl::{NQuadsSerializer, TriGParser, TriGSerializer};
@@ -73,8 +73,8 @@ struct Rdf<'a> {
     terms: &'a Interner,
 }
 
-/// The triples of one statement.
-type Triples = Vec<(NamedOrBlankNode, NamedNode, Term)>;
+/// The triple of one statement.
+type Triple = (NamedOrBlankNode, NamedNode, Term);
 
 fn vocab(ns: &str, name: &str) -> NamedNode {
     NamedNode::new_unchecked(format!("{ns}{name}"))
@@ -82,69 +82,52 @@ fn vocab(ns: &str, name: &str) -> NamedNode {
 
 impl Rdf<'_> {
     fn term(&self, id: TermId) -> Term {
-        match &self.terms.get(id) {
-            TermData::Name(n) => NamedNode::new_unchecked(name_iri(n)).into(),
-            TermData::Literal(l) => to_rdf_literal(l).into(),
+        term_of(&self.terms.get(id))
+    }
+
+    fn subject(&self, id: TermId) -> Result<NamedOrBlankNode, String> {
+        match self.term(id) {
+            Term::NamedNode(n) => Ok(n.into()),
+            Term::BlankNode(b) => Ok(b.into()),
+            other => Err(format!("the literal {other} stands where a subject must")),
         }
     }
 
-    fn node(&self, id: TermId) -> Result<NamedNode, String> {
+    fn iri(&self, id: TermId) -> Result<NamedNode, String> {
         match self.term(id) {
             Term::NamedNode(n) => Ok(n),
-            other => Err(format!("the literal {other} stands where a name must")),
+            other => Err(format!("{other} stands where an IRI must")),
         }
     }
 
-    /// The triples of one statement; a property chain's list is the `chain`-th of the dump.
-    fn triples(&self, s: &Stmt, chain: usize) -> Result<Triples, String> {
-        let a = |t: &str| vocab(OWL, t).into();
-        let typ = || vocab(RDF, "type");
-        let one = |this: &Self, x: TermId, p: NamedNode, o: Term| -> Result<_, String> {
-            Ok(vec![(this.node(x)?.into(), p, o)])
+    /// The triple of one statement, as asserted; `None` for the declarations the loader
+    /// derives (a class, a property, an individual, a property's characteristics, a chain):
+    /// the triples that asserted them are kept as they were written (`Stmt::Plain`), and one
+    /// the loader declared on first use is declared again when the dump is read.
+    fn triple(&self, s: &Stmt) -> Result<Option<Triple>, String> {
+        let t = |x: TermId, p: NamedNode, o: Term| -> Result<_, String> {
+            Ok(Some((self.subject(x)?, p, o)))
         };
         match s {
-            Stmt::Class(c) => one(self, *c, typ(), a("Class")),
-            Stmt::Property(p, PropertyKind::Object) => one(self, *p, typ(), a("ObjectProperty")),
-            Stmt::Property(p, PropertyKind::Data) => one(self, *p, typ(), a("DatatypeProperty")),
-            Stmt::Individual(i) => one(self, *i, typ(), a("NamedIndividual")),
-            Stmt::Symmetric(p) => one(self, *p, typ(), a("SymmetricProperty")),
-            Stmt::Transitive(p) => one(self, *p, typ(), a("TransitiveProperty")),
-            Stmt::SubClass(x, y) => one(self, *x, vocab(RDFS, "subClassOf"), self.node(*y)?.into()),
-            Stmt::SubProperty(x, y) => one(
-                self,
-                *x,
-                vocab(RDFS, "subPropertyOf"),
-                self.node(*y)?.into(),
-            ),
-            Stmt::Inverse(x, y) => one(self, *x, vocab(OWL, "inverseOf"), self.node(*y)?.into()),
-            Stmt::Type(i, c) => one(self, *i, typ(), self.node(*c)?.into()),
-            Stmt::Label(t, l) => {
+            Stmt::Class(_)
+            | Stmt::Property(..)
+            | Stmt::Individual(_)
+            | Stmt::Symmetric(_)
+            | Stmt::Transitive(_)
+            | Stmt::Chain(..) => Ok(None),
+            Stmt::SubClass(x, y) => t(*x, vocab(RDFS, "subClassOf"), self.term(*y)),
+            Stmt::SubProperty(x, y) => t(*x, vocab(RDFS, "subPropertyOf"), self.term(*y)),
+            Stmt::Inverse(x, y) => t(*x, vocab(OWL, "inverseOf"), self.term(*y)),
+            Stmt::Type(i, c) => t(*i, vocab(RDF, "type"), self.term(*c)),
+            Stmt::Label(x, l) => {
                 let lit = if l.lang.is_empty() {
                     Literal::new_simple_literal(&*l.text)
                 } else {
                     Literal::new_language_tagged_literal_unchecked(&*l.text, &*l.lang)
                 };
-                one(self, *t, vocab(RDFS, "label"), lit.into())
+                t(*x, vocab(RDFS, "label"), lit.into())
             }
-            Stmt::Relation(x, p, o) => one(self, *x, self.node(*p)?, self.term(*o)),
-            Stmt::Chain(p, links) => {
-                let cell = |k: usize| BlankNode::new_unchecked(format!("chain{chain}_{k}"));
-                let mut out = vec![(
-                    self.node(*p)?.into(),
-                    vocab(OWL, "propertyChainAxiom"),
-                    Term::from(cell(0)),
-                )];
-                for (k, l) in links.iter().enumerate() {
-                    out.push((cell(k).into(), vocab(RDF, "first"), self.node(*l)?.into()));
-                    let rest: Term = if k + 1 == links.len() {
-                        vocab(RDF, "nil").into()
-                    } else {
-                        cell(k + 1).into()
-                    };
-                    out.push((cell(k).into(), vocab(RDF, "rest"), rest));
-                }
-                Ok(out)
-            }
+            Stmt::Relation(x, p, o) | Stmt::Plain(x, p, o) => t(*x, self.iri(*p)?, self.term(*o)),
         }
     }
 }
@@ -209,35 +192,23 @@ fn write(
     };
     let rdf = Rdf { terms };
     let mut quads = 0;
-    let mut chains = 0;
     for a in agents {
         let graph = GraphName::NamedNode(NamedNode::new_unchecked(agent_graph_iri(&a.agent)));
         let failed = |e: String| StoreError(format!("agent `{}`: {e}", a.agent));
         // in the order of their text, whatever the ids
-        let mut stmts = a
-            .stmts
-            .iter()
-            .map(|s| {
-                let triples = rdf.triples(s, 0)?;
-                let key: Vec<String> = triples
-                    .iter()
-                    .map(|(s, p, o)| format!("{s} {p} {o}"))
-                    .collect();
-                Ok((key, s, triples))
-            })
-            .collect::<Result<Vec<_>, String>>()
-            .map_err(failed)?;
-        stmts.sort_unstable_by(|a, b| a.0.cmp(&b.0));
-        for (_, s, mut triples) in stmts {
-            if matches!(s, Stmt::Chain(..)) {
-                chains += 1;
-                triples = rdf.triples(s, chains).map_err(failed)?;
+        let mut triples = Vec::with_capacity(a.stmts.len());
+        for s in &a.stmts {
+            if let Some((subject, predicate, object)) = rdf.triple(s).map_err(failed)? {
+                let key = format!("{subject} {predicate} {object}");
+                triples.push((key, subject, predicate, object));
             }
-            for (subject, predicate, object) in triples {
-                sink.quad(&Quad::new(subject, predicate, object, graph.clone()))
-                    .map_err(io)?;
-                quads += 1;
-            }
+        }
+        triples.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        triples.dedup_by(|a, b| a.0 == b.0);
+        for (_, subject, predicate, object) in triples {
+            sink.quad(&Quad::new(subject, predicate, object, graph.clone()))
+                .map_err(io)?;
+            quads += 1;
         }
     }
     sink.finish().and_then(|mut w| w.flush()).map_err(io)?;
@@ -320,16 +291,19 @@ pub fn restore(dir: &Path, text: &str, source: &str) -> Result<RestoreReport, St
             &format!("{source}, graph of agent `{name}`"),
         )
         .map_err(|e| StoreError(e.to_string()))?;
-        let mut asserted = Asserted::empty(&name);
+        // through the write path (as a load: the declarations it derives, the individuals
+        // it marks), then at the version the header names; the checkpoint below folds the
+        // intermediate records away
+        let failed = |e: kbreg_core::KbError| StoreError(format!("agent `{name}`: {e}"));
+        let built = world
+            .create_agent_with(&name, edits, &Default::default())
+            .map_err(failed)?;
+        let mut asserted = Asserted::of(&built.snapshot());
         asserted.version = version;
         asserted.language = language.into();
-        asserted
-            .stmts
-            .extend(edits.into_iter().filter(|e| e.add).map(|e| e.stmt));
         report.statements += asserted.stmts.len();
-        world
-            .restore(&asserted)
-            .map_err(|e| StoreError(format!("agent `{name}`: {e}")))?;
+        world.delete_agent(&name).map_err(failed)?;
+        world.restore(&asserted).map_err(failed)?;
         report.agents.push((name, version));
     }
     store.checkpoint(&world)?;

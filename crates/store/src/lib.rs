@@ -205,6 +205,7 @@ impl Store {
                     segment,
                     len,
                     numbering: terms::Numbering::of(r.tail_terms.iter().cloned()),
+                    prefixes: r.prefixes.clone(),
                     since_checkpoint: r.log_bytes,
                 },
             ),
@@ -283,6 +284,9 @@ impl Journal for Store {
 /// Rebuilds every agent a store read into `world` (whose interner the reading used), in
 /// parallel.
 fn rebuild(world: &World, r: &recover::Recovered) -> Result<(), String> {
+    for (prefix, namespace) in &r.prefixes {
+        world.terms().declare_prefix(prefix, namespace);
+    }
     let agents: Vec<_> = r.agents.values().collect();
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let chunk = agents.len().div_ceil(threads).max(1);

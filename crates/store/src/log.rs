@@ -12,10 +12,11 @@
 //! of the log. Ids given to records that never reach the disk are taken back.
 
 use crate::frame;
-use crate::record;
+use crate::record::{self, Prefix};
 use crate::terms::{Numbering, Translate};
 use kbreg_core::kb::journal::Entry;
 use kbreg_core::vocab::{Interner, TermData};
+use rustc_hash::FxHashSet;
 use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -71,6 +72,10 @@ struct State {
     numbering: Numbering,
     /// The terms numbered by queued records not yet on disk (the latest ids, in order).
     unflushed: Vec<TermData>,
+    /// The prefixes the store holds (a checkpoint or a live segment has them), and those that
+    /// queued records declare and that are not yet on disk.
+    prefixes: FxHashSet<Prefix>,
+    unflushed_prefixes: Vec<Prefix>,
     /// Set after a failed write: every later record is refused with it.
     failed: Option<String>,
     /// Log bytes since the last checkpoint.
@@ -86,6 +91,8 @@ pub(crate) struct Position {
     pub(crate) len: u64,
     /// The numbering the segment's records so far made.
     pub(crate) numbering: Numbering,
+    /// The prefixes the store holds.
+    pub(crate) prefixes: Vec<Prefix>,
     pub(crate) since_checkpoint: u64,
 }
 
@@ -107,6 +114,8 @@ impl Log {
                 flushing: false,
                 numbering: at.numbering,
                 unflushed: Vec::new(),
+                prefixes: at.prefixes.into_iter().collect(),
+                unflushed_prefixes: Vec::new(),
                 failed: None,
                 since_checkpoint: at.since_checkpoint,
                 flushes: 0,
@@ -126,7 +135,12 @@ impl Log {
         let mut translate = Translate::new(&mut st.numbering, terms);
         let body = record::entry(entry, &mut |id| translate.id(id));
         let (first, new) = translate.finish();
-        let defs = record::definitions(first, &new);
+        let declared: Vec<Prefix> = terms
+            .prefixes()
+            .into_iter()
+            .filter(|p| !st.prefixes.contains(p))
+            .collect();
+        let defs = record::definitions(first, &new, &declared);
         let State {
             queued, numbering, ..
         } = &mut *st;
@@ -135,6 +149,8 @@ impl Log {
             return Err(e);
         }
         st.unflushed.extend(new);
+        st.prefixes.extend(declared.iter().cloned());
+        st.unflushed_prefixes.extend(declared);
         st.last_queued += 1;
         let mine = st.last_queued;
         loop {
@@ -152,7 +168,7 @@ impl Log {
             st.flushing = true;
             let batch = std::mem::take(&mut st.queued);
             let upto = st.last_queued;
-            let defined = st.unflushed.len();
+            let defined = (st.unflushed.len(), st.unflushed_prefixes.len());
             let (file, at, segment) = (st.file.clone(), st.len, st.segment);
             drop(st);
             let written = (&*file).write_all(&batch).and_then(|()| file.sync_data());
@@ -161,7 +177,8 @@ impl Log {
             match written {
                 Ok(()) => {
                     st.last_flushed = upto;
-                    st.unflushed.drain(..defined);
+                    st.unflushed.drain(..defined.0);
+                    st.unflushed_prefixes.drain(..defined.1);
                     st.flushes += 1;
                     st.len += batch.len() as u64;
                     st.since_checkpoint += batch.len() as u64;
@@ -171,11 +188,16 @@ impl Log {
                     let State {
                         numbering,
                         unflushed,
+                        prefixes,
+                        unflushed_prefixes,
                         queued,
                         ..
                     } = &mut *st;
                     numbering.forget(unflushed);
                     unflushed.clear();
+                    for p in unflushed_prefixes.drain(..) {
+                        prefixes.remove(&p);
+                    }
                     queued.clear();
                     let path = segment_path(&self.dir, segment);
                     let undone = file.set_len(at).and_then(|()| file.sync_all());
@@ -260,6 +282,7 @@ mod tests {
                 segment: 0,
                 len: frame::HEADER as u64,
                 numbering: Numbering::default(),
+                prefixes: Vec::new(),
                 since_checkpoint: 0,
             },
         )

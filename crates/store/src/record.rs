@@ -2,7 +2,8 @@
 //! asserted statement), forks, writes (as deltas of asserted statements), deletions, a
 //! checkpoint's term table and its end. Terms are written as store ids ([`crate::terms`]):
 //! every record starts with the definitions of the ids it is the first to use (`first`, a
-//! count, the terms' texts), then its kind and its contents, all in one frame.
+//! count, the terms' texts) and the namespace prefixes documents declared since the last
+//! record (for CURIEs in names), then its kind and its contents, all in one frame.
 
 use crate::codec::{Dec, DecodeError, Enc};
 use crate::terms::{Scope, term_from_text, term_to_text};
@@ -46,13 +47,22 @@ pub(crate) enum Record {
     End { agents: u64, terms: u64 },
 }
 
-/// The definitions that go in front of a record: store ids `first..` are `terms`.
-pub(crate) fn definitions(first: u64, terms: &[TermData]) -> Vec<u8> {
+/// A namespace prefix a document declared, and its namespace.
+pub(crate) type Prefix = (String, String);
+
+/// The definitions that go in front of a record: store ids `first..` are `terms`, and the
+/// prefixes declared since the last record.
+pub(crate) fn definitions(first: u64, terms: &[TermData], prefixes: &[Prefix]) -> Vec<u8> {
     let mut e = Enc::default();
     e.uint(first);
     e.len(terms.len());
     for t in terms {
         term_to_text(t, &mut e);
+    }
+    e.len(prefixes.len());
+    for (prefix, namespace) in prefixes {
+        e.str(prefix);
+        e.str(namespace);
     }
     e.buf
 }
@@ -177,6 +187,7 @@ fn stmt(e: &mut Enc, s: &Stmt, ids: &mut impl FnMut(TermId) -> u64) {
             e.str(&l.text);
         }
         Stmt::Relation(s, p, o) => tagged(e, 11, &[*s, *p, *o]),
+        Stmt::Plain(s, p, o) => tagged(e, 12, &[*s, *p, *o]),
     }
 }
 
@@ -226,6 +237,7 @@ impl Ids<'_, '_, '_> {
                 Stmt::Label(t, Label { lang, text })
             }
             11 => Stmt::Relation(self.id()?, self.id()?, self.id()?),
+            12 => Stmt::Plain(self.id()?, self.id()?, self.id()?),
             other => return Err(format!("unknown statement kind {other}")),
         })
     }
@@ -240,6 +252,12 @@ pub(crate) fn decode(payload: &[u8], scope: &mut Scope<'_>) -> Result<Record, De
         .map(|_| term_from_text(&mut dec))
         .collect::<Result<_, _>>()?;
     scope.define(first, defs)?;
+    let n = dec.len("a number of prefixes")?;
+    for _ in 0..n {
+        let prefix = dec.str("a prefix")?.to_string();
+        let namespace = dec.str("a namespace")?.to_string();
+        scope.prefixes.push((prefix, namespace));
+    }
     let record = match dec.u8("a record")? {
         TERMS => Record::Terms,
         CREATE => {
@@ -318,7 +336,7 @@ mod tests {
         let mut t = Translate::new(numbering, terms);
         let body = body(&mut |id| t.id(id));
         let (first, new) = t.finish();
-        let mut out = definitions(first, &new);
+        let mut out = definitions(first, &new, &[]);
         out.extend(body);
         out
     }
@@ -327,8 +345,8 @@ mod tests {
     fn entries_round_trip_into_another_interner() {
         let w = World::new();
         // ids the reading side will not share
-        w.terms().name("unrelated_0");
-        w.terms().name("unrelated_1");
+        w.terms().iri("http://example.org/unrelated_0");
+        w.terms().iri("http://example.org/unrelated_1");
         let a = w.create_agent("robot").unwrap();
         a.load_text(
             "@prefix : <http://example.org/> . @prefix owl: <http://www.w3.org/2002/07/owl#> .
@@ -416,7 +434,7 @@ mod tests {
         });
         // an id the record does not define
         let body_only = agent(&a.snapshot(), &mut |id| u64::from(id.0) + 100);
-        let mut bad = definitions(0, &[]);
+        let mut bad = definitions(0, &[], &[]);
         bad.extend(body_only);
         let back = Interner::new();
         assert!(
@@ -436,7 +454,7 @@ mod tests {
             let _ = decode(&bytes[..cut], &mut Scope::new(&back));
         }
         assert!(
-            decode(&[0, 0, 99], &mut Scope::new(&back))
+            decode(&[0, 0, 0, 99], &mut Scope::new(&back))
                 .unwrap_err()
                 .contains("unknown record kind")
         );

@@ -25,6 +25,8 @@ pub(crate) struct Recovered {
     /// The terms the last segment's numbering defines, in store id order (appending goes on
     /// numbering after them).
     pub(crate) tail_terms: Vec<TermData>,
+    /// The namespace prefixes documents declared, in the order they were.
+    pub(crate) prefixes: Vec<(String, String)>,
     /// Every agent's asserted state, its terms as ids of the interner read into.
     pub(crate) agents: BTreeMap<String, Asserted>,
     /// The checkpoint read (0 when none): log segments from it on were replayed.
@@ -262,6 +264,7 @@ fn read_checkpoint(
             "the checkpoint has no end record",
         ));
     }
+    r.prefixes.append(&mut scope.prefixes);
     Ok(())
 }
 
@@ -298,6 +301,7 @@ fn read_segment(
     if last {
         r.tail_terms = scope.texts().collect();
     }
+    r.prefixes.append(&mut scope.prefixes);
     Ok(())
 }
 

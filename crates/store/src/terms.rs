@@ -13,17 +13,22 @@ use crate::codec::{Dec, DecodeError, Enc};
 use kbreg_core::vocab::{Interner, Literal, TermData, TermId};
 use rustc_hash::FxHashMap;
 
-const NAME: u8 = b'n';
+const IRI: u8 = b'i';
+const BLANK: u8 = b'b';
 const LITERAL: u8 = b'l';
 const LANG_LITERAL: u8 = b'L';
 
-/// A term as stored text: a local name, or a literal's lexical form with its datatype and,
-/// for `rdf:langString`, its language.
+/// A term as stored text: an IRI, a blank node's label, or a literal's lexical form with its
+/// datatype and, for `rdf:langString`, its language.
 pub(crate) fn term_to_text(term: &TermData, out: &mut Enc) {
     match term {
-        TermData::Name(name) => {
-            out.u8(NAME);
-            out.str(name);
+        TermData::Iri(iri) => {
+            out.u8(IRI);
+            out.str(iri);
+        }
+        TermData::Blank(label) => {
+            out.u8(BLANK);
+            out.str(label);
         }
         TermData::Literal(l) => {
             match &l.lang {
@@ -43,7 +48,8 @@ pub(crate) fn term_to_text(term: &TermData, out: &mut Enc) {
 pub(crate) fn term_from_text(input: &mut Dec<'_>) -> Result<TermData, DecodeError> {
     let tag = input.u8("a term")?;
     let lang = match tag {
-        NAME => return Ok(TermData::Name(input.str("a name")?.into())),
+        IRI => return Ok(TermData::Iri(input.str("an IRI")?.into())),
+        BLANK => return Ok(TermData::Blank(input.str("a blank node")?.into())),
         LANG_LITERAL => Some(input.str("a language tag")?.into()),
         LITERAL => None,
         other => return Err(format!("unknown term kind {other}")),
@@ -142,6 +148,8 @@ impl<'a> Translate<'a> {
 pub(crate) struct Scope<'a> {
     interner: &'a Interner,
     ids: Vec<TermId>,
+    /// The prefixes the records declared, in order.
+    pub(crate) prefixes: Vec<(String, String)>,
     /// Each interner id once: a term defined twice in one numbering is damage.
     known: FxHashMap<TermId, u64>,
 }
@@ -152,6 +160,7 @@ impl<'a> Scope<'a> {
         Scope {
             interner,
             ids: Vec::new(),
+            prefixes: Vec::new(),
             known: FxHashMap::default(),
         }
     }

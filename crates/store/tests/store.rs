@@ -346,7 +346,16 @@ fn a_dump_restores_to_the_same_agents() {
     let copy = TempDir::new();
     let restored = dump::restore(&copy.0, &trig, "dump.trig").unwrap();
     assert_eq!(restored.agents.len(), 3);
-    assert_eq!(nquads(&copy.0), nquads(&dir.0));
+    let ((h1, q1), (h2, q2)) = (nquads(&copy.0), nquads(&dir.0));
+    let only = |a: &[String], b: &[String]| -> Vec<String> {
+        a.iter().filter(|l| !b.contains(l)).cloned().collect()
+    };
+    assert_eq!(
+        (only(&q1, &q2), only(&q2, &q1)),
+        (vec![], vec![]),
+        "quads only in the restored store, only in the original"
+    );
+    assert_eq!(h1, h2);
     let (world, _store, _) = Store::open(&copy.0).unwrap();
     assert_eq!(state(&world), before);
     // a restore never overwrites a store
@@ -549,4 +558,47 @@ fn a_crowded_entity_is_rebuilt_whole() {
     drop((world, store, robot));
     let (world, _store, _) = Store::open(&dir.0).unwrap();
     assert_eq!(subjects(&world), before);
+}
+
+/// The namespace prefixes documents declared (CURIEs in names use them) come back after a
+/// restart, from the log and from a checkpoint.
+#[test]
+fn declared_prefixes_survive_a_restart() {
+    let dir = TempDir::new();
+    let (world, store, _) = Store::open(&dir.0).unwrap();
+    let robot = world.create_agent("robot").unwrap();
+    robot
+        .load_text(
+            "@prefix ex: <http://example.org/kitchen#> . ex:mug ex:isOn ex:table .",
+            "ttl",
+            "kitchen.ttl",
+        )
+        .unwrap();
+    let mug = |world: &World| {
+        let id = world.terms().find_name("ex:mug")?;
+        world.terms().iri_of(id).map(|i| i.to_string())
+    };
+    assert_eq!(
+        mug(&world).as_deref(),
+        Some("http://example.org/kitchen#mug")
+    );
+    drop((world, store, robot));
+    let (world, store, _) = Store::open(&dir.0).unwrap();
+    assert!(
+        world
+            .terms()
+            .prefixes()
+            .contains(&("ex".to_string(), "http://example.org/kitchen#".to_string()))
+    );
+    assert_eq!(
+        mug(&world).as_deref(),
+        Some("http://example.org/kitchen#mug")
+    );
+    store.checkpoint(&world).unwrap();
+    drop((world, store));
+    let (world, _store, _) = Store::open(&dir.0).unwrap();
+    assert_eq!(
+        mug(&world).as_deref(),
+        Some("http://example.org/kitchen#mug")
+    );
 }

@@ -103,6 +103,11 @@ impl Asserted {
                 Stmt::Type(i, c) => kb.entities.get_mut(i).asserted_types.push(c),
                 Stmt::Label(t, l) => kb.entities.get_mut(t).labels.push(l),
                 Stmt::Relation(s, p, o) => kb.set_bits(s, p, o, ASSERTED),
+                // sorted statements give a sorted `extra`
+                Stmt::Plain(s, p, o) => {
+                    kb.entities.get_mut(s).extra.push((p, o));
+                    kb.plain_count += 1;
+                }
             }
         }
         kb.schema = Arc::new(Schema::build(axioms));

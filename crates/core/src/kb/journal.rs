@@ -147,7 +147,7 @@ fn schema_statements(kb: &Snapshot) -> Vec<Stmt> {
 }
 
 /// The asserted statements about one term, in [`Stmt`] order (individual flag, asserted
-/// types, labels, asserted relations).
+/// types, labels, asserted relations, triples kept as asserted).
 fn entity_statements(id: TermId, e: &Entity, out: &mut Vec<Stmt>) {
     if e.individual {
         out.push(Stmt::Individual(id));
@@ -160,6 +160,7 @@ fn entity_statements(id: TermId, e: &Entity, out: &mut Vec<Stmt>) {
             .filter(|e| e.asserted())
             .map(|e| Stmt::Relation(id, e.p, e.o)),
     );
+    out.extend(e.extra.iter().map(|(p, o)| Stmt::Plain(id, *p, *o)));
 }
 
 /// Every asserted statement of a snapshot: what a store keeps of an agent, and all that a
