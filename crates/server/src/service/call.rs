@@ -16,7 +16,7 @@ pub const COMMIT_MARGIN: Duration = Duration::from_millis(25);
 #[derive(Debug, Clone, Copy)]
 pub struct Deadline {
     /// A write commits only before this (the timeout less a fifth of it, and at least
-    /// [`COMMIT_MARGIN`]): the acknowledgement must reach the client before its own timer
+    /// `COMMIT_MARGIN`): the acknowledgement must reach the client before its own timer
     /// fires, or it would see a failure for a write that was applied. A write with a shorter
     /// deadline than the margin never commits.
     pub commit: Instant,

@@ -128,7 +128,7 @@ impl Core {
         )
     }
 
-    /// Runs work on the blocking pool as a call (see [`call::run`]), for the other adapters.
+    /// Runs work on the blocking pool as a call (see `call::run`), for the other adapters.
     pub async fn run_call<T: Send + 'static>(
         &self,
         call: Call,
@@ -138,7 +138,7 @@ impl Core {
     }
 }
 
-/// Runs a gRPC call's work (see [`call::run`]): a call stopped at its deadline answers
+/// Runs a gRPC call's work (see `call::run`): a call stopped at its deadline answers
 /// `DEADLINE_EXCEEDED` (nothing applied), one stopped by shutdown `UNAVAILABLE`, a panic
 /// `INTERNAL`.
 pub async fn run<T: Send + 'static>(
