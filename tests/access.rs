@@ -323,18 +323,29 @@ fn tls_client(ca: &Path, alpn: &[u8]) -> Arc<kbreg_server::tls::ClientConfig> {
     client::config(ca, alpn).unwrap()
 }
 
-#[tokio::test]
-async fn tls_on_both_listeners() {
-    let dir = TempDir::new("access-tls");
-    let pki = support::certs::make(&dir.0);
-    let s = Server::start_with_http(&[
+/// A server with tokens and TLS (and the SPARQL endpoint when `http`), and its certificates.
+fn tls_server(dir: &Path, http: bool) -> (Server, support::certs::Pki) {
+    let pki = support::certs::make(dir);
+    let args = [
         "--tls-cert",
         pki.cert.to_str().unwrap(),
         "--tls-key",
         pki.key.to_str().unwrap(),
         "--tokens",
-        &tokens(&dir.0),
-    ]);
+        &tokens(dir),
+    ];
+    let s = if http {
+        Server::start_with_http(&args)
+    } else {
+        Server::start(&args)
+    };
+    (s, pki)
+}
+
+#[tokio::test]
+async fn tls_on_both_listeners() {
+    let dir = TempDir::new("access-tls");
+    let (s, pki) = tls_server(&dir.0, true);
     // gRPC over TLS, with a token
     let port = s.grpc.rsplit_once(':').unwrap().1;
     let endpoint = Endpoint::from_shared(format!("http://localhost:{port}")).unwrap();
@@ -441,38 +452,14 @@ fn no_public_listening_without_tokens() {
 }
 
 fn console(args: &[&str], token: Option<&str>, script: &str) -> (bool, String, String) {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_kbreg"));
-    cmd.arg("console").args(args).env_remove("KBREG_TOKEN");
-    if let Some(t) = token {
-        cmd.env("KBREG_TOKEN", t);
-    }
-    let mut child = cmd
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let _ = child.stdin.take().unwrap().write_all(script.as_bytes());
-    let out = child.wait_with_output().unwrap();
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    let env: Vec<(&str, &str)> = token.map(|t| ("KBREG_TOKEN", t)).into_iter().collect();
+    support::console(args, &env, script)
 }
 
 #[test]
 fn the_console_connects_with_a_token_over_tls() {
     let dir = TempDir::new("access-console");
-    let pki = support::certs::make(&dir.0);
-    let s = Server::start(&[
-        "--tls-cert",
-        pki.cert.to_str().unwrap(),
-        "--tls-key",
-        pki.key.to_str().unwrap(),
-        "--tokens",
-        &tokens(&dir.0),
-    ]);
+    let (s, pki) = tls_server(&dir.0, false);
     let port = s.grpc.rsplit_once(':').unwrap().1;
     let https = format!("https://localhost:{port}");
     let ca = pki.ca.to_str().unwrap();

@@ -1,6 +1,6 @@
 //! The console driven through stdin, as scripts and tests use it.
 
-use std::io::Write;
+mod support;
 use std::process::{Command, Stdio};
 
 fn console(script: &str) -> (bool, String, String) {
@@ -110,22 +110,7 @@ impl Drop for Server {
 }
 
 fn run_console(args: &[&str], script: &str) -> (bool, String, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_kbreg"))
-        .arg("console")
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // a console that exits early (no server to connect to) closes its stdin: not an error here
-    let _ = child.stdin.take().unwrap().write_all(script.as_bytes());
-    let out = child.wait_with_output().unwrap();
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    support::console(args, &[], script)
 }
 
 /// Output with what legitimately differs between two processes blanked: agent versions

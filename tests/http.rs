@@ -7,7 +7,6 @@
 use percent_encoding::{NON_ALPHANUMERIC, utf8_percent_encode};
 use std::io::{Read, Write};
 use std::net::TcpStream;
-use std::process::{Command, Stdio};
 use std::time::Duration;
 
 mod support;
@@ -748,30 +747,6 @@ fn head_requests_and_the_body_limit() {
     let big = format!("ASK {{}}{}", " ".repeat((1 << 20) + 1024));
     let r = s.post(ROBOT, "application/sparql-query", &big);
     assert_eq!(r.status, 413, "{r:?}");
-}
-
-#[test]
-fn a_public_address_needs_tokens_or_insecure_public() {
-    let out = Command::new(env!("CARGO_BIN_EXE_kbreg"))
-        .args([
-            "serve",
-            "--in-memory",
-            "--addr",
-            "127.0.0.1:0",
-            "--http",
-            "0.0.0.0:0",
-        ])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .output()
-        .unwrap();
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains("--tokens") && err.contains("--insecure-public"),
-        "{err}"
-    );
-    assert!(out.stdout.is_empty(), "nothing was served");
 }
 
 // ------------------------------------------------------------ hardening (issue 11)

@@ -120,6 +120,30 @@ impl Server {
     }
 }
 
+/// `kbreg console ARGS` with `env` set (and `$KBREG_TOKEN` unset unless given), fed `script`:
+/// (success, stdout, stderr).
+pub fn console(args: &[&str], env: &[(&str, &str)], script: &str) -> (bool, String, String) {
+    use std::io::Write;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_kbreg"))
+        .arg("console")
+        .args(args)
+        .env_remove("KBREG_TOKEN")
+        .envs(env.iter().copied())
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // a console that exits early (no server to connect to) closes its stdin: not an error here
+    let _ = child.stdin.take().unwrap().write_all(script.as_bytes());
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
 impl Drop for Server {
     fn drop(&mut self) {
         let _ = self.child.kill();

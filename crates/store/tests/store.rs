@@ -209,16 +209,25 @@ fn an_unfinished_last_write_is_set_aside() {
     assert_eq!(report.discarded, Some((seg.clone(), len, 10)));
     assert_eq!(state(&world), before);
     assert_eq!(std::fs::metadata(&seg).unwrap().len(), len, "cut back");
-    world
-        .agent("plan")
-        .unwrap()
-        .apply(&[Change::Add(Triple::new("C3", "isInArea", "area_blue"))])
-        .unwrap();
-    let after = state(&world);
-    drop((world, store));
-    let (world, _store, report) = Store::open(&dir.0).unwrap();
+    let fact = Triple::new("C3", "isInArea", "area_blue");
+    let report = one_more_write_survives(&dir.0, (world, store), "plan", fact);
     assert_eq!(report.discarded, None);
+}
+
+/// One more write to `agent`, then a reopen: the store holds it (and everything before).
+fn one_more_write_survives(
+    dir: &Path,
+    (world, store): (World, std::sync::Arc<Store>),
+    agent: &str,
+    fact: Triple,
+) -> kbreg_store::OpenReport {
+    let a = world.agent(agent).unwrap();
+    a.apply(&[Change::Add(fact)]).unwrap();
+    let after = state(&world);
+    drop((world, store, a));
+    let (world, _store, report) = Store::open(dir).unwrap();
     assert_eq!(state(&world), after);
+    report
 }
 
 #[test]
@@ -524,15 +533,8 @@ fn terms_whose_ids_were_reused_come_back_by_name() {
         ))])
         .unwrap();
     drop(planned);
-    world
-        .agent("fork_2")
-        .unwrap()
-        .apply(&[Change::Add(Triple::new("late", "isInArea", "area_late"))])
-        .unwrap();
-    let after = state(&world);
-    drop((world, store));
-    let (world, _store, _) = Store::open(&dir.0).unwrap();
-    assert_eq!(state(&world), after);
+    let fact = Triple::new("late", "isInArea", "area_late");
+    one_more_write_survives(&dir.0, (world, store), "fork_2", fact);
 }
 
 /// An entity with many incoming edges (past the point where a batch keeps them aside) is
