@@ -346,6 +346,8 @@ fn tls_server(dir: &Path, http: bool) -> (Server, support::certs::Pki) {
 async fn tls_on_both_listeners() {
     let dir = TempDir::new("access-tls");
     let (s, pki) = tls_server(&dir.0, true);
+    // a client that connects and never says a word holds no one up: handshakes run apart
+    let _silent = std::net::TcpStream::connect(&s.grpc).unwrap();
     // gRPC over TLS, with a token
     let port = s.grpc.rsplit_once(':').unwrap().1;
     let endpoint = Endpoint::from_shared(format!("http://localhost:{port}")).unwrap();
