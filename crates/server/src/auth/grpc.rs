@@ -21,10 +21,17 @@ fn needs(path: &str) -> Option<Role> {
         return (!open).then_some(Role::Read);
     };
     Some(match method {
-        "Agents/ListAgents" | "Agents/GetAgent" | "Facts/Describe" | "Sparql/Query"
-        | "BeliefDiff/Diff" | "Reg/Refer" | "Reg/ReferBatch" | "Reg/Rank" | "Reg/Next" => {
-            Role::Read
-        }
+        "Agents/ListAgents"
+        | "Agents/GetAgent"
+        | "Facts/Describe"
+        | "Sparql/Query"
+        | "BeliefDiff/Diff"
+        | "Reg/Refer"
+        | "Reg/ReferBatch"
+        | "Reg/Rank"
+        | "Reg/Next"
+        | "Interpret/Interpret"
+        | "Interpret/Reply" => Role::Read,
         "Facts/Update" | "Sparql/Update" | "Agents/Load" => Role::Write,
         // creations, forks, deletions, and any method this table does not know
         _ => Role::Admin,
@@ -145,6 +152,8 @@ scoped! {
     pb::ReferRequest => |r| vec![r.agent.as_str()];
     pb::ReferBatchRequest => |r| vec![r.agent.as_str()];
     pb::RankRequest => |r| vec![r.agent.as_str()];
+    pb::InterpretRequest => |r| vec![r.agent.as_str()];
+    pb::ReplyRequest => |r| vec![r.agent.as_str()];
     // the listing shows the token's agents only (see `visible`)
     pb::ListAgentsRequest => |_r| Vec::new();
     // a cursor is handed out by a REG call on an agent the token may read, and its id cannot
@@ -188,6 +197,7 @@ mod tests {
             None
         );
         assert_eq!(needs("/kbreg.v1.Sparql/Query"), Some(Role::Read));
+        assert_eq!(needs("/kbreg.v1.Interpret/Reply"), Some(Role::Read));
         assert_eq!(needs("/kbreg.v1.Sparql/Update"), Some(Role::Write));
         assert_eq!(needs("/kbreg.v1.Agents/Load"), Some(Role::Write));
         assert_eq!(needs("/kbreg.v1.Agents/CreateAgent"), Some(Role::Admin));

@@ -10,7 +10,7 @@
 //! operator   admin  *               0cc175b9c0f1b6a831c399e269772661
 //! ```
 //!
-//! `read` allows queries, REG, descriptions and diffs; `write` also updates and loads; `admin`
+//! `read` allows queries, REG, interpretation, descriptions and diffs; `write` also updates and loads; `admin`
 //! also creates, forks and deletes agents. `*` is every agent; a list limits the token to
 //! those agents (a creation or fork names the new agent, and a fork its source too). Names
 //! appear in the logs; tokens never do: only their SHA-256 digests are kept, and a presented
