@@ -439,7 +439,7 @@ async fn load_client(ch: Channel, c: usize, until: Instant) -> Outcomes {
             .map(|k| add(&format!("{name}_{k}"), "isOnTopOf", "table_1"))
             .collect();
         // half the clients with tight deadlines, half with time enough
-        let deadline = if c % 2 == 0 {
+        let deadline = if c.is_multiple_of(2) {
             Duration::from_millis(5 + ((c * 7 + i * 13) % 120) as u64)
         } else {
             Duration::from_secs(5)

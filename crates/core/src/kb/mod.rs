@@ -1,20 +1,25 @@
 //! Agents' beliefs: a world of named agents, each a sequence of immutable snapshots written
 //! through one path, with forks, overlays and belief differences.
 
+pub mod asserted;
 pub mod change;
 pub mod describe;
 pub mod diff;
+pub mod journal;
 pub mod schema;
 pub mod snapshot;
 pub(crate) mod table;
 pub(crate) mod write;
 
 use crate::load;
+use asserted::Asserted;
 use change::Change;
+use journal::{Delta, Entry, Journal};
 use snapshot::{OverlayOrigin, Snapshot};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
-use std::sync::{Arc, Mutex, RwLock};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, OnceLock, RwLock, RwLockReadGuard};
 
 pub use crate::vocab::{Interner, TermId};
 pub use write::{Edit, Origin, Stmt, Strictness};
@@ -63,6 +68,9 @@ pub enum KbError {
     /// stopping) before its commit point: nothing of it was applied.
     #[error("the write to agent `{0}` was cancelled before it was applied: nothing changed")]
     Cancelled(String),
+    /// The world's journal could not make the change durable; nothing was published.
+    #[error("the change was not made durable, so nothing was changed: {0}")]
+    Journal(String),
     /// The write reached its commit point too close to its caller's deadline for the
     /// acknowledgement to arrive in time (see [`crate::Cancel::with_commit_deadline`]):
     /// nothing of it was applied.
@@ -105,6 +113,43 @@ pub struct WriteOptions {
     pub cancel: Option<crate::Cancel>,
 }
 
+/// What a world and its agents share to make changes durable: the journal (when there is
+/// one) and the gate through which every change passes from its journal record to its
+/// publication, so that a store can take a consistent cut ([`World::cut`]).
+#[derive(Default)]
+struct Durability {
+    journal: OnceLock<Arc<dyn Journal>>,
+    gate: RwLock<()>,
+}
+
+impl std::fmt::Debug for Durability {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let journal = if self.journal.get().is_some() {
+            "a journal"
+        } else {
+            "no journal"
+        };
+        f.write_str(journal)
+    }
+}
+
+impl Durability {
+    /// Takes the gate and, when there is a journal, records a change in it through `record`
+    /// (which builds the entry only then). The caller publishes the change before dropping the
+    /// returned guard.
+    fn record(
+        &self,
+        terms: &Interner,
+        record: impl FnOnce(&dyn Journal, &Interner) -> Result<(), String>,
+    ) -> Result<RwLockReadGuard<'_, ()>, KbError> {
+        let gate = crate::sync::read(&self.gate);
+        if let Some(journal) = self.journal.get() {
+            record(&**journal, terms).map_err(KbError::Journal)?;
+        }
+        Ok(gate)
+    }
+}
+
 /// The error of a write `cancel` stopped at its commit point.
 fn abandoned(cancel: &crate::Cancel, agent: &str) -> KbError {
     if cancel.missed_commit_deadline() {
@@ -120,14 +165,20 @@ pub struct Agent {
     name: String,
     current: RwLock<Arc<Snapshot>>,
     writer: Mutex<()>,
+    /// Set (under the writer lock) when the agent is deleted: later writes through a handle
+    /// taken before are refused rather than journaled for an agent that no longer exists.
+    deleted: AtomicBool,
+    durability: Arc<Durability>,
 }
 
 impl Agent {
-    fn new(snapshot: Snapshot) -> Agent {
+    fn new(snapshot: Snapshot, durability: Arc<Durability>) -> Agent {
         Agent {
             name: snapshot.agent.to_string(),
             current: RwLock::new(Arc::new(snapshot)),
             writer: Mutex::new(()),
+            deleted: AtomicBool::new(false),
+            durability,
         }
     }
 
@@ -229,14 +280,15 @@ impl Agent {
         Ok(version)
     }
 
-    /// Sets the working language (for labels and realisation).
-    pub fn set_language(&self, lang: &str) {
+    /// Sets the working language (for labels and realisation); returns the new version.
+    pub fn set_language(&self, lang: &str) -> Result<u64, KbError> {
         let _w = crate::sync::lock(&self.writer);
-        let mut next = (*self.snapshot()).clone();
+        let base = self.snapshot();
+        let mut next = (*base).clone();
         next.language = lang.into();
         next.version += 1;
         next.stamp = snapshot::next_stamp();
-        self.publish(next);
+        self.commit(&base, next, &WriteOptions::default())
     }
 
     fn write(
@@ -269,28 +321,38 @@ impl Agent {
     }
 
     /// The commit point of every write, under the writer lock: `next` (validated and built
-    /// from `base`) is published unless the write was cancelled first; a write that changes
-    /// nothing publishes nothing.
+    /// from `base`) is published unless the write was cancelled first — journaled before it
+    /// is published (durable before anyone sees it; a journal error publishes nothing). A
+    /// write that changes nothing publishes nothing.
     fn commit(
         &self,
         base: &Snapshot,
         next: Snapshot,
         options: &WriteOptions,
     ) -> Result<u64, KbError> {
+        let version = next.version;
+        if version == base.version {
+            return Ok(version);
+        }
+        if self.deleted.load(Ordering::Acquire) {
+            return Err(KbError::UnknownAgent(self.name.clone()));
+        }
         if let Some(cancel) = &options.cancel
             && !cancel.try_commit()
         {
             return Err(abandoned(cancel, &self.name));
         }
-        let version = next.version;
-        if version != base.version {
-            self.publish(next);
-        }
-        Ok(version)
-    }
-
-    fn publish(&self, next: Snapshot) {
+        let _gate = self.durability.record(&base.terms, |journal, terms| {
+            let delta = Delta::between(base, &next);
+            let entry = Entry::Write {
+                agent: &self.name,
+                version,
+                delta: &delta,
+            };
+            journal.commit(terms, &entry)
+        })?;
         *crate::sync::write(&self.current) = Arc::new(next);
+        Ok(version)
     }
 }
 
@@ -327,11 +389,16 @@ impl Snapshot {
     }
 }
 
-/// Named agents sharing one term table.
+/// Named agents sharing one term table, and the journal that makes their changes durable
+/// (see [`journal`]).
 #[derive(Debug, Default)]
 pub struct World {
     terms: Arc<Interner>,
     agents: RwLock<BTreeMap<String, Arc<Agent>>>,
+    durability: Arc<Durability>,
+    /// Serialises creations, forks and deletions: a name's check, its journal record and its
+    /// publication happen together.
+    admin: Mutex<()>,
 }
 
 fn valid_name(name: &str) -> bool {
@@ -350,6 +417,33 @@ impl World {
     /// The shared term table.
     pub fn terms(&self) -> &Arc<Interner> {
         &self.terms
+    }
+
+    /// Hands every later change of this world to `journal`, which makes it durable before
+    /// it is published. A world has at most one journal: false (and no change) when it
+    /// already had one.
+    pub fn set_journal(&self, journal: Arc<dyn Journal>) -> bool {
+        self.durability.journal.set(journal).is_ok()
+    }
+
+    /// Every agent's current snapshot, taken at an instant when no change is between its
+    /// journal record and its publication: exactly the state the journal's records so far
+    /// describe. `at_cut` runs at that instant (a store starts a new log there); changes wait
+    /// while it runs.
+    pub fn cut<R>(&self, at_cut: impl FnOnce() -> R) -> (Vec<Arc<Snapshot>>, R) {
+        let _gate = crate::sync::write(&self.durability.gate);
+        let snapshots = crate::sync::read(&self.agents)
+            .values()
+            .map(|a| a.snapshot())
+            .collect();
+        (snapshots, at_cut())
+    }
+
+    /// Adds an agent rebuilt from its asserted state, at its version, every inference
+    /// re-materialised (a store's restart, a restore). Journaled as a creation when the
+    /// world has a journal.
+    pub fn restore(&self, asserted: &Asserted) -> Result<Arc<Agent>, KbError> {
+        self.insert(asserted.build(self.terms.clone()), &WriteOptions::default())
     }
 
     /// Creates an empty agent.
@@ -380,14 +474,25 @@ impl World {
         Ok(agent)
     }
 
-    /// Adds an agent: the commit point of creations and forks.
+    /// Adds an agent: the commit point of creations.
     fn insert(&self, snapshot: Snapshot, options: &WriteOptions) -> Result<Arc<Agent>, KbError> {
+        let _admin = crate::sync::lock(&self.admin);
+        self.publish_agent(snapshot, None, options)
+    }
+
+    /// The commit point of creations and forks (of `source`, when given), under the admin
+    /// lock: the name is checked, the creation journaled, then published.
+    fn publish_agent(
+        &self,
+        snapshot: Snapshot,
+        source: Option<&Snapshot>,
+        options: &WriteOptions,
+    ) -> Result<Arc<Agent>, KbError> {
         let name = snapshot.agent.to_string();
         if !valid_name(&name) {
             return Err(KbError::BadAgentName(name));
         }
-        let mut agents = crate::sync::write(&self.agents);
-        if agents.contains_key(&name) {
+        if crate::sync::read(&self.agents).contains_key(&name) {
             return Err(KbError::AgentExists(name));
         }
         if let Some(cancel) = &options.cancel
@@ -395,8 +500,18 @@ impl World {
         {
             return Err(abandoned(cancel, &name));
         }
-        let agent = Arc::new(Agent::new(snapshot));
-        agents.insert(name, agent.clone());
+        let _gate = self.durability.record(&self.terms, |journal, terms| {
+            let entry = match source {
+                Some(source) => Entry::Fork {
+                    source,
+                    agent: &name,
+                },
+                None => Entry::Create(&snapshot),
+            };
+            journal.commit(terms, &entry)
+        })?;
+        let agent = Arc::new(Agent::new(snapshot, self.durability.clone()));
+        crate::sync::write(&self.agents).insert(name, agent.clone());
         Ok(agent)
     }
 
@@ -434,18 +549,22 @@ impl World {
         self.delete_agent_with(name, &WriteOptions::default())
     }
 
-    /// Deletes an agent unless `options`' flag is cancelled first.
+    /// Deletes an agent unless `options`' flag is cancelled first (snapshots already handed
+    /// out stay valid; writes through handles taken before are refused).
     pub fn delete_agent_with(&self, name: &str, options: &WriteOptions) -> Result<(), KbError> {
-        let mut agents = crate::sync::write(&self.agents);
-        if !agents.contains_key(name) {
-            return Err(KbError::UnknownAgent(name.to_string()));
-        }
+        let _admin = crate::sync::lock(&self.admin);
+        let agent = self.agent(name)?;
+        let _w = crate::sync::lock(&agent.writer);
         if let Some(cancel) = &options.cancel
             && !cancel.try_commit()
         {
             return Err(abandoned(cancel, name));
         }
-        agents.remove(name);
+        let _gate = self.durability.record(&self.terms, |journal, terms| {
+            journal.commit(terms, &Entry::Delete { agent: name })
+        })?;
+        agent.deleted.store(true, Ordering::Release);
+        crate::sync::write(&self.agents).remove(name);
         Ok(())
     }
 
@@ -462,8 +581,13 @@ impl World {
         name: &str,
         options: &WriteOptions,
     ) -> Result<Arc<Agent>, KbError> {
-        let mut snap = (*self.agent(source)?.snapshot()).clone();
+        let _admin = crate::sync::lock(&self.admin);
+        let source = self.agent(source)?;
+        // no write of the source between the copy and its journal record
+        let _w = crate::sync::lock(&source.writer);
+        let base = source.snapshot();
+        let mut snap = (*base).clone();
         snap.agent = name.into();
-        self.insert(snap, options)
+        self.publish_agent(snap, Some(&base), options)
     }
 }
