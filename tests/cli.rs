@@ -186,3 +186,43 @@ fn the_bench_command_writes_markdown_json_and_plots() {
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn load_report_says_what_each_file_kept_and_ignored() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let tabletop = dir.join("ontologies/common/tabletop.ttl");
+    let owl = dir
+        .join("corpora/sarthou_apartment/ontology")
+        .join(kbreg_core::corpus::APARTMENT_FILES[0]);
+    let missing = dir.join("no/such/file.ttl");
+    let paths = [&tabletop, &owl, &missing].map(|p| p.display().to_string());
+    let (ok, out, _) = kbreg(&["load-report", &paths[0], &paths[1], &paths[2]]);
+    assert!(!ok, "a file that does not load makes the exit status 1");
+    let lines: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 3, "{out}");
+    for (line, path) in lines.iter().zip([&tabletop, &owl]) {
+        // the numbers are the library's own load report of that file alone
+        let world = kbreg_core::World::new();
+        let report = world
+            .create_agent("a")
+            .unwrap()
+            .load(std::slice::from_ref(path))
+            .unwrap();
+        assert_eq!(line["file"], path.display().to_string());
+        assert_eq!(line["statements"], report.statements, "{line}");
+        assert!(report.statements > 0);
+        let ignored: std::collections::BTreeMap<String, usize> =
+            serde_json::from_value(line["ignored"].clone()).unwrap();
+        assert_eq!(ignored, report.ignored);
+        assert!(line["visible"].as_u64().unwrap() > 0);
+    }
+    assert_eq!(lines[2]["file"], paths[2]);
+    assert!(
+        lines[2]["error"].as_str().unwrap().contains("no such file"),
+        "{}",
+        lines[2]
+    );
+}

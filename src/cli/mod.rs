@@ -5,6 +5,7 @@ mod console;
 mod convert;
 mod query;
 mod reg;
+mod report;
 mod serve;
 
 use clap::{Parser, Subcommand};
@@ -32,6 +33,9 @@ enum Command {
     /// Write the GRE3D3 scene annotation as one Turtle ontology per scene.
     #[command(name = "convert-gre3d3")]
     ConvertGre3d3(convert::Gre3d3Args),
+    /// What loading each file keeps and ignores, as one JSON line per file.
+    #[command(name = "load-report")]
+    LoadReport(report::LoadReportArgs),
     /// Benchmarks on the bundled corpora: REG times, nodes, the SPARQL baseline, plots.
     Bench(bench::BenchArgs),
     /// The gRPC service (kbreg.v1) with health and reflection, until Ctrl-C or SIGTERM.
@@ -67,6 +71,7 @@ pub fn main() -> ExitCode {
         Command::Reg(args) => reg::run(args),
         Command::Convert(args) => convert::run(args),
         Command::ConvertGre3d3(args) => convert::run_gre3d3(args),
+        Command::LoadReport(args) => report::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Serve(args) => serve::run(args),
     };

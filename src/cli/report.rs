@@ -1,0 +1,78 @@
+//! `kbreg load-report`: what loading each file gives, as one JSON object per file.
+
+use kbreg_core::sparql::{self, QueryOutcome};
+use kbreg_core::{LoadReport, World};
+use serde_json::{Value, json};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Arguments of `kbreg load-report`.
+#[derive(clap::Args, Debug)]
+pub struct LoadReportArgs {
+    /// Ontology files (or directories), each loaded alone into a fresh agent.
+    #[arg(required = true, num_args = 1..)]
+    files: Vec<PathBuf>,
+}
+
+/// Triples a snapshot exposes to SPARQL (asserted, inferred and the schema's own).
+fn visible(agent: &kbreg_core::Agent) -> anyhow::Result<u64> {
+    let outcome = sparql::query(
+        &agent.snapshot(),
+        "SELECT (COUNT(*) AS ?n) WHERE { ?s ?p ?o }",
+    )?;
+    let QueryOutcome::Solutions { rows, .. } = outcome else {
+        anyhow::bail!("COUNT gave no solutions");
+    };
+    let n = rows
+        .first()
+        .and_then(|r| r.first().cloned().flatten())
+        .ok_or_else(|| anyhow::anyhow!("COUNT gave no value"))?;
+    match n {
+        oxrdf::Term::Literal(l) => Ok(l.value().parse()?),
+        other => anyhow::bail!("COUNT gave {other}"),
+    }
+}
+
+fn report_json(file: &Path, report: &LoadReport, visible: u64) -> Value {
+    json!({
+        "file": file.display().to_string(),
+        "files": report.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
+        "statements": report.statements,
+        "ignored": report.ignored,
+        "visible": visible,
+    })
+}
+
+/// The report of one file, or the error that stopped its load.
+fn one(file: &Path) -> Result<Value, String> {
+    let world = World::new();
+    let agent = world.create_agent("report").map_err(|e| e.to_string())?;
+    let report = agent
+        .load(&[file.to_path_buf()])
+        .map_err(|e| e.to_string())?;
+    let visible = visible(&agent).map_err(|e| format!("{e:#}"))?;
+    Ok(report_json(file, &report, visible))
+}
+
+/// Runs `kbreg load-report`: one line per file on standard output, `{"file", "files",
+/// "statements", "ignored", "visible"}` (statements kept, those ignored by predicate, and the
+/// triples SPARQL sees, inferred ones included), or `{"file", "error"}` for a file that did
+/// not load; the exit status is 1 when any did not.
+pub fn run(args: LoadReportArgs) -> anyhow::Result<ExitCode> {
+    let mut failed = false;
+    for file in &args.files {
+        let line = match one(file) {
+            Ok(v) => v,
+            Err(error) => {
+                failed = true;
+                json!({ "file": file.display().to_string(), "error": error })
+            }
+        };
+        println!("{line}");
+    }
+    Ok(if failed {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    })
+}

@@ -1,0 +1,143 @@
+"""Triple counts of the real ontologies: what a standard RDF parser reads in each file against
+what kbreg keeps of it.
+
+For every RDF/XML and Turtle file under ``$KBREG_CORPORA/real_ontologies/`` (SOMA/DUL,
+KnowRob and its robot models, Ontologenius' files), pyoxigraph parses the file (leniently,
+relative IRIs against the file's ``file:`` IRI) and counts its distinct triples; ``kbreg
+load-report`` loads the file alone and says how many statements it kept and how many it
+ignored (and how many triples SPARQL then sees, inferred ones included). The script prints a
+table: file, pyoxigraph's triples, kbreg's kept, ignored and visible triples, and the
+difference kept - pyoxigraph. A file pyoxigraph cannot read is reported and left out.
+
+    python tests/python/real_ontologies.py --kbreg target/release/kbreg [--strict]
+
+Exit status: 0 (after a ``skipped:`` line) without ``$KBREG_CORPORA``; with ``--strict``, 1
+when any count differs or kbreg cannot load a file pyoxigraph reads; otherwise 0 (the table is
+a measurement). Issue 13 asks for equal counts: ``.ci/run`` runs it without ``--strict`` until
+kbreg's loader keeps every triple.
+"""
+
+import argparse
+import json
+import os
+import pathlib
+import subprocess
+import sys
+
+import pyoxigraph
+
+FORMATS = {
+    ".owl": pyoxigraph.RdfFormat.RDF_XML,
+    ".rdf": pyoxigraph.RdfFormat.RDF_XML,
+    ".xml": pyoxigraph.RdfFormat.RDF_XML,
+    ".ttl": pyoxigraph.RdfFormat.TURTLE,
+    ".nt": pyoxigraph.RdfFormat.N_TRIPLES,
+}
+
+
+def ontology_files(root):
+    """The RDF files under ``root`` (by extension), sorted."""
+    return sorted(p for p in root.rglob("*") if p.is_file() and p.suffix.lower() in FORMATS)
+
+
+def reference_count(path):
+    """Distinct triples pyoxigraph reads in ``path``, or the reason it cannot."""
+    try:
+        triples = set(
+            pyoxigraph.parse(
+                path=str(path),
+                format=FORMATS[path.suffix.lower()],
+                base_iri=path.resolve().as_uri(),
+                lenient=True,
+            )
+        )
+    except (SyntaxError, ValueError, OSError) as e:
+        return None, str(e).splitlines()[0] if str(e) else type(e).__name__
+    return len(triples), None
+
+
+def kbreg_reports(kbreg, files):
+    """``kbreg load-report`` on every file: its JSON line per file, by path."""
+    run = subprocess.run(
+        [kbreg, "load-report", *map(str, files)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    reports = {}
+    for line in run.stdout.splitlines():
+        report = json.loads(line)
+        reports[report["file"]] = report
+    missing = [f for f in files if str(f) not in reports]
+    if missing:
+        sys.exit(f"kbreg load-report gave no line for {missing[0]}: {run.stderr.strip()}")
+    return reports
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--kbreg", default=os.environ.get("KBREG_BIN", "kbreg"))
+    parser.add_argument(
+        "--strict", action="store_true", help="exit 1 when any count differs"
+    )
+    args = parser.parse_args()
+    corpora = os.environ.get("KBREG_CORPORA")
+    if not corpora:
+        print(
+            "skipped: needs the corpus collection's `real_ontologies`; set KBREG_CORPORA "
+            "(.ci/run does)"
+        )
+        return 0
+    root = pathlib.Path(corpora) / "real_ontologies"
+    files = ontology_files(root)
+    if not files:
+        sys.exit(f"no RDF/XML or Turtle file under {root}")
+
+    readable, unreadable = [], []
+    for f in files:
+        count, error = reference_count(f)
+        if count is None:
+            unreadable.append((f, error))
+        else:
+            readable.append((f, count))
+    reports = kbreg_reports(args.kbreg, [f for f, _ in readable])
+
+    header = ("file", "pyoxigraph", "kbreg kept", "ignored", "visible", "difference")
+    rows, differing, failed = [], 0, []
+    for f, count in readable:
+        report = reports[str(f)]
+        name = str(f.relative_to(root))
+        if "error" in report:
+            failed.append((name, report["error"]))
+            rows.append((name, str(count), "error", "", "", ""))
+            continue
+        kept = report["statements"]
+        ignored = sum(report["ignored"].values())
+        difference = kept - count
+        differing += difference != 0
+        rows.append(
+            (name, str(count), str(kept), str(ignored), str(report["visible"]), f"{difference:+d}")
+        )
+    widths = [max(len(r[i]) for r in [header, *rows]) for i in range(len(header))]
+    for r in [header, ["-" * w for w in widths], *rows]:
+        cells = [c.ljust(w) if i == 0 else c.rjust(w) for i, (c, w) in enumerate(zip(r, widths))]
+        print("  ".join(cells))
+    total_ref = sum(c for _, c in readable)
+    total_kept = sum(reports[str(f)].get("statements", 0) for f, _ in readable)
+    print(
+        f"{len(readable)} files: {total_ref} triples read by pyoxigraph, {total_kept} kept by "
+        f"kbreg; {len(readable) - differing - len(failed)} equal, {differing} differ, "
+        f"{len(failed)} not loaded by kbreg"
+    )
+    for name, error in failed:
+        print(f"not loaded by kbreg: {name}: {error}")
+    for f, error in unreadable:
+        print(f"left out (pyoxigraph cannot read it): {f.relative_to(root)}: {error}")
+    if args.strict and (differing or failed):
+        print("--strict: kbreg does not keep every triple of these files", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
