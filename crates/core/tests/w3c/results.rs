@@ -427,30 +427,46 @@ fn canonical_term(term: &Term) -> Term {
 
 /// The results with every typed literal in oxigraph's canonical form.
 pub fn canonical_literals(results: &Results) -> Results {
-    match results {
-        Results::Solutions { variables, rows } => Results::Solutions {
-            variables: variables.clone(),
-            rows: rows
-                .iter()
-                .map(|r| {
-                    r.iter()
-                        .map(|(v, t)| (v.clone(), canonical_term(t)))
-                        .collect()
-                })
-                .collect(),
-        },
-        Results::Graph(g) => Results::Graph(
-            g.iter()
-                .map(|t| {
-                    Triple::new(
-                        t.subject.into_owned(),
-                        t.predicate.into_owned(),
-                        canonical_term(&t.object.into_owned()),
-                    )
-                })
-                .collect(),
-        ),
-        Results::Boolean(b) => Results::Boolean(*b),
+    results.map_terms(|_| true, canonical_term)
+}
+
+impl Results {
+    /// The results with every term (of a graph: subjects and predicates too) mapped by `map`,
+    /// less the rows and triples holding a term `keep` refuses.
+    pub fn map_terms(&self, keep: impl Fn(&Term) -> bool, map: impl Fn(&Term) -> Term) -> Results {
+        match self {
+            Results::Solutions { variables, rows } => Results::Solutions {
+                variables: variables.clone(),
+                rows: rows
+                    .iter()
+                    .filter(|r| r.iter().all(|(_, t)| keep(t)))
+                    .map(|r| r.iter().map(|(v, t)| (v.clone(), map(t))).collect())
+                    .collect(),
+            },
+            Results::Graph(g) => Results::Graph(
+                g.iter()
+                    .filter(|t| {
+                        keep(&t.subject.into_owned().into())
+                            && keep(&t.predicate.into_owned().into())
+                            && keep(&t.object.into_owned())
+                    })
+                    .map(|t| {
+                        // an IRI maps to an IRI, a blank node stays one
+                        let subject = match map(&t.subject.into_owned().into()) {
+                            Term::NamedNode(n) => n.into(),
+                            Term::BlankNode(b) => b.into(),
+                            _ => t.subject.into_owned(),
+                        };
+                        let predicate = match map(&t.predicate.into_owned().into()) {
+                            Term::NamedNode(n) => n,
+                            _ => t.predicate.into_owned(),
+                        };
+                        Triple::new(subject, predicate, map(&t.object.into_owned()))
+                    })
+                    .collect(),
+            ),
+            Results::Boolean(b) => Results::Boolean(*b),
+        }
     }
 }
 
@@ -484,9 +500,21 @@ fn show_row(row: &Row) -> String {
     s
 }
 
+/// Appends the first few items only one side holds.
+fn list_differences(out: &mut String, expected: Vec<String>, actual: Vec<String>) {
+    const SHOWN: usize = 4;
+    for (label, side, other) in [
+        ("missing", &expected, &actual),
+        ("extra  ", &actual, &expected),
+    ] {
+        for item in side.iter().filter(|k| !other.contains(k)).take(SHOWN) {
+            let _ = write!(out, "\n      {label} {item}");
+        }
+    }
+}
+
 /// A few lines saying how `actual` differs from `expected` (for the failure report).
 pub fn diff(expected: &Results, actual: &Results) -> String {
-    const SHOWN: usize = 4;
     match (expected, actual) {
         (
             Results::Solutions {
@@ -503,38 +531,20 @@ pub fn diff(expected: &Results, actual: &Results) -> String {
                 let _ = write!(out, "variables {ve:?} expected, {va:?} given; ");
             }
             let _ = write!(out, "{} rows expected, {} given", re.len(), ra.len());
-            let ke: Vec<String> = re.iter().map(show_row).collect();
-            let ka: Vec<String> = ra.iter().map(show_row).collect();
-            let missing: Vec<&String> = ke.iter().filter(|k| !ka.contains(k)).take(SHOWN).collect();
-            let extra: Vec<&String> = ka.iter().filter(|k| !ke.contains(k)).take(SHOWN).collect();
-            for m in missing {
-                let _ = write!(out, "\n      missing {m}");
-            }
-            for x in extra {
-                let _ = write!(out, "\n      extra   {x}");
-            }
+            list_differences(
+                &mut out,
+                re.iter().map(show_row).collect(),
+                ra.iter().map(show_row).collect(),
+            );
             out
         }
         (Results::Graph(e), Results::Graph(a)) => {
             let mut out = format!("{} triples expected, {} given", e.len(), a.len());
-            let missing: Vec<String> = e
-                .iter()
-                .filter(|t| !a.contains(*t))
-                .take(SHOWN)
-                .map(|t| t.to_string())
-                .collect();
-            let extra: Vec<String> = a
-                .iter()
-                .filter(|t| !e.contains(*t))
-                .take(SHOWN)
-                .map(|t| t.to_string())
-                .collect();
-            for m in missing {
-                let _ = write!(out, "\n      missing {m}");
-            }
-            for x in extra {
-                let _ = write!(out, "\n      extra   {x}");
-            }
+            list_differences(
+                &mut out,
+                e.iter().map(|t| t.to_string()).collect(),
+                a.iter().map(|t| t.to_string()).collect(),
+            );
             out
         }
         (Results::Boolean(e), Results::Boolean(a)) => format!("{e} expected, {a} given"),

@@ -3,9 +3,9 @@
 
 use crate::engine::{Engine, dataset_graphs, is_ordered};
 use crate::manifest::{Case, Kind, Suite};
-use crate::results::{Results, Row, canonical_literals, diff, isomorphic, parse_csv, read_graph};
+use crate::results::{Results, canonical_literals, diff, isomorphic, parse_csv, read_graph};
 use kbreg_core::sparql::{ResultFormat, write_results};
-use oxrdf::{Graph, Literal, NamedNode, Term, Triple};
+use oxrdf::{Graph, Literal, NamedNode, Term};
 use sparesults::QueryResultsFormat;
 
 /// The groups the summary counts.
@@ -302,39 +302,10 @@ fn loosened(results: &Results, expected: &Results, drop_invented: bool) -> Resul
         Results::Graph(g) => g.iter().map(|t| t.object.into_owned()).collect(),
         Results::Boolean(_) => Vec::new(),
     };
-    let dropped = |t: &Term| drop_invented && invented(t) && !expected_terms.contains(t);
-    match results {
-        Results::Solutions { variables, rows } => Results::Solutions {
-            variables: variables.clone(),
-            rows: rows
-                .iter()
-                .filter(|r| !r.iter().any(|(_, t)| dropped(t)))
-                .map(|r| -> Row {
-                    r.iter()
-                        .map(|(v, t)| (v.clone(), by_local_name(t)))
-                        .collect()
-                })
-                .collect(),
-        },
-        Results::Graph(g) => Results::Graph(
-            g.iter()
-                .filter(|t| !dropped(&t.object.into_owned()))
-                .map(|t| {
-                    let s = match by_local_name(&t.subject.into_owned().into()) {
-                        Term::NamedNode(n) => n.into(),
-                        Term::BlankNode(b) => b.into(),
-                        _ => t.subject.into_owned(),
-                    };
-                    let p = match by_local_name(&t.predicate.into_owned().into()) {
-                        Term::NamedNode(n) => n,
-                        _ => t.predicate.into_owned(),
-                    };
-                    Triple::new(s, p, by_local_name(&t.object.into_owned()))
-                })
-                .collect(),
-        ),
-        Results::Boolean(b) => Results::Boolean(*b),
-    }
+    results.map_terms(
+        |t| !(drop_invented && invented(t) && !expected_terms.contains(t)),
+        by_local_name,
+    )
 }
 
 fn has_blank_nodes(results: &Results) -> bool {
