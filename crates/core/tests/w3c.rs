@@ -44,11 +44,11 @@ use std::path::PathBuf;
 /// the 225 query-evaluation tests, every update-evaluation test on the default graph); a
 /// count below its threshold is a regression and fails the test.
 const KBREG_PASSES: [(Category, usize); 5] = [
-    (Category::QueryEvaluation, 30),
-    (Category::UpdateEvaluation, 1),
+    (Category::QueryEvaluation, 209),
+    (Category::UpdateEvaluation, 19),
     (Category::QuerySyntax, 109),
     (Category::UpdateSyntax, 37),
-    (Category::ResultFormats, 1),
+    (Category::ResultFormats, 10),
 ];
 
 /// What oxigraph passes through this harness, per category: its own test suite passes the
@@ -64,9 +64,10 @@ const REFERENCE_PASSES: [(Category, usize); 5] = [
     (Category::ResultFormats, 9),
 ];
 
-/// Straight to the process' stderr: the test harness captures `eprint!`.
+/// Straight to the process' stderr (the test harness captures `eprint!`), on a line of its
+/// own after the harness' progress dots.
 fn say(text: &str) {
-    let _ = std::io::stderr().write_all(text.as_bytes());
+    let _ = std::io::stderr().write_all(format!("\n{text}").as_bytes());
 }
 
 /// The suite of `$KBREG_W3C`, or `None` after one line saying it is missing.

@@ -41,6 +41,14 @@ pub enum Results {
 }
 
 impl Results {
+    /// The variables and rows of solutions (`None` for a boolean or a graph).
+    pub fn solutions(&self) -> Option<(&[String], &[Row])> {
+        match self {
+            Results::Solutions { variables, rows } => Some((variables, rows)),
+            _ => None,
+        }
+    }
+
     /// A query outcome of kbreg's API.
     pub fn from_outcome(outcome: &QueryOutcome) -> Results {
         match outcome {
@@ -472,17 +480,10 @@ impl Results {
 
 /// True when `actual` is `expected` up to blank node renaming (in order when `ordered`).
 pub fn isomorphic(expected: &Results, actual: &Results, ordered: bool) -> bool {
+    if let (Some((ve, re)), Some((va, ra))) = (expected.solutions(), actual.solutions()) {
+        return ve == va && rows_isomorphic(re, ra, ordered);
+    }
     match (expected, actual) {
-        (
-            Results::Solutions {
-                variables: ve,
-                rows: re,
-            },
-            Results::Solutions {
-                variables: va,
-                rows: ra,
-            },
-        ) => ve == va && rows_isomorphic(re, ra, ordered),
         (Results::Boolean(e), Results::Boolean(a)) => e == a,
         (Results::Graph(e), Results::Graph(a)) => {
             e.len() == a.len() && canonical(e) == canonical(a)
@@ -515,29 +516,20 @@ fn list_differences(out: &mut String, expected: Vec<String>, actual: Vec<String>
 
 /// A few lines saying how `actual` differs from `expected` (for the failure report).
 pub fn diff(expected: &Results, actual: &Results) -> String {
-    match (expected, actual) {
-        (
-            Results::Solutions {
-                variables: ve,
-                rows: re,
-            },
-            Results::Solutions {
-                variables: va,
-                rows: ra,
-            },
-        ) => {
-            let mut out = String::new();
-            if ve != va {
-                let _ = write!(out, "variables {ve:?} expected, {va:?} given; ");
-            }
-            let _ = write!(out, "{} rows expected, {} given", re.len(), ra.len());
-            list_differences(
-                &mut out,
-                re.iter().map(show_row).collect(),
-                ra.iter().map(show_row).collect(),
-            );
-            out
+    if let (Some((ve, re)), Some((va, ra))) = (expected.solutions(), actual.solutions()) {
+        let mut out = String::new();
+        if ve != va {
+            let _ = write!(out, "variables {ve:?} expected, {va:?} given; ");
         }
+        let _ = write!(out, "{} rows expected, {} given", re.len(), ra.len());
+        list_differences(
+            &mut out,
+            re.iter().map(show_row).collect(),
+            ra.iter().map(show_row).collect(),
+        );
+        return out;
+    }
+    match (expected, actual) {
         (Results::Graph(e), Results::Graph(a)) => {
             let mut out = format!("{} triples expected, {} given", e.len(), a.len());
             list_differences(

@@ -127,20 +127,18 @@ pub fn run(engine: &dyn Engine, suite: &Suite, case: &Case) -> Result<(), Failur
         (Category::QueryEvaluation, _) => query_evaluation(engine, suite, case),
         (Category::ResultFormats, _) => result_format(engine, suite, case),
         (Category::UpdateEvaluation, _) => update_evaluation(engine, suite, case),
-        (_, Kind::PositiveQuerySyntax | Kind::NegativeQuerySyntax) => {
-            let text = read_text(case.action.as_deref(), "query")?;
-            let base = suite.published(case.action.as_deref().unwrap_or(suite_root()));
+        (Category::QuerySyntax | Category::UpdateSyntax, kind) => {
+            let file = case.action.as_deref().unwrap_or(suite_root());
+            let text = read_text(case.action.as_deref(), "query or update")?;
+            let base = suite.published(file);
+            let parsed = if Category::of(case) == Category::QuerySyntax {
+                engine.parses_query(&text, &base)
+            } else {
+                engine.parses_update(&text, &base)
+            };
             syntax(
-                engine.parses_query(&text, &base),
-                case.kind == Kind::PositiveQuerySyntax,
-            )
-        }
-        (_, Kind::PositiveUpdateSyntax | Kind::NegativeUpdateSyntax) => {
-            let text = read_text(case.action.as_deref(), "update")?;
-            let base = suite.published(case.action.as_deref().unwrap_or(suite_root()));
-            syntax(
-                engine.parses_update(&text, &base),
-                case.kind == Kind::PositiveUpdateSyntax,
+                parsed,
+                matches!(kind, Kind::PositiveQuerySyntax | Kind::PositiveUpdateSyntax),
             )
         }
         _ => Err(Failure::new(
