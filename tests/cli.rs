@@ -217,6 +217,19 @@ fn load_report_says_what_each_file_kept_and_ignored() {
         let ignored: std::collections::BTreeMap<String, usize> =
             serde_json::from_value(line["ignored"].clone()).unwrap();
         assert_eq!(ignored, report.ignored);
+        let files: Vec<String> = serde_json::from_value(line["files"].clone()).unwrap();
+        let read: Vec<String> = report
+            .files
+            .iter()
+            .map(|f| f.display().to_string())
+            .collect();
+        assert_eq!(files, read);
+        let followed = line["imports_followed"].as_array().unwrap();
+        assert_eq!(followed.len(), report.imports_followed.len());
+        assert_eq!(
+            line["imports_missing"],
+            serde_json::json!(report.imports_missing)
+        );
         assert!(line["visible"].as_u64().unwrap() > 0);
     }
     assert_eq!(lines[2]["file"], paths[2]);

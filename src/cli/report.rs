@@ -39,6 +39,13 @@ fn report_json(file: &Path, report: &LoadReport, visible: u64) -> Value {
         "files": report.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
         "statements": report.statements,
         "ignored": report.ignored,
+        "merged": report.merged,
+        "imports_followed": report
+            .imports_followed
+            .iter()
+            .map(|(iri, file)| json!({ "iri": iri, "file": file.display().to_string() }))
+            .collect::<Vec<_>>(),
+        "imports_missing": report.imports_missing,
         "visible": visible,
     })
 }
@@ -55,9 +62,11 @@ fn one(file: &Path) -> Result<Value, String> {
 }
 
 /// Runs `kbreg load-report`: one line per file on standard output, `{"file", "files",
-/// "statements", "ignored", "visible"}` (statements kept, those ignored by predicate, and the
-/// triples SPARQL sees, inferred ones included), or `{"file", "error"}` for a file that did
-/// not load; the exit status is 1 when any did not.
+/// "statements", "ignored", "merged", "imports_followed", "imports_missing", "visible"}` (the
+/// files read, its imports included; statements kept, those left out by predicate; dialect
+/// names met by local name; `owl:imports` followed (`{"iri", "file"}`) and not found; the
+/// triples SPARQL then sees, inferred ones included), or `{"file", "error"}` for a file that
+/// did not load; the exit status is 1 when any did not.
 pub fn run(args: LoadReportArgs) -> anyhow::Result<ExitCode> {
     let mut failed = false;
     for file in &args.files {

@@ -2,12 +2,14 @@
 what kbreg keeps of it.
 
 For every RDF/XML and Turtle file under ``$KBREG_CORPORA/real_ontologies/`` (SOMA/DUL,
-KnowRob and its robot models, Ontologenius' files), pyoxigraph parses the file (leniently,
-relative IRIs against the file's ``file:`` IRI) and counts its distinct triples; ``kbreg
-load-report`` loads the file alone and says how many statements it kept and how many it
-ignored (and how many triples SPARQL then sees, inferred ones included). The script prints a
-table: file, pyoxigraph's triples, kbreg's kept, ignored and visible triples, and the
-difference kept - pyoxigraph. A file pyoxigraph cannot read is reported and left out.
+KnowRob and its robot models, Ontologenius' files), ``kbreg load-report`` loads the file alone
+(with the local files its ``owl:imports`` name) and says which files it read, how many
+statements it kept and left out, and how many triples SPARQL then sees, inferred ones
+included; pyoxigraph parses the same files (leniently, relative IRIs against each file's
+``file:`` IRI) and counts the triples it produces (as kbreg's report counts them, a triple
+written twice twice) and the distinct ones (the graph's size). The script prints a table: file,
+files read, pyoxigraph's triples and distinct triples, kbreg's kept, ignored and visible
+triples, and the difference kept - pyoxigraph's triples. A file pyoxigraph cannot read (itself or one it imports) is reported and left out.
 
     python tests/python/real_ontologies.py --kbreg target/release/kbreg [--strict]
 
@@ -37,23 +39,27 @@ FORMATS = {
 
 def ontology_files(root):
     """The RDF files under ``root`` (by extension), sorted."""
-    return sorted(p for p in root.rglob("*") if p.is_file() and p.suffix.lower() in FORMATS)
+    return sorted(
+        p for p in root.rglob("*") if p.is_file() and p.suffix.lower() in FORMATS
+    )
 
 
-def reference_count(path):
-    """Distinct triples pyoxigraph reads in ``path``, or the reason it cannot."""
+def reference_triples(path):
+    """The triples pyoxigraph reads in ``path``, in order and repeats included (blank nodes
+    renamed apart from other files'), or the reason it cannot."""
     try:
-        triples = set(
+        triples = list(
             pyoxigraph.parse(
                 path=str(path),
-                format=FORMATS[path.suffix.lower()],
+                format=FORMATS.get(path.suffix.lower(), pyoxigraph.RdfFormat.RDF_XML),
                 base_iri=path.resolve().as_uri(),
                 lenient=True,
+                rename_blank_nodes=True,
             )
         )
     except (SyntaxError, ValueError, OSError) as e:
         return None, str(e).splitlines()[0] if str(e) else type(e).__name__
-    return len(triples), None
+    return triples, None
 
 
 def kbreg_reports(kbreg, files):
@@ -70,7 +76,9 @@ def kbreg_reports(kbreg, files):
         reports[report["file"]] = report
     missing = [f for f in files if str(f) not in reports]
     if missing:
-        sys.exit(f"kbreg load-report gave no line for {missing[0]}: {run.stderr.strip()}")
+        sys.exit(
+            f"kbreg load-report gave no line for {missing[0]}: {run.stderr.strip()}"
+        )
     return reports
 
 
@@ -93,37 +101,82 @@ def main():
     if not files:
         sys.exit(f"no RDF/XML or Turtle file under {root}")
 
-    readable, unreadable = [], []
-    for f in files:
-        count, error = reference_count(f)
-        if count is None:
-            unreadable.append((f, error))
-        else:
-            readable.append((f, count))
-    reports = kbreg_reports(args.kbreg, [f for f, _ in readable])
+    parsed = {}
 
-    header = ("file", "pyoxigraph", "kbreg kept", "ignored", "visible", "difference")
+    def triples_of(path):
+        if path not in parsed:
+            parsed[path] = reference_triples(path)
+        return parsed[path]
+
+    unreadable = [(f, triples_of(f)[1]) for f in files if triples_of(f)[0] is None]
+    reports = kbreg_reports(
+        args.kbreg, [f for f in files if triples_of(f)[0] is not None]
+    )
+
+    # the reference: the distinct triples of every file kbreg read for that file
+    readable = []
+    for f in files:
+        if triples_of(f)[0] is None:
+            continue
+        read = [pathlib.Path(p) for p in reports[str(f)].get("files", [str(f)])]
+        parsed_count, union, error = 0, set(), None
+        for p in read:
+            triples, error = triples_of(p)
+            if triples is None:
+                break
+            parsed_count += len(triples)
+            union.update(triples)
+        if error is not None:
+            unreadable.append(
+                (f, f"imports {p.name}, which pyoxigraph cannot read: {error}")
+            )
+        else:
+            readable.append((f, len(read), parsed_count, len(union)))
+    header = (
+        "file",
+        "files",
+        "pyoxigraph",
+        "distinct",
+        "kbreg kept",
+        "ignored",
+        "visible",
+        "difference",
+    )
     rows, differing, failed = [], 0, []
-    for f, count in readable:
+    for f, nfiles, count, distinct in readable:
         report = reports[str(f)]
         name = str(f.relative_to(root))
         if "error" in report:
             failed.append((name, report["error"]))
-            rows.append((name, str(count), "error", "", "", ""))
+            rows.append(
+                (name, str(nfiles), str(count), str(distinct), "error", "", "", "")
+            )
             continue
         kept = report["statements"]
         ignored = sum(report["ignored"].values())
         difference = kept - count
         differing += difference != 0
         rows.append(
-            (name, str(count), str(kept), str(ignored), str(report["visible"]), f"{difference:+d}")
+            (
+                name,
+                str(nfiles),
+                str(count),
+                str(distinct),
+                str(kept),
+                str(ignored),
+                str(report["visible"]),
+                f"{difference:+d}",
+            )
         )
     widths = [max(len(r[i]) for r in [header, *rows]) for i in range(len(header))]
     for r in [header, ["-" * w for w in widths], *rows]:
-        cells = [c.ljust(w) if i == 0 else c.rjust(w) for i, (c, w) in enumerate(zip(r, widths))]
+        cells = [
+            c.ljust(w) if i == 0 else c.rjust(w)
+            for i, (c, w) in enumerate(zip(r, widths))
+        ]
         print("  ".join(cells))
-    total_ref = sum(c for _, c in readable)
-    total_kept = sum(reports[str(f)].get("statements", 0) for f, _ in readable)
+    total_ref = sum(c for _, _, c, _ in readable)
+    total_kept = sum(reports[str(f)].get("statements", 0) for f, _, _, _ in readable)
     print(
         f"{len(readable)} files: {total_ref} triples read by pyoxigraph, {total_kept} kept by "
         f"kbreg; {len(readable) - differing - len(failed)} equal, {differing} differ, "
@@ -134,7 +187,9 @@ def main():
     for f, error in unreadable:
         print(f"left out (pyoxigraph cannot read it): {f.relative_to(root)}: {error}")
     if args.strict and (differing or failed):
-        print("--strict: kbreg does not keep every triple of these files", file=sys.stderr)
+        print(
+            "--strict: kbreg does not keep every triple of these files", file=sys.stderr
+        )
         return 1
     return 0
 
