@@ -44,10 +44,10 @@ use std::path::PathBuf;
 /// the 225 query-evaluation tests, every update-evaluation test on the default graph); a
 /// count below its threshold is a regression and fails the test.
 const KBREG_PASSES: [(Category, usize); 5] = [
-    (Category::QueryEvaluation, 209),
+    (Category::QueryEvaluation, 213),
     (Category::UpdateEvaluation, 19),
-    (Category::QuerySyntax, 109),
-    (Category::UpdateSyntax, 37),
+    (Category::QuerySyntax, 114),
+    (Category::UpdateSyntax, 55),
     (Category::ResultFormats, 10),
 ];
 

@@ -1,5 +1,10 @@
 //! kbreg through its public API, as a user runs it: test data read from its file by
 //! [`Agent::load`] into an agent (one per graph), queries and updates given as text.
+//!
+//! A request's base IRI (the IRI its file was published under, against which the suite's
+//! relative IRIs such as `FROM <data.ttl>` resolve) reaches kbreg the one way its API takes
+//! one: as a `BASE` written before the text, which SPARQL defines as the same thing (a `BASE`
+//! of the request's own then resolves against it, as it would against the base given).
 
 use crate::engine::Engine;
 use crate::manifest::{Case, NamedGraph};
@@ -10,6 +15,14 @@ use std::sync::Arc;
 
 /// kbreg's core library.
 pub struct Kbreg;
+
+/// `text` with `base` as its base IRI.
+fn based(text: &str, base: Option<&str>) -> String {
+    match base {
+        Some(iri) => format!("BASE <{iri}> {text}"),
+        None => text.to_string(),
+    }
+}
 
 fn agent_with(
     world: &World,
@@ -50,6 +63,7 @@ impl Engine for Kbreg {
             let agent = agent_with(&world, &format!("graph{i}"), std::slice::from_ref(&g.file))?;
             graphs.push((g.iri.clone(), agent.snapshot()));
         }
+        let text = &based(text, case.query_iri.as_deref());
         let outcome = if graphs.is_empty() {
             sparql::query(&default, text)
         } else {
@@ -65,7 +79,8 @@ impl Engine for Kbreg {
     fn update(&self, case: &Case, text: &str) -> Result<Graph, String> {
         let world = World::new();
         let agent = agent_with(&world, "default", &case.data)?;
-        sparql::update(&agent, text).map_err(|e| format!("update: {e}"))?;
+        sparql::update(&agent, &based(text, case.request_iri.as_deref()))
+            .map_err(|e| format!("update: {e}"))?;
         read_back(&agent)
     }
 
@@ -84,10 +99,10 @@ impl Engine for Kbreg {
     /// kbreg parses an update only to run it: on an empty agent, a syntax error (or a nesting
     /// refusal, which happens before parsing) is a rejection; anything else, an error of
     /// evaluation or support included, means the text parsed.
-    fn parses_update(&self, text: &str, _base: &str) -> Result<(), String> {
+    fn parses_update(&self, text: &str, base: &str) -> Result<(), String> {
         let world = World::new();
         let agent = world.create_agent("syntax").map_err(|e| e.to_string())?;
-        match sparql::update(&agent, text) {
+        match sparql::update(&agent, &based(text, Some(base))) {
             Err(e @ (SparqlError::Syntax(_) | SparqlError::TooDeep { .. })) => Err(e.to_string()),
             _ => Ok(()),
         }

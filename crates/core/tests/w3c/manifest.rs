@@ -85,6 +85,8 @@ pub struct Case {
     pub query_iri: Option<String>,
     /// The update request (`ut:request`).
     pub request: Option<PathBuf>,
+    /// The IRI the update request was published under: its base IRI.
+    pub request_iri: Option<String>,
     /// The default graph's data (`qt:data`, `ut:data`).
     pub data: Vec<PathBuf>,
     /// Named graphs of the dataset (`qt:graphData`, `ut:graphData`).
@@ -350,6 +352,7 @@ impl Manifest {
             query: None,
             query_iri: None,
             request: None,
+            request_iri: None,
             data: Vec::new(),
             graph_data: Vec::new(),
             result: None,
@@ -364,6 +367,7 @@ impl Manifest {
                 }
                 if let Some(r) = self.object(b, UT, "request") {
                     case.request = Some(self.file(suite, r)?);
+                    case.request_iri = Self::iri_of(r);
                 }
                 for d in self
                     .objects(b, QT, "data")

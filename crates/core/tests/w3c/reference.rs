@@ -97,8 +97,7 @@ impl Engine for Reference<'_> {
 
     fn update(&self, case: &Case, text: &str) -> Result<Graph, String> {
         let store = self.store_with(case, &[])?;
-        let base = case.request.as_deref().map(|f| self.suite.published(f));
-        Self::evaluator(base.as_deref())?
+        Self::evaluator(case.request_iri.as_deref())?
             .parse_update(text)
             .map_err(|e| format!("update: {e}"))?
             .on_store(&store)
