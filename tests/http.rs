@@ -319,7 +319,7 @@ fn w3c_dataset_cases_on_the_dataset_endpoint() {
 fn w3c_updates_by_form_and_directly() {
     let s = Server::start_with_http(&[]);
     // update_post_form and update_post_direct, with INSERT DATA for the manifest's CLEAR ALL
-    // (kbreg updates an agent's own graph with INSERT/DELETE only; CLEAR is refused, below)
+    // (then the manifest's CLEAR ALL itself, below)
     let r = s.post(
         ROBOT,
         "application/x-www-form-urlencoded",
@@ -340,11 +340,20 @@ fn w3c_updates_by_form_and_directly() {
         None,
     );
     assert!(r.boolean());
-    // the manifest's own update, verbatim: refused as unsupported, with a 400
+    // the manifest's own update, verbatim: the agent's graph is emptied
     let r = s.post(
         ROBOT,
         "application/x-www-form-urlencoded",
         "update=CLEAR+ALL",
+    );
+    assert_eq!(r.status, 200, "{r:?}");
+    assert_eq!(r.header("kbreg-version"), Some(&*(v1 + 2).to_string()));
+    assert!(!s.get(&query_url(ROBOT, "ASK { ?s ?p ?o }"), None).boolean());
+    // a named graph is not the agent's: refused as unsupported, with a 400
+    let r = s.post(
+        ROBOT,
+        "application/x-www-form-urlencoded",
+        "update=CLEAR+GRAPH+%3Chttp%3A%2F%2Fexample.org%2Fg%3E",
     );
     assert_eq!(r.status, 400);
     assert!(r.body.contains("unsupported SPARQL: CLEAR"), "{}", r.body);

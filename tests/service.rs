@@ -711,7 +711,7 @@ async fn sparql_queries_and_updates() {
         .sparql
         .update(pb::SparqlUpdateRequest {
             agent: "human_0".into(),
-            update: "CLEAR ALL".into(),
+            update: "CLEAR GRAPH <http://example.org/g>".into(),
         })
         .await;
     assert_status(unsupported, Code::InvalidArgument, &["CLEAR"]);

@@ -575,10 +575,13 @@ fn a_bad_update_changes_nothing_and_names_the_culprit() {
     assert!(err.to_string().contains("error at 1:"), "{err}");
 
     for (text, op) in [
-        ("CLEAR ALL", "CLEAR"),
+        (
+            "CLEAR GRAPH <http://example.org/g>",
+            "CLEAR or DROP of a named graph",
+        ),
         ("LOAD <http://example.org/x.ttl>", "LOAD"),
         ("CREATE GRAPH <http://example.org/g>", "CREATE"),
-        ("DROP DEFAULT", "DROP"),
+        ("DROP NAMED", "CLEAR or DROP of a named graph"),
         (
             "INSERT DATA { GRAPH <http://example.org/g> { :a :isOnTopOf :b } }",
             "named graph",
@@ -923,4 +926,36 @@ fn relative_iris_in_requests_resolve_against_the_request_base() {
         &kb,
         "BASE <http://example.org/t> ASK { <#cube_1> <#isOnTopOf> <#table_1> }"
     ));
+}
+
+#[test]
+fn clear_and_drop_empty_the_agents_graph_and_silent_ones_do_nothing_elsewhere() {
+    let (_w, a) = robot();
+    let v = a.version();
+    // what kbreg cannot do, asked SILENT, does nothing (the standard's rule for a failing SILENT)
+    for text in [
+        "CLEAR SILENT GRAPH <http://example.org/g>",
+        "DROP SILENT NAMED",
+        "LOAD SILENT <http://example.org/x.ttl>",
+        "CREATE SILENT GRAPH <http://example.org/g>",
+    ] {
+        assert_eq!(update(&a, text).unwrap(), v, "{text}");
+    }
+    assert!(ask(&a.snapshot(), "ASK { :cube_1 :isOnTopOf :table_1 }"));
+    // an operation after CLEAR sees the cleared graph; the request is one write
+    let v2 = update(&a, "CLEAR DEFAULT ; INSERT DATA { :x :isOnTopOf :y }").unwrap();
+    assert_eq!(v2, v + 1);
+    let kb = a.snapshot();
+    assert!(!ask(&kb, "ASK { :cube_1 ?p ?o }"));
+    assert!(ask(&kb, "ASK { :x :isOnTopOf :y }"));
+    assert_eq!(
+        select(
+            &kb,
+            "SELECT ?s ?p ?o WHERE { ?s ?p ?o FILTER(?s != :x && ?s != :y && ?o != :x && ?o != :y) }"
+        ),
+        Vec::<Vec<Option<Term>>>::new(),
+        "nothing but the new triple and what it implies is left"
+    );
+    assert_eq!(update(&a, "DROP ALL").unwrap(), v + 2);
+    assert!(!ask(&a.snapshot(), "ASK { ?s ?p ?o }"));
 }

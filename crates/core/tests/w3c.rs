@@ -45,7 +45,7 @@ use std::path::PathBuf;
 /// count below its threshold is a regression and fails the test.
 const KBREG_PASSES: [(Category, usize); 5] = [
     (Category::QueryEvaluation, 213),
-    (Category::UpdateEvaluation, 19),
+    (Category::UpdateEvaluation, 27),
     (Category::QuerySyntax, 114),
     (Category::UpdateSyntax, 55),
     (Category::ResultFormats, 10),

@@ -18,6 +18,7 @@ use crate::load::raw::{RawTerm, RawTriple};
 use crate::vocab::{KB_NS, NameError, TermData};
 use oxrdf::{GraphName, NamedNode, NamedOrBlankNode, Term};
 use spareval::{DeleteInsertQuad, QueryEvaluator};
+use spargebra::algebra::GraphTarget;
 use spargebra::term::{GraphName as SparGraphName, GraphNamePattern};
 use spargebra::{GraphUpdateOperation, Update};
 
@@ -51,7 +52,7 @@ pub fn update_with(agent: &Agent, text: &str, options: &WriteOptions) -> Result<
 fn unsupported(what: &str) -> SparqlError {
     SparqlError::Unsupported(format!(
         "{what}: kbreg updates only the agent's own (default) graph with INSERT DATA, \
-         DELETE DATA and DELETE/INSERT … WHERE"
+         DELETE DATA, DELETE/INSERT … WHERE, CLEAR and DROP"
     ))
 }
 
@@ -59,10 +60,25 @@ fn check_supported(request: &Update) -> Result<(), SparqlError> {
     let named = |g: &GraphNamePattern| !matches!(g, GraphNamePattern::DefaultGraph);
     for op in &request.operations {
         match op {
-            GraphUpdateOperation::Load { .. } => return Err(unsupported("LOAD")),
-            GraphUpdateOperation::Clear { .. } => return Err(unsupported("CLEAR")),
+            // SILENT: what kbreg cannot do (a download, a graph that is not the agent's) does
+            // nothing, as the standard asks of a failing SILENT operation
+            GraphUpdateOperation::Load { silent: true, .. }
+            | GraphUpdateOperation::Create { silent: true, .. } => {}
+            GraphUpdateOperation::Load { .. } => {
+                return Err(unsupported(
+                    "LOAD (kbreg downloads nothing; load files through Agents/Load)",
+                ));
+            }
             GraphUpdateOperation::Create { .. } => return Err(unsupported("CREATE")),
-            GraphUpdateOperation::Drop { .. } => return Err(unsupported("DROP")),
+            GraphUpdateOperation::Clear { silent, graph }
+            | GraphUpdateOperation::Drop { silent, graph } => {
+                let own = matches!(graph, GraphTarget::DefaultGraph | GraphTarget::AllGraphs);
+                if !own && !silent {
+                    return Err(unsupported(
+                        "CLEAR or DROP of a named graph (an agent's graph is its default one)",
+                    ));
+                }
+            }
             GraphUpdateOperation::InsertData { data } => {
                 if data
                     .iter()
@@ -165,7 +181,21 @@ fn operation_edits(
             }
             signed.extend(inserts);
         }
-        _ => return Err(unsupported("this operation")),
+        GraphUpdateOperation::Clear { graph, .. } | GraphUpdateOperation::Drop { graph, .. } => {
+            // the agent's own graph: every asserted statement goes (checked: a named graph
+            // here is a SILENT no-op)
+            if matches!(graph, GraphTarget::DefaultGraph | GraphTarget::AllGraphs) {
+                let origin = write::Origin::File(format!("update operation #{index}").into(), 0);
+                return Ok(crate::kb::journal::statements(kb)
+                    .map(|stmt| Edit {
+                        add: false,
+                        stmt,
+                        origin: origin.clone(),
+                    })
+                    .collect());
+            }
+        }
+        GraphUpdateOperation::Load { .. } | GraphUpdateOperation::Create { .. } => {}
     }
     signed_edits(kb, signed, index)
 }
