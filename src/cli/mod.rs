@@ -3,8 +3,12 @@
 mod bench;
 mod console;
 mod convert;
+mod dump;
+mod interpret;
 mod query;
 mod reg;
+mod report;
+mod security;
 mod serve;
 
 use clap::{Parser, Subcommand};
@@ -27,15 +31,24 @@ enum Command {
     Query(query::QueryArgs),
     /// Referring-expression generation for one target or every instance of a class.
     Reg(reg::RegArgs),
+    /// Interpret a description in the speaker's beliefs; ask which one when it is ambiguous.
+    Interpret(interpret::InterpretArgs),
     /// Write an agent's asserted statements (schema, types, relations, labels) as Turtle.
     Convert(convert::ConvertArgs),
     /// Write the GRE3D3 scene annotation as one Turtle ontology per scene.
     #[command(name = "convert-gre3d3")]
     ConvertGre3d3(convert::Gre3d3Args),
+    /// What loading each file keeps and ignores, as one JSON line per file.
+    #[command(name = "load-report")]
+    LoadReport(report::LoadReportArgs),
     /// Benchmarks on the bundled corpora: REG times, nodes, the SPARQL baseline, plots.
     Bench(bench::BenchArgs),
     /// The gRPC service (kbreg.v1) with health and reflection, until Ctrl-C or SIGTERM.
     Serve(serve::ServeArgs),
+    /// Write a durable store's agents as TriG or N-Quads (also beside a running server).
+    Dump(dump::DumpArgs),
+    /// Make a new durable store from a dump.
+    Restore(dump::RestoreArgs),
 }
 
 /// Files and the agent they load into, shared by several subcommands.
@@ -51,11 +64,56 @@ pub struct LoadArgs {
 
 impl LoadArgs {
     /// A world with one agent holding the files.
+    /// A world with one agent holding the files; what the load did is said on standard
+    /// error when there is more to say than "read" (imports, names met by local name, triples
+    /// left out).
     pub fn world(&self) -> anyhow::Result<(kbreg_core::World, std::sync::Arc<kbreg_core::Agent>)> {
         let world = kbreg_core::World::new();
-        let agent = world.create_agent_from(&self.agent, &[], &self.files)?;
+        let (edits, report) = kbreg_core::load::read_files(world.terms(), &self.files)?;
+        let agent = world.create_agent_with(&self.agent, edits, &Default::default())?;
+        if let Some(summary) = load_summary(&report) {
+            eprintln!("{summary}");
+        }
         Ok((world, agent))
     }
+}
+
+/// One paragraph on what a load did beyond reading its files, if anything.
+pub fn load_summary(report: &kbreg_core::LoadReport) -> Option<String> {
+    let mut notes = Vec::new();
+    if !report.imports_followed.is_empty() {
+        notes.push(format!(
+            "{} owl:imports followed to local files",
+            report.imports_followed.len()
+        ));
+    }
+    if !report.imports_missing.is_empty() {
+        notes.push(format!(
+            "owl:imports with no local file (not loaded): {}",
+            report.imports_missing.join(", ")
+        ));
+    }
+    if !report.merged.is_empty() {
+        let names: Vec<&str> = report.merged.keys().map(String::as_str).take(8).collect();
+        notes.push(format!(
+            "{} dialect names met a term of another namespace by local name ({}{})",
+            report.merged.len(),
+            names.join(", "),
+            if report.merged.len() > 8 { ", …" } else { "" }
+        ));
+    }
+    if !report.ignored.is_empty() {
+        let left: usize = report.ignored.values().sum();
+        notes.push(format!("{left} triples left out (a literal as subject)"));
+    }
+    (!notes.is_empty()).then(|| {
+        format!(
+            "loaded {} files, {} triples kept; {}",
+            report.files.len(),
+            report.statements,
+            notes.join("; ")
+        )
+    })
 }
 
 /// Parses arguments and runs the subcommand.
@@ -65,10 +123,14 @@ pub fn main() -> ExitCode {
         Command::Console(args) => console::run(args),
         Command::Query(args) => query::run(args),
         Command::Reg(args) => reg::run(args),
+        Command::Interpret(args) => interpret::run(args),
         Command::Convert(args) => convert::run(args),
         Command::ConvertGre3d3(args) => convert::run_gre3d3(args),
+        Command::LoadReport(args) => report::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Serve(args) => serve::run(args),
+        Command::Dump(args) => dump::run_dump(args),
+        Command::Restore(args) => dump::run_restore(args),
     };
     match result {
         Ok(code) => code,

@@ -5,11 +5,16 @@
 use anyhow::Context;
 use kbreg_core::World;
 use kbreg_server::http;
+use kbreg_server::net::{ConnectionLimits, LimitedListener};
 use kbreg_server::service::{self, Config};
+use kbreg_server::tls;
+use kbreg_store::Store;
 use std::io::IsTerminal;
 use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 /// Arguments of `kbreg serve`.
@@ -39,11 +44,61 @@ pub struct ServeArgs {
     /// the bound address is printed as `kbreg http on ADDR`). Off unless given.
     #[arg(long, value_name = "ADDR")]
     http: Option<SocketAddr>,
-    /// Allow `--http` on an address other than loopback (the endpoint takes updates and has
-    /// no authentication).
-    #[arg(long, requires = "http")]
-    http_public: bool,
+    /// The longest any call may run, in seconds (gRPC and HTTP alike; a gRPC client's shorter
+    /// deadline applies first): its work is stopped then and a write not yet applied is
+    /// abandoned.
+    #[arg(long, default_value_t = 30.0, value_name = "SECONDS")]
+    query_timeout: f64,
+    /// The most search nodes one REG call may expand (a request may ask for fewer); a target
+    /// that needs more is answered `budget_exhausted`.
+    #[arg(long, default_value_t = service::DEFAULT_REG_MAX_NODES, value_name = "N")]
+    reg_max_nodes: usize,
+    /// A directory whose files clients may name in `CreateAgent`/`Load` (repeatable). Without
+    /// it, clients can send documents inline only: the server reads no file a client names.
+    #[arg(long = "allow-load", value_name = "DIR")]
+    allow_load: Vec<PathBuf>,
+    /// The most connections each listener keeps open at once (more are closed on arrival;
+    /// keep it under the process' open-file limit).
+    #[arg(long, default_value_t = 512, value_name = "N")]
+    max_connections: usize,
+    /// Seconds after which a connection on which nothing moved is closed (clients reconnect).
+    #[arg(long, default_value_t = 120.0, value_name = "SECONDS")]
+    idle_timeout: f64,
+    /// A host name the SPARQL endpoint answers for besides the loopback ones (repeatable;
+    /// against DNS rebinding). Beyond loopback and none given: any.
+    #[arg(long = "http-allow-host", value_name = "NAME", requires = "http")]
+    http_allow_hosts: Vec<String>,
+    /// An origin (`https://host[:port]`) whose browser requests the SPARQL endpoint accepts
+    /// besides its own (repeatable); other cross-origin requests are refused.
+    #[arg(long = "http-allow-origin", value_name = "ORIGIN", requires = "http")]
+    http_allow_origins: Vec<String>,
+    #[command(flatten)]
+    durability: Durability,
+    #[command(flatten)]
+    security: super::security::Security,
 }
+
+/// Where the agents live (issue 12): a durable store by default.
+#[derive(clap::Args, Debug)]
+struct Durability {
+    /// The durable store's directory: every acknowledged write is on disk there, and a
+    /// restart restores every agent at its version. Default: `$KBREG_DATA`, else
+    /// `$XDG_DATA_HOME/kbreg`, else `~/.local/share/kbreg`. Created when missing.
+    #[arg(long, value_name = "DIR", conflicts_with = "in_memory")]
+    data: Option<PathBuf>,
+    /// Keep the agents in memory only: nothing is written, everything is lost at exit.
+    #[arg(long)]
+    in_memory: bool,
+    /// Load the startup agents (`--agent`, or the bundled ones) from their files again,
+    /// replacing what the store has of them. Without it, a startup agent the store already
+    /// has is kept as stored.
+    #[arg(long)]
+    reload: bool,
+}
+
+/// How long the calls in progress get to finish after Ctrl-C or SIGTERM (they are cancelled
+/// at once; this bounds what ignores it, like a load being read).
+const SHUTDOWN_GRACE: Duration = Duration::from_secs(10);
 
 /// The bundled scene: (name, Turtle), loaded into `robot` and `human_0`.
 const BUNDLED: &[(&str, &str)] = &[
@@ -63,20 +118,53 @@ const BUNDLED: &[(&str, &str)] = &[
 
 const DEFAULT_AGENTS: [&str; 2] = ["robot", "human_0"];
 
-/// Builds the world the server starts with.
-fn world(args: &ServeArgs) -> anyhow::Result<World> {
-    let world = World::new();
+/// Whether a startup agent is loaded from its files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Seed {
+    /// Every startup agent (in memory, or `--reload`): replacing what the store has.
+    All,
+    /// Those the store lacks (`--agent` on an existing store).
+    Missing,
+    /// None: the implicit bundled agents on a store that exists (it may have deleted them).
+    None,
+}
+
+/// Loads the startup agents into `world`: `--agent` and `--common`, or the bundled scene.
+/// Each agent is created in one step (one journal record), so a crash never leaves half of
+/// one behind.
+fn seed(world: &World, args: &ServeArgs, seed: Seed) -> anyhow::Result<()> {
+    let wanted = |name: &str| -> anyhow::Result<bool> {
+        let exists = world.agent(name).is_ok();
+        match (seed, exists) {
+            (Seed::None, _) | (Seed::Missing, true) => {
+                tracing::info!(agent = name, "agent kept from the store");
+                Ok(false)
+            }
+            (Seed::All, true) => {
+                world.delete_agent(name)?;
+                Ok(true)
+            }
+            (_, false) => Ok(true),
+        }
+    };
     if args.common.is_empty() && args.agents.is_empty() {
         for name in DEFAULT_AGENTS {
-            let agent = world.create_agent(name)?;
-            for (file, text) in BUNDLED {
-                agent
-                    .load_text(text, "ttl", file)
-                    .with_context(|| format!("bundled {file}"))?;
+            if !wanted(name)? {
+                continue;
             }
+            let mut edits = Vec::new();
+            for (file, text) in BUNDLED {
+                let (more, _) = kbreg_core::load::read_text(world.terms(), text, "ttl", file)
+                    .with_context(|| format!("bundled {file}"))?;
+                edits.extend(more);
+            }
+            world.create_agent_with(name, edits, &kbreg_core::kb::WriteOptions::default())?;
+            tracing::info!(
+                agent = name,
+                "agent loaded from the bundled cube-sorting scene"
+            );
         }
-        tracing::info!("agents robot and human_0 on the bundled cube-sorting scene");
-        return Ok(world);
+        return Ok(());
     }
     let specs: Vec<String> = if args.agents.is_empty() {
         DEFAULT_AGENTS.iter().map(|s| s.to_string()).collect()
@@ -88,12 +176,89 @@ fn world(args: &ServeArgs) -> anyhow::Result<World> {
             Some((n, paths)) => (n.trim(), paths.split(',').map(PathBuf::from).collect()),
             None => (spec.trim(), Vec::new()),
         };
+        if !wanted(name)? {
+            continue;
+        }
         let agent = world
             .create_agent_from(name, &args.common, &own)
             .with_context(|| format!("--agent {spec}"))?;
         tracing::info!(agent = name, version = agent.version(), "agent loaded");
     }
-    Ok(world)
+    Ok(())
+}
+
+/// The default data directory: `$KBREG_DATA`, `$XDG_DATA_HOME/kbreg`, `~/.local/share/kbreg`.
+pub(crate) fn default_data_dir() -> PathBuf {
+    let var = |k: &str| {
+        std::env::var_os(k)
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from)
+    };
+    var("KBREG_DATA")
+        .or_else(|| var("XDG_DATA_HOME").map(|d| d.join("kbreg")))
+        .or_else(|| var("HOME").map(|h| h.join(".local/share/kbreg")))
+        .unwrap_or_else(|| PathBuf::from("kbreg-data"))
+}
+
+/// The world the server starts with, and the store that keeps it (none with `--in-memory`).
+fn world(args: &ServeArgs) -> anyhow::Result<(World, Option<Arc<Store>>)> {
+    let d = &args.durability;
+    if d.in_memory {
+        let world = World::new();
+        seed(&world, args, Seed::All)?;
+        tracing::warn!("--in-memory: nothing is written; every change is lost at exit");
+        return Ok((world, None));
+    }
+    let dir = d.data.clone().unwrap_or_else(default_data_dir);
+    let (world, store, report) = Store::open(&dir)?;
+    tracing::info!(
+        dir = %dir.display(),
+        created = report.created,
+        agents = report.agents,
+        statements = report.statements,
+        log_records = report.log_records,
+        read_ms = report.read_time.as_millis(),
+        rebuild_ms = report.rebuild_time.as_millis(),
+        "durable store opened (--in-memory for none)"
+    );
+    if let Some((file, at, len)) = &report.discarded {
+        tracing::warn!(
+            file = %file.display(),
+            at,
+            len,
+            "set aside an unfinished write at the end of the log (it was never acknowledged)"
+        );
+    }
+    let implicit = args.common.is_empty() && args.agents.is_empty();
+    let mode = match (d.reload, report.created, implicit) {
+        (true, ..) | (false, true, _) => Seed::All,
+        (false, false, true) => Seed::None,
+        (false, false, false) => Seed::Missing,
+    };
+    seed(&world, args, mode)?;
+    Ok((world, Some(store)))
+}
+
+/// Folds the log into a checkpoint whenever it has grown enough, until `stopped`.
+fn checkpointer(core: service::Shared, store: Arc<Store>, stopped: Arc<AtomicBool>) {
+    while !stopped.load(Ordering::Relaxed) {
+        std::thread::sleep(Duration::from_millis(500));
+        if store.checkpoint_due() {
+            checkpoint(&core, &store);
+        }
+    }
+}
+
+fn checkpoint(core: &service::Shared, store: &Store) {
+    match store.checkpoint(core.world()) {
+        Ok(r) => tracing::info!(
+            agents = r.agents,
+            bytes = r.bytes,
+            ms = r.time.as_millis(),
+            "checkpoint written"
+        ),
+        Err(e) => tracing::error!("checkpoint failed (the log is kept): {e}"),
+    }
 }
 
 /// Resolves on Ctrl-C or SIGTERM.
@@ -129,28 +294,32 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
         .with_writer(std::io::stderr)
         .with_ansi(std::io::stderr().is_terminal())
         .init();
-    if !(args.cursor_ttl.is_finite() && args.cursor_ttl > 0.0) {
-        anyhow::bail!("--cursor-ttl must be a positive number of seconds");
-    }
+    let secured = args.security.load(args.addr, args.http)?;
     let config = Config {
-        cursor_ttl: Duration::from_secs_f64(args.cursor_ttl),
+        cursor_ttl: seconds(args.cursor_ttl, "--cursor-ttl")?,
         max_cursors: args.max_cursors,
         max_message_bytes: args.max_message_mib.saturating_mul(1 << 20),
+        call_timeout: seconds(args.query_timeout, "--query-timeout")?,
+        reg_max_nodes: args.reg_max_nodes,
+        allow_load: service::AllowedDirs::new(&args.allow_load).context("--allow-load")?,
+        access: secured.access.clone(),
     };
-    if let Some(addr) = args.http
-        && !addr.ip().is_loopback()
-        && !args.http_public
-    {
-        anyhow::bail!(
-            "--http {addr} is not a loopback address: the endpoint takes updates and has no \
-             authentication; add --http-public to serve it beyond this machine"
-        );
-    }
-    let world = world(&args)?;
+    let limits = ConnectionLimits {
+        max_connections: args.max_connections.max(1),
+        idle_timeout: seconds(args.idle_timeout, "--idle-timeout")?,
+    };
+    let policy = http::Policy {
+        hosts: args.http_allow_hosts.clone(),
+        public: args.http.is_some_and(|a| !a.ip().is_loopback()),
+        origins: args.http_allow_origins.clone(),
+        // the work's own limit, and time to read the body and send the answer
+        timeout: config.call_timeout + Duration::from_secs(5),
+    };
+    let (world, store) = world(&args)?;
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()?;
-    runtime.block_on(async {
+    let code = runtime.block_on(async {
         let listener = tokio::net::TcpListener::bind(args.addr)
             .await
             .with_context(|| format!("cannot listen on {}", args.addr))?;
@@ -162,6 +331,16 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
             ),
             None => None,
         };
+        let listener = tls::Listener::new(
+            LimitedListener::new(listener, limits),
+            secured.server_config(b"h2")?,
+        );
+        let http_tls = secured.server_config(b"http/1.1")?;
+        let http_listener =
+            http_listener.map(|l| tls::Listener::new(LimitedListener::new(l, limits), http_tls));
+        if listener.is_tls() {
+            tracing::info!("TLS on both listeners");
+        }
         let addr = listener.local_addr()?;
         println!("kbreg listening on {addr}");
         if let Some(l) = &http_listener {
@@ -169,12 +348,24 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
         }
         tracing::info!(%addr, agents = ?world.agent_names(), "serving kbreg.v1");
         let core = service::Core::new(world, config);
-        // one signal stops both servers
+        let stop_checkpoints = Arc::new(AtomicBool::new(false));
+        if let Some(store) = &store {
+            let (core, store, stop) = (core.clone(), store.clone(), stop_checkpoints.clone());
+            std::thread::spawn(move || checkpointer(core, store, stop));
+        }
+        // one signal stops both servers, and cancels every call in progress
         let (stop, stopped) = tokio::sync::watch::channel(false);
+        let on_signal = core.clone();
         tokio::spawn(async move {
             shutdown_signal().await;
+            on_signal.shut_down();
             let _ = stop.send(true);
         });
+        let mut signalled = stopped.clone();
+        let grace = async move {
+            let _ = signalled.wait_for(|s| *s).await;
+            tokio::time::sleep(SHUTDOWN_GRACE).await;
+        };
         let until_stopped = move || {
             let mut stopped = stopped.clone();
             async move {
@@ -186,15 +377,40 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
             match http_listener {
                 Some(l) => {
                     tracing::info!(addr = %l.local_addr()?, "serving the SPARQL 1.1 Protocol");
-                    http::serve(core.clone(), l, until_stopped()).await
+                    http::serve(core.clone(), l, policy, until_stopped()).await
                 }
                 None => Ok(()),
             }
         };
-        tokio::try_join!(async { grpc.await.context("gRPC server") }, async {
-            web.await.context("HTTP server")
-        })?;
+        let servers = async {
+            tokio::try_join!(async { grpc.await.context("gRPC server") }, async {
+                web.await.context("HTTP server")
+            })
+        };
+        tokio::select! {
+            done = servers => { done?; }
+            () = grace => tracing::warn!(
+                "calls still running {} s after the signal: stopping anyway",
+                SHUTDOWN_GRACE.as_secs()
+            ),
+        }
+        stop_checkpoints.store(true, Ordering::Relaxed);
+        if let Some(store) = &store {
+            // the next start reads one checkpoint instead of replaying the log
+            checkpoint(&core, store);
+        }
         tracing::info!("stopped");
         anyhow::Ok(ExitCode::SUCCESS)
-    })
+    });
+    // blocking work that ignored its cancellation must not keep the process alive
+    runtime.shutdown_timeout(Duration::from_secs(1));
+    code
+}
+
+/// A positive duration given in seconds by `flag`.
+fn seconds(value: f64, flag: &str) -> anyhow::Result<Duration> {
+    if !(value.is_finite() && value > 0.0) {
+        anyhow::bail!("{flag} must be a positive number of seconds");
+    }
+    Ok(Duration::from_secs_f64(value))
 }

@@ -2,6 +2,8 @@
 //! uses part of it.
 #![allow(dead_code)]
 
+pub mod certs;
+
 use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
 use tonic::transport::Channel;
@@ -26,11 +28,23 @@ impl Server {
         Server::spawn(true, extra)
     }
 
+    /// `kbreg serve` on a free port keeping its agents in the store at `dir`.
+    pub fn start_on(dir: &std::path::Path, extra: &[&str]) -> Server {
+        let dir = dir.to_str().expect("a UTF-8 path");
+        let mut args = vec!["--data", dir];
+        args.extend_from_slice(extra);
+        Server::spawn(false, &args)
+    }
+
     fn spawn(http: bool, extra: &[&str]) -> Server {
         let mut cmd = Command::new(env!("CARGO_BIN_EXE_kbreg"));
         cmd.args(["serve", "--addr", "127.0.0.1:0"]);
         if http {
             cmd.args(["--http", "127.0.0.1:0"]);
+        }
+        if !extra.contains(&"--data") {
+            // tests run side by side: none of them shares the default store
+            cmd.arg("--in-memory");
         }
         let mut child = cmd
             .args(extra)
@@ -64,9 +78,95 @@ impl Server {
     }
 }
 
+impl Server {
+    /// Kills the server with SIGKILL (no shutdown, no final checkpoint) and waits for it.
+    pub fn kill(mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+
+    /// The server's process id.
+    pub fn pid(&self) -> u32 {
+        self.child.id()
+    }
+
+    /// CPU time the server has used so far, in seconds (user + system, from `/proc`).
+    pub fn cpu_seconds(&self) -> f64 {
+        let stat = std::fs::read_to_string(format!("/proc/{}/stat", self.pid())).expect("/proc");
+        // the fields after the command name, which is in parentheses
+        let fields: Vec<&str> = stat
+            .rsplit_once(')')
+            .expect("stat")
+            .1
+            .split_whitespace()
+            .collect();
+        let ticks: f64 = fields[11].parse::<f64>().unwrap() + fields[12].parse::<f64>().unwrap();
+        ticks / 100.0
+    }
+
+    /// Sends SIGTERM and waits up to `within` for the process to exit; its status, or `None`.
+    pub fn terminate(&mut self, within: std::time::Duration) -> Option<std::process::ExitStatus> {
+        let _ = Command::new("kill")
+            .args(["-TERM", &self.pid().to_string()])
+            .status();
+        let start = std::time::Instant::now();
+        while start.elapsed() < within {
+            if let Ok(Some(status)) = self.child.try_wait() {
+                return Some(status);
+            }
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+        None
+    }
+}
+
+/// `kbreg console ARGS` with `env` set (and `$KBREG_TOKEN` unset unless given), fed `script`:
+/// (success, stdout, stderr).
+pub fn console(args: &[&str], env: &[(&str, &str)], script: &str) -> (bool, String, String) {
+    use std::io::Write;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_kbreg"))
+        .arg("console")
+        .args(args)
+        .env_remove("KBREG_TOKEN")
+        .envs(env.iter().copied())
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // a console that exits early (no server to connect to) closes its stdin: not an error here
+    let _ = child.stdin.take().unwrap().write_all(script.as_bytes());
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
 impl Drop for Server {
     fn drop(&mut self) {
         let _ = self.child.kill();
         let _ = self.child.wait();
+    }
+}
+
+/// A fresh directory under the system's temporary one, removed on drop.
+pub struct TempDir(pub std::path::PathBuf);
+
+impl TempDir {
+    /// A new, not yet created, directory named after `what`.
+    pub fn new(what: &str) -> TempDir {
+        static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let p = std::env::temp_dir().join(format!("kbreg-{what}-{}-{n}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&p);
+        TempDir(p)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
     }
 }

@@ -3,7 +3,8 @@
 
 use super::schema::{PropertyKind, Schema};
 use super::table::Table;
-use crate::vocab::{Interner, TermData, TermId};
+use crate::vocab::{Interner, Tentative, TermData, TermId};
+use rustc_hash::FxHashMap;
 use std::sync::Arc;
 
 /// The fact was asserted (by a file, a fact update or a SPARQL update).
@@ -68,6 +69,9 @@ pub struct Entity {
     pub labels: Vec<Label>,
     /// When the term is a class: every individual that has it (by inference), sorted.
     pub instances: Vec<TermId>,
+    /// The triples with this subject kept as asserted but not reasoned over (see
+    /// `Stmt::Plain`), as (predicate, object), sorted.
+    pub extra: Vec<(TermId, TermId)>,
 }
 
 impl Entity {
@@ -120,8 +124,27 @@ pub struct Snapshot {
     pub(crate) base: Option<Arc<Snapshot>>,
     pub(crate) language: Arc<str>,
     pub(crate) asserted_count: usize,
+    pub(crate) plain_count: usize,
     pub(crate) visible_count: usize,
     pub(crate) stamp: u64,
+    /// Incoming edges of crowded entities not yet merged into their sorted `inc`: only while
+    /// a batch is being built (see `reason::Snapshot::add_incoming`); empty in every snapshot
+    /// a write returns.
+    pub(crate) pending_inc: FxHashMap<TermId, PendingIncoming>,
+    /// The tentative terms an overlay (and the overlays it was built on) named: given back to
+    /// the interner when the last clone of it drops. Empty in published snapshots.
+    pub(crate) tentative: Vec<Arc<Tentative>>,
+}
+
+/// The changes to a crowded entity's incoming edges during one batch: inserting into (or
+/// removing from) a sorted vector of 100k entries one at a time is quadratic, so they are
+/// kept aside and merged once at the end.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct PendingIncoming {
+    /// New (property, subject) pairs, sorted (subjects are read by property during the batch).
+    pub added: std::collections::BTreeSet<(TermId, TermId)>,
+    /// Pairs of `inc` that no longer hold.
+    pub removed: rustc_hash::FxHashSet<(TermId, TermId)>,
 }
 
 static STAMPS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
@@ -145,8 +168,11 @@ impl Snapshot {
             base: None,
             language: "en".into(),
             asserted_count: 0,
+            plain_count: 0,
             visible_count: 0,
             stamp: next_stamp(),
+            pending_inc: FxHashMap::default(),
+            tentative: Vec::new(),
         }
     }
 
@@ -175,7 +201,8 @@ impl Snapshot {
     /// (with its reasoning) wrote — every other record is the base's own.
     pub(crate) fn overlay_base(&self) -> Option<(&Arc<Snapshot>, Vec<TermId>)> {
         let base = self.base.as_ref()?;
-        Some((base, self.entities.changed_since(&base.entities)))
+        let written = base.entities.changed(&self.entities).map(|(id, ..)| id);
+        Some((base, written.collect()))
     }
 
     /// The working language (for labels), default `en`.
@@ -191,6 +218,12 @@ impl Snapshot {
     /// The TBox and RBox.
     pub fn schema(&self) -> &Schema {
         &self.schema
+    }
+
+    /// The number of triples kept as asserted without being reasoned over (restrictions,
+    /// annotations, declarations…).
+    pub fn plain_count(&self) -> usize {
+        self.plain_count
     }
 
     /// Number of asserted relation facts.
@@ -252,7 +285,16 @@ impl Snapshot {
 
     /// The visible subjects of (p, o).
     pub fn subjects(&self, p: TermId, o: TermId) -> impl Iterator<Item = TermId> + '_ {
-        self.entity(o).inc_with(p).iter().map(|e| e.1)
+        let pending = self.pending_inc.get(&o);
+        let kept = self
+            .entity(o)
+            .inc_with(p)
+            .iter()
+            .filter(move |e| pending.is_none_or(|d| !d.removed.contains(e)));
+        let added = pending
+            .into_iter()
+            .flat_map(move |d| d.added.range((p, TermId(0))..=(p, TermId(u32::MAX))));
+        kept.chain(added).map(|e| e.1)
     }
 
     /// The flags of a fact (0 when the agent does not believe it).
@@ -290,9 +332,53 @@ impl Snapshot {
         self.terms.display(id)
     }
 
-    /// The id of a local name, if the world has ever seen it.
+    /// The term a name stands for in these beliefs (see [`crate::vocab`] for names): among
+    /// the terms with that name, the one this agent knows (when several share a local name,
+    /// the one this agent has a record of), else the world's only one. `None` when unknown or
+    /// ambiguous ([`Snapshot::lookup`] tells which).
     pub fn find(&self, name: &str) -> Option<TermId> {
-        self.terms.find_name(name)
+        self.lookup(name).ok()
+    }
+
+    /// [`Snapshot::find`], saying why a name does not resolve.
+    pub fn lookup(&self, name: &str) -> Result<TermId, crate::vocab::NameError> {
+        use crate::vocab::NameError;
+        let all = self.terms.candidates(name);
+        match all.as_slice() {
+            [] => return Err(NameError::Unknown),
+            [one] => return Ok(*one),
+            _ => {}
+        }
+        let known: Vec<TermId> = all.iter().copied().filter(|id| self.knows(*id)).collect();
+        match known.as_slice() {
+            [one] => Ok(*one),
+            _ => {
+                let among = if known.is_empty() { &all } else { &known };
+                let mut iris: Vec<String> = among
+                    .iter()
+                    .filter_map(|id| self.terms.iri_of(*id).map(|i| i.to_string()))
+                    .collect();
+                iris.sort();
+                Err(NameError::Ambiguous(iris))
+            }
+        }
+    }
+
+    /// A name that gives this term back through [`Snapshot::find`]: its local name when
+    /// that is unambiguous here, else its full IRI (a blank node as `_:label`).
+    pub fn unique_name(&self, id: TermId) -> String {
+        let shown = self.name(id);
+        if self.find(&shown) == Some(id) {
+            return shown.to_string();
+        }
+        self.terms
+            .iri_of(id)
+            .map_or_else(|| shown.to_string(), |i| i.to_string())
+    }
+
+    /// True when these beliefs hold something about the term (a record, a class, a property).
+    pub fn knows(&self, id: TermId) -> bool {
+        self.entities.get(id).is_some() || self.schema.is_class(id) || self.schema.is_property(id)
     }
 
     /// True when the term is a literal.

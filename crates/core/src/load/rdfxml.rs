@@ -67,6 +67,7 @@ use std::borrow::Cow;
 use std::collections::HashMap;
 use std::rc::Rc;
 
+use super::entities::{self, ExpansionBudget};
 use quick_xml::Reader;
 use quick_xml::escape::{EscapeError, resolve_predefined_entity, unescape_with};
 use quick_xml::events::{BytesStart, Event};
@@ -109,6 +110,30 @@ pub fn parse(text: &str) -> Result<Vec<RawTriple>, ParseError> {
 }
 
 /// Builds a [`ParseError`].
+/// The `xmlns:prefix="namespace"` declarations of a document, in order (for CURIEs in names;
+/// a scan of the text, good enough for that and cheap).
+pub fn namespace_declarations(text: &str) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    let mut rest = text;
+    while let Some(at) = rest.find("xmlns:") {
+        rest = &rest[at + 6..];
+        let Some((prefix, after)) = rest.split_once('=') else {
+            break;
+        };
+        let after = after.trim_start();
+        let Some(quote) = after.chars().next().filter(|c| matches!(c, '"' | '\'')) else {
+            continue;
+        };
+        if let Some((ns, _)) = after[1..].split_once(quote) {
+            let prefix = prefix.trim();
+            if !prefix.is_empty() && !prefix.contains(char::is_whitespace) {
+                out.push((prefix.to_string(), ns.to_string()));
+            }
+        }
+    }
+    out
+}
+
 fn error(line: u32, message: impl Into<String>) -> ParseError {
     ParseError {
         line,
@@ -178,7 +203,7 @@ struct Property {
     /// Whether a nested node element was the object.
     has_object: bool,
     /// Reification IRI from `rdf:ID`.
-    reify: Option<String>,
+    reify: Option<Reification>,
 }
 
 /// An open `parseType="Collection"` property element.
@@ -190,7 +215,7 @@ struct Collection {
     /// Line of the property element.
     line: u32,
     /// Reification IRI from `rdf:ID`.
-    reify: Option<String>,
+    reify: Option<Reification>,
     /// Last list cell made and the line of its item.
     last: Option<(RawTerm, u32)>,
 }
@@ -248,6 +273,8 @@ struct Parser<'a> {
     lines: LineIndex,
     /// Internal general entities from the DOCTYPE.
     entities: HashMap<String, String>,
+    /// What entity references have added to the document so far.
+    expansion: ExpansionBudget,
     /// Namespace bindings in scope, innermost last (`""` is the default namespace).
     namespaces: Vec<(String, String)>,
     /// Open elements.
@@ -266,6 +293,7 @@ impl<'a> Parser<'a> {
             reader: Reader::from_str(text),
             lines: LineIndex::new(text),
             entities: HashMap::new(),
+            expansion: ExpansionBudget::default(),
             namespaces: Vec::new(),
             stack: Vec::new(),
             triples: Vec::new(),
@@ -294,7 +322,7 @@ impl<'a> Parser<'a> {
                 }
                 Event::DocType(doctype) => {
                     let raw = utf8(&doctype, self.lines.line(position))?;
-                    self.declare_entities(raw);
+                    self.declare_entities(raw, self.lines.line(position))?;
                 }
                 Event::Eof => break,
                 Event::Decl(_) | Event::PI(_) | Event::Comment(_) => {}
@@ -318,9 +346,12 @@ impl<'a> Parser<'a> {
         error(line, format!("malformed XML: {e}"))
     }
 
-    /// Records the internal general entities of a DOCTYPE.
-    fn declare_entities(&mut self, doctype: &str) {
+    /// Records the internal general entities of a DOCTYPE; an entity whose replacement text
+    /// would pass [`entities::MAX_ENTITY_BYTES`] is an error, found before anything expands.
+    fn declare_entities(&mut self, doctype: &str, line: u32) -> Result<(), ParseError> {
         for (name, value) in entity_declarations(doctype) {
+            entities::check_declaration(name, value, |n| self.entity_len(n))
+                .map_err(|m| error(line, m))?;
             // An entity may use entities declared before it; keep the text when it can't.
             let expanded = match unescape_with(value, |n| self.resolve_entity(n)) {
                 Ok(v) => v.into_owned(),
@@ -329,6 +360,20 @@ impl<'a> Parser<'a> {
             // The first declaration of an entity is binding (XML 1.0 section 4.2).
             self.entities.entry(name.to_owned()).or_insert(expanded);
         }
+        Ok(())
+    }
+
+    /// The length of an entity's replacement text, if it is known.
+    fn entity_len(&self, name: &str) -> Option<usize> {
+        self.resolve_entity(name).map(str::len)
+    }
+
+    /// `raw` with its references expanded, charged to the document's expansion budget
+    /// (checked before expanding).
+    fn expand_references(&mut self, raw: &str) -> Result<Result<String, EscapeError>, String> {
+        let len = entities::expanded_len(raw, |n| self.entity_len(n));
+        self.expansion.charge(raw.len(), len)?;
+        Ok(unescape_with(raw, |n| self.resolve_entity(n)).map(|v| v.into_owned()))
     }
 
     /// The replacement text of a predefined or declared entity.
@@ -337,10 +382,13 @@ impl<'a> Parser<'a> {
     }
 
     /// Normalizes line ends and expands references in text read at `position`.
-    fn unescape(&self, raw: &str, position: u64) -> Result<String, ParseError> {
+    fn unescape(&mut self, raw: &str, position: u64) -> Result<String, ParseError> {
         let normalized = normalize_line_ends(raw);
-        match unescape_with(&normalized, |n| self.resolve_entity(n)) {
-            Ok(value) => Ok(value.into_owned()),
+        let expanded = self
+            .expand_references(&normalized)
+            .map_err(|m| error(self.lines.line(position), m))?;
+        match expanded {
+            Ok(value) => Ok(value),
             Err(e) => {
                 let (offset, message) = describe_escape_error(&e);
                 let before = normalized.get(..offset).unwrap_or("");
@@ -400,16 +448,23 @@ impl<'a> Parser<'a> {
         predicate: String,
         object: RawTerm,
         line: u32,
-        reify: Option<String>,
+        reify: Option<Reification>,
     ) {
-        if let Some(id) = reify {
-            let statement = RawTerm::Iri(id);
+        if let Some(Reification { node, probability }) = reify {
             let rdf_statement = RawTerm::Iri(RDF_STATEMENT.to_owned());
-            self.emit(statement.clone(), RDF_TYPE, rdf_statement, line);
-            self.emit(statement.clone(), RDF_SUBJECT, subject.clone(), line);
+            self.emit(node.clone(), RDF_TYPE, rdf_statement, line);
+            self.emit(node.clone(), RDF_SUBJECT, subject.clone(), line);
             let predicate_iri = RawTerm::Iri(predicate.clone());
-            self.emit(statement.clone(), RDF_PREDICATE, predicate_iri, line);
-            self.emit(statement, RDF_OBJECT, object.clone(), line);
+            self.emit(node.clone(), RDF_PREDICATE, predicate_iri, line);
+            self.emit(node.clone(), RDF_OBJECT, object.clone(), line);
+            if let Some(p) = probability {
+                let value = RawTerm::Literal {
+                    value: p,
+                    datatype: Some(XSD_DOUBLE.to_owned()),
+                    lang: None,
+                };
+                self.emit(node, ONTOLOGENIUS_PROBABILITY, value, line);
+            }
         }
         self.triples.push(RawTriple {
             subject,
@@ -481,8 +536,11 @@ impl<'a> Parser<'a> {
                 attribute.map_err(|e| error(line, format!("malformed XML attribute: {e}")))?;
             let key = utf8(attribute.key.into_inner(), line)?;
             let raw = utf8(&attribute.value, line)?;
-            let value = match unescape_with(&normalize_attribute(raw), |n| self.resolve_entity(n)) {
-                Ok(value) => value.into_owned(),
+            let expanded = self
+                .expand_references(&normalize_attribute(raw))
+                .map_err(|m| error(line, format!("{m} in attribute {key}")))?;
+            let value = match expanded {
+                Ok(value) => value,
                 Err(e) => {
                     let (_, message) = describe_escape_error(&e);
                     return Err(error(line, format!("{message} in attribute {key}")));
@@ -710,10 +768,26 @@ impl<'a> Parser<'a> {
         } else {
             iri
         };
-        let reify = attributes
+        // Ontologenius' `onto:probability` is the probability of this statement: kept on its
+        // reification, never as a property attribute of the object
+        let mut attributes = attributes;
+        let probability = attributes
+            .properties
+            .iter()
+            .position(|(p, _)| p.ends_with(ONTOLOGENIUS_PROBABILITY_SUFFIX))
+            .map(|i| attributes.properties.remove(i).1);
+        let node = attributes
             .id
             .as_deref()
-            .map(|id| id_iri(scope.base.as_deref(), id));
+            .map(|id| RawTerm::Iri(id_iri(scope.base.as_deref(), id)));
+        let reify = match (node, probability) {
+            (None, None) => None,
+            (Some(node), probability) => Some(Reification { node, probability }),
+            (None, probability) => Some(Reification {
+                node: self.fresh_blank(),
+                probability,
+            }),
+        };
         let head = Head {
             subject,
             predicate,
@@ -945,6 +1019,22 @@ impl<'a> Parser<'a> {
 }
 
 /// Subject, predicate, line and reification of a property element being started.
+/// The statement a property element makes, as a node of its own: `rdf:ID` names it, and
+/// Ontologenius' `onto:probability` is said of it.
+#[derive(Debug, Clone)]
+struct Reification {
+    /// The statement's node (the `rdf:ID` IRI, or a fresh blank node).
+    node: RawTerm,
+    /// `onto:probability`, as written.
+    probability: Option<String>,
+}
+
+/// Ontologenius' probability of a statement: the predicate kbreg keeps it under.
+const ONTOLOGENIUS_PROBABILITY: &str = "ontologenius#probability";
+/// How the attribute's expanded name ends, whatever IRI `onto:` was bound to.
+const ONTOLOGENIUS_PROBABILITY_SUFFIX: &str = "ontologenius#probability";
+const XSD_DOUBLE: &str = "http://www.w3.org/2001/XMLSchema#double";
+
 struct Head {
     /// Subject of the statement.
     subject: RawTerm,
@@ -953,7 +1043,7 @@ struct Head {
     /// Line of the property element.
     line: u32,
     /// Reification IRI from `rdf:ID`.
-    reify: Option<String>,
+    reify: Option<Reification>,
 }
 
 /// Where in the unescaped text a reference error is, and what it is, in words.

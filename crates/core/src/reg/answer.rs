@@ -100,6 +100,7 @@ impl Found<'_> {
             },
             nodes: self.nodes,
             budget_exhausted: self.budget_exhausted,
+            exhausted: false,
             version: kb.version(),
             named: false,
         }
@@ -111,7 +112,7 @@ pub(crate) fn named(kb: &Snapshot, index: &RegIndex, target: TermId) -> RegAnswe
     let label = index
         .nameable
         .get(&target)
-        .map(|l| String::from(&**l))
+        .map(|l| realise::name_phrase(kb, target, l))
         .unwrap_or_default();
     RegAnswer {
         named: true,
@@ -137,6 +138,7 @@ pub(crate) fn nothing(
         expression: empty(kb, target),
         nodes,
         budget_exhausted,
+        exhausted: false,
         version: kb.version(),
         named: false,
     }

@@ -545,7 +545,7 @@ impl RegIndex {
 
     /// The neighbour table of property `p`: forward, entry `y` holds the subjects of (p, y);
     /// backward, the objects of (y, p). A table is built on its first read
-    /// ([`NeighbourTable::get`]), in one pass over the individuals.
+    /// (`NeighbourTable::get`), in one pass over the individuals.
     pub fn neighbours(&self, p: TermId, forward: bool) -> Neighbours {
         self.memos.neighbours.get_or((p, forward), || {
             let own = match &self.layer {

@@ -3,7 +3,7 @@
 //! Unary patterns (types, a property towards a constant) become bitsets over the dense
 //! individual numbering; binary patterns between variables are propagated by arc consistency,
 //! which is exact on tree-shaped references; references with a cycle are settled exactly by
-//! [`super::cycles`].
+//! `reg::cycles`.
 
 use super::bits::Bits;
 use super::index::{Neighbours, RegIndex};

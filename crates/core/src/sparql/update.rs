@@ -4,34 +4,43 @@
 //! agent's own graph. The operations of a request are applied in order, each to the private
 //! result of the previous ones (so a later `WHERE` sees earlier changes), and the final state
 //! is published once: one request, one atomic step, one new version. A bad triple anywhere
-//! leaves the agent untouched. Deleting a triple that is only inferred is skipped.
+//! leaves the agent untouched. As in RDF stores, a new class or property is declared on first
+//! use, and deleting a triple that is absent or only inferred does nothing. The triples are
+//! mapped as a loaded document's are, so the agent holds afterwards exactly what was inserted.
 
 use super::SparqlError;
 use super::dataset::KbDataset;
-use super::terms::{from_rdf_literal, iri_name};
-use crate::kb::Agent;
-use crate::kb::change::{Triple, Value};
+use super::terms::AmbiguousName;
 use crate::kb::snapshot::Snapshot;
-use crate::kb::write::{self, Edit, Origin, Strictness};
-use crate::vocab::{KB_NS, local_name};
+use crate::kb::write::{self, Edit, Strictness};
+use crate::kb::{Agent, WriteOptions};
+use crate::load::raw::{RawTerm, RawTriple};
+use crate::vocab::{KB_NS, NameError, TermData};
 use oxrdf::{GraphName, NamedNode, NamedOrBlankNode, Term};
 use spareval::{DeleteInsertQuad, QueryEvaluator};
+use spargebra::algebra::GraphTarget;
 use spargebra::term::{GraphName as SparGraphName, GraphNamePattern};
 use spargebra::{GraphUpdateOperation, Update};
-use std::sync::Arc;
 
 /// Runs a SPARQL Update request on an agent; returns the agent's version afterwards (one more
 /// than before when the request changed anything, unchanged otherwise).
 pub fn update(agent: &Agent, text: &str) -> Result<u64, SparqlError> {
+    update_with(agent, text, &WriteOptions::default())
+}
+
+/// [`update`] under `options`: an expected version, and a flag that cancels the evaluation of
+/// its `WHERE` clauses and, up to the commit point, the write itself.
+pub fn update_with(agent: &Agent, text: &str, options: &WriteOptions) -> Result<u64, SparqlError> {
+    super::nesting::check(text)?;
     let request = super::parser()
         .parse_update(text)
         .map_err(SparqlError::Syntax)?;
     check_supported(&request)?;
-    agent.write_derived(|base| {
+    agent.write_derived(options, |base| {
         let mut current: Option<Snapshot> = None;
         for (i, op) in request.operations.iter().enumerate() {
             let kb = current.as_ref().unwrap_or(base);
-            let edits = operation_edits(kb, op, i, &request)?;
+            let edits = operation_edits(kb, op, i, &request, options.cancel.as_ref())?;
             if !edits.is_empty() {
                 current = Some(write::apply(kb, edits, Strictness::Update)?);
             }
@@ -43,7 +52,7 @@ pub fn update(agent: &Agent, text: &str) -> Result<u64, SparqlError> {
 fn unsupported(what: &str) -> SparqlError {
     SparqlError::Unsupported(format!(
         "{what}: kbreg updates only the agent's own (default) graph with INSERT DATA, \
-         DELETE DATA and DELETE/INSERT … WHERE"
+         DELETE DATA, DELETE/INSERT … WHERE, CLEAR and DROP"
     ))
 }
 
@@ -51,10 +60,25 @@ fn check_supported(request: &Update) -> Result<(), SparqlError> {
     let named = |g: &GraphNamePattern| !matches!(g, GraphNamePattern::DefaultGraph);
     for op in &request.operations {
         match op {
-            GraphUpdateOperation::Load { .. } => return Err(unsupported("LOAD")),
-            GraphUpdateOperation::Clear { .. } => return Err(unsupported("CLEAR")),
+            // SILENT: what kbreg cannot do (a download, a graph that is not the agent's) does
+            // nothing, as the standard asks of a failing SILENT operation
+            GraphUpdateOperation::Load { silent: true, .. }
+            | GraphUpdateOperation::Create { silent: true, .. } => {}
+            GraphUpdateOperation::Load { .. } => {
+                return Err(unsupported(
+                    "LOAD (kbreg downloads nothing; load files through Agents/Load)",
+                ));
+            }
             GraphUpdateOperation::Create { .. } => return Err(unsupported("CREATE")),
-            GraphUpdateOperation::Drop { .. } => return Err(unsupported("DROP")),
+            GraphUpdateOperation::Clear { silent, graph }
+            | GraphUpdateOperation::Drop { silent, graph } => {
+                let own = matches!(graph, GraphTarget::DefaultGraph | GraphTarget::AllGraphs);
+                if !own && !silent {
+                    return Err(unsupported(
+                        "CLEAR or DROP of a named graph (an agent's graph is its default one)",
+                    ));
+                }
+            }
             GraphUpdateOperation::InsertData { data } => {
                 if data
                     .iter()
@@ -99,6 +123,7 @@ fn operation_edits(
     op: &GraphUpdateOperation,
     index: usize,
     request: &Update,
+    cancel: Option<&crate::Cancel>,
 ) -> Result<Vec<Edit>, SparqlError> {
     let mut signed: Vec<(bool, NamedOrBlankNode, NamedNode, Term)> = Vec::new();
     match op {
@@ -127,7 +152,10 @@ fn operation_edits(
             pattern,
             ..
         } => {
-            let evaluator = QueryEvaluator::new();
+            let mut evaluator = QueryEvaluator::new();
+            if let Some(c) = cancel {
+                evaluator = evaluator.with_cancellation_token(c.token());
+            }
             let quads = evaluator
                 .prepare_delete_insert(
                     delete.clone(),
@@ -153,52 +181,87 @@ fn operation_edits(
             }
             signed.extend(inserts);
         }
-        _ => return Err(unsupported("this operation")),
-    }
-    let mut edits = Vec::with_capacity(signed.len());
-    for (n, (add, s, p, o)) in signed.into_iter().enumerate() {
-        let triple = to_triple(&s, &p, &o)?;
-        let object = match &triple.object {
-            Value::Entity(e) => local_name(e).to_string(),
-            literal => literal.to_string(),
-        };
-        let origin = Origin::File(
-            Arc::from(format!(
-                "update operation #{index}, triple #{n} ({} {} {object})",
-                local_name(&triple.subject),
-                local_name(&triple.predicate),
-            )),
-            0,
-        );
-        let stmt = write::resolve_triple(kb, &triple, &origin)?;
-        edits.push(Edit { add, stmt, origin });
-    }
-    Ok(edits)
-}
-
-/// The text the write path reads for an IRI: a knowledge-base IRI with an encoded name is
-/// decoded; any other IRI is given whole (the naming policy keeps its local name).
-fn iri_text(iri: &str) -> String {
-    match iri_name(iri) {
-        Some(name) => format!("{KB_NS}{name}"),
-        None => iri.to_string(),
-    }
-}
-
-fn to_triple(s: &NamedOrBlankNode, p: &NamedNode, o: &Term) -> Result<Triple, SparqlError> {
-    let blank = || unsupported("blank nodes in updates");
-    let subject = match s {
-        NamedOrBlankNode::NamedNode(n) => iri_text(n.as_str()),
-        NamedOrBlankNode::BlankNode(_) => return Err(blank()),
-    };
-    let object = match o {
-        Term::NamedNode(n) => Value::Entity(iri_text(n.as_str())),
-        Term::Literal(l) => {
-            let mut lit = from_rdf_literal(l);
-            lit.lang = lit.lang.map(|t| t.to_lowercase().into());
-            Value::Literal(lit)
+        GraphUpdateOperation::Clear { graph, .. } | GraphUpdateOperation::Drop { graph, .. } => {
+            // the agent's own graph: every asserted statement goes (checked: a named graph
+            // here is a SILENT no-op)
+            if matches!(graph, GraphTarget::DefaultGraph | GraphTarget::AllGraphs) {
+                let origin = write::Origin::File(format!("update operation #{index}").into(), 0);
+                return Ok(crate::kb::journal::statements(kb)
+                    .map(|stmt| Edit {
+                        add: false,
+                        stmt,
+                        origin: origin.clone(),
+                    })
+                    .collect());
+            }
         }
-        Term::BlankNode(_) => return Err(blank()),
+        GraphUpdateOperation::Load { .. } | GraphUpdateOperation::Create { .. } => {}
+    }
+    signed_edits(kb, signed, index)
+}
+
+/// The edits of the signed triples of operation `index`, mapped as a document of a load is
+/// (so that SPARQL sees afterwards exactly what the update asserted): a bare name `:X` that
+/// is no term's IRI stands for the one term whose local name is `X`, or is a new term; blank
+/// nodes are new terms, one per label of the request.
+fn signed_edits(
+    kb: &Snapshot,
+    signed: Vec<(bool, NamedOrBlankNode, NamedNode, Term)>,
+    index: usize,
+) -> Result<Vec<Edit>, SparqlError> {
+    let name = |iri: &str| -> Result<String, SparqlError> {
+        if !iri.starts_with(KB_NS) || kb.terms().find(&TermData::Iri(iri.into())).is_some() {
+            return Ok(iri.to_string());
+        }
+        let local = crate::vocab::display_name(iri);
+        match kb.terms().resolve(&local) {
+            Ok(id) => Ok(kb
+                .terms()
+                .iri_of(id)
+                .map_or_else(|| iri.to_string(), |i| i.to_string())),
+            Err(NameError::Unknown) => Ok(iri.to_string()),
+            Err(NameError::Ambiguous(iris)) => Err(SparqlError::Evaluation(
+                spareval::QueryEvaluationError::Dataset(Box::new(AmbiguousName {
+                    name: local.into_owned(),
+                    iris,
+                })),
+            )),
+        }
     };
-    Ok(Triple::with_value(subject, iri_text(p.as_str()), object))
+    let raw = |t: Term| -> Result<RawTerm, SparqlError> {
+        Ok(match t {
+            Term::NamedNode(n) => RawTerm::Iri(name(n.as_str())?),
+            Term::BlankNode(b) => RawTerm::Blank(b.into_string()),
+            Term::Literal(l) => {
+                let (value, datatype, lang) = l.destruct();
+                RawTerm::Literal {
+                    value,
+                    datatype: datatype.map(NamedNode::into_string),
+                    lang,
+                }
+            }
+        })
+    };
+    let mut adds = Vec::new();
+    let mut removes = Vec::new();
+    for (n, (add, s, p, o)) in signed.into_iter().enumerate() {
+        let triple = RawTriple {
+            subject: raw(s.into())?,
+            predicate: name(p.as_str())?,
+            object: raw(o)?,
+            line: u32::try_from(n + 1).unwrap_or(u32::MAX),
+        };
+        if add {
+            adds.push(triple)
+        } else {
+            removes.push(triple)
+        }
+    }
+    let doc = format!("update operation #{index}, triple");
+    let mut edits = crate::load::map_update(kb.terms(), &removes, &doc);
+    for e in &mut edits {
+        e.add = false;
+    }
+    edits.extend(crate::load::map_update(kb.terms(), &adds, &doc));
+    Ok(edits)
 }
