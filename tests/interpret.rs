@@ -7,23 +7,9 @@ use std::process::{Command, Stdio};
 mod support;
 use kbreg_server::pb;
 use pb::interpret_client::InterpretClient;
-use support::Server;
+use support::{Server, ent, triple};
 use tonic::Code;
 use tonic::transport::Channel;
-
-fn ent(name: &str) -> Option<pb::Value> {
-    Some(pb::Value {
-        kind: Some(pb::value::Kind::Entity(name.into())),
-    })
-}
-
-fn triple(s: &str, p: &str, o: &str) -> pb::Triple {
-    pb::Triple {
-        subject: s.into(),
-        predicate: p.into(),
-        object: ent(o),
-    }
-}
 
 fn text(agent: &str, words: &str) -> pb::InterpretRequest {
     pb::InterpretRequest {

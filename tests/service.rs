@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 mod support;
-use support::Server;
+use support::{Server, ent, triple};
 use tonic::transport::Channel;
 use tonic::{Code, Request};
 
@@ -61,20 +61,6 @@ fn table_documents() -> Vec<pb::Document> {
         document("ontologies/common/tabletop.ttl"),
         document("ontologies/sorting/table.ttl"),
     ]
-}
-
-fn ent(name: &str) -> Option<pb::Value> {
-    Some(pb::Value {
-        kind: Some(pb::value::Kind::Entity(name.into())),
-    })
-}
-
-fn triple(s: &str, p: &str, o: &str) -> pb::Triple {
-    pb::Triple {
-        subject: s.into(),
-        predicate: p.into(),
-        object: ent(o),
-    }
 }
 
 fn add(s: &str, p: &str, o: &str) -> pb::Change {

@@ -3,15 +3,5 @@
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    let Ok(text) = std::str::from_utf8(data) else {
-        return;
-    };
-    let world = kbreg_core::World::new();
-    let agent = world
-        .create_agent("a")
-        .expect("a fresh world takes an agent");
-    let before = agent.version();
-    if agent.load_text(text, "ttl", "fuzz.ttl").is_err() {
-        assert_eq!(agent.version(), before, "a failed load changes nothing");
-    }
+    kbreg_fuzz::load_changes_all_or_nothing(data, "ttl", "fuzz.ttl");
 });

@@ -1,10 +1,11 @@
-//! Any text as a SPARQL query and as an update over a small scene, both bounded (a
+//! Any text as a SPARQL query over a small scene and as an update of a fork of it, both bounded (a
 //! cancellation flag set by a watchdog after 200 ms, results bounded in bytes): an answer
 //! or an error, never a panic, a stack overflow or unbounded work.
 #![no_main]
 use kbreg_core::{Cancel, World, WriteOptions, sparql};
 use libfuzzer_sys::fuzz_target;
-use std::sync::LazyLock;
+use std::sync::{LazyLock, Mutex, Once};
+use std::time::{Duration, Instant};
 
 const SCENE: &str = "@prefix : <http://kbreg.org/onto#> .\n\
     @prefix rdfs: <http://www.w3.org/2000/01/rdf-schema#> .\n\
@@ -21,14 +22,32 @@ static WORLD: LazyLock<World> = LazyLock::new(|| {
     w
 });
 
+/// Flags to cancel, each with its time: one watchdog thread for the whole run.
+static PENDING: Mutex<Vec<(Instant, Cancel)>> = Mutex::new(Vec::new());
+
 /// A flag that cancels itself after a while (the fuzzer must not hang on a slow query).
 fn watchdog() -> Cancel {
-    let c = Cancel::new();
-    let d = c.clone();
-    std::thread::spawn(move || {
-        std::thread::sleep(std::time::Duration::from_millis(200));
-        d.cancel();
+    static THREAD: Once = Once::new();
+    THREAD.call_once(|| {
+        std::thread::spawn(|| {
+            loop {
+                std::thread::sleep(Duration::from_millis(20));
+                let now = Instant::now();
+                let mut pending = PENDING.lock().unwrap_or_else(|e| e.into_inner());
+                pending.retain(|(due, c)| {
+                    if *due <= now {
+                        c.cancel();
+                    }
+                    *due > now
+                });
+            }
+        });
     });
+    let c = Cancel::new();
+    PENDING
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .push((Instant::now() + Duration::from_millis(200), c.clone()));
     c
 }
 
@@ -42,9 +61,15 @@ fuzz_target!(|data: &[u8]| {
             .with_max_bytes(1 << 20)
             .run(&agent.snapshot())
     });
+    // the update on a fork, so that every input meets the same scene
+    let fork = WORLD.fork("a", "f").expect("the fork");
+    let before = fork.version();
     let options = WriteOptions {
         expected_version: None,
         cancel: Some(watchdog()),
     };
-    let _ = sparql::update_with(&agent, text, &options);
+    if sparql::update_with(&fork, text, &options).is_err() {
+        assert_eq!(fork.version(), before, "a failed update changes nothing");
+    }
+    WORLD.delete_agent("f").expect("the fork goes");
 });

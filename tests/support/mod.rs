@@ -4,6 +4,7 @@
 
 pub mod certs;
 
+use kbreg_server::pb;
 use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
 use tonic::transport::Channel;
@@ -168,5 +169,21 @@ impl TempDir {
 impl Drop for TempDir {
     fn drop(&mut self) {
         let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// An entity as a gRPC value.
+pub fn ent(name: &str) -> Option<pb::Value> {
+    Some(pb::Value {
+        kind: Some(pb::value::Kind::Entity(name.into())),
+    })
+}
+
+/// A gRPC triple between two entities.
+pub fn triple(s: &str, p: &str, o: &str) -> pb::Triple {
+    pb::Triple {
+        subject: s.into(),
+        predicate: p.into(),
+        object: ent(o),
     }
 }

@@ -1,0 +1,1 @@
+CLEAR DEFAULT ; DROP SILENT GRAPH <http://example.org/g> ; LOAD SILENT <http://example.org/x> ; INSERT DATA { :x :isIn :y }

@@ -1,0 +1,1 @@
+PREFIX ex: <http://example.org/> INSERT DATA { ex:a :isIn :box ; :hasWeight "3"^^xsd:integer . _:n :isIn ex:a } ; DELETE DATA { :c2 :isIn :c1 }

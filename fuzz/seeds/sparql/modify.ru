@@ -1,0 +1,1 @@
+DELETE { ?x :isIn ?y } INSERT { ?y :hasIn ?x . ?x a :Moved } WHERE { ?x :isIn ?y FILTER(?y = :box) }
