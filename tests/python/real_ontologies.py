@@ -14,9 +14,9 @@ triples, and the difference kept - pyoxigraph's triples. A file pyoxigraph canno
     python tests/python/real_ontologies.py --kbreg target/release/kbreg [--strict]
 
 Exit status: 0 (after a ``skipped:`` line) without ``$KBREG_CORPORA``; with ``--strict``, 1
-when any count differs or kbreg cannot load a file pyoxigraph reads; otherwise 0 (the table is
-a measurement). Issue 13 asks for equal counts: ``.ci/run`` runs it without ``--strict`` until
-kbreg's loader keeps every triple.
+when any count differs or kbreg cannot load a file pyoxigraph reads, except the refusals of
+``EXPECTED_REFUSALS`` (each must still be refused, with its reason); otherwise 0 (the table is
+a measurement). ``.ci/run`` runs it with ``--strict`` (issue 13: equal counts).
 """
 
 import argparse
@@ -27,6 +27,13 @@ import subprocess
 import sys
 
 import pyoxigraph
+
+# Files kbreg refuses on purpose, with what its error must say: a lenient parser reads part of
+# them, kbreg loads a document whole or not at all.
+EXPECTED_REFUSALS = {
+    # the file stops in the middle of its last class (upstream, as shipped)
+    "ontologenius/Compare/knowrob.owl": "is never closed (unexpected end of input)",
+}
 
 FORMATS = {
     ".owl": pyoxigraph.RdfFormat.RDF_XML,
@@ -183,10 +190,24 @@ def main():
         f"{len(failed)} not loaded by kbreg"
     )
     for name, error in failed:
-        print(f"not loaded by kbreg: {name}: {error}")
+        expected = name in EXPECTED_REFUSALS and EXPECTED_REFUSALS[name] in error
+        print(f"not loaded by kbreg{' (expected)' if expected else ''}: {name}: {error}")
     for f, error in unreadable:
         print(f"left out (pyoxigraph cannot read it): {f.relative_to(root)}: {error}")
-    if args.strict and (differing or failed):
+    unexpected = [
+        name
+        for name, error in failed
+        if EXPECTED_REFUSALS.get(name) is None or EXPECTED_REFUSALS[name] not in error
+    ]
+    refused = {name for name, _ in failed}
+    loaded_now = [
+        name
+        for name in EXPECTED_REFUSALS
+        if name not in refused and any(str(f.relative_to(root)) == name for f, *_ in readable)
+    ]
+    for name in loaded_now:
+        print(f"expected kbreg to refuse {name}, but it loaded: update EXPECTED_REFUSALS")
+    if args.strict and (differing or unexpected or loaded_now):
         print(
             "--strict: kbreg does not keep every triple of these files", file=sys.stderr
         )
