@@ -239,3 +239,57 @@ fn load_report_says_what_each_file_kept_and_ignored() {
         lines[2]
     );
 }
+
+#[test]
+fn every_front_end_says_what_a_load_followed_and_missed() {
+    let dir = std::env::temp_dir().join(format!("kbreg-cli-imports-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let main = dir.join("main.ttl");
+    std::fs::write(
+        &main,
+        "@prefix owl: <http://www.w3.org/2002/07/owl#> .\n\
+         @prefix ex: <http://example.org/> .\n\
+         <http://example.org/main> a owl:Ontology ;\n\
+             owl:imports <http://example.org/cups.ttl>, <http://example.org/nowhere.ttl> .\n\
+         ex:cup_1 a ex:Cup .\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("cups.ttl"),
+        "@prefix ex: <http://example.org/> .\nex:cup_2 a ex:Cup .\n",
+    )
+    .unwrap();
+    let main = main.display().to_string();
+    // the CLI's one-shot commands
+    let (ok, out, err) = kbreg(&[
+        "query",
+        "--format",
+        "csv",
+        "--load",
+        &main,
+        "SELECT (COUNT(?c) AS ?n) WHERE { ?c a <http://example.org/Cup> }",
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("\n2"), "the import was loaded: {out}");
+    assert!(
+        err.contains("1 owl:imports followed to local files"),
+        "{err}"
+    );
+    assert!(
+        err.contains("owl:imports with no local file (not loaded): http://example.org/nowhere.ttl"),
+        "{err}"
+    );
+    // the console, in embedded mode
+    let child = Command::new(env!("CARGO_BIN_EXE_kbreg"))
+        .args(["console", "--load", &main])
+        .stdin(std::process::Stdio::null())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&child.stderr);
+    assert!(
+        err.contains("1 owl:imports followed to local files"),
+        "{err}"
+    );
+    assert!(err.contains("nowhere.ttl"), "{err}");
+    let _ = std::fs::remove_dir_all(dir);
+}

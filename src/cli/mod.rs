@@ -63,19 +63,27 @@ pub struct LoadArgs {
 }
 
 impl LoadArgs {
-    /// A world with one agent holding the files.
     /// A world with one agent holding the files; what the load did is said on standard
-    /// error when there is more to say than "read" (imports, names met by local name, triples
-    /// left out).
+    /// error (see [`create_agent_saying`]).
     pub fn world(&self) -> anyhow::Result<(kbreg_core::World, std::sync::Arc<kbreg_core::Agent>)> {
         let world = kbreg_core::World::new();
-        let (edits, report) = kbreg_core::load::read_files(world.terms(), &self.files)?;
-        let agent = world.create_agent_with(&self.agent, edits, &Default::default())?;
-        if let Some(summary) = load_summary(&report) {
-            eprintln!("{summary}");
-        }
+        let agent = create_agent_saying(&world, &self.agent, &self.files)?;
         Ok((world, agent))
     }
+}
+
+/// Creates an agent from files, and says on standard error what the load did when there is
+/// more to say than "read" (imports, names met by local name, triples left out).
+pub fn create_agent_saying(
+    world: &kbreg_core::World,
+    agent: &str,
+    files: &[PathBuf],
+) -> anyhow::Result<std::sync::Arc<kbreg_core::Agent>> {
+    let (agent, report) = world.create_agent_reporting(agent, &[], files)?;
+    if let Some(summary) = load_summary(&report) {
+        eprintln!("{summary}");
+    }
+    Ok(agent)
 }
 
 /// One paragraph on what a load did beyond reading its files, if anything.

@@ -113,13 +113,13 @@ fn embedded(args: &ConsoleArgs, agent: &str) -> anyhow::Result<Embedded> {
     if args.files.is_empty() {
         world.create_agent(agent)?;
     } else {
-        world.create_agent_from(agent, &[], &args.files)?;
+        crate::cli::create_agent_saying(&world, agent, &args.files)?;
     }
     for spec in &args.agent_files {
         let (name, path) = spec
             .split_once('=')
             .ok_or_else(|| anyhow::anyhow!("--agent-file `{spec}` must look like NAME=PATH"))?;
-        world.create_agent_from(name, &[], &[PathBuf::from(path)])?;
+        crate::cli::create_agent_saying(&world, name, &[PathBuf::from(path)])?;
     }
     Ok(Embedded::new(world))
 }

@@ -523,12 +523,22 @@ impl World {
         common: &[PathBuf],
         own: &[PathBuf],
     ) -> Result<Arc<Agent>, KbError> {
+        Ok(self.create_agent_reporting(name, common, own)?.0)
+    }
+
+    /// [`World::create_agent_from`], with what the load kept, left out, merged and imported.
+    pub fn create_agent_reporting(
+        &self,
+        name: &str,
+        common: &[PathBuf],
+        own: &[PathBuf],
+    ) -> Result<(Arc<Agent>, load::LoadReport), KbError> {
         let paths: Vec<PathBuf> = common.iter().chain(own).cloned().collect();
         let stage = self.terms.stage();
-        let (edits, _) = load::read_files(&self.terms, &paths)?;
+        let (edits, report) = load::read_files(&self.terms, &paths)?;
         let agent = self.create_agent_with(name, edits, &WriteOptions::default())?;
         stage.commit();
-        Ok(agent)
+        Ok((agent, report))
     }
 
     /// The agent of that name.
