@@ -11,7 +11,7 @@ pub(crate) mod rdfxml;
 use crate::kb::KbError;
 use crate::kb::write::Edit;
 use crate::vocab::Interner;
-use raw::{RawTerm, RawTriple};
+pub use raw::{ParseError, RawTerm, RawTriple};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 

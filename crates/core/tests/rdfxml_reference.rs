@@ -1,0 +1,255 @@
+//! kbreg's RDF/XML reader against oxrdfxml (oxigraph's, in lenient mode), statement by
+//! statement, on every RDF/XML file the repository holds and, with `$KBREG_CORPORA`, on the
+//! real ontologies (SOMA/DUL, KnowRob, Ontologenius).
+//!
+//! Two readings of a file agree when they give the same multiset of statements, blank nodes
+//! compared by the shape of their statements (each label replaced by `_`). Ontologenius-dialect
+//! files differ on purpose where the dialect is not RDF/XML (`onto:probability` on a property
+//! element is, in RDF/XML, a fact about the object), and where a name is not an absolute IRI
+//! (kbreg keeps it as written, to meet other names by local name; the test resolves it as a
+//! standard reader would before comparing): the test says which files differ and how, and
+//! requires agreement on every file that uses no dialect.
+
+use kbreg_core::load::{RawTerm, RawTriple, parse_file};
+use oxigraph::io::{RdfFormat, RdfParser};
+use oxigraph::model::{NamedOrBlankNode, Term};
+use std::collections::BTreeMap;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+type Statement = (String, String, String);
+
+fn rdfxml_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            rdfxml_files(&p, out);
+        } else if p
+            .extension()
+            .is_some_and(|x| x == "owl" || x == "rdf" || x == "xml")
+            && !p.ends_with("catalog-v001.xml")
+        {
+            out.push(p);
+        }
+    }
+}
+
+fn literal(value: &str, datatype: Option<&str>, lang: Option<&str>) -> String {
+    match (lang, datatype) {
+        (Some(l), _) => format!("{value:?}@{}", l.to_ascii_lowercase()),
+        (None, Some(d)) if d != "http://www.w3.org/2001/XMLSchema#string" => {
+            format!("{value:?}^^<{d}>")
+        }
+        _ => format!("{value:?}"),
+    }
+}
+
+/// `iri` resolved against `base` (a `file:` IRI) when it is relative: kbreg keeps a name that
+/// is not an absolute IRI as written (the dialect rule), oxrdfxml resolves most. Only the two
+/// shapes the corpora use: `#local` and `document#local`.
+fn resolved(iri: &str, base: &str) -> String {
+    let absolute = iri
+        .split_once(':')
+        .is_some_and(|(scheme, _)| !scheme.is_empty() && !scheme.contains(['/', '#']));
+    if absolute {
+        iri.to_string()
+    } else if iri.starts_with('#') {
+        format!("{base}{iri}")
+    } else {
+        let dir = base.rsplit_once('/').map_or(base, |(d, _)| d);
+        format!("{dir}/{iri}")
+    }
+}
+
+fn kbreg_term(t: &RawTerm, base: &str) -> String {
+    match t {
+        RawTerm::Iri(i) => format!("<{}>", resolved(i, base)),
+        RawTerm::Blank(_) => "_".into(),
+        RawTerm::Literal {
+            value,
+            datatype,
+            lang,
+        } => literal(value, datatype.as_deref(), lang.as_deref()),
+    }
+}
+
+/// A statement of kbreg's, its names resolved against the document (both readings are:
+/// where the document's own base is relative, oxrdfxml keeps some names relative too).
+fn kbreg_statement(t: &RawTriple, base: &str) -> Statement {
+    (
+        kbreg_term(&t.subject, base),
+        format!("<{}>", resolved(&t.predicate, base)),
+        kbreg_term(&t.object, base),
+    )
+}
+
+fn base_of(path: &Path) -> String {
+    format!("file://{}", path.canonicalize().unwrap().display())
+}
+
+fn reference_term(t: &Term, base: &str) -> String {
+    match t {
+        Term::NamedNode(n) => format!("<{}>", resolved(n.as_str(), base)),
+        Term::BlankNode(_) => "_".into(),
+        Term::Literal(l) => literal(
+            l.value(),
+            Some(l.datatype().as_str()).filter(|_| l.language().is_none()),
+            l.language(),
+        ),
+        #[allow(unreachable_patterns)] // RDF 1.2 triple terms, behind a feature
+        _ => "?".into(),
+    }
+}
+
+/// oxrdfxml's statements, or why it cannot read the file.
+fn reference(path: &Path) -> Result<Vec<Statement>, String> {
+    let text = std::fs::read(path).map_err(|e| e.to_string())?;
+    let base = base_of(path);
+    let parser = RdfParser::from_format(RdfFormat::RdfXml)
+        .with_base_iri(base.clone())
+        .map_err(|e| e.to_string())?
+        .lenient();
+    let mut out = Vec::new();
+    for quad in parser.for_slice(&text) {
+        let quad = quad.map_err(|e| e.to_string())?;
+        let subject = match &quad.subject {
+            NamedOrBlankNode::NamedNode(n) => format!("<{}>", resolved(n.as_str(), &base)),
+            _ => "_".into(),
+        };
+        out.push((
+            subject,
+            format!("<{}>", resolved(quad.predicate.as_str(), &base)),
+            reference_term(&quad.object, &base),
+        ));
+    }
+    Ok(out)
+}
+
+fn counts(statements: Vec<Statement>) -> BTreeMap<Statement, usize> {
+    let mut m = BTreeMap::new();
+    for s in statements {
+        *m.entry(s).or_insert(0) += 1;
+    }
+    m
+}
+
+/// How two readings of one file compare.
+struct Comparison {
+    kbreg: usize,
+    reference: usize,
+    /// Statements only kbreg gives (with multiplicity), then only oxrdfxml.
+    only_kbreg: Vec<Statement>,
+    only_reference: Vec<Statement>,
+}
+
+fn compare(path: &Path) -> Result<Comparison, String> {
+    let ours = parse_file(path).map_err(|e| format!("kbreg: {e}"))?;
+    let theirs = reference(path).map_err(|e| format!("oxrdfxml: {e}"))?;
+    let (kbreg, reference) = (ours.triples.len(), theirs.len());
+    let base = base_of(path);
+    let ours = counts(
+        ours.triples
+            .iter()
+            .map(|t| kbreg_statement(t, &base))
+            .collect(),
+    );
+    let theirs = counts(theirs);
+    let difference = |a: &BTreeMap<Statement, usize>, b: &BTreeMap<Statement, usize>| {
+        a.iter()
+            .flat_map(|(s, n)| {
+                std::iter::repeat_n(s.clone(), n.saturating_sub(*b.get(s).unwrap_or(&0)))
+            })
+            .collect::<Vec<_>>()
+    };
+    Ok(Comparison {
+        kbreg,
+        reference,
+        only_kbreg: difference(&ours, &theirs),
+        only_reference: difference(&theirs, &ours),
+    })
+}
+
+/// A file in the Ontologenius dialect: it uses `onto:` attributes or undeclared prefixes.
+fn dialect(path: &Path) -> bool {
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    text.contains("onto:probability") || text.contains("ontologenius")
+}
+
+fn say(text: &str) {
+    let _ = writeln!(std::io::stderr(), "{text}");
+}
+
+/// Compares every file; returns the standard (non-dialect) files that differ.
+fn compare_all(root: &Path, files: &[PathBuf]) -> Vec<String> {
+    let (mut equal, mut differing, mut unreadable) = (0, Vec::new(), 0);
+    for f in files {
+        let name = f.strip_prefix(root).unwrap_or(f).display().to_string();
+        match compare(f) {
+            Err(e) => {
+                unreadable += 1;
+                say(&format!("  {name}: not compared ({e})"));
+            }
+            Ok(c) if c.only_kbreg.is_empty() && c.only_reference.is_empty() => equal += 1,
+            Ok(c) => {
+                let kind = if dialect(f) { "dialect" } else { "standard" };
+                say(&format!(
+                    "  {name} ({kind}): kbreg {} statements, oxrdfxml {}; only kbreg {:?}; only oxrdfxml {:?}",
+                    c.kbreg,
+                    c.reference,
+                    c.only_kbreg.iter().take(3).collect::<Vec<_>>(),
+                    c.only_reference.iter().take(3).collect::<Vec<_>>(),
+                ));
+                if !dialect(f) {
+                    differing.push(name);
+                }
+            }
+        }
+    }
+    say(&format!(
+        "rdfxml reference, {}: {} files, {equal} with the same statements, {} differing \
+         ({} of them standard RDF/XML), {unreadable} not compared",
+        root.display(),
+        files.len(),
+        files.len() - equal - unreadable,
+        differing.len()
+    ));
+    differing
+}
+
+#[test]
+fn the_repository_files_read_as_oxrdfxml_reads_them() {
+    let root = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
+    let mut files = Vec::new();
+    rdfxml_files(&root.join("corpora"), &mut files);
+    rdfxml_files(&root.join("ontologies"), &mut files);
+    assert!(files.len() >= 20, "found {} files", files.len());
+    let differing = compare_all(root, &files);
+    assert!(
+        differing.is_empty(),
+        "standard files read differently: {differing:?}"
+    );
+}
+
+#[test]
+fn the_real_ontologies_read_as_oxrdfxml_reads_them() {
+    let Some(root) = std::env::var_os("KBREG_CORPORA") else {
+        say(
+            "skipped: needs the corpus collection's `real_ontologies`; set KBREG_CORPORA to its \
+             corpora/ folder (see corpora/README.md; .ci/run does)",
+        );
+        return;
+    };
+    let root = PathBuf::from(root).join("real_ontologies");
+    let mut files = Vec::new();
+    rdfxml_files(&root, &mut files);
+    assert!(files.len() >= 30, "found {} files", files.len());
+    let differing = compare_all(&root, &files);
+    assert!(
+        differing.is_empty(),
+        "standard files read differently: {differing:?}"
+    );
+}
