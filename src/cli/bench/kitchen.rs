@@ -4,7 +4,7 @@
 //! the best partial expression).
 
 use super::report::{self, us};
-use super::{Ctx, Outcome, bars, check, instances, load, measure_rows, requests, summary_json};
+use super::{Ctx, Outcome, check, instances, load, measure_rows, requests, targets_outcome};
 use kbreg_core::corpus::measure::Summary;
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -65,16 +65,15 @@ pub fn run(ctx: &Ctx) -> anyhow::Result<Outcome> {
     md.push_str(&report::targets_table(&rows, &|r| {
         r.answer.target.to_string()
     }));
-    Ok(Outcome {
-        markdown: md,
-        json: summary_json(&rows, &s),
-        plot: Some((
-            "Kitchen: REG time per drawer, door and handle".into(),
-            format!(
-                "median of repeated runs, sorted; {} referable, {} proven unreferable",
-                s.successes, proven
-            ),
-            bars(&rows),
-        )),
-    })
+    let subtitle = format!(
+        "median of repeated runs, sorted; {} referable, {} proven unreferable",
+        s.successes, proven
+    );
+    Ok(targets_outcome(
+        md,
+        &rows,
+        &s,
+        "Kitchen: REG time per drawer, door and handle",
+        subtitle,
+    ))
 }

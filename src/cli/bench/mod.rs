@@ -241,6 +241,22 @@ fn settings_line(s: &Settings) -> String {
     )
 }
 
+/// The outcome of a benchmark over a corpus' targets: its report, every target's figures as
+/// JSON, and the plot of their times under `title` and `subtitle`.
+fn targets_outcome(
+    markdown: String,
+    rows: &[Measured],
+    summary: &Summary,
+    title: &str,
+    subtitle: String,
+) -> Outcome {
+    Outcome {
+        markdown,
+        json: summary_json(rows, summary),
+        plot: Some((title.into(), subtitle, bars(rows))),
+    }
+}
+
 fn summary_json(rows: &[Measured], summary: &Summary) -> serde_json::Value {
     serde_json::json!({
         "summary": summary,
@@ -319,20 +335,19 @@ fn run_apartment(ctx: &Ctx) -> anyhow::Result<Outcome> {
         r.answer.target.to_string()
     }));
     md.push_str("\n</details>\n");
-    Ok(Outcome {
-        markdown: md,
-        json: summary_json(&rows, &s),
-        plot: Some((
-            "Apartment: REG time per object".into(),
-            format!(
-                "median of repeated runs, sorted; p50 {}, max {}, {} objects",
-                us(s.p50_us),
-                us(s.max_us),
-                s.targets
-            ),
-            bars(&rows),
-        )),
-    })
+    let subtitle = format!(
+        "median of repeated runs, sorted; p50 {}, max {}, {} objects",
+        us(s.p50_us),
+        us(s.max_us),
+        s.targets
+    );
+    Ok(targets_outcome(
+        md,
+        &rows,
+        &s,
+        "Apartment: REG time per object",
+        subtitle,
+    ))
 }
 
 fn run_gre3d3(ctx: &Ctx) -> anyhow::Result<Outcome> {
@@ -544,18 +559,17 @@ fn run_scalise(ctx: &Ctx) -> anyhow::Result<Outcome> {
     md.push_str(&report::targets_table(&rows, &|r| {
         r.answer.target.to_string()
     }));
-    Ok(Outcome {
-        markdown: md,
-        json: summary_json(&rows, &s),
-        plot: Some((
-            "Li–Scalise scene 1: REG time per cube".into(),
-            format!(
-                "median of repeated runs, sorted; {} of {} referable",
-                s.successes, s.targets
-            ),
-            bars(&rows),
-        )),
-    })
+    let subtitle = format!(
+        "median of repeated runs, sorted; {} of {} referable",
+        s.successes, s.targets
+    );
+    Ok(targets_outcome(
+        md,
+        &rows,
+        &s,
+        "Li–Scalise scene 1: REG time per cube",
+        subtitle,
+    ))
 }
 
 struct ScaleRow {

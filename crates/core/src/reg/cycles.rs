@@ -101,16 +101,7 @@ fn solve_component(
         .expect("a component has variables");
     let plan = plan(m, domains, vars, edges, root);
     let missing = vars.iter().map(|v| domains[*v].count()).sum();
-    let mut run = Run {
-        m,
-        domains,
-        plan: &plan,
-        values: vec![usize::MAX; plan.len()],
-        found: &mut found,
-        missing,
-        steps: 0,
-        first_only: false,
-    };
+    let mut run = Run::new(m, domains, &plan, &mut found, missing, false);
     let complete = run.extend(0, None).is_some();
     let missing = run.missing;
     if !complete {
@@ -121,16 +112,7 @@ fn solve_component(
                 if found[v].get(x) {
                     continue;
                 }
-                let mut run = Run {
-                    m,
-                    domains,
-                    plan: &plan,
-                    values: vec![usize::MAX; plan.len()],
-                    found: &mut found,
-                    missing,
-                    steps: 0,
-                    first_only: true,
-                };
+                let mut run = Run::new(m, domains, &plan, &mut found, missing, true);
                 run.extend(0, Some(x))?;
             }
         }
@@ -204,7 +186,28 @@ struct Run<'a, 'm> {
     first_only: bool,
 }
 
-impl Run<'_, '_> {
+impl<'a, 'm> Run<'a, 'm> {
+    /// A run of `plan` with no value assigned, `missing` values still to find, no step taken.
+    fn new(
+        m: &'a Matcher<'m>,
+        domains: &'a [Bits],
+        plan: &'a [Step],
+        found: &'a mut [Bits],
+        missing: usize,
+        first_only: bool,
+    ) -> Self {
+        Run {
+            m,
+            domains,
+            plan,
+            values: vec![usize::MAX; plan.len()],
+            found,
+            missing,
+            steps: 0,
+            first_only,
+        }
+    }
+
     /// Extends the assignment from position `at`; `Some(true)` when a solution was found and
     /// the run should stop, `None` when out of steps. `root` fixes the first variable's value.
     fn extend(&mut self, at: usize, root: Option<usize>) -> Option<bool> {
