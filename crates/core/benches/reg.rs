@@ -25,6 +25,8 @@ fn main() {
         .map(|i| kb.name(*i).to_string())
         .collect();
     targets.sort();
+    // the apartment's objects by name (a synthetic world numbers its terms anew)
+    let apartment_objects = targets.clone();
     // profiling aid: the synthetic apartment ×k instead (its scaling targets)
     let scaled = std::env::var("KBREG_BENCH_SCALE")
         .ok()
@@ -49,12 +51,7 @@ fn main() {
     let engine = RegEngine::new();
     // profiling aid: each target in its planned state (an overlay) instead
     let planned = std::env::var("KBREG_BENCH_OVERLAY").is_ok().then(|| {
-        let objects: Vec<String> = kb
-            .instances(object)
-            .iter()
-            .map(|i| kb.name(*i).to_string())
-            .collect();
-        kbreg_core::corpus::synth::planned_states(&kb, &objects, scaled.unwrap_or(1))
+        kbreg_core::corpus::synth::planned_states(&kb, &apartment_objects, scaled.unwrap_or(1))
     });
     let reqs: Vec<RegRequest> = targets
         .iter()

@@ -67,6 +67,14 @@ struct Csr {
     targets: Box<[u32]>,
 }
 
+impl Csr {
+    /// The neighbours of `y`.
+    #[inline]
+    fn list(&self, y: usize) -> &[u32] {
+        &self.targets[self.offsets[y] as usize..self.offsets[y + 1] as usize]
+    }
+}
+
 /// The lists a [`NeighbourTable`] computes itself.
 #[derive(Debug)]
 enum Own {
@@ -78,6 +86,8 @@ enum Own {
         base: Neighbours,
         base_kb: Arc<Snapshot>,
         lists: Box<[(usize, OnceLock<List>)]>,
+        /// The written individuals (those of `lists`), as a set.
+        written: Arc<Bits>,
     },
 }
 
@@ -127,9 +137,22 @@ impl NeighbourTable {
                 words[(z / 64) as usize] |= 1 << (z % 64);
             }
         };
-        let csr = match &self.own {
-            Own::All(csr) => Some(csr.get_or_init(|| self.build(kb, index))),
-            Own::Touched { .. } => None,
+        // the lists read in place: this table's own, or its base's but at the written
+        // individuals (a derivation of a derivation reads entry by entry)
+        let (csr, written) = match &self.own {
+            Own::All(csr) => (Some(csr.get_or_init(|| self.build(kb, index))), None),
+            Own::Touched {
+                base,
+                base_kb,
+                written,
+                ..
+            } => match &base.own {
+                Own::All(csr) => (
+                    Some(csr.get_or_init(|| base.build(base_kb, index))),
+                    Some(&**written),
+                ),
+                Own::Touched { .. } => (None, None),
+            },
         };
         for (i, w) in domain.words().iter().enumerate() {
             let mut w = *w;
@@ -137,8 +160,8 @@ impl NeighbourTable {
                 let y = i * 64 + w.trailing_zeros() as usize;
                 w &= w - 1;
                 match csr {
-                    Some(c) => add(&c.targets[c.offsets[y] as usize..c.offsets[y + 1] as usize]),
-                    None => add(self.get(kb, index, y)),
+                    Some(c) if written.is_none_or(|t| !t.get(y)) => add(c.list(y)),
+                    _ => add(self.get(kb, index, y)),
                 }
             }
         }
@@ -149,14 +172,12 @@ impl NeighbourTable {
     #[inline]
     pub fn get<'t>(&'t self, kb: &Snapshot, index: &RegIndex, y: usize) -> &'t [u32] {
         match &self.own {
-            Own::All(csr) => {
-                let csr = csr.get_or_init(|| self.build(kb, index));
-                &csr.targets[csr.offsets[y] as usize..csr.offsets[y + 1] as usize]
-            }
+            Own::All(csr) => csr.get_or_init(|| self.build(kb, index)).list(y),
             Own::Touched {
                 base,
                 base_kb,
                 lists,
+                ..
             } => match lists.binary_search_by_key(&y, |(d, _)| *d) {
                 Ok(at) => lists[at].1.get_or_init(|| {
                     let mut out = Vec::new();
@@ -558,6 +579,7 @@ impl RegIndex {
                         .iter()
                         .map(|d| (d, OnceLock::new()))
                         .collect(),
+                    written: l.touched_dense.clone(),
                 },
             };
             Arc::new(NeighbourTable { p, forward, own })
