@@ -452,3 +452,41 @@ fn candidates_past_65536_values_of_one_property_are_not_wrapped() {
         assert_eq!(ans.expression.text, expected, "n = {n}");
     }
 }
+
+#[test]
+fn variables_may_skip_numbers_without_costing_memory() {
+    // the fuzzer's find: a context variable numbered 99,999,999,994 once made every search
+    // node allocate a domain per skipped number (an allocation of ~800 GB)
+    let (_w, a) = example("pens_and_cups.ttl");
+    let kb = a.snapshot();
+    let answer = |var: &str| {
+        let mut req = RegRequest::new("pen_a");
+        req.context = vec![Triple::new("?0", "isIn", var)];
+        req.symbols.insert(var.to_string(), "cup_d".to_string());
+        refer(&kb, req)
+    };
+    let dense = answer("?1");
+    let sparse = answer("?4294967294");
+    assert_eq!(sparse.success, dense.success);
+    assert_eq!(sparse.cost(), dense.cost());
+    assert_eq!(sparse.expression.text, dense.expression.text);
+    assert_eq!(
+        patterns(&sparse),
+        ["?0 isA Pen", "?4294967294 hasColor blue"]
+    );
+    assert_eq!(sparse.expression.entities["?4294967294"], "cup_d");
+    // landmarks are numbered after the largest number the request used
+    let mut req = RegRequest::new("pen_a");
+    req.context = vec![Triple::new("?5", "isA", "Cup")];
+    req.symbols.insert("?5".into(), "cup_e".into());
+    let ans = refer(&kb, req);
+    assert_eq!(
+        patterns(&ans),
+        ["?0 isA Pen", "?0 isIn ?6", "?6 isA Cup", "?6 hasColor blue"]
+    );
+    // a number past 2³² − 2 is not a variable
+    let mut req = RegRequest::new("pen_a");
+    req.symbols.insert("?99999999994".into(), "cup_e".into());
+    let err = RegEngine::new().refer(&kb, &req).unwrap_err();
+    assert!(err.to_string().contains("?99999999994"), "{err}");
+}

@@ -112,10 +112,14 @@ pub struct Problem {
     pub target: TermId,
     /// The context as patterns.
     pub context: Vec<Pattern>,
-    /// Entity of each context variable (index = variable number; `None` for gaps).
+    /// Entity of each context variable, by position: `?0` (the target), then the request's
+    /// variables in the order of their numbers (dense: a request may skip numbers).
     pub var_entities: Vec<Option<TermId>>,
     /// Variable names as given, by index.
     pub var_names: Vec<Option<Name>>,
+    /// The number the first landmark variable is named with: one more than the largest
+    /// number the request used.
+    pub next_var_number: usize,
     /// Cost of each usable property (absent: unusable).
     pub property_cost: Arc<FxHashMap<TermId, f64>>,
     /// Typing cost.
@@ -151,8 +155,13 @@ fn check_cost(what: &str, x: f64) -> Result<f64, RegError> {
     }
 }
 
-fn var_index(name: &str) -> Option<usize> {
-    name.strip_prefix('?')?.parse().ok()
+/// The number of a variable `?n` (below 2³², so that the landmarks' numbers that follow the
+/// largest never wrap).
+fn var_index(name: &str) -> Option<u32> {
+    name.strip_prefix('?')?
+        .parse::<u32>()
+        .ok()
+        .filter(|n| *n < u32::MAX)
 }
 
 impl Problem {
@@ -180,28 +189,36 @@ impl Problem {
         } else {
             Arc::new(property_costs(kb, req)?)
         };
-        let mut var_entities: Vec<Option<TermId>> = vec![Some(target)];
-        let mut var_names = vec![Some(variable(0))];
+        // the context's variables, numbered densely in the order of their numbers (a request
+        // may skip numbers: `?0` and `?7`; the names stay as given)
+        let mut numbered = Vec::with_capacity(req.symbols.len());
         for (var, entity) in &req.symbols {
-            let i = var_index(var)
+            let n = var_index(var)
                 .ok_or_else(|| invalid(format!("symbol `{var}` is not a variable like ?1")))?;
             let id = kb.require(entity)?;
-            if i == 0 && id != target {
+            if n == 0 && id != target {
                 return Err(invalid(format!(
                     "symbol ?0 is bound to `{entity}` but the target is `{}`",
                     req.target
                 )));
             }
-            if i >= var_entities.len() {
-                var_entities.resize(i + 1, None);
-                var_names.resize(i + 1, None);
+            if n != 0 {
+                numbered.push((n, var.as_str(), id));
             }
-            var_entities[i] = Some(id);
-            var_names[i] = Some(var.as_str().into());
         }
+        numbered.sort_unstable();
+        let mut var_entities: Vec<Option<TermId>> = vec![Some(target)];
+        let mut var_names = vec![Some(variable(0))];
+        let mut slots = FxHashMap::default();
+        for (_, name, id) in &numbered {
+            slots.insert(*name, var_entities.len());
+            var_entities.push(Some(*id));
+            var_names.push(Some((*name).into()));
+        }
+        let next_var_number = numbered.last().map_or(1, |(n, ..)| *n as usize + 1);
         let mut context = Vec::new();
         for t in &req.context {
-            context.push(compile_context(kb, t, &var_entities)?);
+            context.push(compile_context(kb, t, &slots)?);
         }
         let cheapest_property = if default_profile {
             (!property_cost.is_empty()).then_some(DEFAULT_PROPERTY_COST)
@@ -214,6 +231,7 @@ impl Problem {
             context,
             var_entities,
             var_names,
+            next_var_number,
             property_cost,
             typing_cost,
             soft_extra: req.costs.soft_extra,
@@ -282,20 +300,27 @@ fn nearest_cost(
         .unwrap_or(1.0)
 }
 
+/// A context triple as a pattern; `slots` gives each bound variable's position (`?0`, the
+/// target, is position 0).
 fn compile_context(
     kb: &Snapshot,
     t: &Triple,
-    vars: &[Option<TermId>],
+    slots: &FxHashMap<&str, usize>,
 ) -> Result<Pattern, RegError> {
     let slot = |name: &str| -> Result<Slot, RegError> {
         if name.starts_with('?') {
-            let i = var_index(name)
+            let n = var_index(name)
                 .ok_or_else(|| invalid(format!("`{name}` is not a variable like ?1")))?;
-            if vars.get(i).copied().flatten().is_none() {
+            let position = if n == 0 {
+                Some(0)
+            } else {
+                slots.get(name).copied()
+            };
+            let Some(i) = position else {
                 return Err(invalid(format!(
                     "context variable `{name}` in {t} is not bound in the symbol table"
                 )));
-            }
+            };
             Ok(Slot::Var(i))
         } else {
             Ok(Slot::Const(kb.require(name)?))

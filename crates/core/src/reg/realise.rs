@@ -94,7 +94,7 @@ impl<'a> Reading<'a> {
         let mut names: Vec<Option<Name>> = (0..self.vars.len())
             .map(|i| given.get(i).cloned().flatten())
             .collect();
-        let mut next = given.len();
+        let mut next = self.problem.next_var_number;
         for k in order {
             if let Some(w) = self.var_of(k.o)
                 && names[w].is_none()
