@@ -855,6 +855,16 @@ async fn every_error_names_its_field_or_entity() {
         }))
         .await;
     assert_status(symbol, Code::NotFound, &["area_nowhere"]);
+    // a variable number past 2^32 - 2 is refused (one such request once aborted the server)
+    let number = c
+        .reg
+        .refer(options(pb::RegOptions {
+            context: vec![triple("?0", "isInArea", "?99999999994")],
+            symbols: [("?99999999994".to_string(), "area_red".to_string())].into(),
+            ..Default::default()
+        }))
+        .await;
+    assert_status(number, Code::InvalidArgument, &["?99999999994"]);
     let cost = c
         .reg
         .refer(options(pb::RegOptions {
