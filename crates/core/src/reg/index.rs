@@ -407,18 +407,19 @@ impl RegIndex {
     }
 
     /// The description of an individual under the default costs (memoised): a derived
-    /// index shares its base's unless the delta wrote the individual, a value of one of its
-    /// candidates (who has that fact changes) or the holders of one of its properties.
+    /// index shares its base's unless the delta wrote the individual, or changed who has one
+    /// of its candidates or who holds one of their properties (possible only when it wrote
+    /// the candidate's value or changed who holds the property, and only at the individuals
+    /// it wrote: checked there).
     pub(crate) fn default_described(&self, kb: &Snapshot, e: TermId) -> Arc<Described> {
         if let Some(l) = &self.layer
             && !l.touched.contains(&e)
         {
             let theirs = l.base.default_described(&l.base_kb, e);
-            let unchanged = theirs
-                .cands
-                .iter()
-                .all(|c| !l.touched.contains(&c.o) && !l.held_differently.contains(&c.p));
-            if unchanged {
+            let suspect = |c: &super::pairs::Cand| {
+                l.touched.contains(&c.o) || l.held_differently.contains(&c.p)
+            };
+            if theirs.holds_on(kb, self, e, &l.touched_dense, suspect) {
                 return theirs;
             }
         }

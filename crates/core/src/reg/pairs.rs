@@ -89,6 +89,32 @@ impl Described {
         }
     }
 
+    /// True when this description of `entity` (made on another snapshot) holds on `kb` too,
+    /// given that only the individuals in `written` (dense indices) may have other facts there
+    /// and that `suspect` names every candidate whose sets may differ: each suspect's "who has
+    /// it" and "who holds its property" are checked at the written individuals only.
+    pub(crate) fn holds_on(
+        &self,
+        kb: &Snapshot,
+        index: &RegIndex,
+        entity: TermId,
+        written: &Bits,
+        suspect: impl Fn(&Cand) -> bool,
+    ) -> bool {
+        self.cands
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| suspect(c))
+            .all(|(i, c)| {
+                written.iter().all(|d| {
+                    let u = index.universe[d];
+                    let o = if c.o == entity { u } else { c.o };
+                    let holds = !kb.entity(u).out_with(c.p).is_empty();
+                    self.holders[i].get(d) == holds && self.have[i].get(d) == kb.holds(u, c.p, o)
+                })
+            })
+    }
+
     /// The cheapest justification of candidate `i` against distractors `d`: C(p) when some
     /// distractor has `p` with other values, C(p) + `soft_extra` when some has no `p`, none
     /// when every distractor has the fact.
