@@ -17,7 +17,7 @@ fn main() {
         .collect();
     let w = World::new();
     let a = w.create_agent_from("robot", &[], &files).unwrap();
-    let kb = a.snapshot();
+    let mut kb = a.snapshot();
     let object = kb.find("Object").unwrap();
     let mut targets: Vec<String> = kb
         .instances(object)
@@ -25,7 +25,34 @@ fn main() {
         .map(|i| kb.name(*i).to_string())
         .collect();
     targets.sort();
+    // the apartment's objects by name (a synthetic world numbers its terms anew)
+    let apartment_objects = targets.clone();
+    // profiling aid: the synthetic apartment ×k instead (its scaling targets)
+    let scaled = std::env::var("KBREG_BENCH_SCALE")
+        .ok()
+        .and_then(|k| k.parse::<usize>().ok());
+    let synthetic_world = World::new();
+    // profiling aid: another knowledge base (its individuals are the targets)
+    if let Ok(file) = std::env::var("KBREG_BENCH_LOAD") {
+        let agent = synthetic_world.create_agent("loaded").unwrap();
+        agent.load(&[PathBuf::from(file)]).unwrap();
+        kb = agent.snapshot();
+        targets = kb.individuals().map(|i| kb.name(i).to_string()).collect();
+    } else if let Some(k) = scaled {
+        let base = w.create_agent_from("base", &[], &files[..1]).unwrap();
+        let ttl = kbreg_core::corpus::synth::replicate(&base.snapshot(), &kb, k)
+            .doc
+            .to_turtle();
+        let agent = synthetic_world.create_agent("synthetic").unwrap();
+        agent.load_text(&ttl, "ttl", "synthetic").unwrap();
+        targets = kbreg_core::corpus::synth::targets(&targets, k);
+        kb = agent.snapshot();
+    }
     let engine = RegEngine::new();
+    // profiling aid: each target in its planned state (an overlay) instead
+    let planned = std::env::var("KBREG_BENCH_OVERLAY").is_ok().then(|| {
+        kbreg_core::corpus::synth::planned_states(&kb, &apartment_objects, scaled.unwrap_or(1))
+    });
     let reqs: Vec<RegRequest> = targets
         .iter()
         .map(|t| RegRequest::new(t.as_str()))
@@ -38,14 +65,24 @@ fn main() {
         } else {
             vec![RegRequest::new(only.as_str())]
         };
+        let states: Vec<std::sync::Arc<kbreg_core::Snapshot>> = chosen
+            .iter()
+            .map(|req| match &planned {
+                Some(states) => {
+                    let state = states.iter().find(|s| s.target == req.target).unwrap();
+                    std::sync::Arc::new(kb.overlay(&state.delta).unwrap())
+                }
+                None => kb.clone(),
+            })
+            .collect();
         let t = Instant::now();
         let iters: usize = std::env::var("KBREG_BENCH_ITERS")
             .ok()
             .and_then(|v| v.parse().ok())
             .unwrap_or(100_000);
         for _ in 0..iters {
-            for req in &chosen {
-                std::hint::black_box(engine.refer(&kb, req).unwrap());
+            for (req, kb) in chosen.iter().zip(&states) {
+                std::hint::black_box(engine.refer(kb, req).unwrap());
             }
         }
         println!(

@@ -2,7 +2,9 @@
 //! on synthetic apartments, with the SPARQL goal-test baseline, markdown and JSON reports and
 //! the distribution plot.
 
+mod kitchen;
 mod machine;
+mod overlay;
 mod plot;
 mod progress;
 mod report;
@@ -33,8 +35,12 @@ pub enum Corpus {
     Gre3d3,
     /// Li–Scalise scene 1: 15 cubes, 10 referable.
     Scalise,
+    /// A SOMA-typed kitchen map: every drawer, door and handle, success or proven failure.
+    Kitchen,
     /// Synthetic apartments of ×1, ×10, ×100 the size.
     Scaling,
+    /// REG on the agent and on a planner's hypothetical state of it, at each scaling size.
+    Overlay,
     /// All of the above, as a BENCHMARKS.md document.
     All,
 }
@@ -235,6 +241,22 @@ fn settings_line(s: &Settings) -> String {
     )
 }
 
+/// The outcome of a benchmark over a corpus' targets: its report, every target's figures as
+/// JSON, and the plot of their times under `title` and `subtitle`.
+fn targets_outcome(
+    markdown: String,
+    rows: &[Measured],
+    summary: &Summary,
+    title: &str,
+    subtitle: String,
+) -> Outcome {
+    Outcome {
+        markdown,
+        json: summary_json(rows, summary),
+        plot: Some((title.into(), subtitle, bars(rows))),
+    }
+}
+
 fn summary_json(rows: &[Measured], summary: &Summary) -> serde_json::Value {
     serde_json::json!({
         "summary": summary,
@@ -313,20 +335,19 @@ fn run_apartment(ctx: &Ctx) -> anyhow::Result<Outcome> {
         r.answer.target.to_string()
     }));
     md.push_str("\n</details>\n");
-    Ok(Outcome {
-        markdown: md,
-        json: summary_json(&rows, &s),
-        plot: Some((
-            "Apartment: REG time per object".into(),
-            format!(
-                "median of repeated runs, sorted; p50 {}, max {}, {} objects",
-                us(s.p50_us),
-                us(s.max_us),
-                s.targets
-            ),
-            bars(&rows),
-        )),
-    })
+    let subtitle = format!(
+        "median of repeated runs, sorted; p50 {}, max {}, {} objects",
+        us(s.p50_us),
+        us(s.max_us),
+        s.targets
+    );
+    Ok(targets_outcome(
+        md,
+        &rows,
+        &s,
+        "Apartment: REG time per object",
+        subtitle,
+    ))
 }
 
 fn run_gre3d3(ctx: &Ctx) -> anyhow::Result<Outcome> {
@@ -538,18 +559,17 @@ fn run_scalise(ctx: &Ctx) -> anyhow::Result<Outcome> {
     md.push_str(&report::targets_table(&rows, &|r| {
         r.answer.target.to_string()
     }));
-    Ok(Outcome {
-        markdown: md,
-        json: summary_json(&rows, &s),
-        plot: Some((
-            "Li–Scalise scene 1: REG time per cube".into(),
-            format!(
-                "median of repeated runs, sorted; {} of {} referable",
-                s.successes, s.targets
-            ),
-            bars(&rows),
-        )),
-    })
+    let subtitle = format!(
+        "median of repeated runs, sorted; {} of {} referable",
+        s.successes, s.targets
+    );
+    Ok(targets_outcome(
+        md,
+        &rows,
+        &s,
+        "Li–Scalise scene 1: REG time per cube",
+        subtitle,
+    ))
 }
 
 struct ScaleRow {
@@ -563,24 +583,38 @@ struct ScaleRow {
     summary: Summary,
 }
 
-fn run_scaling(ctx: &Ctx) -> anyhow::Result<Outcome> {
+/// The apartment's objects (the scaling targets of replica 0).
+fn apartment_objects(ctx: &Ctx) -> anyhow::Result<Vec<String>> {
+    let files = apartment_files(&ctx.ontologies);
+    let (_w, full) = load("robot", &files)?;
+    instances(&full, "Object")
+}
+
+/// The synthetic apartment ×k loaded as one agent: its world, the agent's name, its snapshot
+/// and the load time (parsing, reasoning and publishing the Turtle).
+fn synthetic(ctx: &Ctx, k: usize) -> anyhow::Result<(World, String, Arc<Snapshot>, Duration)> {
     let files = apartment_files(&ctx.ontologies);
     let world = World::new();
     let base = world
         .create_agent_from("base", &[], &files[..1])?
         .snapshot();
     let full = world.create_agent_from("robot", &[], &files)?.snapshot();
-    let objects = instances(&full, "Object")?;
+    let ttl = synth::replicate(&base, &full, k).doc.to_turtle();
+    let started = Instant::now();
+    let w = World::new();
+    let name = format!("synthetic_x{k}");
+    let agent = w.create_agent(&name)?;
+    agent.load_text(&ttl, "ttl", &format!("synthetic ×{k}"))?;
+    let load = started.elapsed();
+    let kb = agent.snapshot();
+    Ok((w, name, kb, load))
+}
+
+fn run_scaling(ctx: &Ctx) -> anyhow::Result<Outcome> {
+    let objects = apartment_objects(ctx)?;
     let mut sizes = Vec::new();
     for &k in &ctx.scales {
-        let synthetic = synth::replicate(&base, &full, k);
-        let ttl = synthetic.doc.to_turtle();
-        let started = Instant::now();
-        let w = World::new();
-        let agent = w.create_agent(&format!("synthetic_x{k}"))?;
-        agent.load_text(&ttl, "ttl", &format!("synthetic ×{k}"))?;
-        let load = started.elapsed();
-        let kb = agent.snapshot();
+        let (_w, _, kb, load) = synthetic(ctx, k)?;
         let index = {
             let mut t: Vec<Duration> = (0..3)
                 .map(|_| {
@@ -723,7 +757,9 @@ fn corpus_name(c: Corpus) -> &'static str {
         Corpus::Apartment => "apartment",
         Corpus::Gre3d3 => "gre3d3",
         Corpus::Scalise => "scalise",
+        Corpus::Kitchen => "kitchen",
         Corpus::Scaling => "scaling",
+        Corpus::Overlay => "overlay",
         Corpus::All => "all",
     }
 }
@@ -771,7 +807,9 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
             Corpus::Apartment,
             Corpus::Gre3d3,
             Corpus::Scalise,
+            Corpus::Kitchen,
             Corpus::Scaling,
+            Corpus::Overlay,
         ],
         c => vec![c],
     };
@@ -781,7 +819,9 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
             Corpus::Apartment => run_apartment(&ctx),
             Corpus::Gre3d3 => run_gre3d3(&ctx),
             Corpus::Scalise => run_scalise(&ctx),
+            Corpus::Kitchen => kitchen::run(&ctx),
             Corpus::Scaling => run_scaling(&ctx),
+            Corpus::Overlay => overlay::run(&ctx, &apartment_objects(&ctx)?),
             Corpus::All => unreachable!("expanded above"),
         }?;
         outcomes.push((*c, outcome));

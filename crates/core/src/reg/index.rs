@@ -1,10 +1,27 @@
-//! What REG derives once per snapshot (and caches by agent version): the dense numbering of
-//! individuals its bitsets use, which individuals are nameable and which classes are usable.
+//! What REG derives once per snapshot (and caches by content stamp): the dense numbering of
+//! individuals its bitsets use, which individuals are nameable and which classes are usable,
+//! and memo tables filled on first use (profiles, candidates, typing classes, unary bitsets,
+//! neighbour lists, the holders of each property, property words).
+//!
+//! An overlay's index is *derived* from its base's ([`RegIndex::derive`]): the numbering, the
+//! names and every memo entry that does not depend on a record the delta wrote are the base's
+//! own (looked up there, computed there when missing); only the entries that read a written
+//! record are the overlay's. Which entries read which record:
+//!
+//! | memo | key | reads the records of |
+//! |---|---|---|
+//! | profile, typing classes | entity `e` | `e` (its facts, their flags, its asserted types) |
+//! | description (candidates, who has each, who holds its property) | entity `e` | `e`, each candidate's value, the holders of each candidate's property |
+//! | unary bitset | `isA c`, `(p, c)`, `(c, p)` | `c` (a class's record holds its instances; an entity's its incoming and outgoing facts) |
+//! | neighbour list | (`p`, direction, `y`) | `y` |
+//! | holders of `p` | `p` | every individual: the base's set, re-read at the written ones |
+//!
+//! Everything else (which terms are individuals, labels, the schema) must be unchanged for a
+//! derivation; an overlay that changes them gets an index of its own.
 
 use super::bits::Bits;
-use super::lazy::LazyTable;
 use super::matcher::{Pred, Slot};
-use super::pairs::PairTable;
+use super::pairs::Described;
 use super::realise::PropertyWords;
 use crate::kb::snapshot::Snapshot;
 use crate::vocab::TermId;
@@ -26,9 +43,152 @@ pub struct ProfileEntry {
     pub direct: bool,
 }
 
-/// The neighbours of every individual through one property in one direction, by dense
-/// index, each filled on first use (see [`RegIndex::neighbours`]).
-pub type Neighbours = Arc<LazyTable<Bits>>;
+/// The neighbours of every individual through one property in one direction (see
+/// [`RegIndex::neighbours`]).
+pub type Neighbours = Arc<NeighbourTable>;
+
+/// Neighbour lists by dense index: a published snapshot's table holds every individual's in
+/// one array, built on first use; a derived index's table reads its base's for every
+/// individual the delta did not write, and computes its own only for those it wrote.
+#[derive(Debug)]
+pub struct NeighbourTable {
+    p: TermId,
+    forward: bool,
+    own: Own,
+}
+
+/// One individual's neighbours, by dense index.
+type List = Box<[u32]>;
+
+/// Every individual's neighbours in one array: `y`'s are `targets[offsets[y]..offsets[y + 1]]`.
+#[derive(Debug)]
+struct Csr {
+    offsets: Box<[u32]>,
+    targets: Box<[u32]>,
+}
+
+impl Csr {
+    /// The neighbours of `y`.
+    #[inline]
+    fn list(&self, y: usize) -> &[u32] {
+        &self.targets[self.offsets[y] as usize..self.offsets[y + 1] as usize]
+    }
+}
+
+/// The lists a [`NeighbourTable`] computes itself.
+#[derive(Debug)]
+enum Own {
+    /// Every individual's (an index of its own).
+    All(OnceLock<Csr>),
+    /// Only the written individuals' (by dense index, sorted); the others are the base's,
+    /// read on the base's snapshot.
+    Touched {
+        base: Neighbours,
+        base_kb: Arc<Snapshot>,
+        lists: Box<[(usize, OnceLock<List>)]>,
+        /// The written individuals (those of `lists`), as a set.
+        written: Arc<Bits>,
+    },
+}
+
+impl NeighbourTable {
+    /// The neighbours of `y` on `kb`, as dense indices of individuals in increasing order.
+    fn compute(&self, kb: &Snapshot, index: &RegIndex, y: usize, out: &mut Vec<u32>) {
+        let e = index.universe[y];
+        let dense = |id: TermId| {
+            index
+                .dense(id)
+                .map(|d| crate::num::u32_of(d, "individuals"))
+        };
+        if self.forward {
+            out.extend(kb.subjects(self.p, e).filter_map(dense));
+        } else {
+            out.extend(kb.objects(e, self.p).filter_map(dense));
+        }
+    }
+
+    /// Every individual's neighbours.
+    fn build(&self, kb: &Snapshot, index: &RegIndex) -> Csr {
+        let mut offsets = Vec::with_capacity(index.len() + 1);
+        let mut targets = Vec::new();
+        offsets.push(0);
+        for y in 0..index.len() {
+            self.compute(kb, index, y, &mut targets);
+            offsets.push(crate::num::u32_of(targets.len(), "neighbour lists"));
+        }
+        Csr {
+            offsets: offsets.into(),
+            targets: targets.into(),
+        }
+    }
+
+    /// The union of the entries of the individuals in `domain`, added to `out` (the hot loop
+    /// of the matcher's semi-joins: one pass over the words, the lists read in place).
+    pub(crate) fn union_into(
+        &self,
+        kb: &Snapshot,
+        index: &RegIndex,
+        domain: &Bits,
+        out: &mut Bits,
+    ) {
+        let words = out.words_mut();
+        let mut add = |list: &[u32]| {
+            for &z in list {
+                words[(z / 64) as usize] |= 1 << (z % 64);
+            }
+        };
+        // the lists read in place: this table's own, or its base's but at the written
+        // individuals (a derivation of a derivation reads entry by entry)
+        let (csr, written) = match &self.own {
+            Own::All(csr) => (Some(csr.get_or_init(|| self.build(kb, index))), None),
+            Own::Touched {
+                base,
+                base_kb,
+                written,
+                ..
+            } => match &base.own {
+                Own::All(csr) => (
+                    Some(csr.get_or_init(|| base.build(base_kb, index))),
+                    Some(&**written),
+                ),
+                Own::Touched { .. } => (None, None),
+            },
+        };
+        for (i, w) in domain.words().iter().enumerate() {
+            let mut w = *w;
+            while w != 0 {
+                let y = i * 64 + w.trailing_zeros() as usize;
+                w &= w - 1;
+                match csr {
+                    Some(c) if written.is_none_or(|t| !t.get(y)) => add(c.list(y)),
+                    _ => add(self.get(kb, index, y)),
+                }
+            }
+        }
+    }
+
+    /// Entry `y` (a dense index): forward, the subjects of (p, y); backward, the objects of
+    /// (y, p) — as dense indices of individuals, in increasing order.
+    #[inline]
+    pub fn get<'t>(&'t self, kb: &Snapshot, index: &RegIndex, y: usize) -> &'t [u32] {
+        match &self.own {
+            Own::All(csr) => csr.get_or_init(|| self.build(kb, index)).list(y),
+            Own::Touched {
+                base,
+                base_kb,
+                lists,
+                ..
+            } => match lists.binary_search_by_key(&y, |(d, _)| *d) {
+                Ok(at) => lists[at].1.get_or_init(|| {
+                    let mut out = Vec::new();
+                    self.compute(kb, index, y, &mut out);
+                    out.into()
+                }),
+                Err(_) => base.get(base_kb, index, y),
+            },
+        }
+    }
+}
 
 /// A memo table shared by the searches on one snapshot.
 #[derive(Debug)]
@@ -52,26 +212,91 @@ impl<K: std::hash::Hash + Eq, V: Clone> Memo<K, V> {
 /// The cost of every property under the default profile.
 pub const DEFAULT_PROPERTY_COST: f64 = 1.0;
 
+/// A unary pattern's key: `(Type(c), Const(c), _)` for the instances of `c`, `(Prop(p),
+/// Const(c), true)` for the subjects of (p, c), `(Prop(p), Const(c), false)` for the objects
+/// of (c, p).
+pub type UnaryKey = (Pred, Slot, bool);
+
+#[derive(Debug)]
+struct Memos {
+    profiles: Memo<TermId, Profile>,
+    classes: Memo<TermId, Arc<[TermId]>>,
+    unary: Memo<UnaryKey, Arc<Bits>>,
+    neighbours: Memo<(TermId, bool), Neighbours>,
+    holders: Memo<TermId, Arc<Bits>>,
+    words: Memo<TermId, Arc<PropertyWords>>,
+    described: Memo<TermId, Arc<Described>>,
+    default_costs: OnceLock<Arc<FxHashMap<TermId, f64>>>,
+}
+
+impl Memos {
+    fn new() -> Memos {
+        Memos {
+            profiles: Memo::new(),
+            classes: Memo::new(),
+            unary: Memo::new(),
+            neighbours: Memo::new(),
+            holders: Memo::new(),
+            words: Memo::new(),
+            described: Memo::new(),
+            default_costs: OnceLock::new(),
+        }
+    }
+}
+
+/// What a derived index reads from its base.
+#[derive(Debug)]
+struct Layer {
+    base: Arc<RegIndex>,
+    /// The snapshot the base index is of (whole-universe entries are computed on it).
+    base_kb: Arc<Snapshot>,
+    /// The terms whose records the delta wrote.
+    touched: FxHashSet<TermId>,
+    /// The same, for individuals, by dense index.
+    touched_dense: Arc<Bits>,
+    /// The properties some written individual gained or lost altogether (whose holders
+    /// differ from the base's).
+    held_differently: FxHashSet<TermId>,
+}
+
+/// The distinct properties of an entity's facts, in order.
+fn properties_of(e: &crate::kb::snapshot::Entity) -> impl Iterator<Item = TermId> + '_ {
+    e.out
+        .iter()
+        .enumerate()
+        .filter(|(i, edge)| *i == 0 || e.out[i - 1].p != edge.p)
+        .map(|(_, edge)| edge.p)
+}
+
 /// Per-snapshot REG data.
 #[derive(Debug)]
 pub struct RegIndex {
     /// Individuals, by dense index.
-    pub universe: Vec<TermId>,
+    pub universe: Arc<[TermId]>,
     /// `TermId.index()` → dense index + 1 (0: not an individual).
-    dense: Vec<u32>,
+    dense: Arc<[u32]>,
     /// Individuals with a label no other individual carries, in the working language.
-    pub nameable: FxHashMap<TermId, Arc<str>>,
+    pub nameable: Arc<FxHashMap<TermId, Arc<str>>>,
     /// Classes with a label no other class carries.
-    pub usable_classes: FxHashMap<TermId, Arc<str>>,
+    pub usable_classes: Arc<FxHashMap<TermId, Arc<str>>>,
     /// The language the labels were read in.
     pub language: Arc<str>,
-    profiles: Memo<TermId, Profile>,
-    classes: Memo<TermId, Arc<[TermId]>>,
-    unary: Memo<(Pred, Slot, bool), Arc<Bits>>,
-    neighbours: Memo<(TermId, bool), Neighbours>,
-    words: Memo<TermId, Arc<PropertyWords>>,
-    default_costs: OnceLock<Arc<FxHashMap<TermId, f64>>>,
-    pair_tables: Memo<TermId, Arc<PairTable>>,
+    memos: Memos,
+    layer: Option<Layer>,
+}
+
+/// The labels unique to one term of a kind, in a language: the smallest when there are several.
+fn unique_labels(table: FxHashMap<&str, (TermId, usize)>) -> FxHashMap<TermId, Arc<str>> {
+    let mut out: FxHashMap<TermId, Arc<str>> = FxHashMap::default();
+    for (text, (id, n)) in table {
+        if n == 1 {
+            let keep = out.get(&id).is_none_or(|old| text < &**old);
+            if keep {
+                out.insert(id, text.into());
+            }
+        }
+    }
+    out
 }
 
 impl RegIndex {
@@ -103,47 +328,113 @@ impl RegIndex {
                 entry.1 += 1;
             }
         }
-        let unique = |table: FxHashMap<&str, (TermId, usize)>| {
-            let mut out: FxHashMap<TermId, Arc<str>> = FxHashMap::default();
-            for (text, (id, n)) in table {
-                if n == 1 {
-                    // several unique labels: keep the smallest, for determinism
-                    let keep = out.get(&id).is_none_or(|old| text < &**old);
-                    if keep {
-                        out.insert(id, text.into());
-                    }
-                }
-            }
-            out
-        };
         RegIndex {
-            universe,
-            dense,
-            nameable: unique(ind_labels),
-            usable_classes: unique(class_labels),
+            universe: universe.into(),
+            dense: dense.into(),
+            nameable: Arc::new(unique_labels(ind_labels)),
+            usable_classes: Arc::new(unique_labels(class_labels)),
             language: language.into(),
-            profiles: Memo::new(),
-            classes: Memo::new(),
-            unary: Memo::new(),
-            neighbours: Memo::new(),
-            words: Memo::new(),
-            default_costs: OnceLock::new(),
-            pair_tables: Memo::new(),
+            memos: Memos::new(),
+            layer: None,
         }
     }
 
-    /// The pair table of an entity under the default costs (memoised).
-    pub(crate) fn pair_table(
-        &self,
-        a: TermId,
-        make: impl FnOnce() -> Arc<PairTable>,
-    ) -> Arc<PairTable> {
-        self.pair_tables.get_or(a, make)
+    /// The index of `kb`, an overlay of `base_kb` whose delta wrote the records of `touched`,
+    /// derived from `base` (the index of `base_kb` in the same language): `None` when the
+    /// delta changed what a derivation shares (the schema, which terms are individuals, a
+    /// label).
+    pub(crate) fn derive(
+        base: Arc<RegIndex>,
+        base_kb: &Arc<Snapshot>,
+        kb: &Snapshot,
+        touched: Vec<TermId>,
+    ) -> Option<RegIndex> {
+        if !Arc::ptr_eq(&base_kb.schema, &kb.schema) {
+            return None;
+        }
+        let mut touched_dense = Bits::empty(base.len());
+        let mut held_differently = FxHashSet::default();
+        for t in &touched {
+            let (was, is) = (base_kb.entity(*t), kb.entity(*t));
+            if was.individual != is.individual || was.labels != is.labels {
+                return None;
+            }
+            if let Some(d) = base.dense(*t) {
+                touched_dense.set(d);
+                let (mut before, mut after) =
+                    (properties_of(was).peekable(), properties_of(is).peekable());
+                // both in order: a merge finds the properties only one side has
+                loop {
+                    match (before.peek(), after.peek()) {
+                        (Some(a), Some(b)) if a == b => {
+                            before.next();
+                            after.next();
+                        }
+                        (Some(a), Some(b)) if a < b => held_differently.extend(before.next()),
+                        (Some(_), Some(_)) | (None, Some(_)) => {
+                            held_differently.extend(after.next())
+                        }
+                        (Some(_), None) => held_differently.extend(before.next()),
+                        (None, None) => break,
+                    }
+                }
+            }
+        }
+        Some(RegIndex {
+            universe: base.universe.clone(),
+            dense: base.dense.clone(),
+            nameable: base.nameable.clone(),
+            usable_classes: base.usable_classes.clone(),
+            language: base.language.clone(),
+            memos: Memos::new(),
+            layer: Some(Layer {
+                base,
+                base_kb: base_kb.clone(),
+                touched: touched.into_iter().collect(),
+                touched_dense: Arc::new(touched_dense),
+                held_differently,
+            }),
+        })
+    }
+
+    /// The base index when the entry of `e` is the base's (the delta did not write `e`).
+    #[inline]
+    fn base_for(&self, e: TermId) -> Option<&RegIndex> {
+        self.layer
+            .as_ref()
+            .filter(|l| !l.touched.contains(&e))
+            .map(|l| &*l.base)
+    }
+
+    /// The description of an individual under the default costs (memoised): a derived
+    /// index shares its base's unless the delta wrote the individual, or changed who has one
+    /// of its candidates or who holds one of their properties (possible only when it wrote
+    /// the candidate's value or changed who holds the property, and only at the individuals
+    /// it wrote: checked there).
+    pub(crate) fn default_described(&self, kb: &Snapshot, e: TermId) -> Arc<Described> {
+        if let Some(l) = &self.layer
+            && !l.touched.contains(&e)
+        {
+            let theirs = l.base.default_described(&l.base_kb, e);
+            let suspect = |c: &super::pairs::Cand| {
+                l.touched.contains(&c.o) || l.held_differently.contains(&c.p)
+            };
+            if theirs.holds_on(kb, self, e, &l.touched_dense, suspect) {
+                return theirs;
+            }
+        }
+        self.memos
+            .described
+            .get_or(e, || Arc::new(Described::with_default_costs(kb, self, e)))
     }
 
     /// Every property cost 1: the cost map of a request with the default profile.
     pub fn default_costs(&self, kb: &Snapshot) -> Arc<FxHashMap<TermId, f64>> {
-        self.default_costs
+        if let Some(l) = &self.layer {
+            return l.base.default_costs(kb);
+        }
+        self.memos
+            .default_costs
             .get_or_init(|| {
                 let all = kb.schema().properties();
                 Arc::new(all.map(|(p, _)| (p, DEFAULT_PROPERTY_COST)).collect())
@@ -153,7 +444,10 @@ impl RegIndex {
 
     /// The profile of an individual (memoised for this snapshot).
     pub fn profile(&self, kb: &Snapshot, e: TermId) -> Profile {
-        self.profiles.get_or(e, || {
+        if let Some(base) = self.base_for(e) {
+            return base.profile(kb, e);
+        }
+        self.memos.profiles.get_or(e, || {
             let ent = kb.entity(e);
             let mut out: Vec<ProfileEntry> = Vec::new();
             for edge in &ent.out {
@@ -184,7 +478,10 @@ impl RegIndex {
     /// The most specific usable classes of an individual: walk up from its asserted types and
     /// stop at the first level that has usable classes (memoised).
     pub fn typing_classes(&self, kb: &Snapshot, e: TermId) -> Arc<[TermId]> {
-        self.classes.get_or(e, || {
+        if let Some(base) = self.base_for(e) {
+            return base.typing_classes(kb, e);
+        }
+        self.memos.classes.get_or(e, || {
             let schema = kb.schema();
             let mut level: Vec<TermId> = kb.entity(e).asserted_types.clone();
             let mut seen: FxHashSet<TermId> = FxHashSet::default();
@@ -217,8 +514,15 @@ impl RegIndex {
 
     /// The bitset of a unary pattern: instances of a class, subjects of (p, c) (`subject`
     /// true) or objects of (c, p) (memoised).
-    pub fn unary_bits(&self, kb: &Snapshot, key: (Pred, Slot, bool)) -> Arc<Bits> {
-        self.unary.get_or(key, || {
+    pub fn unary_bits(&self, kb: &Snapshot, key: UnaryKey) -> Arc<Bits> {
+        let constant = match key {
+            (Pred::Type(c), _, _) | (_, Slot::Const(c), _) => Some(c),
+            _ => None,
+        };
+        if let Some(base) = constant.and_then(|c| self.base_for(c)) {
+            return base.unary_bits(kb, key);
+        }
+        self.memos.unary.get_or(key, || {
             Arc::new(match key {
                 (Pred::Type(c), _, _) => self.bits_of(kb.instances(c).iter().copied()),
                 (Pred::Prop(p), Slot::Const(c), true) => self.bits_of(kb.subjects(p, c)),
@@ -228,39 +532,69 @@ impl RegIndex {
         })
     }
 
-    /// The neighbour table of property `p`: forward, entry `y` will hold the subjects of
-    /// (p, y); backward, the objects of (y, p). Entries are computed by
-    /// [`RegIndex::neighbour_bits`] when first needed, so a table costs nothing for the
-    /// individuals a search never reaches (an overlay's index is built for one request).
-    pub fn neighbours(&self, p: TermId, forward: bool) -> Neighbours {
-        self.neighbours
-            .get_or((p, forward), || Arc::new(LazyTable::new(self.len())))
-    }
-
-    /// Entry `y` (a dense index) of the neighbour table of `p` taken from
-    /// [`RegIndex::neighbours`].
-    #[inline]
-    pub fn neighbour_bits<'t>(
-        &self,
-        kb: &Snapshot,
-        table: &'t Neighbours,
-        p: TermId,
-        y: usize,
-        forward: bool,
-    ) -> &'t Bits {
-        table.get_or_init(y, || {
-            let e = self.universe[y];
-            if forward {
-                self.bits_of(kb.subjects(p, e))
-            } else {
-                self.bits_of(kb.objects(e, p))
+    /// The individuals that have at least one fact with property `p` (any object): those a
+    /// candidate `(p, o)` tells apart *hard* when they lack it (memoised; a derived index
+    /// re-reads only the individuals its delta wrote).
+    pub fn holders(&self, kb: &Snapshot, p: TermId) -> Arc<Bits> {
+        if let Some(l) = &self.layer
+            && !l.held_differently.contains(&p)
+        {
+            return l.base.holders(&l.base_kb, p);
+        }
+        self.memos.holders.get_or(p, || {
+            let holds = |e: TermId| !kb.entity(e).out_with(p).is_empty();
+            let Some(layer) = &self.layer else {
+                let mut b = Bits::empty(self.len());
+                for (i, e) in self.universe.iter().enumerate() {
+                    if holds(*e) {
+                        b.set(i);
+                    }
+                }
+                return Arc::new(b);
+            };
+            let base = layer.base.holders(&layer.base_kb, p);
+            let mut b = (*base).clone();
+            for d in layer.touched_dense.iter() {
+                if holds(self.universe[d]) {
+                    b.set(d);
+                } else {
+                    b.clear(d);
+                }
             }
+            Arc::new(b)
         })
     }
 
-    /// How a property is said in the index's language (memoised).
+    /// The neighbour table of property `p`: forward, entry `y` holds the subjects of (p, y);
+    /// backward, the objects of (y, p). A table is built on its first read
+    /// (`NeighbourTable::get`), in one pass over the individuals.
+    pub fn neighbours(&self, p: TermId, forward: bool) -> Neighbours {
+        self.memos.neighbours.get_or((p, forward), || {
+            let own = match &self.layer {
+                None => Own::All(OnceLock::new()),
+                Some(l) => Own::Touched {
+                    base: l.base.neighbours(p, forward),
+                    base_kb: l.base_kb.clone(),
+                    lists: l
+                        .touched_dense
+                        .iter()
+                        .map(|d| (d, OnceLock::new()))
+                        .collect(),
+                    written: l.touched_dense.clone(),
+                },
+            };
+            Arc::new(NeighbourTable { p, forward, own })
+        })
+    }
+
+    /// How a property is said in the index's language (memoised; labels are never changed
+    /// by a derivation's delta).
     pub fn words(&self, kb: &Snapshot, p: TermId) -> Arc<PropertyWords> {
-        self.words
+        if let Some(l) = &self.layer {
+            return l.base.words(kb, p);
+        }
+        self.memos
+            .words
             .get_or(p, || Arc::new(PropertyWords::of(kb, p, &self.language)))
     }
 
@@ -299,5 +633,10 @@ impl RegIndex {
     #[inline]
     pub fn is_nameable(&self, id: TermId) -> bool {
         self.nameable.contains_key(&id)
+    }
+
+    /// True when this index was derived from a base's (an overlay's).
+    pub fn is_derived(&self) -> bool {
+        self.layer.is_some()
     }
 }

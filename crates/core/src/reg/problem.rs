@@ -139,6 +139,8 @@ pub struct Problem {
     pub budget: Budget,
     /// The cheapest transition (for the heuristic).
     pub min_step: f64,
+    /// The cheapest usable property (infinite when none is usable).
+    pub cheapest_property: f64,
 }
 
 fn invalid(msg: impl Into<String>) -> RegError {
@@ -244,7 +246,28 @@ impl Problem {
             goal_test: req.goal_test,
             budget: req.budget.clone(),
             min_step,
+            cheapest_property: cheapest_property.unwrap_or(f64::INFINITY),
         })
+    }
+}
+
+impl Problem {
+    /// True when every context pattern holds once each variable's entity is mapped by
+    /// `image` (the identity: the context is true of the entities themselves).
+    pub(crate) fn context_holds(&self, kb: &Snapshot, image: impl Fn(TermId) -> TermId) -> bool {
+        let slot = |s: Slot| match s {
+            Slot::Var(i) => self.var_entities.get(i).copied().flatten().map(&image),
+            Slot::Const(c) => Some(c),
+        };
+        self.context
+            .iter()
+            .all(|pat| match (slot(pat.s), slot(pat.o)) {
+                (Some(s), Some(o)) => match pat.p {
+                    Pred::Type(c) => kb.has_type(s, c),
+                    Pred::Prop(p) => kb.holds(s, p, o),
+                },
+                _ => false,
+            })
     }
 }
 

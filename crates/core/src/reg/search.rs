@@ -14,8 +14,8 @@ use super::answer::{self, Found};
 use super::bits::Bits;
 use super::evals::{Arenas, Eval, Span};
 use super::index::RegIndex;
-use super::matcher::{LocalBits, Matcher, Pattern, Pred, Slot};
-use super::pairs::Differences;
+use super::matcher::{LocalBits, Matcher, Pattern, Pred, Since, Slot};
+use super::pairs::{Among, Differences, SPARSE};
 use super::problem::{GoalTest, Problem, RegRequest};
 use super::scratch::Buffers;
 use super::{RegAnswer, RegError};
@@ -149,7 +149,21 @@ pub struct Search {
     pairs: Differences,
     local_bits: LocalBits,
     arenas: Arenas,
-    best: Vec<f64>,
+    /// Scratch sets: a variable's distractors, the target's distractors still left.
+    left: Bits,
+    /// Every individual.
+    full: Bits,
+    /// No individual.
+    nobody: Arc<Bits>,
+    /// Scratch: the distractors no way rules out.
+    stuck: Bits,
+    /// The context holds of the entities themselves (see [`Search::lower_bound`]).
+    identity_context: bool,
+    /// Some individual that can become a landmark has a fact towards the target that no
+    /// candidate of the target mirrors (see [`Search::loose_incoming`]).
+    loose: bool,
+    /// Scratch: the members of a small set of distractors.
+    members: Vec<usize>,
     named_pending: bool,
     budget_exhausted: bool,
     /// False: a plain uniform-cost search (the heuristic only prunes dead ends), the
@@ -169,10 +183,10 @@ impl Drop for Search {
             heap: take(&mut self.heap),
             scratch: take(&mut self.scratch),
             child_set: take(&mut self.child_set),
-            best: take(&mut self.best),
             pairs: take(&mut self.pairs),
             local_bits: take(&mut self.local_bits),
             arenas: take(&mut self.arenas),
+            members: take(&mut self.members),
         }
         .give();
     }
@@ -191,7 +205,31 @@ impl Search {
         index: Arc<RegIndex>,
         req: &RegRequest,
     ) -> Result<Search, RegError> {
+        Search::prepare(kb, index, req, true)
+    }
+
+    /// The reference the tests hold the search to: plain uniform-cost (no heuristic beyond
+    /// dead ends) and no unreferability decided beforehand.
+    #[cfg(test)]
+    pub(crate) fn plain(
+        kb: Arc<Snapshot>,
+        index: Arc<RegIndex>,
+        req: &RegRequest,
+    ) -> Result<Search, RegError> {
+        let mut s = Search::prepare(kb, index, req, false)?;
+        s.guided = false;
+        Ok(s)
+    }
+
+    /// A search, with the target's inseparable distractors decided first when `decide`.
+    fn prepare(
+        kb: Arc<Snapshot>,
+        index: Arc<RegIndex>,
+        req: &RegRequest,
+        decide: bool,
+    ) -> Result<Search, RegError> {
         let problem = Problem::compile(&kb, &index, req)?;
+        let index_len = index.len();
         let named_pending = index.is_nameable(problem.target);
         let hopeless = Bits::empty(index.len());
         let b = Buffers::take();
@@ -215,11 +253,30 @@ impl Search {
             pairs: b.pairs,
             local_bits: b.local_bits,
             arenas: b.arenas,
-            best: b.best,
+            left: Bits::empty(0),
+            full: Bits::full(index_len),
+            nobody: Arc::new(Bits::empty(index_len)),
+            stuck: Bits::empty(0),
+            identity_context: false,
+            loose: true,
+            members: b.members,
             named_pending,
             budget_exhausted: false,
             guided: true,
         };
+        s.identity_context = s.problem.var_entities.iter().all(Option::is_some)
+            && s.problem.context_holds(&s.kb, |e| e);
+        s.loose = s.loose_incoming();
+        if decide && !s.named_pending {
+            let matcher = Matcher::with_local(&s.kb, &s.index, &s.local_bits);
+            s.hopeless = super::inseparable::inseparable(
+                &s.kb,
+                &s.index,
+                &matcher,
+                &s.problem,
+                &mut s.pairs,
+            );
+        }
         s.push_node(ROOT, ROOT, 0.0, 0.0, &[], set_hash(&[]));
         Ok(s)
     }
@@ -402,7 +459,7 @@ impl Search {
         };
         // the projections are only needed once every variable is typed
         if pending.is_none() {
-            self.project(&mut eval);
+            self.project(id, &mut eval);
             self.conclude(id, &mut eval, ctx_vars);
         }
         self.nodes[id].eval = Some(eval);
@@ -414,7 +471,7 @@ impl Search {
         let parent = self.nodes[id].parent;
         let matcher = Matcher::with_local(&self.kb, &self.index, &self.local_bits);
         let a = &mut self.arenas;
-        let full = Bits::full(self.index.len());
+        let full = &self.full;
         match self.nodes.get(parent as usize).and_then(|p| p.eval) {
             Some(pe) => {
                 let k = self.keys[self.nodes[id].triple as usize];
@@ -424,7 +481,7 @@ impl Search {
                 let vars = a.copy_vars(pe.vars, landmark.then_some(k.o));
                 let new = pattern(k, a.vars(vars));
                 let patterns = a.copy_patterns(pe.patterns, [new]);
-                let unary = a.copy_bits(pe.unary, vars.len(), &full);
+                let unary = a.copy_bits(pe.unary, vars.len(), full);
                 matcher.apply_unary(&new, a.bits_mut(unary));
                 (vars, patterns, unary)
             }
@@ -440,7 +497,7 @@ impl Search {
                 );
                 let patterns =
                     a.copy_patterns(Span::default(), self.problem.context.iter().copied());
-                let unary = a.copy_bits(Span::default(), vars.len(), &full);
+                let unary = a.copy_bits(Span::default(), vars.len(), full);
                 for pat in &self.problem.context {
                     matcher.apply_unary(pat, a.bits_mut(unary));
                 }
@@ -449,16 +506,36 @@ impl Search {
         }
     }
 
-    /// The exact projections of a typed node's reference, by the request's goal test.
-    fn project(&mut self, eval: &mut Eval) {
+    /// The exact projections of a typed node's reference, by the request's goal test. The
+    /// bitset matcher starts from the nearest ancestor's projections (a reference only gains
+    /// patterns down the path, so its projections only shrink), narrowed by the node's unary
+    /// domains, and revises first what that narrowing and the later patterns touch.
+    fn project(&mut self, id: usize, eval: &mut Eval) {
         let a = &mut self.arenas;
-        let full = Bits::full(self.index.len());
-        eval.proj = a.copy_bits(eval.unary, eval.vars.len(), &full);
+        eval.proj = a.copy_bits(eval.unary, eval.vars.len(), &self.full);
         match self.problem.goal_test {
             GoalTest::Index => {
+                let mut cur = self.nodes[id].parent;
+                let since = loop {
+                    let Some(node) = self.nodes.get(cur as usize) else {
+                        break None;
+                    };
+                    match node.eval {
+                        Some(e) if e.proj.len() > 0 => {
+                            let changed = a.narrow_by(eval.proj, e.proj);
+                            let new_vars = (e.proj.len()..eval.vars.len())
+                                .fold(0u64, |m, v| if v < 64 { m | 1 << v } else { m });
+                            break Some(Since {
+                                patterns: e.patterns.len(),
+                                changed: changed | new_vars,
+                            });
+                        }
+                        _ => cur = node.parent,
+                    }
+                };
                 let matcher = Matcher::with_local(&self.kb, &self.index, &self.local_bits);
                 let (patterns, proj) = a.patterns_and_bits(eval.patterns, eval.proj);
-                matcher.project(proj, patterns);
+                matcher.project_since(proj, patterns, since);
             }
             GoalTest::Sparql => {
                 let proj = super::sparql_goal::project(
@@ -481,14 +558,9 @@ impl Search {
             .index
             .dense(self.problem.target)
             .is_some_and(|d| proj[0].get(d));
-        if target_ok {
-            self.mark_hopeless(vars, proj, ctx_vars);
-        }
-        let mut open = proj[0].clone();
-        open.and_not(&self.hopeless);
         eval.goal = target_ok
-            && open.count() == 1
-            && (!self.problem.complete || proj.iter().skip(1).all(|d| d.count() <= 1));
+            && proj[0].count_and_not_up_to(&self.hopeless, 2) == 1
+            && (!self.problem.complete || proj.iter().skip(1).all(|d| d.count_up_to(2) <= 1));
         let distractors = proj[0].count().saturating_sub(target_ok as usize);
         let g = self.nodes[id].g;
         let better = self
@@ -498,7 +570,8 @@ impl Search {
             self.best_partial = Some((distractors, g, u32_of(id, "search nodes")));
         }
         if !eval.goal {
-            eval.h = self.lower_bound(vars, proj, ctx_vars);
+            let patterns = arenas.patterns(eval.patterns);
+            eval.h = self.lower_bound(vars, patterns, proj, ctx_vars);
             if !self.guided && eval.h.is_finite() {
                 eval.h = 0.0;
             }
@@ -506,65 +579,154 @@ impl Search {
         self.arenas = arenas;
     }
 
-    /// Records the target's distractors that no usable difference separates from it (only
-    /// meaningful while the reference has no other variable: then nothing else could).
-    fn mark_hopeless(&mut self, vars: &[TermId], proj: &[Bits], ctx_vars: usize) {
-        if vars.len() > 1 || ctx_vars > 1 {
-            return;
-        }
-        let target = self.problem.target;
+    /// True unless every fact `(l p target)` that a future landmark `l` could add as
+    /// `(?l p ?0)` is mirrored by a candidate `(target q l)` of the target, no dearer, that
+    /// every individual with it also has the other way (an inverse, a symmetric property):
+    /// then ruling a distractor out through `l` is never cheaper than by the target's own
+    /// candidate. With a loose incoming fact, a distractor that has every candidate of the
+    /// target may still be ruled out (through a landmark pointing back at the target).
+    fn loose_incoming(&mut self) -> bool {
+        const MANY: usize = 256;
         let (kb, index, problem) = (&*self.kb, &*self.index, &self.problem);
-        let table = self.pairs.table(kb, index, problem, target);
-        for x in proj[0].iter() {
-            if index.universe[x] == target || self.hopeless.get(x) {
+        let target = problem.target;
+        let inc = &kb.entity(target).inc;
+        if inc.len() > MANY {
+            return true;
+        }
+        let is_var = |e: TermId| kb.is_individual(e) && !index.is_nameable(e);
+        let mine = self.pairs.of(kb, index, problem, target).cands.clone();
+        for &(p, l) in inc.iter().filter(|(_, l)| is_var(*l) && *l != target) {
+            let theirs = self.pairs.of(kb, index, problem, l);
+            let Some(cost) = theirs
+                .cands
+                .iter()
+                .find(|c| c.p == p && c.o == target)
+                .map(|c| c.cost)
+            else {
                 continue;
-            }
-            if table.row(kb, index, problem, x).is_empty() {
-                self.hopeless.set(x);
+            };
+            let towards = index.unary_bits(kb, (Pred::Prop(p), Slot::Const(l), false));
+            let mirrored = mine.iter().any(|c| {
+                c.o == l
+                    && c.cost <= cost
+                    && index
+                        .unary_bits(kb, (Pred::Prop(c.p), Slot::Const(l), true))
+                        .is_subset(&towards)
+            });
+            if !mirrored {
+                return true;
             }
         }
+        false
     }
 
-    /// An admissible bound on the cost still needed by a complete, non-goal node: every
-    /// remaining distractor b of the target must be ruled out, either by a new triple on the
-    /// target that b lacks, or, if the reference has other variables, by refining them (at
-    /// least the cheapest step). A new triple costs at least C(p) — its cheapest
-    /// justification may be a hard difference with another distractor where b's is soft —
-    /// plus a typing when its object becomes a landmark. Infinite when some distractor can
-    /// never be ruled out from here.
-    fn lower_bound(&mut self, vars: &[TermId], proj: &[Bits], ctx_vars: usize) -> f64 {
+    /// An admissible bound on the cost still needed by a complete, non-goal node: the dearest
+    /// of the remaining distractors' cheapest ways out (each needs at least one new triple).
+    ///
+    /// A distractor `b` that a solution binds to `?0` while every other variable keeps its own
+    /// entity (an *identity* solution; with the target alone, every distractor) survives any
+    /// triple added at the other variables or below them (they are facts of those entities):
+    /// only a new triple at the target that `b` lacks — C(p), plus a typing when its value
+    /// becomes a new landmark — or a triple from another variable's entity to the target that
+    /// `b` lacks (C(p)) rules it out; when some individual that could become a landmark has a
+    /// fact towards the target that the target does not mirror, also a new landmark pointing
+    /// back (two triples and a typing). Any other distractor may be ruled out by refining a
+    /// variable, which costs at least the cheapest step. A distractor with no way out at all is
+    /// left out of the bound (the search may still rule out the others: the best partial).
+    fn lower_bound(
+        &mut self,
+        vars: &[TermId],
+        patterns: &[Pattern],
+        proj: &[Bits],
+        ctx_vars: usize,
+    ) -> f64 {
         let step = self.problem.min_step;
         if self.problem.complete && proj.iter().skip(1).any(|d| d.count() > 1) {
             return step;
         }
         let others = vars.len() > 1 || ctx_vars > 1;
-        let target = self.problem.target;
-        let (kb, index, problem) = (&*self.kb, &*self.index, &self.problem);
-        let table = self.pairs.table(kb, index, problem, target);
-        let cands = &table.cands;
-        let typing = problem.typing_cost;
-        let mut bound: f64 = step;
-        for x in proj[0].iter() {
-            if index.universe[x] == target || self.hopeless.get(x) {
-                continue;
-            }
-            let row = table.row(kb, index, problem, x);
-            let mut best = if others { step } else { f64::INFINITY };
-            for &(i, _) in row.iter() {
-                let c = &cands[i as usize];
-                let extra = if c.landmark && !vars.contains(&c.o) {
-                    typing
-                } else {
-                    0.0
-                };
-                best = best.min(c.cost + extra);
-            }
-            if best.is_infinite() {
-                return f64::INFINITY;
-            }
-            bound = bound.max(best);
+        if others && !self.identity_context {
+            return step;
         }
-        bound
+        let target = self.problem.target;
+        let matcher = Matcher::with_local(&self.kb, &self.index, &self.local_bits);
+        let (kb, index, problem) = (&*self.kb, &*self.index, &self.problem);
+        let mut left = std::mem::take(&mut self.left);
+        left.clone_from(&proj[0]);
+        left.and_not(&self.hopeless);
+        if let Some(d) = index.dense(target) {
+            left.clear(d);
+        }
+        let typing = problem.typing_cost;
+        // the ways out besides the target's own candidates: (cost, who is not ruled out by it)
+        let mut extra: Vec<(f64, Arc<Bits>)> = Vec::new();
+        if self.loose {
+            // a new landmark pointing back at the target: a triple to it, its typing, the
+            // triple back
+            let cmin = problem.cheapest_property;
+            extra.push((2.0 * cmin + typing, self.nobody.clone()));
+        }
+        if others {
+            for pat in patterns {
+                let key = match (pat.s, pat.p, pat.o) {
+                    (Slot::Var(0), Pred::Prop(p), Slot::Var(v)) if v != 0 => (p, vars[v], true),
+                    (Slot::Var(v), Pred::Prop(p), Slot::Var(0)) if v != 0 => (p, vars[v], false),
+                    _ => continue,
+                };
+                left.and_with(&matcher.unary_set((Pred::Prop(key.0), Slot::Const(key.1), key.2)));
+            }
+            for &e in vars.iter().skip(1) {
+                let theirs = self.pairs.of(kb, index, problem, e);
+                for c in theirs.cands.iter().filter(|c| c.o == target) {
+                    let objects = (Pred::Prop(c.p), Slot::Const(e), false);
+                    extra.push((c.cost, matcher.unary_set(objects)));
+                }
+            }
+        }
+        let described = self.pairs.of(kb, index, problem, target);
+        let mut ways: Vec<(f64, &Bits)> = Vec::with_capacity(described.cands.len() + extra.len());
+        for (i, c) in described.cands.iter().enumerate() {
+            let typed = if c.landmark && !vars.contains(&c.o) {
+                typing
+            } else {
+                0.0
+            };
+            ways.push((c.cost + typed, described.have_bits(i)));
+        }
+        ways.extend(extra.iter().map(|(v, b)| (*v, &**b)));
+        ways.sort_by(|a, b| a.0.total_cmp(&b.0));
+        {
+            // a distractor with no way out is never ruled out here (one the decision did not
+            // catch: e.g. without the other typing class of the target); it does not bound
+            // the others
+            let stuck = &mut self.stuck;
+            stuck.clone_from(&left);
+            ways.iter().for_each(|(_, have)| {
+                stuck.and_with(have);
+            });
+            left.and_not(stuck);
+        }
+        let mut bound = step;
+        if left.count_up_to(SPARSE + 1) <= SPARSE {
+            // each distractor's cheapest way out; the bound is the dearest of them
+            for x in left.iter() {
+                if let Some((v, _)) = ways.iter().find(|(_, have)| !have.get(x)) {
+                    bound = bound.max(*v);
+                }
+            }
+        } else {
+            // the distractors each way leaves, cheapest first: the bound is the cost at which
+            // none is left
+            for (v, have) in &ways {
+                left.and_with(have);
+                if left.is_empty() {
+                    bound = *v;
+                    break;
+                }
+            }
+        }
+        self.left = left;
+        bound.max(step)
     }
 
     fn expand(&mut self, id: usize) {
@@ -627,9 +789,11 @@ impl Search {
     }
 
     fn differences(&mut self, id: usize, eval: &Eval, children: &mut Vec<(u32, f64)>) {
-        let mut best = std::mem::take(&mut self.best);
         let arenas = std::mem::take(&mut self.arenas);
         let mut pairs = std::mem::take(&mut self.pairs);
+        let mut others = std::mem::take(&mut self.left);
+        let mut members = std::mem::take(&mut self.members);
+        let soft_extra = self.problem.soft_extra;
         let vars = arenas.vars(eval.vars);
         for (v, proj) in arenas.bits(eval.proj).iter().enumerate() {
             let e = vars[v];
@@ -637,24 +801,29 @@ impl Search {
                 continue;
             }
             let (kb, index, problem) = (&*self.kb, &*self.index, &self.problem);
-            let table = pairs.table(kb, index, problem, e);
-            let cands = &table.cands;
-            best.clear();
-            best.resize(cands.len(), f64::INFINITY);
-            for x in proj.iter() {
-                if index.universe[x] == e {
-                    continue;
-                }
-                let row = table.row(kb, index, problem, x);
-                for &(i, cost) in row.iter() {
-                    let slot = &mut best[i as usize];
-                    *slot = slot.min(cost);
-                }
+            // the distractors of this variable: its bindings but its own entity
+            others.clone_from(proj);
+            if let Some(d) = index.dense(e) {
+                others.clear(d);
             }
-            for (c, cost) in cands.iter().zip(&best) {
-                if cost.is_infinite() {
+            if others.is_empty() {
+                continue;
+            }
+            members.clear();
+            if others.count_up_to(SPARSE + 1) <= SPARSE {
+                members.extend(others.iter());
+            }
+            let among = if members.is_empty() {
+                Among::Dense(&others)
+            } else {
+                Among::Sparse(&members)
+            };
+            let described = pairs.of(kb, index, problem, e);
+            for i in 0..described.cands.len() {
+                let Some(cost) = described.cost_against(i, among, soft_extra) else {
                     continue;
-                }
+                };
+                let c = described.cands[i];
                 let k = self.key_id(Key {
                     s: e,
                     p: Some(c.p),
@@ -664,12 +833,13 @@ impl Search {
                 if set.binary_search(&k).is_ok() || self.inverse_present(e, c.p, c.o, set) {
                     continue;
                 }
-                children.push((k, *cost));
+                children.push((k, cost));
             }
         }
-        self.best = best;
         self.arenas = arenas;
         self.pairs = pairs;
+        self.left = others;
+        self.members = members;
     }
 
     fn inverse_present(&self, s: TermId, p: TermId, o: TermId, set: &[u32]) -> bool {
@@ -729,6 +899,7 @@ impl Search {
 
 #[cfg(test)]
 mod tests {
+    use super::Search;
     use crate::World;
     use crate::reg::{RegEngine, RegRequest};
 
@@ -753,9 +924,10 @@ mod tests {
                 let mut req = RegRequest::new(&*kb.name(*t));
                 req.costs.soft_extra = extra;
                 let guided = engine.refer(&kb, &req).unwrap();
-                let mut plain = engine.cursor(kb.clone(), &req).unwrap();
-                plain.guided = false;
-                let plain = plain.next_answer();
+                let index = engine.index(&kb, "en");
+                let plain = Search::plain(kb.clone(), index, &req)
+                    .unwrap()
+                    .next_answer();
                 assert_eq!(guided.success, plain.success, "{}", guided.target);
                 assert_eq!(
                     guided.cost(),
