@@ -359,8 +359,18 @@ mod tests {
                 let answer = engine.refer(&kb, &req).unwrap();
                 prop_assert_eq!(answer.success, plain.success, "{}", target);
                 prop_assert_eq!(answer.cost(), plain.cost(), "{}", target);
+                // a failure: as few distractors left as the plain search leaves (the best
+                // partial is the one with the fewest, then the cheapest; between equal ones
+                // the two searches may keep different ones, found in different orders)
                 if !plain.success {
-                    prop_assert_eq!(&answer.expression.distractors, &plain.expression.distractors);
+                    prop_assert_eq!(
+                        answer.expression.distractors.len(),
+                        plain.expression.distractors.len(),
+                        "{}: {:?} / plain {:?}",
+                        target,
+                        &answer.expression.distractors,
+                        &plain.expression.distractors
+                    );
                 }
                 // a failure with an expression: the decided distractors remain in it
                 if !plain.success && !plain.expression.triples.is_empty() {
