@@ -1289,3 +1289,64 @@ async fn thirty_two_clients_mix_reg_and_updates_without_error() {
         versions.len()
     );
 }
+
+#[tokio::test]
+async fn searches_past_the_inline_budget_get_their_whole_budget() {
+    // a small Refer runs first on the receiving worker with 256 nodes at most; one that needs
+    // more (this handle: 506 nodes, proven unreferable) is run again with the full budget
+    let server = Server::start(&[]);
+    let mut c = clients(&server).await;
+    create(
+        &mut c,
+        "kitchen",
+        vec![document("ontologies/kitchen/kitchen.ttl")],
+    )
+    .await;
+    let refer = |target: &str| pb::ReferRequest {
+        agent: "kitchen".into(),
+        target: target.into(),
+        ..Default::default()
+    };
+    let big = c
+        .reg
+        .refer(refer("sink_area_left_bottom_drawer_handle"))
+        .await
+        .unwrap()
+        .into_inner()
+        .answer
+        .unwrap();
+    let world = kbreg_core::World::new();
+    let agent = world
+        .create_agent_from(
+            "kitchen",
+            &[],
+            &[root().join("ontologies/kitchen/kitchen.ttl")],
+        )
+        .unwrap();
+    let expected = kbreg_core::RegEngine::new()
+        .refer(
+            &agent.snapshot(),
+            &kbreg_core::reg::RegRequest::new("sink_area_left_bottom_drawer_handle"),
+        )
+        .unwrap();
+    assert!(
+        expected.nodes > kbreg_server::service::INLINE_REG_NODES,
+        "the case must need more than the inline budget: {} nodes",
+        expected.nodes
+    );
+    assert!(!big.budget_exhausted, "{big:?}");
+    assert_eq!(big.nodes, expected.nodes as u64);
+    assert_eq!(big.success, expected.success);
+    assert_eq!(big.distractors.len(), expected.expression.distractors.len());
+    // a small one answers as the library does
+    let small = c
+        .reg
+        .refer(refer("oven_door"))
+        .await
+        .unwrap()
+        .into_inner()
+        .answer
+        .unwrap();
+    assert!(small.success && !small.budget_exhausted);
+    assert_eq!(small.text, "the door part of the oven");
+}

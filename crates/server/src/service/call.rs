@@ -80,6 +80,13 @@ impl Call {
         }
     }
 
+    /// The same call with its REG searches limited to at most `max_nodes` nodes.
+    pub fn with_reg_nodes_at_most(&self, max_nodes: usize) -> Call {
+        let mut call = self.clone();
+        call.reg_max_nodes = call.reg_max_nodes.min(max_nodes);
+        call
+    }
+
     /// The budget of a REG search of this call: its deadline, its flag, the server's node limit.
     pub fn budget(&self) -> Budget {
         Budget {
@@ -191,6 +198,11 @@ impl Inflight {
         }
         calls.insert(id, cancel.clone());
         Some(Registered { inflight: self, id })
+    }
+
+    /// True once [`Inflight::cancel_all`] has run: no call may start.
+    pub fn is_closed(&self) -> bool {
+        self.closed.load(Ordering::Acquire)
     }
 
     /// Cancels every call in flight and refuses new ones.

@@ -191,6 +191,49 @@ where
     handle_call(core, call, request, work).await
 }
 
+/// Nodes a REG search may take on the worker thread that received its call (see
+/// [`handle_small_first`]): a few hundred µs at most on the largest bundled scenes.
+pub const INLINE_REG_NODES: usize = 256;
+
+/// [`handle`] for a read that usually takes microseconds (a REG search): when `small` says
+/// the request is small, its work first runs on the worker thread that received it, with
+/// every REG search capped at [`INLINE_REG_NODES`] nodes — bounded work, without the two
+/// thread hand-offs and the deadline timer of the blocking pool, which cost more than such a
+/// search. When `capped` says the capped answer ran out of nodes (or the work panicked), the
+/// call runs again on the blocking pool with its full budget, as [`handle`] runs it.
+pub async fn handle_small_first<Q, A>(
+    core: &Shared,
+    request: Request<Q>,
+    small: fn(&Q) -> bool,
+    capped: fn(&A) -> bool,
+    work: fn(&Core, Q, &Call) -> Result<A, Status>,
+) -> Result<tonic::Response<A>, Status>
+where
+    Q: Scoped + Clone + Send + 'static,
+    A: Send + 'static,
+{
+    let call = core.call(Deadline::requested(&request));
+    if !small(request.get_ref()) || core.inflight.is_closed() {
+        return handle_call(core, call, request, work).await;
+    }
+    crate::auth::grpc::authorize(&request)?;
+    let req = request.into_inner();
+    let inline = call.with_reg_nodes_at_most(INLINE_REG_NODES);
+    let attempt = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        work(core, req.clone(), &inline)
+    }));
+    match attempt {
+        Ok(Ok(answer)) if !capped(&answer) => return Ok(tonic::Response::new(answer)),
+        Ok(Err(status)) => return Err(status),
+        // out of nodes, or a panic: the blocking pool runs it whole (and reports a panic)
+        _ => {}
+    }
+    let shared = Arc::clone(core);
+    run(core, call, move |call| work(&shared, req, call))
+        .await
+        .map(tonic::Response::new)
+}
+
 async fn handle_call<Q, A>(
     core: &Shared,
     call: Call,

@@ -4,7 +4,7 @@
 use super::convert::{answer_pb, reg_request};
 use super::error::{self, invalid};
 use super::pb::{self, reg_server::Reg};
-use super::{Call, Core, Shared, handle, view};
+use super::{Call, Core, Shared, handle, handle_small_first, view};
 use kbreg_core::Snapshot;
 use kbreg_core::reg::{BatchError, RegRequest};
 use std::sync::Arc;
@@ -35,6 +35,24 @@ fn request(
 /// The error of a batch, attributed to the request that caused it (`targets[3]: …`).
 fn locate(e: BatchError, field: &str) -> Status {
     error::at(&format!("{field}[{}]", e.index), error::reg(e.error))
+}
+
+/// Overlay changes a `Refer` may carry and still be tried on the receiving worker: building
+/// the overlay is part of the work.
+const SMALL_OVERLAY: usize = 64;
+
+/// A `Refer` tried on the receiving worker first: one that keeps no cursor (a cursor's search
+/// goes on with the budget it started with) and carries a small overlay.
+fn small_refer(r: &pb::ReferRequest) -> bool {
+    !r.keep_cursor
+        && r.overlay
+            .as_ref()
+            .is_none_or(|o| o.changes.len() <= SMALL_OVERLAY)
+}
+
+/// True when the search stopped at its node budget.
+fn out_of_nodes(r: &pb::ReferResponse) -> bool {
+    r.answer.as_ref().is_some_and(|a| a.budget_exhausted)
 }
 
 fn refer(core: &Core, r: pb::ReferRequest, call: &Call) -> Result<pb::ReferResponse, Status> {
@@ -170,7 +188,7 @@ impl Reg for Service {
         &self,
         request: Request<pb::ReferRequest>,
     ) -> Result<Response<pb::ReferResponse>, Status> {
-        handle(&self.0, request, refer).await
+        handle_small_first(&self.0, request, small_refer, out_of_nodes, refer).await
     }
 
     async fn refer_batch(
