@@ -7,7 +7,7 @@
 //! target/release/examples/grpc_bench --addr 127.0.0.1:50051
 //! ```
 //!
-//! It loads the apartment (`../shared/corpora/sarthou_apartment`) into an agent
+//! It loads the apartment (the repository's `corpora/sarthou_apartment`) into an agent
 //! `bench_apartment` (replaced if present) through the server's file loading.
 
 use std::path::PathBuf;

@@ -91,8 +91,8 @@ pub struct BenchArgs {
     /// The bundled ontologies (default: `./ontologies`, else the source tree's).
     #[arg(long)]
     ontologies: Option<PathBuf>,
-    /// GRE3D3 human descriptions (default: `../shared/corpora/gre3d3/gre3d3_gold.jsonl`
-    /// beside the source tree).
+    /// GRE3D3 human descriptions (default: the source tree's vendored
+    /// `corpora/gre3d3/gre3d3_gold.jsonl`).
     #[arg(long)]
     gold: Option<PathBuf>,
     /// No progress bar.
