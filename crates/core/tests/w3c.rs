@@ -2,7 +2,7 @@
 //! comparison: IRIs and literals term for term, blank nodes up to one renaming, rows in order
 //! only under a top-level `ORDER BY`.
 //!
-//! The suite is read from `$KBREG_W3C` (`.ci/run` sets it to `../shared/w3c-sparql11`);
+//! The suite is read from `$KBREG_W3C` (`.ci/run` sets it to the workplace's copy of the suite, see corpora/README.md);
 //! without it every test here prints one `skipped:` line and passes. Test data are loaded as a
 //! user loads them (the file through `Agent::load`, one agent per graph; named graphs queried
 //! with `query_graphs`), queries and updates given as the suite's text. Each category prints
