@@ -1,8 +1,12 @@
-//! Bounds on XML entity expansion (the "billion laughs"): a document may declare internal
+//! XML entities, read before oxrdfxml sees the document: a document may declare internal
 //! entities that refer to each other (`<!ENTITY l1 "&l0;&l0;…">`), so nine declarations in
-//! 600 bytes can stand for gigabytes. Sizes are computed *before* anything is expanded: each
-//! entity's replacement text is bounded, and so is what all the references of one document
-//! add to it.
+//! 600 bytes can stand for gigabytes (the "billion laughs"). Sizes are computed *before*
+//! anything is expanded: each entity's replacement text is bounded, and so is what all the
+//! references of one document add to it. The references are then replaced in the document's
+//! text by what they stand for, so that the parser reads a document without a DOCTYPE.
+
+use quick_xml::escape::{EscapeError, resolve_predefined_entity, unescape_with};
+use std::collections::HashMap;
 
 /// The largest replacement text of one entity. Real ontologies declare namespace IRIs
 /// (`<!ENTITY owl "http://www.w3.org/2002/07/owl#">`), well under a hundred bytes.
@@ -73,6 +77,160 @@ pub(crate) fn check_declaration(
     Ok(())
 }
 
+/// The internal general entities a document declares, and what their references have added
+/// to it so far.
+#[derive(Debug, Default)]
+pub(crate) struct Entities {
+    /// Name → replacement text (already expanded).
+    declared: HashMap<String, String>,
+    /// What references have added to the document.
+    budget: ExpansionBudget,
+}
+
+impl Entities {
+    /// Records the internal general entities of a DOCTYPE's text; an entity whose replacement
+    /// text would pass [`MAX_ENTITY_BYTES`] is an error, found before anything expands.
+    pub(crate) fn declare(&mut self, doctype: &str) -> Result<(), String> {
+        for (name, value) in declarations(doctype) {
+            check_declaration(name, value, |n| self.len(n))?;
+            // An entity may use entities declared before it; keep the text when it can't.
+            let expanded = match unescape_with(value, |n| self.resolve(n)) {
+                Ok(v) => v.into_owned(),
+                Err(_) => value.to_owned(),
+            };
+            // The first declaration of an entity is binding (XML 1.0 section 4.2).
+            self.declared.entry(name.to_owned()).or_insert(expanded);
+        }
+        Ok(())
+    }
+
+    /// The replacement text of a predefined or declared entity.
+    fn resolve(&self, name: &str) -> Option<&str> {
+        resolve_predefined_entity(name).or_else(|| self.declared.get(name).map(String::as_str))
+    }
+
+    /// The length of an entity's replacement text, if it is known.
+    fn len(&self, name: &str) -> Option<usize> {
+        self.resolve(name).map(str::len)
+    }
+
+    /// `raw` (text or an attribute value as written) with its references to declared entities
+    /// replaced by their replacement text, escaped so that an XML reader reads that text back;
+    /// `None` when it has none. The growth is charged to the document's budget before anything
+    /// expands. A reference to no entity, a `&` that starts none and a bad character reference
+    /// are errors: the byte offset in `raw` and the problem in words.
+    pub(crate) fn substitute(&mut self, raw: &str) -> Result<Option<String>, (usize, String)> {
+        if !raw.contains('&') {
+            return Ok(None);
+        }
+        let len = expanded_len(raw, |n| self.len(n));
+        self.budget.charge(raw.len(), len).map_err(|m| (0, m))?;
+        if let Err(e) = unescape_with(raw, |n| self.resolve(n)) {
+            return Err(describe_escape_error(&e));
+        }
+        let mut out = String::new();
+        let mut rest = raw;
+        let mut replaced = false;
+        while let Some(amp) = rest.find('&') {
+            let after = &rest[amp + 1..];
+            let end = after.find(';').unwrap_or(0);
+            let name = &after[..end];
+            match self.declared.get(name) {
+                Some(value) if resolve_predefined_entity(name).is_none() => {
+                    out.push_str(&rest[..amp]);
+                    escape_into(value, &mut out);
+                    rest = &after[end + 1..];
+                    replaced = true;
+                }
+                _ => {
+                    out.push_str(&rest[..=amp]);
+                    rest = after;
+                }
+            }
+        }
+        out.push_str(rest);
+        Ok(replaced.then_some(out))
+    }
+}
+
+/// Appends `text` escaped for XML text and attribute values alike (markup characters, quotes,
+/// and the white space attribute normalisation would change, as character references).
+pub(crate) fn escape_into(text: &str, out: &mut String) {
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            '\t' => out.push_str("&#9;"),
+            '\n' => out.push_str("&#10;"),
+            '\r' => out.push_str("&#13;"),
+            c => out.push(c),
+        }
+    }
+}
+
+/// Where in the text a reference error is, and what it is, in words.
+pub(crate) fn describe_escape_error(e: &EscapeError) -> (usize, String) {
+    match e {
+        EscapeError::UnrecognizedEntity(range, name) => {
+            (range.start, format!("undefined entity `&{name};`"))
+        }
+        EscapeError::UnterminatedEntity(range) => (
+            range.start,
+            "`&` that starts no reference (no `;` follows; write `&amp;` for a literal `&`)"
+                .to_owned(),
+        ),
+        EscapeError::InvalidCharRef(cause) => (0, format!("invalid character reference: {cause}")),
+    }
+}
+
+/// The `(name, value)` pairs of the internal general entity declarations in a DOCTYPE.
+/// Parameter entities and external entities are skipped.
+fn declarations(doctype: &str) -> Vec<(&str, &str)> {
+    let mut declarations = Vec::new();
+    let mut rest = doctype;
+    while let Some(index) = rest.find("<!") {
+        let (_, markup) = rest.split_at(index);
+        if let Some(comment) = markup.strip_prefix("<!--") {
+            rest = comment
+                .find("-->")
+                .map_or("", |end| comment.get(end + 3..).unwrap_or(""));
+        } else if let Some(declaration) = markup.strip_prefix("<!ENTITY") {
+            let (entity, remaining) = declaration_after_keyword(declaration);
+            declarations.extend(entity);
+            rest = remaining;
+        } else {
+            rest = markup.get(2..).unwrap_or("");
+        }
+    }
+    declarations
+}
+
+/// Parses the text after `<!ENTITY`: returns the declaration when it is an internal
+/// general entity, and the text left to scan.
+fn declaration_after_keyword(text: &str) -> (Option<(&str, &str)>, &str) {
+    let text = text.trim_start();
+    if text.starts_with('%') {
+        return (None, text);
+    }
+    let name_end = text.find(char::is_whitespace).unwrap_or(text.len());
+    let (name, after) = text.split_at(name_end);
+    let after = after.trim_start();
+    let Some(quote) = after.chars().next().filter(|c| matches!(c, '"' | '\'')) else {
+        return (None, after); // External (SYSTEM / PUBLIC) or malformed.
+    };
+    let body = after.get(1..).unwrap_or("");
+    match body.find(quote) {
+        Some(end) if !name.is_empty() => {
+            let (value, remaining) = body.split_at(end);
+            (Some((name, value)), remaining.get(1..).unwrap_or(""))
+        }
+        _ => (None, body),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -107,5 +265,29 @@ mod tests {
         let (i, e) = refused.expect("refused");
         assert_eq!(i, 4, "l4, of 10^5 bytes, is the first over 64 KiB");
         assert!(e.contains("`l4`"), "{e}");
+    }
+
+    #[test]
+    fn references_are_replaced_by_their_escaped_text() {
+        let mut e = Entities::default();
+        e.declare(r#"<!-- <!ENTITY fake "no"> --> <!ENTITY ex 'http://ex.org/?a=1&amp;b'> <!ENTITY exa "&ex;x"> <!ENTITY % p "ignored"> <!ENTITY ext SYSTEM "f">"#)
+            .unwrap();
+        assert_eq!(e.substitute("plain").unwrap(), None);
+        assert_eq!(e.substitute("a &lt; b &#65;").unwrap(), None);
+        assert_eq!(
+            e.substitute("&exa;#y &amp;").unwrap().as_deref(),
+            Some("http://ex.org/?a=1&amp;bx#y &amp;")
+        );
+        assert_eq!(
+            e.substitute("&fake;").unwrap_err().1,
+            "undefined entity `&fake;`"
+        );
+        assert!((2..=3).contains(&e.substitute("x &ext;").unwrap_err().0));
+        assert!(
+            e.substitute("fish & chips")
+                .unwrap_err()
+                .1
+                .contains("&amp;")
+        );
     }
 }

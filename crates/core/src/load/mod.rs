@@ -2,11 +2,15 @@
 //! Ontologenius-flavoured dialect), each statement mapped by the naming policy of
 //! [`crate::vocab`] to a [`Stmt`](crate::kb::Stmt).
 
+mod dialect;
 mod entities;
 mod imports;
+mod lines;
 mod map;
 pub(crate) mod raw;
 pub(crate) mod rdfxml;
+mod xml_order;
+mod xml_triples;
 
 use crate::kb::KbError;
 use crate::kb::write::Edit;
@@ -217,6 +221,15 @@ pub fn parse_file(path: &Path) -> Result<Parsed, KbError> {
     })
 }
 
+/// The hand-written reader's reading of RDF/XML text (kept while the two are compared).
+#[doc(hidden)]
+pub fn parse_text_old(text: &str) -> Result<Parsed, raw::ParseError> {
+    Ok(Parsed {
+        prefixes: rdfxml::namespace_declarations(text),
+        triples: rdfxml::parse(text)?,
+    })
+}
+
 /// Parses text given a format hint (a file extension).
 pub fn parse_text(text: &str, extension: &str) -> Result<Parsed, raw::ParseError> {
     if let Some(format) = unsupported_format(text) {
@@ -235,10 +248,7 @@ pub fn parse_text(text: &str, extension: &str) -> Result<Parsed, raw::ParseError
         _ => text.trim_start().starts_with('<') && !text.trim_start().starts_with("<http"),
     };
     if xml {
-        Ok(Parsed {
-            prefixes: rdfxml::namespace_declarations(text),
-            triples: rdfxml::parse(text)?,
-        })
+        xml_triples::parse(text)
     } else {
         parse_turtle(text)
     }
