@@ -1,19 +1,22 @@
-//! kbreg's RDF/XML reader against oxrdfxml (oxigraph's, in lenient mode), statement by
-//! statement, on every RDF/XML file the repository holds and, with `$KBREG_CORPORA`, on the
-//! real ontologies (SOMA/DUL, KnowRob, Ontologenius).
+//! kbreg's RDF/XML reading (the dialect pre-pass, then oxrdfxml in lenient mode) against a
+//! plain oxrdfxml reading, statement by statement, on every RDF/XML file the repository holds
+//! and, with `$KBREG_CORPORA`, on the real ontologies (SOMA/DUL, KnowRob, Ontologenius).
 //!
 //! Two readings of a file agree when they give the same multiset of statements, blank nodes
-//! compared by the shape of their statements (each label replaced by `_`). Ontologenius-dialect
-//! files differ on purpose where the dialect is not RDF/XML (`onto:probability` on a property
-//! element is, in RDF/XML, a fact about the object), and where a name is not an absolute IRI
-//! (kbreg keeps it as written, to meet other names by local name; the test resolves it as a
-//! standard reader would before comparing): the test says which files differ and how, and
-//! requires agreement on every file that uses no dialect.
+//! compared by the shape of their statements (each label replaced by `_`). On a standard file
+//! they must agree. An Ontologenius-dialect file is not RDF/XML as it stands: the plain reading
+//! is given the file with its undeclared prefixes declared as themselves and its
+//! `onto:probability` attributes taken out (this test's own small rewrite, independent of the
+//! pre-pass), and kbreg must give exactly those statements plus, for each probability taken
+//! out, the reification that says it (`rdf:Statement`, its subject, predicate and object, and
+//! `ontologenius#probability`), never a fact about the object. Names that are not absolute
+//! IRIs (kbreg keeps them as the file wrote them, to meet other names by local name) are
+//! resolved as a standard reader would before comparing.
 
 use kbreg_core::load::{RawTerm, RawTriple, parse_file};
 use oxigraph::io::{RdfFormat, RdfParser};
 use oxigraph::model::{NamedOrBlankNode, Term};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -105,16 +108,16 @@ fn reference_term(t: &Term, base: &str) -> String {
     }
 }
 
-/// oxrdfxml's statements, or why it cannot read the file.
-fn reference(path: &Path) -> Result<Vec<Statement>, String> {
-    let text = std::fs::read(path).map_err(|e| e.to_string())?;
+/// oxrdfxml's statements of `text` (the file at `path`, or its standard form), or why it
+/// cannot read it.
+fn reference(path: &Path, text: &str) -> Result<Vec<Statement>, String> {
     let base = base_of(path);
     let parser = RdfParser::from_format(RdfFormat::RdfXml)
         .with_base_iri(base.clone())
         .map_err(|e| e.to_string())?
         .lenient();
     let mut out = Vec::new();
-    for quad in parser.for_slice(&text) {
+    for quad in parser.for_slice(text) {
         let quad = quad.map_err(|e| e.to_string())?;
         let subject = match &quad.subject {
             NamedOrBlankNode::NamedNode(n) => format!("<{}>", resolved(n.as_str(), &base)),
@@ -144,11 +147,15 @@ struct Comparison {
     /// Statements only kbreg gives (with multiplicity), then only oxrdfxml.
     only_kbreg: Vec<Statement>,
     only_reference: Vec<Statement>,
+    /// The probabilities the standard form took out.
+    probabilities: usize,
 }
 
 fn compare(path: &Path) -> Result<Comparison, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+    let (standard, probabilities) = standard_form(&text);
     let ours = parse_file(path).map_err(|e| format!("kbreg: {e}"))?;
-    let theirs = reference(path).map_err(|e| format!("oxrdfxml: {e}"))?;
+    let theirs = reference(path, &standard).map_err(|e| format!("oxrdfxml: {e}"))?;
     let (kbreg, reference) = (ours.triples.len(), theirs.len());
     let base = base_of(path);
     let ours = counts(
@@ -170,58 +177,155 @@ fn compare(path: &Path) -> Result<Comparison, String> {
         reference,
         only_kbreg: difference(&ours, &theirs),
         only_reference: difference(&theirs, &ours),
+        probabilities,
     })
+}
+
+/// Whether the statements only kbreg gives are the reifications of `n` probabilities, and
+/// nothing else.
+fn only_probability_reifications(only_kbreg: &[Statement], n: usize) -> bool {
+    const RDF: &str = "http://www.w3.org/1999/02/22-rdf-syntax-ns#";
+    let with = |predicate: &str| {
+        only_kbreg
+            .iter()
+            .filter(|(s, p, _)| s == "_" && p == &format!("<{predicate}>"))
+            .count()
+    };
+    let probability = only_kbreg
+        .iter()
+        .filter(|(s, p, o)| {
+            s == "_"
+                && p.ends_with("ontologenius#probability>")
+                && o.ends_with("^^<http://www.w3.org/2001/XMLSchema#double>")
+        })
+        .count();
+    only_kbreg.len() == 5 * n
+        && probability == n
+        && ["type", "subject", "predicate", "object"]
+            .iter()
+            .all(|local| with(&format!("{RDF}{local}")) == n)
+}
+
+/// The file as standard RDF/XML, by a rewrite of this test's own: every prefix used in a name
+/// and declared nowhere in the file is declared on the root element as itself (`rdf` as the
+/// RDF namespace), and every `onto:probability="…"` attribute is taken out (how many were).
+fn standard_form(text: &str) -> (String, usize) {
+    let declared: BTreeSet<&str> = text
+        .split("xmlns:")
+        .skip(1)
+        .filter_map(|rest| rest.split_once('=').map(|(p, _)| p.trim()))
+        .collect();
+    let mut used = BTreeSet::new();
+    for tag in text.split('<').skip(1) {
+        let tag = tag.split('>').next().unwrap_or("");
+        if tag.starts_with(['!', '?', '/']) {
+            continue;
+        }
+        for word in tag.split([' ', '\n', '\t', '/']) {
+            let name = word.split('=').next().unwrap_or("");
+            if let Some((prefix, _)) = name.split_once(':')
+                && !prefix.is_empty()
+                && !prefix.contains(['"', '\''])
+                && !["xmlns", "xml"].contains(&prefix)
+                && !declared.contains(prefix)
+            {
+                used.insert(prefix.to_owned());
+            }
+        }
+    }
+    let mut probabilities = 0;
+    let mut standard = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(at) = rest.find(" onto:probability=\"") {
+        standard.push_str(&rest[..at]);
+        let after = &rest[at + " onto:probability=\"".len()..];
+        rest = after.split_once('"').map_or("", |(_, tail)| tail);
+        probabilities += 1;
+    }
+    standard.push_str(rest);
+    let declarations: String = used
+        .iter()
+        .map(|p| {
+            let ns = if p == "rdf" {
+                "http://www.w3.org/1999/02/22-rdf-syntax-ns#".to_owned()
+            } else {
+                format!("{p}:")
+            };
+            format!(" xmlns:{p}=\"{ns}\"")
+        })
+        .collect();
+    if let Some(root) = standard.find("<rdf:RDF") {
+        standard.insert_str(root + "<rdf:RDF".len(), &declarations);
+    }
+    (standard, probabilities)
 }
 
 /// A file in the Ontologenius dialect: it uses `onto:` attributes or undeclared prefixes.
 fn dialect(path: &Path) -> bool {
     let text = std::fs::read_to_string(path).unwrap_or_default();
-    text.contains("onto:probability") || text.contains("ontologenius")
+    standard_form(&text).0 != text
 }
 
 fn say(text: &str) {
     let _ = writeln!(std::io::stderr(), "{text}");
 }
 
-/// Compares every file; returns the standard (non-dialect) files that differ.
+/// Compares every file; returns the files that differ other than as the dialect says (or
+/// that kbreg alone refuses, but for a file whose XML is cut short).
 fn compare_all(root: &Path, files: &[PathBuf]) -> Vec<String> {
-    let (mut equal, mut differing, mut unreadable) = (0, Vec::new(), 0);
+    let (mut equal, mut as_dialect, mut unreadable, mut wrong) = (0, 0, 0, Vec::new());
     for f in files {
         let name = f.strip_prefix(root).unwrap_or(f).display().to_string();
         match compare(f) {
             Err(e) => {
                 unreadable += 1;
                 say(&format!("  {name}: not compared ({e})"));
+                if e.starts_with("kbreg:") && !e.contains("never closed") {
+                    wrong.push(name);
+                }
             }
-            Ok(c) if c.only_kbreg.is_empty() && c.only_reference.is_empty() => equal += 1,
-            Ok(c) => {
-                let kind = if dialect(f) { "dialect" } else { "standard" };
+            Ok(c) if c.only_kbreg.is_empty() && c.only_reference.is_empty() => {
+                if dialect(f) {
+                    as_dialect += 1;
+                } else {
+                    equal += 1;
+                }
+            }
+            Ok(c)
+                if c.only_reference.is_empty()
+                    && only_probability_reifications(&c.only_kbreg, c.probabilities) =>
+            {
+                as_dialect += 1;
                 say(&format!(
-                    "  {name} ({kind}): kbreg {} statements, oxrdfxml {}; only kbreg {:?}; only oxrdfxml {:?}",
+                    "  {name}: {} onto:probability read as reifications",
+                    c.probabilities
+                ));
+            }
+            Ok(c) => {
+                say(&format!(
+                    "  {name}: kbreg {} statements, oxrdfxml {}; only kbreg {:?}; only oxrdfxml {:?}",
                     c.kbreg,
                     c.reference,
                     c.only_kbreg.iter().take(3).collect::<Vec<_>>(),
                     c.only_reference.iter().take(3).collect::<Vec<_>>(),
                 ));
-                if !dialect(f) {
-                    differing.push(name);
-                }
+                wrong.push(name);
             }
         }
     }
     say(&format!(
-        "rdfxml reference, {}: {} files, {equal} with the same statements, {} differing \
-         ({} of them standard RDF/XML), {unreadable} not compared",
+        "rdfxml reference, {}: {} files, {equal} standard with the same statements, \
+         {as_dialect} in the dialect read as the dialect says, {} differing, {unreadable} not \
+         compared",
         root.display(),
         files.len(),
-        files.len() - equal - unreadable,
-        differing.len()
+        wrong.len()
     ));
-    differing
+    wrong
 }
 
 #[test]
-fn the_repository_files_read_as_oxrdfxml_reads_them() {
+fn the_repository_files_read_as_plain_oxrdfxml_reads_them() {
     let root = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
     let mut files = Vec::new();
     rdfxml_files(&root.join("corpora"), &mut files);
@@ -230,12 +334,12 @@ fn the_repository_files_read_as_oxrdfxml_reads_them() {
     let differing = compare_all(root, &files);
     assert!(
         differing.is_empty(),
-        "standard files read differently: {differing:?}"
+        "files read differently: {differing:?}"
     );
 }
 
 #[test]
-fn the_real_ontologies_read_as_oxrdfxml_reads_them() {
+fn the_real_ontologies_read_as_plain_oxrdfxml_reads_them() {
     let Some(root) = std::env::var_os("KBREG_CORPORA") else {
         say(
             "skipped: needs the corpus collection's `real_ontologies`; set KBREG_CORPORA to its \
@@ -250,6 +354,6 @@ fn the_real_ontologies_read_as_oxrdfxml_reads_them() {
     let differing = compare_all(&root, &files);
     assert!(
         differing.is_empty(),
-        "standard files read differently: {differing:?}"
+        "files read differently: {differing:?}"
     );
 }

@@ -29,11 +29,12 @@
 //! It also checks that the document is well-formed XML (tags balanced, attributes quoted),
 //! reporting a problem with its line, and records every tag: where it ends in the new text
 //! (the parser's position after reading it) → its element, with the line the element starts
-//! on and its role in the RDF/XML grammar (node or property element, and of what content).
+//! on and its role in the RDF/XML grammar ([`super::xml_grammar`]).
 
 use super::entities::{Entities, escape_into};
-use super::lines::{LineIndex, Origins};
 use super::raw::ParseError;
+use super::rewrite::{LineIndex, Origins, Rewrite};
+use super::xml_grammar::{Content, Kind, RDF_NS, Role, XML_NS, check_attributes};
 use quick_xml::Reader;
 use quick_xml::escape::unescape;
 use quick_xml::events::{BytesStart, Event};
@@ -41,18 +42,12 @@ use std::borrow::Cow;
 use std::collections::BTreeSet;
 use std::rc::Rc;
 
-/// The RDF namespace.
-pub(crate) const RDF_NS: &str = "http://www.w3.org/1999/02/22-rdf-syntax-ns#";
-/// The XML namespace (bound to the `xml` prefix by definition).
-const XML_NS: &str = "http://www.w3.org/XML/1998/namespace";
 /// The namespace of bare element names (no namespace in scope): taken off by the reader.
 pub(crate) const BARE_NS: &str = "kbreg:bare#";
 /// The start of the `rdf:ID` of a property element whose probability was lifted.
 pub(crate) const PROBABILITY_ID: &str = "kbreg-probability-";
 /// The prefix the pre-pass writes the RDF attributes it adds with.
 const RDF_PREFIX: &str = "kbreg-rdf";
-/// `rdf:parseType`.
-const RDF_PARSE_TYPE: &str = "http://www.w3.org/1999/02/22-rdf-syntax-ns#parseType";
 /// Unprefixed attributes read as their `rdf:` forms.
 const LEGACY: &[&str] = &["about", "ID", "resource", "parseType", "type"];
 
@@ -86,35 +81,6 @@ pub(crate) struct Element {
     pub(crate) probability: Option<String>,
     /// Its items, for a `parseType="Collection"` property element (indices in `elements`).
     pub(crate) items: Vec<usize>,
-}
-
-/// What an element is in the RDF/XML grammar, told by its place (the grammar's striping).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Role {
-    /// `rdf:RDF`.
-    Root,
-    /// A node element; `typed` unless it is an `rdf:Description`.
-    Node {
-        /// Its name is a class (it yields an `rdf:type` triple).
-        typed: bool,
-    },
-    /// A property element, with what its content is.
-    Property(Content),
-    /// Inside a parse-type-literal property element: XML, not RDF.
-    Literal,
-}
-
-/// What a property element's content is (its `rdf:parseType`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Content {
-    /// No parse type: a literal, a node element, or nothing.
-    Plain,
-    /// `parseType="Resource"`: property elements of a blank node.
-    Resource,
-    /// `parseType="Collection"`: the node elements of a list.
-    Collection,
-    /// `parseType="Literal"` (or any other value): XML.
-    Literal,
 }
 
 /// What ends at an offset of the new text.
@@ -165,8 +131,8 @@ struct Open {
     ns_len: usize,
     /// `xml:base` in scope, as the parser will see it.
     base: Option<Rc<str>>,
-    /// Its qualified name, for messages.
-    name: String,
+    /// Where its qualified name is in the source, for messages.
+    name: (usize, usize),
 }
 
 /// An attribute as it will be written: its name and raw (escaped) value.
@@ -175,15 +141,37 @@ struct Attribute<'a> {
     raw: Cow<'a, str>,
 }
 
+/// An RDF element's attributes with what each is.
+struct Named<'t> {
+    list: Vec<(Attribute<'t>, Kind)>,
+    /// Its `rdf:parseType`.
+    parse_type: Option<String>,
+    /// The tag must be written anew.
+    rewrite: bool,
+}
+
+/// The attributes an element is written with.
+struct Settled<'t> {
+    attributes: Vec<Attribute<'t>>,
+    /// The `onto:probability` lifted off it.
+    probability: Option<String>,
+    /// The tag must be written anew.
+    rewrite: bool,
+}
+
+/// A name's prefix that no declaration in scope binds (`rdf:` undeclared still means RDF).
+enum Unbound<'q> {
+    Prefix(&'q str),
+    /// An element name without prefix or default namespace.
+    Bare,
+}
+
 /// The walk over the source, writing the new text.
 struct Walk<'a> {
     source: &'a str,
     reader: Reader<&'a [u8]>,
     lines: LineIndex,
-    out: String,
-    /// The source is copied into `out` up to here.
-    copied: usize,
-    origins: Origins,
+    out: Rewrite<'a>,
     entities: Entities,
     /// Namespace bindings in scope, innermost last (`""` is the default namespace).
     namespaces: Vec<(String, String)>,
@@ -199,6 +187,8 @@ struct Walk<'a> {
     root_declarations: Option<usize>,
     /// Probabilities lifted so far.
     lifted: usize,
+    /// Scratch: the kinds of an element's attributes.
+    kinds: Vec<Kind>,
 }
 
 impl<'a> Walk<'a> {
@@ -207,9 +197,7 @@ impl<'a> Walk<'a> {
             source,
             reader: Reader::from_str(source),
             lines: LineIndex::new(source),
-            out: String::with_capacity(source.len() + 256),
-            copied: 0,
-            origins: Origins::default(),
+            out: Rewrite::new(source),
             entities: Entities::default(),
             namespaces: Vec::new(),
             stack: Vec::new(),
@@ -220,6 +208,7 @@ impl<'a> Walk<'a> {
             bare: false,
             root_declarations: None,
             lifted: 0,
+            kinds: Vec::new(),
         }
     }
 
@@ -247,110 +236,74 @@ impl<'a> Walk<'a> {
                     let line = self.lines.line(at);
                     let raw = utf8(&doctype, line)?;
                     self.entities.declare(raw).map_err(|m| error(line, m))?;
-                    self.replace(at, end, "");
+                    self.out.replace(at, end, "");
                 }
                 // the text is UTF-8, whatever the declaration says; comments and processing
                 // instructions mean nothing in RDF, and would cut a literal's text in two
-                Event::Decl(_) | Event::PI(_) | Event::Comment(_) => self.replace(at, end, ""),
+                Event::Decl(_) | Event::PI(_) | Event::Comment(_) => self.out.replace(at, end, ""),
                 Event::Eof => break,
             }
         }
         if let Some(open) = self.stack.last() {
             let line = self.elements[open.element].line;
+            let name = &self.source[open.name.0..open.name.1];
             return Err(error(
                 line,
                 format!(
-                    "element <{}> opened on line {line} is never closed (unexpected end of input)",
-                    open.name
+                    "element <{name}> opened on line {line} is never closed (unexpected end of input)"
                 ),
             ));
         }
-        self.keep_to(self.source.len());
+        self.out.keep_to(self.source.len());
         self.declare_on_root();
+        let (text, origins) = self.out.finish();
         Ok(Prepared {
-            text: self.out,
+            text,
             elements: self.elements,
             tags: self.tags,
             prefixes: self.prefixes,
-            origins: self.origins,
+            origins,
             lines: self.lines,
         })
     }
 
-    /// Copies the source up to `end` into the new text as it is.
-    fn keep_to(&mut self, end: usize) {
-        if end > self.copied {
-            self.origins.segment(self.out.len(), self.copied, true);
-            self.out.push_str(&self.source[self.copied..end]);
-            self.copied = end;
-        }
-    }
-
-    /// Writes `with` in place of the source's `start..end`.
-    fn replace(&mut self, start: usize, end: usize, with: &str) {
-        self.keep_to(start);
-        self.origins.segment(self.out.len(), start, false);
-        self.out.push_str(with);
-        self.copied = end;
-    }
-
-    /// The offset in the new text of the source offset `at` (not copied yet).
-    fn out_offset(&self, at: usize) -> usize {
-        self.out.len() + (at - self.copied)
-    }
-
-    /// The namespace bound to `prefix` in scope (`""`: the default namespace).
-    fn namespace(&self, prefix: &str) -> Option<&str> {
-        self.namespaces
-            .iter()
-            .rev()
-            .find(|(p, _)| p == prefix)
-            .map(|(_, ns)| ns.as_str())
-    }
-
-    /// The expansion of a qualified name, noting a prefix used undeclared (`element`: an
-    /// unprefixed name takes the default namespace, or is bare).
-    fn expand(&mut self, qname: &str, element: bool) -> String {
-        match qname.split_once(':') {
-            Some((prefix, local)) => match self.namespace(prefix) {
-                Some(ns) => format!("{ns}{local}"),
-                None if prefix == "xml" => format!("{XML_NS}{local}"),
-                None if prefix == "rdf" => {
-                    self.undeclared.insert(prefix.to_owned());
-                    format!("{RDF_NS}{local}")
-                }
-                None => {
-                    self.undeclared.insert(prefix.to_owned());
-                    qname.to_owned()
-                }
-            },
-            None if element => match self.namespace("") {
-                Some(ns) => format!("{ns}{qname}"),
-                None => {
-                    self.bare = true;
-                    qname.to_owned()
-                }
-            },
-            None => qname.to_owned(),
-        }
-    }
-
-    /// The role of a new element named `iri` with parse type `parse_type`, by its parent's.
-    fn role(&self, iri: &str, parse_type: Option<&str>) -> Role {
-        let node = Role::Node {
-            typed: iri != format!("{RDF_NS}Description"),
+    /// The namespace of a qualified name in scope, its local part, and the prefix it uses
+    /// unbound (`element`: an unprefixed name takes the default namespace, or is bare).
+    fn resolve<'q>(
+        &self,
+        qname: &'q str,
+        element: bool,
+    ) -> (Option<&str>, &'q str, Option<Unbound<'q>>) {
+        let bound = |prefix: &str| {
+            self.namespaces
+                .iter()
+                .rev()
+                .find(|(p, _)| p == prefix)
+                .map(|(_, ns)| ns.as_str())
         };
-        let property = Role::Property(match parse_type {
-            None => Content::Plain,
-            Some("Resource") => Content::Resource,
-            Some("Collection") => Content::Collection,
-            Some(_) => Content::Literal,
-        });
-        match self.stack.last().map(|o| self.elements[o.element].role) {
-            None if iri == format!("{RDF_NS}RDF") => Role::Root,
-            None | Some(Role::Root | Role::Property(Content::Plain | Content::Collection)) => node,
-            Some(Role::Node { .. } | Role::Property(Content::Resource)) => property,
-            Some(Role::Property(Content::Literal) | Role::Literal) => Role::Literal,
+        match qname.split_once(':') {
+            Some((prefix, local)) => match bound(prefix) {
+                Some(ns) => (Some(ns), local, None),
+                None if prefix == "xml" => (Some(XML_NS), local, None),
+                None if prefix == "rdf" => (Some(RDF_NS), local, Some(Unbound::Prefix(prefix))),
+                None => (None, qname, Some(Unbound::Prefix(prefix))),
+            },
+            None if element => match bound("") {
+                Some(ns) => (Some(ns), qname, None),
+                None => (None, qname, Some(Unbound::Bare)),
+            },
+            None => (None, qname, None),
+        }
+    }
+
+    /// Notes a name used unbound, to declare it on the root.
+    fn note(&mut self, unbound: Option<Unbound<'_>>) {
+        match unbound {
+            Some(Unbound::Prefix(p)) if !self.undeclared.contains(p) => {
+                self.undeclared.insert(p.to_owned());
+            }
+            Some(Unbound::Bare) => self.bare = true,
+            _ => {}
         }
     }
 
@@ -365,121 +318,54 @@ impl<'a> Walk<'a> {
         let line = self.lines.line(at);
         let name = utf8(tag.name().into_inner(), line)?;
         let ns_len = self.namespaces.len();
-        let in_literal = self.stack.last().is_some_and(|o| {
-            matches!(
-                self.elements[o.element].role,
-                Role::Literal | Role::Property(Content::Literal)
-            )
-        });
-        let (attributes, mut rewrite) = self.attributes(tag, line, in_literal)?;
+        let parent = self.stack.last().map(|o| self.elements[o.element].role);
+        let in_literal = parent.is_some_and(Role::holds_xml);
+        let (attributes, rewritten) = self.attributes(tag, line, in_literal)?;
         let mut base = self.stack.last().and_then(|o| o.base.clone());
-        let mut probability = None;
-        let (role, attributes) = if in_literal {
-            (Role::Literal, attributes)
+        let (role, settled) = if in_literal {
+            let settled = Settled {
+                attributes,
+                probability: None,
+                rewrite: rewritten,
+            };
+            (Role::Literal, settled)
         } else {
-            let iri = self.expand(name, true);
-            let mut parse_type = None;
-            let mut has_id = false;
-            // each attribute with its expanded name (`None`: a namespace declaration)
-            let mut named = Vec::with_capacity(attributes.len());
-            for mut a in attributes {
-                if a.key == "xmlns" || a.key.starts_with("xmlns:") {
-                    named.push((a, None));
-                    continue;
-                }
-                let expanded = if a.key.contains(':') {
-                    self.expand(&a.key, false)
-                } else if LEGACY.contains(&&*a.key) {
-                    let expanded = format!("{RDF_NS}{}", a.key);
-                    a.key = format!("{RDF_PREFIX}:{}", a.key).into();
-                    rewrite = true;
-                    expanded
-                } else {
-                    rewrite = true; // no namespace, so no RDF meaning: dropped
-                    continue;
-                };
-                match expanded.strip_prefix(RDF_NS) {
-                    Some("parseType") => parse_type = Some(unescape_value(&a.raw, line)?),
-                    Some("ID") => has_id = true,
-                    _ => {}
-                }
-                if expanded == format!("{XML_NS}base") {
-                    let value = unescape_value(&a.raw, line)?;
-                    let resolved = match &base {
-                        Some(outer) => resolve(outer, &value),
-                        None => value.clone(),
-                    };
-                    if resolved != value {
-                        let mut raw = String::new();
-                        escape_into(&resolved, &mut raw);
-                        a.raw = raw.into();
-                        rewrite = true;
-                    }
-                    base = Some(resolved.into());
-                }
-                named.push((a, Some(expanded)));
-            }
-            let role = self.role(&iri, parse_type.as_deref());
-            let names: Vec<&str> = named.iter().filter_map(|(_, e)| e.as_deref()).collect();
-            check_attributes(role, &names).map_err(|m| error(line, m))?;
-            let mut kept = Vec::with_capacity(named.len());
-            for (mut a, expanded) in named {
-                if role == Role::Property(Content::Literal)
-                    && expanded.as_deref() == Some(RDF_PARSE_TYPE)
-                {
-                    // oxrdfxml makes no triple of another parse type, and refuses an empty
-                    // literal: both are parse-type literals, the empty one an empty XML value
-                    if empty {
-                        a.key = format!("{RDF_PREFIX}:datatype").into();
-                        a.raw = format!("{RDF_NS}XMLLiteral").into();
-                    } else {
-                        a.raw = "Literal".into();
-                    }
-                    rewrite = true;
-                }
-                let lift = matches!(role, Role::Property(_))
-                    && probability.is_none()
-                    && expanded
-                        .as_deref()
-                        .is_some_and(|e| e.ends_with("ontologenius#probability"));
-                if lift {
-                    probability = Some(unescape_value(&a.raw, line)?);
-                    rewrite = true;
-                } else {
-                    kept.push(a);
-                }
-            }
-            if probability.is_some() && !has_id {
-                kept.push(Attribute {
-                    key: format!("{RDF_PREFIX}:ID").into(),
-                    raw: format!("{PROBABILITY_ID}{}", self.lifted).into(),
-                });
-                self.lifted += 1;
-            }
-            (role, kept)
+            let mut named = self.name_attributes(attributes, &mut base, line)?;
+            named.rewrite |= rewritten;
+            let (ns, local, unbound) = self.resolve(name, true);
+            let role = Role::of(parent, (ns, local), named.parse_type.as_deref());
+            self.note(unbound);
+            let mut kinds = std::mem::take(&mut self.kinds);
+            kinds.clear();
+            kinds.extend(named.list.iter().map(|(_, k)| *k));
+            let checked = check_attributes(role, &kinds);
+            self.kinds = kinds;
+            checked.map_err(|m| error(line, m))?;
+            (role, self.settle(role, named, empty, line)?)
         };
         let element = self.elements.len();
         self.elements.push(Element {
-            start: self.out_offset(at),
+            start: self.out.offset(at),
             line,
             role,
-            probability,
+            probability: settled.probability,
             items: Vec::new(),
         });
-        if let Some(parent) = self.stack.last()
-            && self.elements[parent.element].role == Role::Property(Content::Collection)
+        if let Some(open) = self.stack.last()
+            && parent == Some(Role::Property(Content::Collection))
         {
-            let parent = parent.element;
-            self.elements[parent].items.push(element);
+            let list = open.element;
+            self.elements[list].items.push(element);
         }
         if self.stack.is_empty() && self.root_declarations.is_none() {
-            self.root_declarations = Some(self.out_offset(at) + 1 + name.len());
+            self.root_declarations = Some(self.out.offset(at) + 1 + name.len());
         }
-        if rewrite {
-            let written = write_tag(name, &attributes, empty);
-            self.replace(at, end, &written);
+        if settled.rewrite {
+            self.out.replace_with(at, end, |out| {
+                write_tag(name, &settled.attributes, empty, out)
+            });
         }
-        let after = self.out_offset(end);
+        let after = self.out.offset(end);
         let kind = if empty {
             Tag::Empty(element)
         } else {
@@ -493,10 +379,113 @@ impl<'a> Walk<'a> {
                 element,
                 ns_len,
                 base,
-                name: name.to_owned(),
+                name: (at + 1, at + 1 + name.len()),
             });
         }
         Ok(())
+    }
+
+    /// What each attribute of an RDF element is: legacy unprefixed ones renamed, other
+    /// unprefixed ones dropped, a nested `xml:base` resolved (and `base`, the one in scope,
+    /// updated).
+    fn name_attributes<'t>(
+        &mut self,
+        attributes: Vec<Attribute<'t>>,
+        base: &mut Option<Rc<str>>,
+        line: u32,
+    ) -> Result<Named<'t>, ParseError> {
+        let mut named = Named {
+            list: Vec::with_capacity(attributes.len()),
+            parse_type: None,
+            rewrite: false,
+        };
+        for mut a in attributes {
+            let kind = if a.key == "xmlns" || a.key.starts_with("xmlns:") {
+                Kind::Declaration
+            } else if a.key.contains(':') {
+                let (ns, local, unbound) = self.resolve(&a.key, false);
+                let kind = Kind::of(ns, local);
+                self.note(unbound);
+                kind
+            } else if LEGACY.contains(&&*a.key) {
+                let kind = Kind::of(Some(RDF_NS), &a.key);
+                a.key = format!("{RDF_PREFIX}:{}", a.key).into();
+                named.rewrite = true;
+                kind
+            } else {
+                named.rewrite = true; // no namespace, so no RDF meaning: dropped
+                continue;
+            };
+            match kind {
+                Kind::Syntax("parseType") => {
+                    named.parse_type = Some(unescape_value(&a.raw, line)?);
+                }
+                Kind::Base => {
+                    let value = unescape_value(&a.raw, line)?;
+                    let resolved = base
+                        .as_deref()
+                        .map_or_else(|| value.clone(), |b| resolve_iri(b, &value));
+                    if resolved != value {
+                        let mut raw = String::new();
+                        escape_into(&resolved, &mut raw);
+                        a.raw = raw.into();
+                        named.rewrite = true;
+                    }
+                    *base = Some(resolved.into());
+                }
+                _ => {}
+            }
+            named.list.push((a, kind));
+        }
+        Ok(named)
+    }
+
+    /// The attributes an RDF element of `role` is written with: a parse-type literal's type
+    /// made one oxrdfxml reads, the first `onto:probability` of a property element lifted
+    /// (with an `rdf:ID` to reify its statement when it has none).
+    fn settle<'t>(
+        &mut self,
+        role: Role,
+        named: Named<'t>,
+        empty: bool,
+        line: u32,
+    ) -> Result<Settled<'t>, ParseError> {
+        let has_id = named.list.iter().any(|(_, k)| *k == Kind::Syntax("ID"));
+        let mut settled = Settled {
+            attributes: Vec::with_capacity(named.list.len() + 1),
+            probability: None,
+            rewrite: named.rewrite,
+        };
+        for (mut a, kind) in named.list {
+            if role == Role::Property(Content::Literal) && kind == Kind::Syntax("parseType") {
+                // oxrdfxml makes no triple of another parse type, and refuses an empty
+                // literal: both are parse-type literals, the empty one an empty XML value
+                if empty {
+                    a.key = format!("{RDF_PREFIX}:datatype").into();
+                    a.raw = format!("{RDF_NS}XMLLiteral").into();
+                } else {
+                    a.raw = "Literal".into();
+                }
+                settled.rewrite = true;
+            }
+            let lift = matches!(role, Role::Property(_))
+                && kind == Kind::Probability
+                && settled.probability.is_none();
+            if lift {
+                settled.probability = Some(unescape_value(&a.raw, line)?);
+                settled.rewrite = true;
+            } else {
+                settled.attributes.push(a);
+            }
+        }
+        if settled.probability.is_some() && !has_id {
+            settled.attributes.push(Attribute {
+                key: format!("{RDF_PREFIX}:ID").into(),
+                raw: format!("{PROBABILITY_ID}{}", self.lifted).into(),
+            });
+            self.lifted += 1;
+        }
+        Ok(settled)
     }
 
     /// The attributes of a tag, their values' entity references replaced; namespace
@@ -509,7 +498,10 @@ impl<'a> Walk<'a> {
     ) -> Result<(Vec<Attribute<'t>>, bool), ParseError> {
         let mut out = Vec::new();
         let mut rewrite = false;
-        for attribute in tag.attributes() {
+        // oxrdfxml checks that no attribute is repeated, with the line of the tag
+        let mut attributes = tag.attributes();
+        attributes.with_checks(false);
+        for attribute in attributes {
             let attribute =
                 attribute.map_err(|e| error(line, format!("malformed XML attribute: {e}")))?;
             let key = utf8(attribute.key.into_inner(), line)?;
@@ -560,19 +552,19 @@ impl<'a> Walk<'a> {
     fn text(&mut self, raw: &str, at: usize, end: usize, cdata: bool) -> Result<(), ParseError> {
         if self.stack.is_empty() {
             if cdata || !raw.trim().is_empty() {
-                self.replace(at, end, "");
+                self.out.replace(at, end, "");
             }
             return Ok(());
         }
-        let start = self.out_offset(at);
+        let start = self.out.offset(at);
         let content = if cdata { at + "<![CDATA[".len() } else { at };
         if cdata {
             let mut escaped = String::with_capacity(raw.len());
             escape_into(raw, &mut escaped);
-            self.replace(at, end, &escaped);
+            self.out.replace(at, end, &escaped);
         } else {
             match self.entities.substitute(raw) {
-                Ok(Some(substituted)) => self.replace(at, end, &substituted),
+                Ok(Some(substituted)) => self.out.replace(at, end, &substituted),
                 Ok(None) => {}
                 Err((offset, message)) => {
                     return Err(error(self.lines.line(content + offset), message));
@@ -581,7 +573,7 @@ impl<'a> Walk<'a> {
         }
         // the parser reads text up to the next tag as one: what a dropped comment or a
         // CDATA section joined to the text before it continues it
-        let after = self.out_offset(end);
+        let after = self.out.offset(end);
         if let Some((offset, Tag::Text(_))) = self.tags.last_mut()
             && *offset == start
         {
@@ -602,7 +594,7 @@ impl<'a> Walk<'a> {
             ));
         };
         self.namespaces.truncate(open.ns_len);
-        let after = self.out_offset(end);
+        let after = self.out.offset(end);
         self.tags.push((after, Tag::End(open.element)));
         Ok(())
     }
@@ -631,8 +623,7 @@ impl<'a> Walk<'a> {
             return;
         }
         let len = declarations.len();
-        self.out.insert_str(at, &declarations);
-        self.origins.insert(at, len);
+        self.out.insert(at, &declarations);
         for (offset, _) in &mut self.tags {
             if *offset > at {
                 *offset += len;
@@ -646,87 +637,43 @@ impl<'a> Walk<'a> {
     }
 }
 
-/// The combinations of RDF attributes RDF/XML forbids on an element of `role` (`names`: its
-/// attributes' expanded names), which oxrdfxml would read by ignoring one of them.
-fn check_attributes(role: Role, names: &[&str]) -> Result<(), String> {
-    let has = |local: &str| names.iter().any(|n| n.strip_prefix(RDF_NS) == Some(local));
-    let properties = names.iter().any(|n| {
-        !n.starts_with(XML_NS)
-            && !n.ends_with("ontologenius#probability")
-            && !matches!(
-                n.strip_prefix(RDF_NS),
-                Some("about" | "ID" | "nodeID" | "resource" | "datatype" | "parseType")
-            )
-    });
-    match role {
-        Role::Node { .. } | Role::Root => {
-            for local in ["resource", "datatype", "parseType"] {
-                if has(local) {
-                    return Err(format!("rdf:{local} is not allowed on a node element"));
-                }
-            }
-        }
-        Role::Property(content) => {
-            let object = if has("resource") {
-                Some("rdf:resource")
-            } else if has("nodeID") {
-                Some("rdf:nodeID")
-            } else if properties {
-                Some("property attributes")
-            } else {
-                None
-            };
-            match (content, object) {
-                (Content::Plain, Some(why)) if has("datatype") => {
-                    return Err(format!(
-                        "rdf:datatype applies to literals only and cannot be combined with {why}"
-                    ));
-                }
-                (Content::Plain, _) => {}
-                (_, Some(why)) => {
-                    return Err(format!("rdf:parseType cannot be combined with {why}"));
-                }
-                (_, None) if has("datatype") => {
-                    return Err("rdf:parseType cannot be combined with rdf:datatype".to_owned());
-                }
-                (_, None) => {}
-            }
-        }
-        Role::Literal => {}
-    }
-    Ok(())
-}
-
 /// `reference` resolved against `base`, as oxrdfxml resolves references in lenient mode
 /// (RFC 3986, a relative base taken as it is).
-fn resolve(base: &str, reference: &str) -> String {
+fn resolve_iri(base: &str, reference: &str) -> String {
     oxiri::Iri::parse_unchecked(base)
         .resolve_unchecked(reference)
         .into_inner()
 }
 
-/// A tag written anew: its name, attributes and end; [`RDF_PREFIX`] is declared on the tag
-/// that uses it (so that it is in scope nowhere else, not even in an XML literal's content).
-fn write_tag(name: &str, attributes: &[Attribute<'_>], empty: bool) -> String {
-    let mut tag = String::with_capacity(64);
-    tag.push('<');
-    tag.push_str(name);
+/// A tag written anew at the end of `out`: its name, attributes and end; [`RDF_PREFIX`] is
+/// declared on the tag that uses it (so that it is in scope nowhere else, not even in an XML
+/// literal's content).
+fn write_tag(name: &str, attributes: &[Attribute<'_>], empty: bool, out: &mut String) {
+    out.push('<');
+    out.push_str(name);
     for a in attributes {
-        tag.push(' ');
-        tag.push_str(&a.key);
-        tag.push_str("=\"");
-        tag.push_str(&a.raw.replace('"', "&quot;"));
-        tag.push('"');
+        out.push(' ');
+        out.push_str(&a.key);
+        out.push_str("=\"");
+        if a.raw.contains('"') {
+            out.push_str(&a.raw.replace('"', "&quot;"));
+        } else {
+            out.push_str(&a.raw);
+        }
+        out.push('"');
     }
     if attributes.iter().any(|a| {
         a.key
             .strip_prefix(RDF_PREFIX)
             .is_some_and(|k| k.starts_with(':'))
     }) {
-        tag.push_str(&format!(" xmlns:{RDF_PREFIX}=\"{RDF_NS}\""));
+        out.push_str(" xmlns:");
+        out.push_str(RDF_PREFIX);
+        out.push_str("=\"");
+        out.push_str(RDF_NS);
+        out.push('"');
     }
-    tag.push_str(if empty { "/>" } else { ">" });
-    tag
+    out.push_str(if empty { "/>" } else { ">" });
 }
 
 /// An attribute's raw value with its (predefined) references and character references read.
@@ -755,11 +702,19 @@ fn utf8(bytes: &[u8], line: u32) -> Result<&str, ParseError> {
 
 /// XML line-end normalization: `\r\n` and lone `\r` become `\n`.
 fn normalize_line_ends(raw: &str) -> Cow<'_, str> {
-    if raw.contains('\r') {
-        Cow::Owned(raw.replace("\r\n", "\n").replace('\r', "\n"))
-    } else {
-        Cow::Borrowed(raw)
+    if !raw.contains('\r') {
+        return Cow::Borrowed(raw);
     }
+    let mut out = String::with_capacity(raw.len());
+    let mut rest = raw;
+    while let Some(cr) = rest.find('\r') {
+        out.push_str(&rest[..cr]);
+        out.push('\n');
+        rest = &rest[cr + 1..];
+        rest = rest.strip_prefix('\n').unwrap_or(rest);
+    }
+    out.push_str(rest);
+    Cow::Owned(out)
 }
 
 /// XML attribute-value normalization: literal tabs and line ends become spaces

@@ -5,7 +5,7 @@
 //! references of one document add to it. The references are then replaced in the document's
 //! text by what they stand for, so that the parser reads a document without a DOCTYPE.
 
-use quick_xml::escape::{EscapeError, resolve_predefined_entity, unescape_with};
+use quick_xml::escape::{EscapeError, resolve_predefined_entity, unescape, unescape_with};
 use std::collections::HashMap;
 
 /// The largest replacement text of one entity. Real ontologies declare namespace IRIs
@@ -81,11 +81,15 @@ pub(crate) fn check_declaration(
 /// to it so far.
 #[derive(Debug, Default)]
 pub(crate) struct Entities {
-    /// Name → replacement text (already expanded).
-    declared: HashMap<String, String>,
+    /// Name → replacement text (already expanded), and that text escaped for XML.
+    declared: HashMap<String, (String, String)>,
     /// What references have added to the document.
     budget: ExpansionBudget,
 }
+
+/// The message for a `&` that starts no reference.
+const UNTERMINATED: &str =
+    "`&` that starts no reference (no `;` follows; write `&amp;` for a literal `&`)";
 
 impl Entities {
     /// Records the internal general entities of a DOCTYPE's text; an entity whose replacement
@@ -99,14 +103,19 @@ impl Entities {
                 Err(_) => value.to_owned(),
             };
             // The first declaration of an entity is binding (XML 1.0 section 4.2).
-            self.declared.entry(name.to_owned()).or_insert(expanded);
+            self.declared.entry(name.to_owned()).or_insert_with(|| {
+                let mut escaped = String::with_capacity(expanded.len());
+                escape_into(&expanded, &mut escaped);
+                (expanded, escaped)
+            });
         }
         Ok(())
     }
 
     /// The replacement text of a predefined or declared entity.
     fn resolve(&self, name: &str) -> Option<&str> {
-        resolve_predefined_entity(name).or_else(|| self.declared.get(name).map(String::as_str))
+        resolve_predefined_entity(name)
+            .or_else(|| self.declared.get(name).map(|(value, _)| value.as_str()))
     }
 
     /// The length of an entity's replacement text, if it is known.
@@ -120,55 +129,66 @@ impl Entities {
     /// expands. A reference to no entity, a `&` that starts none and a bad character reference
     /// are errors: the byte offset in `raw` and the problem in words.
     pub(crate) fn substitute(&mut self, raw: &str) -> Result<Option<String>, (usize, String)> {
-        if !raw.contains('&') {
+        let Some(mut at) = raw.find('&') else {
             return Ok(None);
-        }
+        };
         let len = expanded_len(raw, |n| self.len(n));
         self.budget.charge(raw.len(), len).map_err(|m| (0, m))?;
-        if let Err(e) = unescape_with(raw, |n| self.resolve(n)) {
-            return Err(describe_escape_error(&e));
-        }
-        let mut out = String::new();
-        let mut rest = raw;
-        let mut replaced = false;
-        while let Some(amp) = rest.find('&') {
-            let after = &rest[amp + 1..];
-            let end = after.find(';').unwrap_or(0);
+        let mut out: Option<String> = None;
+        let mut kept = 0; // `raw` is in `out` up to here
+        loop {
+            let after = &raw[at + 1..];
+            let Some(end) = after.find(';') else {
+                return Err((at, UNTERMINATED.to_owned()));
+            };
             let name = &after[..end];
-            match self.declared.get(name) {
-                Some(value) if resolve_predefined_entity(name).is_none() => {
-                    out.push_str(&rest[..amp]);
-                    escape_into(value, &mut out);
-                    rest = &after[end + 1..];
-                    replaced = true;
+            let next = at + end + 2;
+            if name.starts_with('#') {
+                if let Err(e) = unescape(&raw[at..next]) {
+                    return Err((at, describe_escape_error(&e).1));
                 }
-                _ => {
-                    out.push_str(&rest[..=amp]);
-                    rest = after;
-                }
+            } else if resolve_predefined_entity(name).is_none() {
+                let Some((_, escaped)) = self.declared.get(name) else {
+                    return Err((at, format!("undefined entity `&{name};`")));
+                };
+                let out = out.get_or_insert_with(|| String::with_capacity(len));
+                out.push_str(&raw[kept..at]);
+                out.push_str(escaped);
+                kept = next;
+            }
+            match raw[next..].find('&') {
+                Some(i) => at = next + i,
+                None => break,
             }
         }
-        out.push_str(rest);
-        Ok(replaced.then_some(out))
+        Ok(out.map(|mut out| {
+            out.push_str(&raw[kept..]);
+            out
+        }))
     }
 }
 
 /// Appends `text` escaped for XML text and attribute values alike (markup characters, quotes,
 /// and the white space attribute normalisation would change, as character references).
 pub(crate) fn escape_into(text: &str, out: &mut String) {
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            '\t' => out.push_str("&#9;"),
-            '\n' => out.push_str("&#10;"),
-            '\r' => out.push_str("&#13;"),
-            c => out.push(c),
-        }
+    let mut kept = 0;
+    for (i, b) in text.bytes().enumerate() {
+        let escaped = match b {
+            b'&' => "&amp;",
+            b'<' => "&lt;",
+            b'>' => "&gt;",
+            b'"' => "&quot;",
+            b'\'' => "&apos;",
+            b'\t' => "&#9;",
+            b'\n' => "&#10;",
+            b'\r' => "&#13;",
+            _ => continue,
+        };
+        out.push_str(&text[kept..i]);
+        out.push_str(escaped);
+        kept = i + 1;
     }
+    out.push_str(&text[kept..]);
 }
 
 /// Where in the text a reference error is, and what it is, in words.

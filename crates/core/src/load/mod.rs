@@ -5,10 +5,10 @@
 mod dialect;
 mod entities;
 mod imports;
-mod lines;
 mod map;
 pub(crate) mod raw;
-pub(crate) mod rdfxml;
+mod rewrite;
+mod xml_grammar;
 mod xml_order;
 mod xml_triples;
 
@@ -218,15 +218,6 @@ pub fn parse_file(path: &Path) -> Result<Parsed, KbError> {
         path: path.display().to_string(),
         line: e.line,
         message: e.message,
-    })
-}
-
-/// The hand-written reader's reading of RDF/XML text (kept while the two are compared).
-#[doc(hidden)]
-pub fn parse_text_old(text: &str) -> Result<Parsed, raw::ParseError> {
-    Ok(Parsed {
-        prefixes: rdfxml::namespace_declarations(text),
-        triples: rdfxml::parse(text)?,
     })
 }
 

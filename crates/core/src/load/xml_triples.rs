@@ -23,6 +23,7 @@ use oxrdf::vocab::{rdf, xsd};
 use oxrdf::{BlankNode, Literal, NamedNode, NamedOrBlankNode, Term, Triple};
 use oxrdfxml::RdfXmlParser;
 use rustc_hash::FxHashMap;
+use std::ops::Range;
 
 /// Ontologenius' probability of a statement: the predicate kbreg keeps it under.
 const PROBABILITY: &str = "ontologenius#probability";
@@ -30,18 +31,13 @@ const PROBABILITY: &str = "ontologenius#probability";
 /// Parses RDF/XML text, Protégé's or in the Ontologenius dialect (see the module doc).
 pub(crate) fn parse(text: &str) -> Result<Parsed, ParseError> {
     let prepared = dialect::prepare(text)?;
-    let mut runs = read_runs(&prepared)?;
-    for run in &mut runs {
-        if let Some(p) = xml_order::element_of(&prepared, run.position)
-            .and_then(|e| prepared.elements[e].probability.as_deref())
-        {
-            say_probability(&mut run.triples, p);
-        }
-    }
+    let read = read(&prepared)?;
+    let order = xml_order::place(&prepared, &read);
+    let mut slots: Vec<Option<Triple>> = read.triples.into_iter().map(Some).collect();
     let mut blanks = Labels::default();
-    let triples = xml_order::place(&prepared, runs)
+    let triples = order
         .into_iter()
-        .map(|(t, line)| blanks.raw(t, line))
+        .filter_map(|(i, line)| Some(blanks.raw(slots[i].take()?, line)))
         .collect();
     Ok(Parsed {
         triples,
@@ -49,45 +45,74 @@ pub(crate) fn parse(text: &str) -> Result<Parsed, ParseError> {
     })
 }
 
-/// The triples oxrdfxml made on reading one event (or both events of an empty element), in
-/// the order it made them.
+/// What oxrdfxml read of a prepared document.
+pub(crate) struct Read {
+    /// Its triples, event by event, each event's in the order the parser made them (with a
+    /// lifted probability after its reification's `rdf:object`).
+    pub(crate) triples: Vec<Triple>,
+    /// The events that made triples.
+    pub(crate) runs: Vec<Run>,
+}
+
+/// The triples oxrdfxml made on reading one event (or both events of an empty element).
 pub(crate) struct Run {
     /// The offset of the prepared text the parser stood at after the event.
     pub(crate) position: usize,
-    /// The triples.
-    pub(crate) triples: Vec<Triple>,
+    /// Where its triples are in [`Read::triples`].
+    pub(crate) range: Range<usize>,
 }
 
 /// Every triple of the prepared document, by the event that made it.
-fn read_runs(prepared: &Prepared) -> Result<Vec<Run>, ParseError> {
+fn read(prepared: &Prepared) -> Result<Read, ParseError> {
     let mut parser = RdfXmlParser::new().lenient().for_slice(&prepared.text);
-    let mut runs: Vec<Run> = Vec::new();
+    let mut read = Read {
+        triples: Vec::new(),
+        runs: Vec::new(),
+    };
     while let Some(next) = parser.next() {
         let position = usize::try_from(parser.buffer_position()).unwrap_or(usize::MAX);
         let triple = next.map_err(|e| ParseError {
             line: prepared.line_at(position),
             message: e.to_string(),
         })?;
-        match runs.last_mut() {
-            Some(run) if run.position == position => run.triples.push(triple),
-            _ => runs.push(Run {
+        if read.runs.last().is_none_or(|run| run.position != position) {
+            finish_run(prepared, &mut read);
+            let at = read.triples.len();
+            read.runs.push(Run {
                 position,
-                triples: vec![triple],
-            }),
+                range: at..at,
+            });
         }
+        read.triples.push(triple);
     }
-    for run in &mut runs {
-        run.triples.reverse(); // the parser hands an event's triples over last first
-    }
-    Ok(runs)
+    finish_run(prepared, &mut read);
+    Ok(read)
 }
 
-/// Says probability `p` of the statement reified in `triples` (the first `rdf:object` names
-/// the reification); the pre-pass's own `rdf:ID` becomes a blank node.
-fn say_probability(triples: &mut Vec<Triple>, p: &str) {
-    let Some(at) = triples.iter().position(|t| t.predicate == rdf::OBJECT) else {
+/// Completes the last run, the last triples read: in the order the parser made them (it hands
+/// them over last first), with its element's probability said.
+fn finish_run(prepared: &Prepared, read: &mut Read) {
+    let Some(run) = read.runs.last_mut() else {
         return;
     };
+    run.range.end = read.triples.len();
+    let tail = &mut read.triples[run.range.clone()];
+    tail.reverse();
+    let probability = xml_order::element_of(prepared, run.position)
+        .and_then(|e| prepared.elements[e].probability.as_deref());
+    if let Some(p) = probability
+        && let Some((at, triple)) = say_probability(tail, p)
+    {
+        read.triples.insert(run.range.start + at, triple);
+        run.range.end += 1;
+    }
+}
+
+/// The triple that says probability `p` of the statement reified in `triples` (the first
+/// `rdf:object` names the reification), and where it goes; the pre-pass's own `rdf:ID`
+/// becomes a blank node.
+fn say_probability(triples: &mut [Triple], p: &str) -> Option<(usize, Triple)> {
+    let at = triples.iter().position(|t| t.predicate == rdf::OBJECT)?;
     let node = triples[at].subject.clone();
     let marker = matches!(&node, NamedOrBlankNode::NamedNode(n)
         if n.as_str().rsplit_once('#').is_some_and(|(_, id)| id.starts_with(PROBABILITY_ID)));
@@ -105,7 +130,7 @@ fn say_probability(triples: &mut Vec<Triple>, p: &str) {
         NamedNode::new_unchecked(PROBABILITY),
         Literal::new_typed_literal(p, xsd::DOUBLE),
     );
-    triples.insert(at + 1, probability);
+    Some((at + 1, probability))
 }
 
 /// The labels of one document's blank nodes.

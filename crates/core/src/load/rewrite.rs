@@ -1,5 +1,6 @@
-//! Lines of a document that was rewritten: a byte offset in the rewritten text → the line, in
-//! the text as read, of the byte it came from.
+//! A text rewritten from a source (segments copied as they are, others written in place of
+//! a source range), and the way back: an offset of the rewritten text → the line, in the
+//! source, of the byte it came from.
 
 /// Maps byte offsets of a source text to 1-based line numbers in O(log n).
 #[derive(Debug, Default)]
@@ -11,11 +12,7 @@ pub(crate) struct LineIndex {
 impl LineIndex {
     /// Indexes the line breaks of `text`.
     pub(crate) fn new(text: &str) -> Self {
-        let newlines = text
-            .bytes()
-            .enumerate()
-            .filter_map(|(i, b)| (b == b'\n').then_some(i))
-            .collect();
+        let newlines = text.match_indices('\n').map(|(i, _)| i).collect();
         Self { newlines }
     }
 
@@ -76,6 +73,74 @@ impl Origins {
     }
 }
 
+/// A text being rewritten from `source`, front to back.
+#[derive(Debug)]
+pub(crate) struct Rewrite<'a> {
+    source: &'a str,
+    out: String,
+    /// The source is copied into `out` up to here.
+    copied: usize,
+    origins: Origins,
+}
+
+impl<'a> Rewrite<'a> {
+    /// A rewrite of `source` that has written nothing yet.
+    pub(crate) fn new(source: &'a str) -> Self {
+        Self {
+            source,
+            out: String::with_capacity(source.len() + 256),
+            copied: 0,
+            origins: Origins::default(),
+        }
+    }
+
+    /// Copies the source up to `end` as it is.
+    pub(crate) fn keep_to(&mut self, end: usize) {
+        if end > self.copied {
+            self.origins.segment(self.out.len(), self.copied, true);
+            self.out.push_str(&self.source[self.copied..end]);
+            self.copied = end;
+        }
+    }
+
+    /// Writes `with` in place of the source's `start..end` (after what is written).
+    pub(crate) fn replace(&mut self, start: usize, end: usize, with: &str) {
+        self.replace_with(start, end, |out| out.push_str(with));
+    }
+
+    /// Writes what `write` appends in place of the source's `start..end`.
+    pub(crate) fn replace_with(
+        &mut self,
+        start: usize,
+        end: usize,
+        write: impl FnOnce(&mut String),
+    ) {
+        self.keep_to(start);
+        self.origins.segment(self.out.len(), start, false);
+        write(&mut self.out);
+        self.copied = end;
+    }
+
+    /// The offset in the rewritten text of the source offset `at` (at or after what has been
+    /// written), were the source copied up to it.
+    pub(crate) fn offset(&self, at: usize) -> usize {
+        self.out.len() + (at - self.copied)
+    }
+
+    /// Inserts `text` at `at`, an offset of what is written (every later offset moves by
+    /// its length).
+    pub(crate) fn insert(&mut self, at: usize, text: &str) {
+        self.out.insert_str(at, text);
+        self.origins.insert(at, text.len());
+    }
+
+    /// The rewritten text (the rest of the source copied) and its origins.
+    pub(crate) fn finish(mut self) -> (String, Origins) {
+        self.keep_to(self.source.len());
+        (self.out, self.origins)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -107,5 +172,21 @@ mod tests {
         // and at the start of a segment
         o.insert(15, 1);
         assert_eq!([14, 15, 16, 17].map(|i| o.source(i)), [2, 5, 5, 6]);
+    }
+
+    #[test]
+    fn a_rewrite_maps_back_to_its_source() {
+        let source = "<a>&e;</a>\nrest";
+        let mut r = Rewrite::new(source);
+        r.replace(3, 6, "expanded\ntext");
+        assert_eq!(r.offset(6), 16);
+        r.insert(2, " x='1'");
+        let (text, origins) = r.finish();
+        assert_eq!(text, "<a x='1'>expanded\ntext</a>\nrest");
+        let lines = LineIndex::new(source);
+        let line = |offset| lines.line(origins.source(offset));
+        // the inserted and replaced bytes are where they were put; the rest where it was
+        assert_eq!([0, 3, 9, 20, 23, 29].map(line), [1, 1, 1, 1, 1, 2]);
+        assert_eq!(origins.source(text.len() - 1), source.len() - 1);
     }
 }
