@@ -1,5 +1,6 @@
 //! REG over gRPC on loopback: round-trip latency (p50/p99) for one apartment target and for a
-//! batch of ten, on the agent and on an overlay, and throughput with 16 concurrent clients.
+//! batch of ten, on the agent and on an overlay; REG per second through the plan calls
+//! (`ReferPlan`, `ReferStream`) on one connection; and throughput with 16 concurrent clients.
 //!
 //! ```sh
 //! cargo build --release --examples
@@ -21,6 +22,14 @@ use pb::reg_client::RegClient;
 
 const AGENT: &str = "bench_apartment";
 const TARGET: &str = "cup_O_2";
+/// The objects a plan's state repaints (each state changes one existing object).
+const REPAINTED: [&str; 5] = [
+    "room_B_cube_0",
+    "room_B_cube_1",
+    "room_B_cup_2",
+    "room_B_cup_5",
+    "cup_O_3",
+];
 const BATCH: [&str; 10] = [
     "room_B_cup_0",
     "room_B_cup_1",
@@ -38,6 +47,8 @@ struct Args {
     addr: String,
     calls: usize,
     seconds: f64,
+    /// Run only the plan-call figures (for profiling them).
+    plan_only: bool,
 }
 
 fn args() -> Args {
@@ -45,16 +56,23 @@ fn args() -> Args {
         addr: "127.0.0.1:50051".into(),
         calls: 2000,
         seconds: 5.0,
+        plan_only: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
+        if flag == "--plan-only" {
+            a.plan_only = true;
+            continue;
+        }
         let value = it.next().unwrap_or_default();
         match flag.as_str() {
             "--addr" => a.addr = value,
             "--calls" => a.calls = value.parse().unwrap_or(a.calls),
             "--seconds" => a.seconds = value.parse().unwrap_or(a.seconds),
             _ => {
-                eprintln!("usage: grpc_bench [--addr HOST:PORT] [--calls N] [--seconds S]");
+                eprintln!(
+                    "usage: grpc_bench [--addr HOST:PORT] [--calls N] [--seconds S] [--plan-only]"
+                );
                 std::process::exit(2);
             }
         }
@@ -108,6 +126,75 @@ fn batch() -> pb::ReferBatchRequest {
     }
 }
 
+/// A plan's states: state `i` repaints one object of the apartment (a planner's
+/// one-change state) and asks for the ten cups of [`BATCH`].
+fn plan_request(states: usize, brief: bool) -> pb::ReferPlanRequest {
+    let colours = ["green", "red", "blue", "yellow", "black", "white"];
+    pb::ReferPlanRequest {
+        agent: AGENT.into(),
+        states: (0..states)
+            .map(|i| pb::PlanState {
+                overlay: refer(true).overlay.map(|mut o| {
+                    if let Some(pb::change::Kind::Replace(r)) = &mut o.changes[0].kind {
+                        r.subject = REPAINTED[i % REPAINTED.len()].to_string();
+                        r.values[0].kind = Some(pb::value::Kind::Entity(
+                            colours[i % colours.len()].to_string(),
+                        ));
+                    }
+                    o
+                }),
+                targets: batch().targets,
+            })
+            .collect(),
+        brief,
+        ..Default::default()
+    }
+}
+
+/// REG per second on one connection through `ReferPlan` and `ReferStream`.
+async fn plan_throughput(
+    reg: &mut RegClient<Channel>,
+    calls: usize,
+) -> Result<(), Box<dyn std::error::Error>> {
+    const STATES: usize = 1000;
+    let rounds = (calls / 200).max(3);
+    for brief in [false, true] {
+        let request = plan_request(STATES, brief);
+        let searches = STATES * BATCH.len();
+        let mut rates = Vec::new();
+        for _ in 0..rounds {
+            let t = Instant::now();
+            let r = reg.refer_plan(request.clone()).await?.into_inner();
+            rates.push(searches as f64 / t.elapsed().as_secs_f64());
+            assert_eq!(r.states.len(), STATES);
+        }
+        rates.sort_by(f64::total_cmp);
+        let what = if brief { "brief" } else { "full answers" };
+        println!(
+            "ReferPlan, {STATES} states x {} targets ({what}): median {:.0} REG/s ({rounds} calls)",
+            BATCH.len(),
+            rates[rates.len() / 2]
+        );
+    }
+    // the same states as a stream of 100 messages of 10 states each
+    let messages: Vec<_> = (0..100).map(|_| plan_request(10, true)).collect();
+    let t = Instant::now();
+    let mut answers = reg
+        .refer_stream(tokio_stream::iter(messages))
+        .await?
+        .into_inner();
+    let mut searches = 0;
+    while let Some(m) = answers.message().await? {
+        searches += m.states.iter().map(|s| s.answers.len()).sum::<usize>();
+    }
+    println!(
+        "ReferStream, 100 messages x 10 states x {} targets (brief): {:.0} REG/s",
+        BATCH.len(),
+        searches as f64 / t.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
 async fn load_apartment(channel: Channel) -> Result<(), tonic::Status> {
     let mut agents = AgentsClient::new(channel);
     let _ = agents
@@ -158,6 +245,9 @@ async fn main() -> Result<(), Box<dyn std::error::Error>> {
         "{TARGET}: \"{}\" cost {} ({} nodes)",
         answer.text, answer.cost, answer.nodes
     );
+    if args.plan_only {
+        return plan_throughput(&mut reg, args.calls).await;
+    }
     for overlay in [false, true] {
         for _ in 0..100 {
             reg.refer(refer(overlay)).await?;
@@ -183,6 +273,8 @@ async fn main() -> Result<(), Box<dyn std::error::Error>> {
         us.push(t.elapsed().as_secs_f64() * 1e6);
     }
     report(&format!("ReferBatch, 10 targets (total cost {total})"), us);
+
+    plan_throughput(&mut reg, args.calls).await?;
 
     // 16 concurrent clients, each on its own connection
     let until = Instant::now() + Duration::from_secs_f64(args.seconds);

@@ -73,6 +73,52 @@ def test_batch_rank_and_next(kb):
     assert [str(t) for t in second.triples] != [str(t) for t in first.triples]
 
 
+def test_plans_answer_each_state_as_a_batch_would(kb):
+    states = [
+        (None, ["C4", "C7"]),
+        # C12 painted white with a 1 next to C7: C7 can no longer be told apart
+        (
+            [
+                replace("C12", "isInArea", ["area_black"]),
+                replace("C12", "hasColor", ["white"]),
+                replace("C12", "hasDigit", ["one"]),
+            ],
+            ["C7", {"target": "C4", "costs": {"hasColor": 5}}],
+        ),
+        ([replace("C4", "isInArea", ["area_black"])], ["C4"]),
+    ]
+    plan = kb.refer_plan("human_0", states)
+    assert len(plan) == 3
+    for (overlay, targets), got in zip(states, plan):
+        alone = kb.refer_batch("human_0", targets, overlay=overlay)
+        assert [a.text for a in got.answers] == [a.text for a in alone.answers]
+        assert got.total_cost == alone.total_cost and got.all_succeeded == alone.all_succeeded
+    assert plan[0].all_succeeded and not plan[1].answers[0].success
+    assert plan[1].answers[0].distractors == ["C12"]
+    assert plan[1].answers[1].cost == 6.0, "per-target options hold in a plan"
+    brief = kb.refer_plan("human_0", states, brief=True)
+    assert [b.total_cost for b in brief] == [b.total_cost for b in plan]
+    assert all(a.text == "" and a.triples == [] for b in brief for a in b.answers)
+    with pytest.raises(NotFound) as e:
+        kb.refer_plan("human_0", [(None, ["C4"]), (None, ["C4", "nobody"])])
+    assert "states[1].targets[1].target" in e.value.message
+
+
+def test_streams_answer_message_by_message(kb):
+    def plans():
+        for area in ["area_black", "area_red", "area_white"]:
+            yield [([replace("C4", "isInArea", [area])], ["C4", "C1"])] * 3
+
+    got = list(kb.refer_stream("human_0", plans(), brief=True))
+    assert len(got) == 3 and all(len(states) == 3 for states in got)
+    for area, states in zip(["area_black", "area_red", "area_white"], got):
+        alone = kb.refer_plan("human_0", [([replace("C4", "isInArea", [area])], ["C4", "C1"])], brief=True)
+        assert states[0].total_cost == alone[0].total_cost
+    with pytest.raises(NotFound) as e:
+        list(kb.refer_stream("human_0", [[(None, ["C4"])], [(None, ["nobody"])]]))
+    assert "requests[1]" in e.value.message
+
+
 def test_describe_and_query(kb):
     d = kb.describe("human_0", "C1")
     assert d.types["Cube"] is True and d.types["Pickable"] is False

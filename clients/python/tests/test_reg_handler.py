@@ -60,3 +60,30 @@ def test_get_res_batches_targets(address):
     reg = REGHandler(address)
     answers = reg.get_res("human_0", None, [], ["C4", "C3"])
     assert [a.success for a in answers] == [True, True]
+
+
+def test_get_res_states_weighs_many_planned_states_at_once(kb, address):
+    reg = REGHandler(address)
+    before = kb.agent("human_0").version
+    together = planner_state({"C7": "area_black", "C12": "area_black"})
+    together.types["Cube"] += ["hasColor", "hasDigit"]
+    together.hasColor = {"C7": ["white"], "C12": ["white"]}
+    together.hasDigit = {"C7": ["one"], "C12": ["one"]}
+    apart = planner_state({"C7": "area_black", "C12": "area_white"})
+    states = [apart, together, None]
+    answers = reg.get_res_states("human_0", states, [], ["C7", "C4"])
+    assert len(answers) == 3
+    for state, got in zip(states, answers):
+        assert [(a.success, a.cost, a.text) for a in got] == [
+            (a.success, a.cost, a.text) for a in reg.get_res("human_0", state, [], ["C7", "C4"])
+        ]
+    assert answers[0][0].success and not answers[1][0].success
+    assert answers[1][0].ambiguous == ["C12"]
+    # one list of targets per state, and brief answers: verdicts and costs only
+    brief = reg.get_res_states("human_0", states, [], [["C7"], ["C7"], ["C4", "C7"]], brief=True)
+    assert [len(b) for b in brief] == [1, 1, 2]
+    assert brief[1][0].ambiguous == ["C12"] and brief[1][0].sparqlResult == [] and brief[1][0].text == ""
+    assert brief[0][0].cost == answers[0][0].cost
+    with pytest.raises(ValueError):
+        reg.get_res_states("human_0", states, [], [["C7"]])
+    assert kb.agent("human_0").version == before, "nothing written"

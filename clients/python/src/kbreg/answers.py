@@ -85,6 +85,12 @@ class Batch:
     version: int
 
 
+def _batches(r: reg_pb2.ReferPlanResponse) -> list:
+    return [
+        Batch([_expression(a, r.version) for a in s.answers], s.total_cost, s.all_succeeded, r.version) for s in r.states
+    ]
+
+
 @dataclass(frozen=True)
 class AgentInfo:
     """An agent's name, version and size."""

@@ -34,6 +34,7 @@ from kbreg.answers import (
     Fact,
     QueryResult,
     _agent,
+    _batches,
     _expression,
     _from_term,
     _from_value,
@@ -343,6 +344,71 @@ class Client:
     ) -> Batch:
         """Several targets on one state (one communication). A target is a name (with the shared
         options) or a dict `{"target": ..., "context": ..., "symbols": ..., other options}`."""
+        req = reg_pb2.ReferBatchRequest(
+            agent=agent,
+            targets=self._batch_targets(targets),
+            defaults=self._options(context, symbols, options),
+            overlay=_overlay(overlay),
+        )
+        r = self._call(self._reg.ReferBatch, req, timeout)
+        return Batch([_expression(a, r.version) for a in r.answers], r.total_cost, r.all_succeeded, r.version)
+
+    def refer_plan(
+        self,
+        agent: str,
+        states: Iterable,
+        context: Optional[Iterable[TripleLike]] = None,
+        symbols: Optional[Mapping[str, str]] = None,
+        *,
+        brief: bool = False,
+        timeout: Optional[float] = None,
+        **options,
+    ) -> list:
+        """Many planned states in one call: `states` holds `(overlay, targets)` pairs, each
+        overlay the changes on top of the agent (or None for the agent itself) and its targets
+        as in `refer_batch`. One `Batch` per state, in order; every state is read on the same
+        version of the agent. `brief` answers without the expressions (success, cost and
+        distractors only), which is what a planner weighing states needs, and is faster."""
+        defaults = self._options(context, symbols, options)
+        r = self._call(self._reg.ReferPlan, self._plan_request(agent, states, defaults, brief), timeout)
+        return _batches(r)
+
+    def refer_stream(
+        self,
+        agent: str,
+        plans: Iterable,
+        context: Optional[Iterable[TripleLike]] = None,
+        symbols: Optional[Mapping[str, str]] = None,
+        *,
+        brief: bool = False,
+        timeout: Optional[float] = None,
+        **options,
+    ):
+        """`refer_plan` as a stream, for a planner that produces its states as it goes: each
+        element of `plans` (an iterable, possibly a generator) is a list of `(overlay, targets)`
+        pairs sent as one message; yields, in order, the list of `Batch`es answering each. The
+        server works on several messages at once. `timeout` bounds the whole stream (default: none;
+        the server bounds each message by its call limit)."""
+        defaults = self._options(context, symbols, options)  # checked now, not in gRPC's thread
+        requests = (self._plan_request(agent, states, defaults, brief) for states in plans)
+        try:
+            for r in self._reg.ReferStream(requests, timeout=timeout, metadata=self._metadata):
+                yield _batches(r)
+        except grpc.RpcError as e:
+            raise _error(e) from None
+
+    def _plan_request(self, agent, states, defaults, brief) -> reg_pb2.ReferPlanRequest:
+        return reg_pb2.ReferPlanRequest(
+            agent=agent,
+            states=[
+                reg_pb2.PlanState(overlay=_overlay(overlay), targets=self._batch_targets(targets))
+                for overlay, targets in states
+            ],
+            defaults=defaults,
+            brief=brief,
+        )
+
+    def _batch_targets(self, targets: Iterable) -> list:
         batch = []
         for t in targets:
             if isinstance(t, str):
@@ -352,11 +418,7 @@ class Client:
                 name = t.pop("target")
                 own = self._options(t.pop("context", None), t.pop("symbols", None), t)
                 batch.append(reg_pb2.BatchTarget(target=name, options=own))
-        req = reg_pb2.ReferBatchRequest(
-            agent=agent, targets=batch, defaults=self._options(context, symbols, options), overlay=_overlay(overlay)
-        )
-        r = self._call(self._reg.ReferBatch, req, timeout)
-        return Batch([_expression(a, r.version) for a in r.answers], r.total_cost, r.all_succeeded, r.version)
+        return batch
 
     def rank(
         self,

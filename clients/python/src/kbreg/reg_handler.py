@@ -125,11 +125,29 @@ class REGHandler:
 
     def get_res(self, agent_name: str, state: Any, ctx: Iterable, targets: Iterable[str]) -> list:
         """Several targets on one planned state (one communication), with a shared context."""
-        batch = self.client.refer_batch(
+        return self.get_res_states(agent_name, [state], ctx, list(targets))[0]
+
+    def get_res_states(
+        self, agent_name: str, states: Iterable, ctx: Iterable, targets: Iterable, *, brief: bool = False
+    ) -> list:
+        """Targets in many planned states at once (one call, the states searched in parallel on
+        the server): for each state, the list of answers. `targets` is either one list of names
+        for every state or one list per state. `brief` leaves the expressions out (success, cost
+        and `ambiguous` only: `sparqlResult`, `result` and `text` are empty), for a planner
+        that only weighs its states."""
+        states = list(states)
+        targets = list(targets)
+        if targets and not isinstance(targets[0], str):
+            if len(targets) != len(states):
+                raise ValueError(f"{len(targets)} target lists for {len(states)} states")
+            per_state = [list(t) for t in targets]
+        else:
+            per_state = [targets] * len(states)
+        batches = self.client.refer_plan(
             agent_name,
-            list(targets),
+            [(state_overlay(s) if s is not None else None, t) for s, t in zip(states, per_state)],
             context=[tuple(t) for t in ctx or []],
-            overlay=state_overlay(state) if state is not None else None,
+            brief=brief,
             **self.options,
         )
-        return [answer(e) for e in batch.answers]
+        return [[answer(e) for e in b.answers] for b in batches]

@@ -52,6 +52,9 @@ fn is_a() -> Name {
 impl Found<'_> {
     /// The answer for this node.
     pub fn answer(&self) -> RegAnswer {
+        if self.problem.brief {
+            return self.verdict();
+        }
         let (kb, vars) = (self.kb, self.vars);
         let reading = Reading::new(kb, self.index, self.problem, self.keys, vars, self.proj);
         let order = reading.order();
@@ -81,6 +84,19 @@ impl Found<'_> {
             .filter(|(e, _)| e.0 != u32::MAX)
             .map(|(e, n)| (n.clone(), entity.of(*e)))
             .collect();
+        let mut answer = self.verdict_with(&entity);
+        answer.expression.triples = triples;
+        answer.expression.entities = entities;
+        answer.expression.text = text;
+        answer
+    }
+
+    /// The answer without its expression: the verdict, the cost, the distractors.
+    fn verdict(&self) -> RegAnswer {
+        self.verdict_with(&Names(self.kb.terms().names()))
+    }
+
+    fn verdict_with(&self, entity: &Names<'_>) -> RegAnswer {
         let target = self.problem.target;
         let distractors = self.proj[0]
             .iter()
@@ -93,15 +109,15 @@ impl Found<'_> {
             success: self.success,
             expression: Expression {
                 cost: self.cost,
-                triples,
-                entities,
-                text,
+                triples: Vec::new(),
+                entities: BTreeMap::new(),
+                text: String::new(),
                 distractors,
             },
             nodes: self.nodes,
             budget_exhausted: self.budget_exhausted,
             exhausted: false,
-            version: kb.version(),
+            version: self.kb.version(),
             named: false,
         }
     }

@@ -410,7 +410,7 @@ impl RegIndex {
     /// index shares its base's unless the delta wrote the individual, or changed who has one
     /// of its candidates or who holds one of their properties (possible only when it wrote
     /// the candidate's value or changed who holds the property, and only at the individuals
-    /// it wrote: checked there).
+    /// it wrote: checked there). Then only those candidates' sets are read again.
     pub(crate) fn default_described(&self, kb: &Snapshot, e: TermId) -> Arc<Described> {
         if let Some(l) = &self.layer
             && !l.touched.contains(&e)
@@ -422,6 +422,10 @@ impl RegIndex {
             if theirs.holds_on(kb, self, e, &l.touched_dense, suspect) {
                 return theirs;
             }
+            return self
+                .memos
+                .described
+                .get_or(e, || Arc::new(theirs.reread(kb, self, e, suspect)));
         }
         self.memos
             .described

@@ -175,11 +175,7 @@ impl RegEngine {
     /// A search for one request, to be run with [`Search::next_answer`] (the first call gives
     /// the optimal expression, the next ones the next-best).
     pub fn cursor(&self, kb: Arc<Snapshot>, req: &RegRequest) -> Result<Search, RegError> {
-        let language = req
-            .language
-            .clone()
-            .unwrap_or_else(|| kb.language().to_string());
-        let index = self.index(&kb, &language);
+        let index = self.index(&kb, request_language(&kb, req));
         Search::new(kb, index, req)
     }
 
@@ -196,11 +192,24 @@ impl RegEngine {
         kb: &Arc<Snapshot>,
         reqs: &[RegRequest],
     ) -> Result<(Vec<RegAnswer>, f64), BatchError> {
+        // one index per language for the whole batch: an overlay's is derived once, not once
+        // per target
+        let mut indexes: Vec<(&str, Arc<RegIndex>)> = Vec::new();
         let answers = reqs
             .iter()
             .enumerate()
             .map(|(index, r)| {
-                self.refer(kb, r)
+                let language = request_language(kb, r);
+                let shared = match indexes.iter().find(|(l, _)| *l == language) {
+                    Some((_, i)) => Arc::clone(i),
+                    None => {
+                        let i = self.index(kb, language);
+                        indexes.push((language, Arc::clone(&i)));
+                        i
+                    }
+                };
+                Search::new(Arc::clone(kb), shared, r)
+                    .map(|mut search| search.next_answer())
                     .map_err(|error| BatchError { index, error })
             })
             .collect::<Result<Vec<_>, _>>()?;
@@ -223,4 +232,9 @@ impl RegEngine {
         });
         Ok(answers)
     }
+}
+
+/// The label language of a request: its own, else the agent's working language.
+fn request_language<'a>(kb: &'a Snapshot, req: &'a RegRequest) -> &'a str {
+    req.language.as_deref().unwrap_or_else(|| kb.language())
 }

@@ -61,29 +61,38 @@ impl Described {
     }
 
     fn new(kb: &Snapshot, index: &RegIndex, entity: TermId, cands: Arc<[Cand]>) -> Described {
-        let holders: Vec<Arc<Bits>> = cands.iter().map(|c| index.holders(kb, c.p)).collect();
-        let have = cands
-            .iter()
-            .zip(&holders)
-            .map(|(c, holders)| {
-                if c.o == entity {
-                    // `(e p e)` is the pattern `(?v p ?v)`: a binding keeps it when it has
-                    // the fact to itself
-                    let mut loops = Bits::empty(index.len());
-                    for x in holders.iter() {
-                        let e = index.universe[x];
-                        if kb.holds(e, c.p, e) {
-                            loops.set(x);
-                        }
-                    }
-                    Arc::new(loops)
-                } else {
-                    index.unary_bits(kb, (Pred::Prop(c.p), Slot::Const(c.o), true))
-                }
-            })
-            .collect();
+        let (have, holders) = cands.iter().map(|c| sets(kb, index, entity, c)).unzip();
         Described {
             cands,
+            have,
+            holders,
+        }
+    }
+
+    /// This description of `entity`, made on another snapshot, on `kb`: the same candidates
+    /// (the entity's own facts are unchanged), each `suspect` one's sets read again on `kb`,
+    /// the others shared.
+    pub(crate) fn reread(
+        &self,
+        kb: &Snapshot,
+        index: &RegIndex,
+        entity: TermId,
+        suspect: impl Fn(&Cand) -> bool,
+    ) -> Described {
+        let (have, holders) = self
+            .cands
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                if suspect(c) {
+                    sets(kb, index, entity, c)
+                } else {
+                    (self.have[i].clone(), self.holders[i].clone())
+                }
+            })
+            .unzip();
+        Described {
+            cands: self.cands.clone(),
             have,
             holders,
         }
@@ -145,6 +154,27 @@ impl Described {
     pub fn have_bits(&self, i: usize) -> &Bits {
         &self.have[i]
     }
+}
+
+/// For candidate `c` of `entity`: the individuals with the fact (with the fact to
+/// themselves, when `c.o` is the entity) and those with some fact on its property.
+fn sets(kb: &Snapshot, index: &RegIndex, entity: TermId, c: &Cand) -> (Arc<Bits>, Arc<Bits>) {
+    let holders = index.holders(kb, c.p);
+    let have = if c.o == entity {
+        // `(e p e)` is the pattern `(?v p ?v)`: a binding keeps it when it has the fact to
+        // itself
+        let mut loops = Bits::empty(index.len());
+        for x in holders.iter() {
+            let e = index.universe[x];
+            if kb.holds(e, c.p, e) {
+                loops.set(x);
+            }
+        }
+        Arc::new(loops)
+    } else {
+        index.unary_bits(kb, (Pred::Prop(c.p), Slot::Const(c.o), true))
+    };
+    (have, holders)
 }
 
 /// Per-search front of the entities' descriptions. The candidates come from the

@@ -93,6 +93,10 @@ pub struct RegRequest {
     pub lifted: bool,
     /// How goal tests are run.
     pub goal_test: GoalTest,
+    /// Answer without the expression (no triples, entities or text): the verdict, the cost,
+    /// the distractors and the counters — what a planner weighs a state by. The search is the
+    /// same; only its reading is skipped.
+    pub brief: bool,
 }
 
 impl RegRequest {
@@ -141,6 +145,8 @@ pub struct Problem {
     pub min_step: f64,
     /// The cheapest usable property (infinite when none is usable).
     pub cheapest_property: f64,
+    /// Answer without the expression (see [`RegRequest::brief`]).
+    pub brief: bool,
 }
 
 fn invalid(msg: impl Into<String>) -> RegError {
@@ -247,6 +253,7 @@ impl Problem {
             budget: req.budget.clone(),
             min_step,
             cheapest_property: cheapest_property.unwrap_or(f64::INFINITY),
+            brief: req.brief,
         })
     }
 }

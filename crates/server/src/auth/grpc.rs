@@ -28,6 +28,8 @@ fn needs(path: &str) -> Option<Role> {
         | "BeliefDiff/Diff"
         | "Reg/Refer"
         | "Reg/ReferBatch"
+        | "Reg/ReferPlan"
+        | "Reg/ReferStream"
         | "Reg/Rank"
         | "Reg/Next"
         | "Interpret/Interpret"
@@ -151,6 +153,7 @@ scoped! {
     pb::DiffRequest => |r| vec![r.first.as_str(), r.second.as_str()];
     pb::ReferRequest => |r| vec![r.agent.as_str()];
     pb::ReferBatchRequest => |r| vec![r.agent.as_str()];
+    pb::ReferPlanRequest => |r| vec![r.agent.as_str()];
     pb::RankRequest => |r| vec![r.agent.as_str()];
     pb::InterpretRequest => |r| vec![r.agent.as_str()];
     pb::ReplyRequest => |r| vec![r.agent.as_str()];
@@ -168,10 +171,19 @@ pub fn grant<Q>(request: &tonic::Request<Q>) -> Option<Arc<Grant>> {
 
 /// Checks the agents a decoded request names against the grant it was admitted with.
 pub fn authorize<Q: Scoped>(request: &tonic::Request<Q>) -> Result<(), Status> {
-    let Some(grant) = request.extensions().get::<Arc<Grant>>() else {
+    authorize_message(
+        request.extensions().get::<Arc<Grant>>().map(Arc::as_ref),
+        request.get_ref(),
+    )
+}
+
+/// Checks the agents a message names against `grant` (`None`: access is open), for the
+/// messages of a stream, which arrive after the call was admitted.
+pub fn authorize_message(grant: Option<&Grant>, message: &impl Scoped) -> Result<(), Status> {
+    let Some(grant) = grant else {
         return Ok(());
     };
-    match grant.agent_refusal(request.get_ref().agents()) {
+    match grant.agent_refusal(message.agents()) {
         Some(why) => {
             tracing::info!(token = %grant.name, "call refused: {why}");
             Err(Status::permission_denied(why))

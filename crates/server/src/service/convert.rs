@@ -161,37 +161,31 @@ pub fn entity_pb(name: &str) -> Option<pb::Value> {
     })
 }
 
-/// A REG answer.
+/// A REG answer (a brief one has no triples, entities or text: see `RegRequest::brief`).
 pub fn answer_pb(a: &RegAnswer) -> pb::RegAnswer {
     let e = &a.expression;
+    let name = |n: &kbreg_core::reg::Name| n.as_str().to_owned();
     pb::RegAnswer {
-        target: a.target.as_str().to_owned(),
+        target: name(&a.target),
         success: a.success,
         cost: e.cost,
         triples: e
             .triples
             .iter()
             .map(|t| pb::ExpressionTriple {
-                subject: t.pattern[0].as_str().to_owned(),
-                predicate: t.pattern[1].as_str().to_owned(),
-                object: t.pattern[2].as_str().to_owned(),
-                subject_entity: t.concrete[0].as_str().to_owned(),
-                object_entity: t.concrete[2].as_str().to_owned(),
+                subject: name(&t.pattern[0]),
+                predicate: name(&t.pattern[1]),
+                object: name(&t.pattern[2]),
+                subject_entity: name(&t.concrete[0]),
+                object_entity: name(&t.concrete[2]),
             })
             .collect(),
-        entities: e
-            .entities
-            .iter()
-            .map(|(k, v)| (k.as_str().to_owned(), v.as_str().to_owned()))
-            .collect(),
+        entities: e.entities.iter().map(|(k, v)| (name(k), name(v))).collect(),
         text: e.text.clone(),
         distractors: if a.success {
             Vec::new()
         } else {
-            e.distractors
-                .iter()
-                .map(|d| d.as_str().to_owned())
-                .collect()
+            e.distractors.iter().map(name).collect()
         },
         nodes: a.nodes as u64,
         budget_exhausted: a.budget_exhausted,

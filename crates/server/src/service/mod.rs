@@ -16,6 +16,7 @@ mod facts;
 mod files;
 mod interpret;
 mod limits;
+mod plan;
 mod reg;
 mod sparql;
 
@@ -261,6 +262,16 @@ pub fn view(
     expected_version: Option<u64>,
     overlay_field: &str,
 ) -> Result<Arc<Snapshot>, Status> {
+    let snap = snapshot(core, agent, expected_version)?;
+    with_overlay(snap, overlay, overlay_field)
+}
+
+/// The agent's current snapshot, checked against the expected version.
+pub fn snapshot(
+    core: &Core,
+    agent: &str,
+    expected_version: Option<u64>,
+) -> Result<Arc<Snapshot>, Status> {
     let agent = core.world.agent(agent).map_err(error::kb)?;
     let snap = agent.snapshot();
     if let Some(expected) = expected_version
@@ -272,6 +283,16 @@ pub fn view(
             actual: snap.version(),
         }));
     }
+    Ok(snap)
+}
+
+/// `snap` with `overlay` (sent as `overlay_field`) applied to a private copy; `snap` itself
+/// when there is no change.
+pub fn with_overlay(
+    snap: Arc<Snapshot>,
+    overlay: Option<&pb::Overlay>,
+    overlay_field: &str,
+) -> Result<Arc<Snapshot>, Status> {
     match overlay {
         Some(o) if !o.changes.is_empty() => {
             let field = format!("{overlay_field}.changes");

@@ -1,10 +1,10 @@
 //! `kbreg.v1.Reg`: refer, refer-batch, rank and next (through expiring cursors), on an agent
-//! or an overlay, each search bounded by the call's deadline.
+//! or an overlay, each search bounded by the call's deadline; the plan calls are in `plan`.
 
 use super::convert::{answer_pb, reg_request};
 use super::error::{self, invalid};
 use super::pb::{self, reg_server::Reg};
-use super::{Call, Core, Shared, handle, handle_small_first, view};
+use super::{Call, Core, Shared, handle, handle_small_first, plan, view};
 use kbreg_core::Snapshot;
 use kbreg_core::reg::{BatchError, RegRequest};
 use std::sync::Arc;
@@ -90,6 +90,52 @@ fn refer(core: &Core, r: pb::ReferRequest, call: &Call) -> Result<pb::ReferRespo
     })
 }
 
+/// The requests of a batch's `targets` (sent under `field`), each with its own options or
+/// the batch's `defaults`.
+pub(super) fn batch_requests(
+    kb: &Snapshot,
+    targets: &[pb::BatchTarget],
+    defaults: Option<&pb::RegOptions>,
+    field: &str,
+    call: &Call,
+) -> Result<Vec<RegRequest>, Status> {
+    targets
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            let at = format!("{field}[{i}]");
+            let (options, options_field) = match &t.options {
+                Some(o) => (Some(o), format!("{at}.options")),
+                None => (defaults, "defaults".to_string()),
+            };
+            request(
+                kb,
+                &t.target,
+                &format!("{at}.target"),
+                options,
+                &options_field,
+                call,
+            )
+        })
+        .collect()
+}
+
+/// The answers to a batch's requests on `kb` (errors attributed under `field`), with their
+/// summed cost and whether all succeeded.
+pub(super) fn batch_answers(
+    core: &Core,
+    kb: &Arc<Snapshot>,
+    reqs: &[RegRequest],
+    field: &str,
+) -> Result<pb::StateAnswers, Status> {
+    let (answers, total_cost) = core.engine.batch(kb, reqs).map_err(|e| locate(e, field))?;
+    Ok(pb::StateAnswers {
+        all_succeeded: answers.iter().all(|a| a.success),
+        answers: answers.iter().map(answer_pb).collect(),
+        total_cost,
+    })
+}
+
 fn batch(
     core: &Core,
     r: pb::ReferBatchRequest,
@@ -102,29 +148,13 @@ fn batch(
         r.expected_version,
         "overlay",
     )?;
-    let reqs = r
-        .targets
-        .iter()
-        .enumerate()
-        .map(|(i, t)| {
-            let field = format!("targets[{i}]");
-            let (options, options_field) = match &t.options {
-                Some(o) => (Some(o), format!("{field}.options")),
-                None => (r.defaults.as_ref(), "defaults".to_string()),
-            };
-            let target_field = format!("{field}.target");
-            request(&kb, &t.target, &target_field, options, &options_field, call)
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    let (answers, total_cost) = core
-        .engine
-        .batch(&kb, &reqs)
-        .map_err(|e| locate(e, "targets"))?;
+    let reqs = batch_requests(&kb, &r.targets, r.defaults.as_ref(), "targets", call)?;
+    let state = batch_answers(core, &kb, &reqs, "targets")?;
     Ok(pb::ReferBatchResponse {
         version: kb.version(),
-        all_succeeded: answers.iter().all(|a| a.success),
-        answers: answers.iter().map(answer_pb).collect(),
-        total_cost,
+        answers: state.answers,
+        total_cost: state.total_cost,
+        all_succeeded: state.all_succeeded,
     })
 }
 
@@ -196,6 +226,22 @@ impl Reg for Service {
         request: Request<pb::ReferBatchRequest>,
     ) -> Result<Response<pb::ReferBatchResponse>, Status> {
         handle(&self.0, request, batch).await
+    }
+
+    async fn refer_plan(
+        &self,
+        request: Request<pb::ReferPlanRequest>,
+    ) -> Result<Response<pb::ReferPlanResponse>, Status> {
+        handle(&self.0, request, plan::plan).await
+    }
+
+    type ReferStreamStream = plan::ResponseStream;
+
+    async fn refer_stream(
+        &self,
+        request: Request<tonic::Streaming<pb::ReferPlanRequest>>,
+    ) -> Result<Response<Self::ReferStreamStream>, Status> {
+        plan::stream(&self.0, request)
     }
 
     async fn rank(

@@ -156,6 +156,46 @@ class ReferBatchResponse(_message.Message):
     all_succeeded: bool
     def __init__(self, version: _Optional[int] = ..., answers: _Optional[_Iterable[_Union[RegAnswer, _Mapping]]] = ..., total_cost: _Optional[float] = ..., all_succeeded: _Optional[bool] = ...) -> None: ...
 
+class PlanState(_message.Message):
+    __slots__ = ("overlay", "targets")
+    OVERLAY_FIELD_NUMBER: _ClassVar[int]
+    TARGETS_FIELD_NUMBER: _ClassVar[int]
+    overlay: _types_pb2.Overlay
+    targets: _containers.RepeatedCompositeFieldContainer[BatchTarget]
+    def __init__(self, overlay: _Optional[_Union[_types_pb2.Overlay, _Mapping]] = ..., targets: _Optional[_Iterable[_Union[BatchTarget, _Mapping]]] = ...) -> None: ...
+
+class ReferPlanRequest(_message.Message):
+    __slots__ = ("agent", "states", "defaults", "expected_version", "brief")
+    AGENT_FIELD_NUMBER: _ClassVar[int]
+    STATES_FIELD_NUMBER: _ClassVar[int]
+    DEFAULTS_FIELD_NUMBER: _ClassVar[int]
+    EXPECTED_VERSION_FIELD_NUMBER: _ClassVar[int]
+    BRIEF_FIELD_NUMBER: _ClassVar[int]
+    agent: str
+    states: _containers.RepeatedCompositeFieldContainer[PlanState]
+    defaults: RegOptions
+    expected_version: int
+    brief: bool
+    def __init__(self, agent: _Optional[str] = ..., states: _Optional[_Iterable[_Union[PlanState, _Mapping]]] = ..., defaults: _Optional[_Union[RegOptions, _Mapping]] = ..., expected_version: _Optional[int] = ..., brief: _Optional[bool] = ...) -> None: ...
+
+class StateAnswers(_message.Message):
+    __slots__ = ("answers", "total_cost", "all_succeeded")
+    ANSWERS_FIELD_NUMBER: _ClassVar[int]
+    TOTAL_COST_FIELD_NUMBER: _ClassVar[int]
+    ALL_SUCCEEDED_FIELD_NUMBER: _ClassVar[int]
+    answers: _containers.RepeatedCompositeFieldContainer[RegAnswer]
+    total_cost: float
+    all_succeeded: bool
+    def __init__(self, answers: _Optional[_Iterable[_Union[RegAnswer, _Mapping]]] = ..., total_cost: _Optional[float] = ..., all_succeeded: _Optional[bool] = ...) -> None: ...
+
+class ReferPlanResponse(_message.Message):
+    __slots__ = ("version", "states")
+    VERSION_FIELD_NUMBER: _ClassVar[int]
+    STATES_FIELD_NUMBER: _ClassVar[int]
+    version: int
+    states: _containers.RepeatedCompositeFieldContainer[StateAnswers]
+    def __init__(self, version: _Optional[int] = ..., states: _Optional[_Iterable[_Union[StateAnswers, _Mapping]]] = ...) -> None: ...
+
 class RankRequest(_message.Message):
     __slots__ = ("agent", "candidates", "options", "overlay", "expected_version")
     AGENT_FIELD_NUMBER: _ClassVar[int]

@@ -51,6 +51,16 @@ class RegStub:
                 request_serializer=kbreg_dot_v1_dot_reg__pb2.ReferBatchRequest.SerializeToString,
                 response_deserializer=kbreg_dot_v1_dot_reg__pb2.ReferBatchResponse.FromString,
                 _registered_method=True)
+        self.ReferPlan = channel.unary_unary(
+                '/kbreg.v1.Reg/ReferPlan',
+                request_serializer=kbreg_dot_v1_dot_reg__pb2.ReferPlanRequest.SerializeToString,
+                response_deserializer=kbreg_dot_v1_dot_reg__pb2.ReferPlanResponse.FromString,
+                _registered_method=True)
+        self.ReferStream = channel.stream_stream(
+                '/kbreg.v1.Reg/ReferStream',
+                request_serializer=kbreg_dot_v1_dot_reg__pb2.ReferPlanRequest.SerializeToString,
+                response_deserializer=kbreg_dot_v1_dot_reg__pb2.ReferPlanResponse.FromString,
+                _registered_method=True)
         self.Rank = channel.unary_unary(
                 '/kbreg.v1.Reg/Rank',
                 request_serializer=kbreg_dot_v1_dot_reg__pb2.RankRequest.SerializeToString,
@@ -87,6 +97,23 @@ class RegServicer:
         context.set_details('Method not implemented!')
         raise NotImplementedError('Method not implemented!')
 
+    def ReferPlan(self, request, context):
+        """A plan's worth of REG in one call: many hypothetical states, each with its targets,
+        answered state by state (the states are searched in parallel on the server's cores).
+        """
+        context.set_code(grpc.StatusCode.UNIMPLEMENTED)
+        context.set_details('Method not implemented!')
+        raise NotImplementedError('Method not implemented!')
+
+    def ReferStream(self, request_iterator, context):
+        """ReferPlan as a stream, for a planner that sends states as it expands them: every request
+        message is answered by one response message, in order. The call's deadline bounds the
+        whole stream; an error ends it with a status naming the message (`requests[4]: …`).
+        """
+        context.set_code(grpc.StatusCode.UNIMPLEMENTED)
+        context.set_details('Method not implemented!')
+        raise NotImplementedError('Method not implemented!')
+
     def Rank(self, request, context):
         """Candidates ranked by the cost of referring to them: successes first, cheapest first, ties
         by name.
@@ -116,6 +143,16 @@ def add_RegServicer_to_server(servicer, server):
                     servicer.ReferBatch,
                     request_deserializer=kbreg_dot_v1_dot_reg__pb2.ReferBatchRequest.FromString,
                     response_serializer=kbreg_dot_v1_dot_reg__pb2.ReferBatchResponse.SerializeToString,
+            ),
+            'ReferPlan': grpc.unary_unary_rpc_method_handler(
+                    servicer.ReferPlan,
+                    request_deserializer=kbreg_dot_v1_dot_reg__pb2.ReferPlanRequest.FromString,
+                    response_serializer=kbreg_dot_v1_dot_reg__pb2.ReferPlanResponse.SerializeToString,
+            ),
+            'ReferStream': grpc.stream_stream_rpc_method_handler(
+                    servicer.ReferStream,
+                    request_deserializer=kbreg_dot_v1_dot_reg__pb2.ReferPlanRequest.FromString,
+                    response_serializer=kbreg_dot_v1_dot_reg__pb2.ReferPlanResponse.SerializeToString,
             ),
             'Rank': grpc.unary_unary_rpc_method_handler(
                     servicer.Rank,
@@ -189,6 +226,60 @@ class Reg:
             '/kbreg.v1.Reg/ReferBatch',
             kbreg_dot_v1_dot_reg__pb2.ReferBatchRequest.SerializeToString,
             kbreg_dot_v1_dot_reg__pb2.ReferBatchResponse.FromString,
+            options,
+            channel_credentials,
+            insecure,
+            call_credentials,
+            compression,
+            wait_for_ready,
+            timeout,
+            metadata,
+            _registered_method=True)
+
+    @staticmethod
+    def ReferPlan(request,
+            target,
+            options=(),
+            channel_credentials=None,
+            call_credentials=None,
+            insecure=False,
+            compression=None,
+            wait_for_ready=None,
+            timeout=None,
+            metadata=None):
+        return grpc.experimental.unary_unary(
+            request,
+            target,
+            '/kbreg.v1.Reg/ReferPlan',
+            kbreg_dot_v1_dot_reg__pb2.ReferPlanRequest.SerializeToString,
+            kbreg_dot_v1_dot_reg__pb2.ReferPlanResponse.FromString,
+            options,
+            channel_credentials,
+            insecure,
+            call_credentials,
+            compression,
+            wait_for_ready,
+            timeout,
+            metadata,
+            _registered_method=True)
+
+    @staticmethod
+    def ReferStream(request_iterator,
+            target,
+            options=(),
+            channel_credentials=None,
+            call_credentials=None,
+            insecure=False,
+            compression=None,
+            wait_for_ready=None,
+            timeout=None,
+            metadata=None):
+        return grpc.experimental.stream_stream(
+            request_iterator,
+            target,
+            '/kbreg.v1.Reg/ReferStream',
+            kbreg_dot_v1_dot_reg__pb2.ReferPlanRequest.SerializeToString,
+            kbreg_dot_v1_dot_reg__pb2.ReferPlanResponse.FromString,
             options,
             channel_credentials,
             insecure,
