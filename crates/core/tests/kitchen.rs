@@ -140,3 +140,40 @@ fn a_drawer_that_holds_the_spoons_is_said_so() {
         "{triples:?}"
     );
 }
+
+#[test]
+fn a_colour_quality_is_said_as_its_colour() {
+    // SOMA says colours as DUL qualities: `door hasColor c . c isA Color . c hasRegion red`;
+    // people say "the red door", not "the door with the colour in the red"
+    let (_w, kb) = kitchen();
+    let engine = RegEngine::new();
+    let refer = |t: &str| engine.refer(&kb, &RegRequest::new(t)).unwrap();
+    let door = refer("wall_cabinet_2_door");
+    let triples: Vec<String> = door
+        .expression
+        .triples
+        .iter()
+        .map(|t| t.pattern.join(" "))
+        .collect();
+    assert!(
+        triples.contains(&"?1 hasRegion red".to_string()),
+        "the quality's region is in the expression: {triples:?}"
+    );
+    assert_eq!(door.expression.text, "the red door");
+    assert_eq!(
+        refer("wall_cabinet_2_door_handle").expression.text,
+        "the handle part of the red door"
+    );
+    // a failure's best partial expression reads the same way
+    let drawer = refer("kitchen_island_left_lower_drawer");
+    assert!(!drawer.success);
+    assert_eq!(drawer.expression.text, "a wooden drawer");
+    // no text on the map still says a quality's region as a relation
+    for a in answers(&kb).values() {
+        assert!(
+            !a.expression.text.contains("colour in"),
+            "{:?}",
+            a.expression.text
+        );
+    }
+}

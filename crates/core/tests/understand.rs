@@ -125,6 +125,28 @@ fn every_apartment_text_resolves_to_its_object() {
 }
 
 #[test]
+fn every_referable_kitchen_part_text_resolves_to_it() {
+    // SOMA's colours are qualities with regions: "the red door" is read back through them
+    let ear = Ear::new();
+    let kb = load(&[ontologies().join("kitchen/kitchen.ttl")]);
+    let targets: Vec<String> = ["Drawer", "Door", "DesignedHandle"]
+        .iter()
+        .flat_map(|c| instances(&kb, c))
+        .collect();
+    let (referable, wrong) = round_trip(&ear, &kb, &targets, |t| RegRequest::new(t));
+    assert_eq!(referable, 18);
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+    let door = ear.hear(&kb, "the red door");
+    assert_eq!(entities(&door), ["wall_cabinet_2_door"]);
+    let said: Vec<String> = door.understood.iter().map(|t| t.to_string()).collect();
+    assert!(
+        said.iter().any(|t| t.contains("hasColor"))
+            && said.iter().any(|t| t.contains("hasRegion red")),
+        "{said:?}"
+    );
+}
+
+#[test]
 fn every_gre3d3_target_text_resolves_to_its_target() {
     let ear = Ear::new();
     let dir = ontologies().join("gre3d3");

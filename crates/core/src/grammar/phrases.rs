@@ -252,6 +252,18 @@ pub fn split_camel(name: &str) -> Vec<String> {
     words
 }
 
+/// True when `p` gives the region of a quality (DUL's `hasRegion` or a sub-property): a
+/// quality landmark whose region is named is said by that name, as an adjective of what has
+/// the quality (SOMA's `door hasColor c . c hasRegion red` is "the red door").
+pub fn gives_region(kb: &Snapshot, p: TermId) -> bool {
+    std::iter::once(p)
+        .chain(kb.schema().property_ancestors(p).iter().copied())
+        .any(|a| {
+            let name = kb.name(a);
+            name.rsplit(['#', '/', ':']).next() == Some("hasRegion")
+        })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

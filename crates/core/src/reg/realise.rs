@@ -148,8 +148,10 @@ impl<'a> Reading<'a> {
     /// ("blue" for `hasColor blue`), or a rank's adjective ("leftmost" for `isLeftMost 1`).
     fn adjective(&self, k: &Key) -> Option<String> {
         let p = k.p?;
-        if self.var_of(k.o).is_some() {
-            return None;
+        if let Some(w) = self.var_of(k.o) {
+            let value = self.quality_value(k, w)?;
+            let label = self.index.nameable.get(&value)?;
+            return Some(english::common_word_form(label));
         }
         let words = self.index.words(self.kb, p);
         if self.kb.is_literal(k.o) {
@@ -163,6 +165,31 @@ impl<'a> Reading<'a> {
         }
         let label = self.index.nameable.get(&k.o)?;
         Some(english::common_word_form(label))
+    }
+
+    /// The value of a quality landmark, said as an adjective of the entity that has the
+    /// quality (DUL's pattern, as SOMA's colours use it: `?0 hasColor ?1 . ?1 isA Color .
+    /// ?1 hasRegion red` is "the red door", not "the door with the colour in the red"): when
+    /// `k` is the only triple that reaches landmark `w`, and `w`'s only relation is its region
+    /// (`hasRegion` or a sub-property) with a constant value. A context variable keeps its
+    /// own phrase.
+    fn quality_value(&self, k: &Key, w: usize) -> Option<TermId> {
+        if self.problem.var_names.get(w).is_some_and(Option::is_some) {
+            return None;
+        }
+        let e = self.vars[w];
+        let reaching = self
+            .keys
+            .iter()
+            .filter(|x| x.o == e && x.p.is_some())
+            .count();
+        let mut relations = self.keys.iter().filter(|x| x.s == e && x.p.is_some());
+        let (Some(region), None) = (relations.next(), relations.next()) else {
+            return None;
+        };
+        let is_region = crate::grammar::phrases::gives_region(self.kb, region.p?);
+        (reaching == 1 && is_region && self.var_of(region.o).is_none() && k.s != e)
+            .then_some(region.o)
     }
 
     /// Writes the words of property `p` and its object `o`: a landmark's noun phrase, a name

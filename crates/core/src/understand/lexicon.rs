@@ -7,7 +7,7 @@
 
 use super::tokens::{Token, words};
 use crate::grammar::english::{self, Dimension};
-use crate::grammar::phrases::{LiteralPhrase, LiteralWords, PropertyWords};
+use crate::grammar::phrases::{LiteralPhrase, LiteralWords, PropertyWords, gives_region};
 use crate::kb::snapshot::Snapshot;
 use crate::reg::RegIndex;
 use crate::vocab::TermId;
@@ -31,6 +31,9 @@ pub(crate) enum Meaning {
     Name(Vec<TermId>),
     /// An adjective: the (property, value) pairs it may say.
     Adjective(Vec<(TermId, TermId)>),
+    /// A quality's region said as an adjective ("red" for `?x hasColor ?q . ?q hasRegion
+    /// red`): the (quality property, region property, region) triples it may say.
+    Region(Vec<(TermId, TermId, TermId)>),
     /// A gradable adjective over measures: largest or smallest value of these properties.
     Gradable { max: bool, properties: Vec<TermId> },
     /// A phrase before an entity: the properties it may say.
@@ -154,8 +157,10 @@ impl Lexicon {
 
     fn has_adjective(&self, word: &str) -> bool {
         self.entries.get(word).is_some_and(|es| {
-            es.iter()
-                .any(|e| e.words.len() == 1 && matches!(e.meaning, Meaning::Adjective(_)))
+            es.iter().any(|e| {
+                e.words.len() == 1
+                    && matches!(e.meaning, Meaning::Adjective(_) | Meaning::Region(_))
+            })
         })
     }
 
@@ -366,8 +371,40 @@ impl Lexicon {
                 self.add(&format!("{stem} most"), Meaning::Adjective(ones));
             }
         }
+        self.regions(kb, lang, &individuals);
         self.synonyms();
         self.gradables(properties, words);
+    }
+
+    /// The names of qualities' regions as adjectives ("red" for SOMA's `door hasColor c .
+    /// c hasRegion red`), for every (quality property, region property) pair the beliefs use directly.
+    fn regions(&mut self, kb: &Snapshot, lang: &str, individuals: &[TermId]) {
+        let mut said: FxHashMap<TermId, Vec<(TermId, TermId, TermId)>> = FxHashMap::default();
+        for x in individuals {
+            for quality in &kb.entity(*x).out {
+                if !quality.direct() || !kb.is_individual(quality.o) || quality.o == *x {
+                    continue;
+                }
+                for region in &kb.entity(quality.o).out {
+                    if region.direct() && kb.is_individual(region.o) && gives_region(kb, region.p) {
+                        let list = said.entry(region.o).or_default();
+                        let triple = (quality.p, region.p, region.o);
+                        if !list.contains(&triple) {
+                            list.push(triple);
+                        }
+                    }
+                }
+            }
+        }
+        for (value, mut triples) in said {
+            triples.sort_unstable();
+            for l in kb.labels(value).iter().filter(|l| &*l.lang == lang) {
+                self.add(
+                    &english::common_word_form(&l.text),
+                    Meaning::Region(triples.clone()),
+                );
+            }
+        }
     }
 
     /// Adjective synonyms of the vocabulary's one-word adjectives ("big" for "large").
@@ -470,6 +507,10 @@ fn merge(a: &mut Meaning, b: &Meaning) -> bool {
             true
         }
         (Meaning::Adjective(a), Meaning::Adjective(b)) => {
+            union(a, b);
+            true
+        }
+        (Meaning::Region(a), Meaning::Region(b)) => {
             union(a, b);
             true
         }

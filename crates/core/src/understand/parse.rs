@@ -41,6 +41,9 @@ pub(crate) enum Head {
 pub(crate) enum Quality {
     /// One of these (property, value) pairs.
     Values(Vec<(TermId, TermId)>),
+    /// One of these (quality property, region property, region) triples: something with a
+    /// quality in that region.
+    Regions(Vec<(TermId, TermId, TermId)>),
     /// The largest (or smallest) value of these measures among the candidates.
     Gradable { max: bool, properties: Vec<TermId> },
 }
@@ -303,6 +306,10 @@ impl Parser<'_> {
                         let quality = Quality::Values(pairs);
                         links.push((predicate(quality, &tokens, at, n), None, at + n));
                     }
+                    Meaning::Region(triples) if o.relative && o.copula => {
+                        let quality = Quality::Regions(triples);
+                        links.push((predicate(quality, &tokens, at, n), None, at + n));
+                    }
                     Meaning::Gradable { max, properties } if o.relative && o.copula => {
                         let quality = Quality::Gradable { max, properties };
                         links.push((predicate(quality, &tokens, at, n), None, at + n));
@@ -419,6 +426,7 @@ impl Parser<'_> {
                         continue;
                     }
                     Meaning::Adjective(pairs) => Quality::Values(pairs.clone()),
+                    Meaning::Region(triples) => Quality::Regions(triples.clone()),
                     Meaning::Gradable { max, properties } => Quality::Gradable {
                         max: *max,
                         properties: properties.clone(),

@@ -292,6 +292,7 @@ fn subtree(
 fn senses_of(q: &Quality) -> usize {
     match q {
         Quality::Values(pairs) => pairs.len(),
+        Quality::Regions(triples) => triples.len(),
         Quality::Gradable { .. } => 1,
     }
 }
@@ -377,6 +378,25 @@ impl Reading {
                 self.patterns.push(Pattern {
                     s: Slot::Var(var),
                     p: Pred::Prop(p),
+                    o: Slot::Const(v),
+                });
+            }
+            Quality::Regions(triples) => {
+                // the quality is a variable of its own, said by nothing else: "a" colour
+                let (p, r, v) = triples[k];
+                let quality = self.nvars;
+                self.nvars += 1;
+                self.definite.push(false);
+                part.patterns
+                    .extend([self.patterns.len(), self.patterns.len() + 1]);
+                self.patterns.push(Pattern {
+                    s: Slot::Var(var),
+                    p: Pred::Prop(p),
+                    o: Slot::Var(quality),
+                });
+                self.patterns.push(Pattern {
+                    s: Slot::Var(quality),
+                    p: Pred::Prop(r),
                     o: Slot::Const(v),
                 });
             }
