@@ -15,6 +15,7 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 use tonic::transport::Channel;
 
+use kbreg_core::corpus::plan;
 use kbreg_server::pb;
 
 use pb::agents_client::AgentsClient;
@@ -22,26 +23,6 @@ use pb::reg_client::RegClient;
 
 const AGENT: &str = "bench_apartment";
 const TARGET: &str = "cup_O_2";
-/// The objects a plan's state repaints (each state changes one existing object).
-const REPAINTED: [&str; 5] = [
-    "room_B_cube_0",
-    "room_B_cube_1",
-    "room_B_cup_2",
-    "room_B_cup_5",
-    "cup_O_3",
-];
-const BATCH: [&str; 10] = [
-    "room_B_cup_0",
-    "room_B_cup_1",
-    "room_B_cup_2",
-    "room_B_cup_3",
-    "room_B_cup_4",
-    "room_B_cup_5",
-    "room_B_cup_6",
-    "cup_O_0",
-    "cup_O_2",
-    "cup_O_3",
-];
 
 struct Args {
     addr: String,
@@ -115,7 +96,7 @@ fn refer(overlay: bool) -> pb::ReferRequest {
 fn batch() -> pb::ReferBatchRequest {
     pb::ReferBatchRequest {
         agent: AGENT.into(),
-        targets: BATCH
+        targets: plan::CUPS
             .iter()
             .map(|t| pb::BatchTarget {
                 target: t.to_string(),
@@ -127,19 +108,17 @@ fn batch() -> pb::ReferBatchRequest {
 }
 
 /// A plan's states: state `i` repaints one object of the apartment (a planner's
-/// one-change state) and asks for the ten cups of [`BATCH`].
+/// one-change state) and asks for the ten cups of [`plan::CUPS`].
 fn plan_request(states: usize, brief: bool) -> pb::ReferPlanRequest {
-    let colours = ["green", "red", "blue", "yellow", "black", "white"];
     pb::ReferPlanRequest {
         agent: AGENT.into(),
         states: (0..states)
             .map(|i| pb::PlanState {
                 overlay: refer(true).overlay.map(|mut o| {
                     if let Some(pb::change::Kind::Replace(r)) = &mut o.changes[0].kind {
-                        r.subject = REPAINTED[i % REPAINTED.len()].to_string();
-                        r.values[0].kind = Some(pb::value::Kind::Entity(
-                            colours[i % colours.len()].to_string(),
-                        ));
+                        let (subject, colour) = plan::repaint(i);
+                        r.subject = subject.to_string();
+                        r.values[0].kind = Some(pb::value::Kind::Entity(colour.to_string()));
                     }
                     o
                 }),
@@ -160,7 +139,7 @@ async fn plan_throughput(
     let rounds = (calls / 200).max(3);
     for brief in [false, true] {
         let request = plan_request(STATES, brief);
-        let searches = STATES * BATCH.len();
+        let searches = STATES * plan::CUPS.len();
         let mut rates = Vec::new();
         for _ in 0..rounds {
             let t = Instant::now();
@@ -172,7 +151,7 @@ async fn plan_throughput(
         let what = if brief { "brief" } else { "full answers" };
         println!(
             "ReferPlan, {STATES} states x {} targets ({what}): median {:.0} REG/s ({rounds} calls)",
-            BATCH.len(),
+            plan::CUPS.len(),
             rates[rates.len() / 2]
         );
     }
@@ -189,7 +168,7 @@ async fn plan_throughput(
     }
     println!(
         "ReferStream, 100 messages x 10 states x {} targets (brief): {:.0} REG/s",
-        BATCH.len(),
+        plan::CUPS.len(),
         searches as f64 / t.elapsed().as_secs_f64()
     );
     Ok(())

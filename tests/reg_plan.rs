@@ -6,7 +6,7 @@ mod support;
 use kbreg_server::pb;
 use kbreg_server::tls::client::{self, Bearer};
 use pb::reg_client::RegClient;
-use support::{Server, TempDir, ent};
+use support::{Server, TempDir, assert_status, ent};
 use tonic::Code;
 use tonic::transport::{Channel, Endpoint};
 
@@ -72,18 +72,6 @@ async fn batch_of(reg: &mut RegClient<Channel>, state: &pb::PlanState) -> pb::Re
     .await
     .unwrap()
     .into_inner()
-}
-
-fn assert_status<T: std::fmt::Debug>(r: Result<T, tonic::Status>, code: Code, words: &[&str]) {
-    let s = r.expect_err("the call must fail");
-    assert_eq!(s.code(), code, "{}", s.message());
-    for w in words {
-        assert!(
-            s.message().contains(w),
-            "`{}` does not mention `{w}`",
-            s.message()
-        );
-    }
 }
 
 #[tokio::test]

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 mod support;
-use support::{Server, ent, triple};
+use support::{Server, assert_status, ent, triple};
 use tonic::transport::Channel;
 use tonic::{Code, Request};
 
@@ -96,19 +96,6 @@ fn patterns(a: &pb::RegAnswer) -> Vec<String> {
         .iter()
         .map(|t| format!("{} {} {}", t.subject, t.predicate, t.object))
         .collect()
-}
-
-/// Asserts a call failed with `code` and a message containing every one of `words`.
-fn assert_status<T: std::fmt::Debug>(r: Result<T, tonic::Status>, code: Code, words: &[&str]) {
-    let s = r.expect_err("the call must fail");
-    assert_eq!(s.code(), code, "{}", s.message());
-    for w in words {
-        assert!(
-            s.message().contains(w),
-            "`{}` does not mention `{w}`",
-            s.message()
-        );
-    }
 }
 
 async fn create(c: &mut Clients, name: &str, documents: Vec<pb::Document>) -> pb::AgentInfo {

@@ -187,3 +187,20 @@ pub fn triple(s: &str, p: &str, o: &str) -> pb::Triple {
         object: ent(o),
     }
 }
+
+/// Asserts a call failed with `code` and a message containing every one of `words`.
+pub fn assert_status<T: std::fmt::Debug>(
+    r: Result<T, tonic::Status>,
+    code: tonic::Code,
+    words: &[&str],
+) {
+    let s = r.expect_err("the call must fail");
+    assert_eq!(s.code(), code, "{}", s.message());
+    for w in words {
+        assert!(
+            s.message().contains(w),
+            "`{}` does not mention `{w}`",
+            s.message()
+        );
+    }
+}

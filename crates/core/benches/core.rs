@@ -4,7 +4,7 @@
 //! before). Prints medians; run with `cargo bench -p kbreg-core --bench core`.
 
 use kbreg_core::{Change, Triple, World};
-use std::path::PathBuf;
+use std::path::Path;
 use std::time::{Duration, Instant};
 
 fn median(mut v: Vec<Duration>) -> Duration {
@@ -57,14 +57,10 @@ fn synthetic(world: &World, name: &str, facts: usize) -> std::sync::Arc<kbreg_co
 }
 
 fn main() {
-    let dir = PathBuf::from(concat!(
+    let files = kbreg_core::corpus::apartment_files_in(Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../corpora/sarthou_apartment/ontology"
-    ));
-    let files: Vec<PathBuf> = kbreg_core::corpus::APARTMENT_FILES
-        .iter()
-        .map(|f| dir.join(f))
-        .collect();
+        "/../.."
+    )));
     let load = time(20, || {
         let w = World::new();
         w.create_agent_from("robot", &[], &files).unwrap();

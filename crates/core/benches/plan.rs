@@ -5,43 +5,18 @@
 //! `cargo bench -p kbreg-core --bench plan` (`KBREG_PLAN_STATES` sets the number of states;
 //! `KBREG_PLAN_OVERLAYS_ONLY` skips the agent's run, for profiling).
 
+use kbreg_core::corpus::plan;
 use kbreg_core::reg::{RegEngine, RegRequest};
 use kbreg_core::{Change, Value, World};
-use std::path::PathBuf;
+use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
 
-/// The objects a state repaints (every state changes one existing object).
-const REPAINTED: [&str; 5] = [
-    "room_B_cube_0",
-    "room_B_cube_1",
-    "room_B_cup_2",
-    "room_B_cup_5",
-    "cup_O_3",
-];
-
-const TARGETS: [&str; 10] = [
-    "room_B_cup_0",
-    "room_B_cup_1",
-    "room_B_cup_2",
-    "room_B_cup_3",
-    "room_B_cup_4",
-    "room_B_cup_5",
-    "room_B_cup_6",
-    "cup_O_0",
-    "cup_O_2",
-    "cup_O_3",
-];
-
 fn main() {
-    let dir = PathBuf::from(concat!(
+    let files = kbreg_core::corpus::apartment_files_in(Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../corpora/sarthou_apartment/ontology"
-    ));
-    let files: Vec<PathBuf> = kbreg_core::corpus::APARTMENT_FILES
-        .iter()
-        .map(|f| dir.join(f))
-        .collect();
+        "/../.."
+    )));
     let world = World::new();
     let kb = world
         .create_agent_from("robot", &[], &files)
@@ -51,17 +26,17 @@ fn main() {
         .ok()
         .and_then(|n| n.parse().ok())
         .unwrap_or(2000);
-    let colours = ["green", "red", "blue", "yellow", "black", "white"];
     let deltas: Vec<Vec<Change>> = (0..states)
         .map(|i| {
+            let (subject, colour) = plan::repaint(i);
             vec![Change::Replace {
-                subject: REPAINTED[i % REPAINTED.len()].to_string(),
+                subject: subject.into(),
                 predicate: "hasColor".into(),
-                values: vec![Value::entity(colours[i % colours.len()])],
+                values: vec![Value::entity(colour)],
             }]
         })
         .collect();
-    let reqs: Vec<RegRequest> = TARGETS.iter().map(|t| RegRequest::new(*t)).collect();
+    let reqs: Vec<RegRequest> = plan::CUPS.iter().map(|t| RegRequest::new(*t)).collect();
     let engine = RegEngine::new();
     // warm-up: the base's index is built and cached
     engine.batch(&kb, &reqs).unwrap();
@@ -79,10 +54,10 @@ fn main() {
         succeeded += answers.iter().filter(|a| a.success).count();
     }
     let elapsed = all.elapsed().as_secs_f64();
-    let searches = (states * TARGETS.len()) as f64;
+    let searches = (states * plan::CUPS.len()) as f64;
     println!(
         "{states} states x {} targets: {:.0} REG/s on one thread ({succeeded} of {searches} referable)",
-        TARGETS.len(),
+        plan::CUPS.len(),
         searches / elapsed
     );
     println!(

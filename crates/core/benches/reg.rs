@@ -3,18 +3,14 @@
 
 use kbreg_core::World;
 use kbreg_core::reg::{RegEngine, RegRequest};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 fn main() {
-    let dir = PathBuf::from(concat!(
+    let files = kbreg_core::corpus::apartment_files_in(Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../corpora/sarthou_apartment/ontology"
-    ));
-    let files: Vec<PathBuf> = kbreg_core::corpus::APARTMENT_FILES
-        .iter()
-        .map(|f| dir.join(f))
-        .collect();
+        "/../.."
+    )));
     let w = World::new();
     let a = w.create_agent_from("robot", &[], &files).unwrap();
     let mut kb = a.snapshot();

@@ -5,6 +5,7 @@
 //! - [`gre3d3`]: the GRE3D3 scene annotation as ontologies, the gold human descriptions, and
 //!   the attribute sets and Dice scores that compare REG with them (`kbreg convert-gre3d3`).
 //! - [`synth`]: synthetic apartments, ×k the bundled one, for the scaling benchmark.
+//! - [`plan`]: the planned states of the plan benchmarks (one object repainted, ten cups).
 //! - [`measure`]: the timing harness of `kbreg bench` (median of repeated runs after warm-up,
 //!   the SPARQL goal-test baseline checked to give identical answers) and its summaries.
 //!
@@ -19,8 +20,16 @@ pub const APARTMENT_FILES: [&str; 4] = [
     "bedroom.owl",
 ];
 
+/// The apartment's files in a clone of the repository rooted at `repository`
+/// (`corpora/sarthou_apartment/ontology/`), in load order: what the core's benchmarks load.
+pub fn apartment_files_in(repository: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let dir = repository.join("corpora/sarthou_apartment/ontology");
+    APARTMENT_FILES.iter().map(|f| dir.join(f)).collect()
+}
+
 pub mod export;
 pub mod gre3d3;
 pub mod measure;
+pub mod plan;
 pub mod synth;
 pub mod turtle;
