@@ -1,6 +1,7 @@
 """REG round trips from Python over loopback: p50/p99 for one apartment target and for a batch
-of ten (the same requests as examples/grpc_bench.rs, which creates the `bench_apartment` agent;
-this script creates it too when it is missing).
+of ten, and REG per second through `refer_plan` (1000 planned states of ten targets in one
+call) — the same requests as examples/grpc_bench.rs, which creates the `bench_apartment` agent;
+this script creates it too when it is missing.
 
     python clients/python/bench.py --addr 127.0.0.1:50051 [--calls 2000]
 """
@@ -12,9 +13,12 @@ import time
 from kbreg import Client, NotFound, replace
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-APARTMENT = ROOT.parent / "shared/corpora/sarthou_apartment/ontology"
+APARTMENT = ROOT / "corpora/sarthou_apartment/ontology"
 AGENT, TARGET = "bench_apartment", "cup_O_2"
 BATCH = [f"room_B_cup_{i}" for i in range(7)] + ["cup_O_0", "cup_O_2", "cup_O_3"]
+# the states of kbreg_core::corpus::plan: one object repainted per state
+REPAINTED = ["room_B_cube_0", "room_B_cube_1", "room_B_cup_2", "room_B_cup_5", "cup_O_3"]
+COLOURS = ["green", "red", "blue", "yellow", "black", "white"]
 
 
 def percentiles(us):
@@ -58,6 +62,18 @@ def main():
         ("Python ReferBatch, 10 targets", lambda: kb.refer_batch(AGENT, BATCH)),
     ]:
         measure(what, call, n if "Batch" not in what else n // 4)
+    states = [
+        ([replace(REPAINTED[i % len(REPAINTED)], "hasColor", [COLOURS[i % len(COLOURS)]])], BATCH) for i in range(1000)
+    ]
+    for brief in [False, True]:
+        rates = []
+        for _ in range(max(3, n // 400)):
+            t = time.perf_counter()
+            kb.refer_plan(AGENT, states, brief=brief)
+            rates.append(len(states) * len(BATCH) / (time.perf_counter() - t))
+        rates.sort()
+        what = "brief" if brief else "full answers"
+        print(f"Python refer_plan, 1000 states x 10 targets ({what}): median {rates[len(rates) // 2]:.0f} REG/s")
 
 
 if __name__ == "__main__":
