@@ -894,3 +894,30 @@ fn bare_names_legacy_attributes_and_nested_bases() {
         ]
     );
 }
+
+#[test]
+fn lines_survive_the_rewrite() {
+    // a multi-line DOCTYPE (dropped), entity references (replaced), undeclared prefixes
+    // (declared on the root), CRLF line ends, a comment: each statement keeps its line, and so
+    // does an error oxrdfxml finds after them
+    let text = "<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\r\n<!DOCTYPE rdf:RDF [\r\n  \
+                <!ENTITY ex \"http://ex.org/\">\r\n]>\r\n<rdf:RDF xmlns:rdf=\"http://www.w3.org/1999/02/22-rdf-syntax-ns#\">\r\n\
+                <!-- a\r\ncomment -->\r\n<rdf:Description rdf:about=\"&ex;a\">\r\n  \
+                <undeclared:p rdf:resource=\"&ex;b\"/>\r\n  <undeclared:q>two\r\nlines</undeclared:q>\r\n\
+                  <undeclared:r\r\n     rdf:resource=\"&ex;c\"/>\r\n</rdf:Description>\r\n</rdf:RDF>\r\n";
+    assert_eq!(
+        triples(text),
+        [
+            "9 <http://ex.org/a> <undeclared:p> <http://ex.org/b>",
+            "10 <http://ex.org/a> <undeclared:q> \"two\\nlines\"",
+            "12 <http://ex.org/a> <undeclared:r> <http://ex.org/c>",
+        ]
+    );
+    let broken = text.replace(
+        "<undeclared:q>two",
+        "<undeclared:q rdf:resource=\"&ex;d\">two",
+    );
+    let e = failure(&broken);
+    assert_eq!(e.line, 10, "{}", e.message);
+    assert!(e.message.contains("Unexpected text"), "{}", e.message);
+}
