@@ -74,6 +74,12 @@ fn doc(extra: &str, body: &str) -> String {
     format!("<rdf:RDF {HEAD} {extra}>\n{body}\n</rdf:RDF>")
 }
 
+/// Reads `body` in an `rdf:RDF` element with `extra` declarations, which must succeed, and
+/// renders its triples.
+fn reads(extra: &str, body: &str) -> Vec<String> {
+    triples(&doc(extra, body))
+}
+
 /// Parses `text`, which must fail, and returns the error.
 fn failure(text: &str) -> ParseError {
     match parse(text) {
@@ -145,14 +151,14 @@ fn rdf_id_and_absolute_base_resolution() {
 #[test]
 fn relative_base_policy() {
     let text = r##"<rdf:RDF xmlns="bedroom#" xml:base="bedroom"
- xmlns:rdf="http://www.w3.org/1999/02/22-rdf-syntax-ns#"
- xmlns:owl="http://www.w3.org/2002/07/owl#">
+     xmlns:rdf="http://www.w3.org/1999/02/22-rdf-syntax-ns#"
+     xmlns:owl="http://www.w3.org/2002/07/owl#">
   <owl:Ontology rdf:about="bedroom"/>
   <owl:NamedIndividual rdf:about="bedroom#room_B_table_0">
-<isOn rdf:resource="expe_ontologies#32"/>
-<isOn rdf:resource="#local"/>
-<isOn rdf:resource="table_O_1"/>
-<isOn rdf:resource=""/>
+    <isOn rdf:resource="expe_ontologies#32"/>
+    <isOn rdf:resource="#local"/>
+    <isOn rdf:resource="table_O_1"/>
+    <isOn rdf:resource=""/>
   </owl:NamedIndividual>
   <rdf:Description rdf:ID="viaId"/>
 </rdf:RDF>"##;
@@ -245,18 +251,17 @@ fn resolution_rules() {
 
 #[test]
 fn blank_nodes_by_id_and_anonymous() {
-    let text = doc(
-        "",
-        r#"<rdf:Description rdf:nodeID="n1">
+    assert_eq!(
+        reads(
+            "",
+            r#"<rdf:Description rdf:nodeID="n1">
   <ex:p rdf:nodeID="n2"/>
 </rdf:Description>
 <rdf:Description>
   <ex:p><rdf:Description/></ex:p>
 </rdf:Description>
-<rdf:Description rdf:nodeID="n2"><ex:q>v</ex:q></rdf:Description>"#,
-    );
-    assert_eq!(
-        triples(&text),
+<rdf:Description rdf:nodeID="n2"><ex:q>v</ex:q></rdf:Description>"#
+        ),
         [
             "3 _:n1 <http://ex.org/p> _:n2",
             "6 _:1 <http://ex.org/p> _:2",
@@ -269,21 +274,20 @@ fn blank_nodes_by_id_and_anonymous() {
 
 #[test]
 fn nested_node_elements_are_objects() {
-    let text = doc(
-        "",
-        r#"<rdf:Description rdf:about="http://ex.org/a">
+    assert_eq!(
+        reads(
+            "",
+            r#"<rdf:Description rdf:about="http://ex.org/a">
   <ex:p>
-<owl:Class rdf:about="http://ex.org/C">
-  <ex:q rdf:resource="http://ex.org/d"/>
-</owl:Class>
+    <owl:Class rdf:about="http://ex.org/C">
+      <ex:q rdf:resource="http://ex.org/d"/>
+    </owl:Class>
   </ex:p>
   <ex:r>
-<ex:Thing/>
+    <ex:Thing/>
   </ex:r>
-</rdf:Description>"#,
-    );
-    assert_eq!(
-        triples(&text),
+</rdf:Description>"#
+        ),
         [
             "3 <http://ex.org/a> <http://ex.org/p> <http://ex.org/C>",
             "4 <http://ex.org/C> <rdf:type> <owl:Class>",
@@ -296,18 +300,17 @@ fn nested_node_elements_are_objects() {
 
 #[test]
 fn parse_type_resource() {
-    let text = doc(
-        "",
-        r#"<rdf:Description rdf:about="http://ex.org/a">
+    assert_eq!(
+        reads(
+            "",
+            r#"<rdf:Description rdf:about="http://ex.org/a">
   <ex:p rdf:parseType="Resource">
-<ex:q>v</ex:q>
-<ex:r rdf:resource="http://ex.org/b"/>
+    <ex:q>v</ex:q>
+    <ex:r rdf:resource="http://ex.org/b"/>
   </ex:p>
   <ex:s rdf:parseType="Resource"/>
-</rdf:Description>"#,
-    );
-    assert_eq!(
-        triples(&text),
+</rdf:Description>"#
+        ),
         [
             "3 <http://ex.org/a> <http://ex.org/p> _:1",
             "4 _:1 <http://ex.org/q> \"v\"",
@@ -319,21 +322,20 @@ fn parse_type_resource() {
 
 #[test]
 fn parse_type_collection() {
-    let text = doc(
-        "",
-        r#"<rdf:Description>
+    assert_eq!(
+        reads(
+            "",
+            r#"<rdf:Description>
   <owl:members rdf:parseType="Collection">
-<rdf:Description rdf:about="http://ex.org/A"/>
-<rdf:Description rdf:about="http://ex.org/B"/>
-<ex:Thing/>
+    <rdf:Description rdf:about="http://ex.org/A"/>
+    <rdf:Description rdf:about="http://ex.org/B"/>
+    <ex:Thing/>
   </owl:members>
   <ex:empty rdf:parseType="Collection"/>
   <ex:empty2 rdf:parseType="Collection">
   </ex:empty2>
-</rdf:Description>"#,
-    );
-    assert_eq!(
-        triples(&text),
+</rdf:Description>"#
+        ),
         [
             "3 _:1 <owl:members> _:2",
             "4 _:2 <rdf:first> <http://ex.org/A>",
@@ -377,18 +379,17 @@ fn parse_type_literal() {
 
 #[test]
 fn property_attributes_and_inherited_language() {
-    let text = doc(
-        r#"xml:lang="FR""#,
-        r#"<rdf:Description rdf:about="http://ex.org/a" ex:name="n" rdf:type="http://ex.org/T">
+    assert_eq!(
+        reads(
+            r#"xml:lang="FR""#,
+            r#"<rdf:Description rdf:about="http://ex.org/a" ex:name="n" rdf:type="http://ex.org/T">
   <ex:p ex:inner="i"/>
   <ex:p rdf:resource="http://ex.org/b" ex:more="m" xml:lang="de"/>
   <ex:l>fr</ex:l>
   <ex:l xml:lang="">none</ex:l>
   <ex:l rdf:datatype="http://ex.org/dt">typed</ex:l>
-</rdf:Description>"#,
-    );
-    assert_eq!(
-        triples(&text),
+</rdf:Description>"#
+        ),
         [
             "2 <http://ex.org/a> <http://ex.org/name> \"n\"@fr",
             "2 <http://ex.org/a> <rdf:type> <http://ex.org/T>",
@@ -405,16 +406,15 @@ fn property_attributes_and_inherited_language() {
 
 #[test]
 fn rdf_li_numbering_per_node() {
-    let text = doc(
-        "",
-        r#"<rdf:Seq rdf:about="http://ex.org/s">
+    assert_eq!(
+        reads(
+            "",
+            r#"<rdf:Seq rdf:about="http://ex.org/s">
   <rdf:li>a</rdf:li>
   <rdf:li rdf:resource="http://ex.org/b"/>
   <rdf:li><rdf:Bag><rdf:li>inner</rdf:li></rdf:Bag></rdf:li>
-</rdf:Seq>"#,
-    );
-    assert_eq!(
-        triples(&text),
+</rdf:Seq>"#
+        ),
         [
             "2 <http://ex.org/s> <rdf:type> <rdf:Seq>",
             "3 <http://ex.org/s> <rdf:_1> \"a\"",
@@ -428,14 +428,13 @@ fn rdf_li_numbering_per_node() {
 
 #[test]
 fn reification_with_rdf_id_on_property() {
-    let text = doc(
-        r#"xml:base="http://ex.org/o""#,
-        r#"<rdf:Description rdf:about="http://ex.org/a">
-  <ex:p rdf:ID="st">v</ex:p>
-</rdf:Description>"#,
-    );
     assert_eq!(
-        triples(&text),
+        reads(
+            r#"xml:base="http://ex.org/o""#,
+            r#"<rdf:Description rdf:about="http://ex.org/a">
+  <ex:p rdf:ID="st">v</ex:p>
+</rdf:Description>"#
+        ),
         [
             "3 <http://ex.org/o#st> <rdf:type> <rdf:Statement>",
             "3 <http://ex.org/o#st> <rdf:subject> <http://ex.org/a>",
@@ -450,19 +449,19 @@ fn reification_with_rdf_id_on_property() {
 fn entities_references_cdata_and_comments() {
     let text = r#"<?xml version="1.0"?>
 <!DOCTYPE rdf:RDF [
-<!-- <!ENTITY fake "no"> -->
-<!ENTITY xsd "http://www.w3.org/2001/XMLSchema#" >
-<!ENTITY ex 'http://ex.org/'>
-<!ENTITY exa "&ex;a">
-<!ENTITY % param "ignored">
-<!ENTITY ext SYSTEM "http://ex.org/ext">
+    <!-- <!ENTITY fake "no"> -->
+    <!ENTITY xsd "http://www.w3.org/2001/XMLSchema#" >
+    <!ENTITY ex 'http://ex.org/'>
+    <!ENTITY exa "&ex;a">
+    <!ENTITY % param "ignored">
+    <!ENTITY ext SYSTEM "http://ex.org/ext">
 ]>
 <rdf:RDF xmlns:rdf="http://www.w3.org/1999/02/22-rdf-syntax-ns#" xmlns:ex="&ex;">
   <!-- a comment with <ex:p>markup</ex:p> -->
   <rdf:Description rdf:about="&exa;">
-<ex:n rdf:datatype="&xsd;int">4&#50;</ex:n>
-<ex:t><![CDATA[<not> & markup]]> &lt;&#x41;&gt;</ex:t>
-<ex:u>a<!-- c -->b</ex:u>
+    <ex:n rdf:datatype="&xsd;int">4&#50;</ex:n>
+    <ex:t><![CDATA[<not> & markup]]> &lt;&#x41;&gt;</ex:t>
+    <ex:u>a<!-- c -->b</ex:u>
   </rdf:Description>
 </rdf:RDF>"#;
     assert_eq!(
@@ -500,22 +499,22 @@ fn entities_references_cdata_and_comments() {
 fn ontologenius_dialect() {
     let text = r##"<?xml version="1.0"?>
 <rdf:RDF xmlns="living_room#"
- xml:base="living_room"
- xmlns:rdf="http://www.w3.org/1999/02/22-rdf-syntax-ns#"
- xmlns:owl="http://www.w3.org/2002/07/owl#"
- xmlns:xml="http://www.w3.org/XML/1998/namespace"
- xmlns:rdfs="http://www.w3.org/2000/01/rdf-schema#">
-<owl:NamedIndividual rdf:about="living_room#box_l_0">
-  <rdf:type rdf:resource="expe_ontologies#Box"/>
-  <expe_ontologies:isOnTopOf rdf:resource="living_room#shelf_l_0"/>
-  <expe_ontologies:hasSize rdf:datatype="float#float">0.5</expe_ontologies:hasSize>
-  <expe_ontologies:n rdf:datatype="rdf#int">3</expe_ontologies:n>
-  <objects:pose rdf:datatype="pose#approach">base_footprint,1.0</objects:pose>
-  <objects:volume rdf:datatype="http://www.w3.org/2002/07/owl#real">2</objects:volume>
-  <hasLocal xml:space="preserve">text</hasLocal>
-  <hasAttribute objects:unknown="v"/>
-</owl:NamedIndividual>
-<expe_ontologies:Thing rdf:about="#t" undeclared:attr="x"/>
+     xml:base="living_room"
+     xmlns:rdf="http://www.w3.org/1999/02/22-rdf-syntax-ns#"
+     xmlns:owl="http://www.w3.org/2002/07/owl#"
+     xmlns:xml="http://www.w3.org/XML/1998/namespace"
+     xmlns:rdfs="http://www.w3.org/2000/01/rdf-schema#">
+    <owl:NamedIndividual rdf:about="living_room#box_l_0">
+      <rdf:type rdf:resource="expe_ontologies#Box"/>
+      <expe_ontologies:isOnTopOf rdf:resource="living_room#shelf_l_0"/>
+      <expe_ontologies:hasSize rdf:datatype="float#float">0.5</expe_ontologies:hasSize>
+      <expe_ontologies:n rdf:datatype="rdf#int">3</expe_ontologies:n>
+      <objects:pose rdf:datatype="pose#approach">base_footprint,1.0</objects:pose>
+      <objects:volume rdf:datatype="http://www.w3.org/2002/07/owl#real">2</objects:volume>
+      <hasLocal xml:space="preserve">text</hasLocal>
+      <hasAttribute objects:unknown="v"/>
+    </owl:NamedIndividual>
+    <expe_ontologies:Thing rdf:about="#t" undeclared:attr="x"/>
 </rdf:RDF>"##;
     assert_eq!(
         triples(text),
