@@ -1,5 +1,6 @@
-//! Reading ontology files into the write path: Turtle, N-Triples, RDF/XML (Protégé's and the
-//! Ontologenius-flavoured dialect), each statement mapped by the naming policy of
+//! Reading ontology files into the write path: Turtle and N-Triples (oxttl), RDF/XML (Protégé's
+//! and the Ontologenius-flavoured dialect: `dialect`'s pre-pass makes it standard RDF/XML,
+//! then oxrdfxml reads it, `xml_triples`), each statement mapped by the naming policy of
 //! [`crate::vocab`] to a [`Stmt`](crate::kb::Stmt).
 
 mod dialect;
