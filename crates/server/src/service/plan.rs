@@ -56,8 +56,9 @@ pub fn plan(
 }
 
 /// `work` on every item, spread over the machine's cores; the answers in item order, or the
-/// error of the first failing item (the same whatever the threads' timing: every item before
-/// a failing one has been taken on when it fails, and no item after it is started).
+/// error of the first failing item, whatever the threads' timing: items are taken in order,
+/// so every item before a failing one has been taken on (and finishes) when it fails; after
+/// a failure no thread takes a new item, and answers past the first failure are dropped.
 fn spread<T: Sync, A: Send>(
     items: &[T],
     work: impl Fn(usize, &T) -> Result<A, Status> + Sync,
