@@ -1,12 +1,15 @@
 //! The plan-level REG calls end to end: `ReferPlan` (many hypothetical states, each with its
 //! targets, in one request) and `ReferStream` (the same as a stream), held to what `ReferBatch`
-//! answers state by state; errors naming the state and target; access limits per message.
+//! answers state by state; errors naming the state and target; access limits per message;
+//! deadlines that stop a plan and a stream.
 
 mod support;
 use kbreg_server::pb;
 use kbreg_server::tls::client::{self, Bearer};
+use pb::agents_client::AgentsClient;
 use pb::reg_client::RegClient;
-use support::{Server, TempDir, assert_status, ent};
+use std::time::{Duration, Instant};
+use support::{Server, TempDir, assert_status, ent, hard_scene};
 use tonic::Code;
 use tonic::transport::{Channel, Endpoint};
 
@@ -241,5 +244,89 @@ async fn a_token_limited_to_one_agent_reads_no_other_through_a_stream() {
         answers.message().await,
         Code::PermissionDenied,
         &["requests[1]", "human_0"],
+    );
+}
+
+#[tokio::test]
+async fn a_plan_and_a_stream_stop_at_their_deadline() {
+    let server = Server::start(&[]);
+    let channel = server.channel().await;
+    AgentsClient::new(channel.clone())
+        .create_agent(pb::CreateAgentRequest {
+            name: "hard".into(),
+            documents: vec![
+                pb::Document {
+                    name: "tabletop.ttl".into(),
+                    format: "ttl".into(),
+                    content: include_str!("../ontologies/common/tabletop.ttl").into(),
+                },
+                pb::Document {
+                    name: "hard.ttl".into(),
+                    format: "ttl".into(),
+                    content: hard_scene(),
+                },
+            ],
+            ..Default::default()
+        })
+        .await
+        .unwrap();
+    let mut reg = RegClient::new(channel);
+    // 64 states whose searches would each run for minutes
+    let hard = || pb::ReferPlanRequest {
+        agent: "hard".into(),
+        states: (0..64)
+            .map(|_| pb::PlanState {
+                overlay: None,
+                targets: targets(&["X0"]),
+            })
+            .collect(),
+        ..Default::default()
+    };
+    let started = Instant::now();
+    let mut req = tonic::Request::new(hard());
+    req.set_timeout(Duration::from_millis(300));
+    match reg.refer_plan(req).await {
+        Ok(r) => {
+            let answers: Vec<_> = r
+                .into_inner()
+                .states
+                .into_iter()
+                .flat_map(|s| s.answers)
+                .collect();
+            assert!(answers.iter().all(|a| !a.success && a.budget_exhausted));
+        }
+        Err(s) => assert_eq!(s.code(), Code::DeadlineExceeded, "{}", s.message()),
+    }
+    assert!(
+        started.elapsed() < Duration::from_secs(3),
+        "{:?}",
+        started.elapsed()
+    );
+
+    let started = Instant::now();
+    let mut req = tonic::Request::new(tokio_stream::iter(vec![hard(), hard(), hard()]));
+    req.set_timeout(Duration::from_millis(300));
+    // each message is answered within what remains of the stream's deadline: with
+    // budget-exhausted answers, or the stream ends with DEADLINE_EXCEEDED
+    let mut answers = reg.refer_stream(req).await.unwrap().into_inner();
+    loop {
+        match answers.message().await {
+            Ok(Some(m)) => assert!(
+                m.states
+                    .iter()
+                    .flat_map(|s| &s.answers)
+                    .all(|a| !a.success && a.budget_exhausted)
+            ),
+            Ok(None) => break,
+            Err(s) => {
+                assert_eq!(s.code(), Code::DeadlineExceeded, "{}", s.message());
+                break;
+            }
+        }
+    }
+    assert!(
+        started.elapsed() < Duration::from_secs(3),
+        "{:?}",
+        started.elapsed()
     );
 }

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 mod support;
-use support::{Server, assert_status, ent, triple};
+use support::{Server, assert_status, ent, hard_scene, triple};
 use tonic::transport::Channel;
 use tonic::{Code, Request};
 
@@ -952,26 +952,6 @@ async fn every_error_names_its_field_or_entity() {
 /// at `v0`, and each `Xi` differs from it in attribute `p<i>` alone. Singling out `X0` needs
 /// thirty-nine attributes, and the search meets the cheaper subsets first: it would run for a
 /// very long time, one cheap node after the other.
-fn hard_scene() -> String {
-    let mut s = String::from(
-        "@prefix : <http://kbreg.org/onto#> .\n@prefix owl: <http://www.w3.org/2002/07/owl#> .\n\
-         @prefix rdfs: <http://www.w3.org/2000/01/rdf-schema#> .\n",
-    );
-    for p in 0..40 {
-        s.push_str(&format!(":p{p} a owl:ObjectProperty .\n"));
-    }
-    for v in 0..2 {
-        s.push_str(&format!(":v{v} a :Color ; rdfs:label \"v{v}\"@en .\n"));
-    }
-    for i in 0..40 {
-        let attrs: Vec<String> = (0..40)
-            .map(|p| format!(":p{p} :v{}", u8::from(i > 0 && p == i)))
-            .collect();
-        s.push_str(&format!(":X{i} a :Cube ; {} .\n", attrs.join(" ; ")));
-    }
-    s
-}
-
 #[tokio::test]
 async fn the_deadline_bounds_the_search() {
     let server = Server::start(&[]);

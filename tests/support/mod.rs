@@ -204,3 +204,25 @@ pub fn assert_status<T: std::fmt::Debug>(
         );
     }
 }
+
+/// A scene whose REG search for `X0` is very long: 40 cubes on 40 properties with two values,
+/// each cube but `X0` differing from it on one property only (as Turtle).
+pub fn hard_scene() -> String {
+    let mut s = String::from(
+        "@prefix : <http://kbreg.org/onto#> .\n@prefix owl: <http://www.w3.org/2002/07/owl#> .\n\
+         @prefix rdfs: <http://www.w3.org/2000/01/rdf-schema#> .\n",
+    );
+    for p in 0..40 {
+        s.push_str(&format!(":p{p} a owl:ObjectProperty .\n"));
+    }
+    for v in 0..2 {
+        s.push_str(&format!(":v{v} a :Color ; rdfs:label \"v{v}\"@en .\n"));
+    }
+    for i in 0..40 {
+        let attrs: Vec<String> = (0..40)
+            .map(|p| format!(":p{p} :v{}", u8::from(i > 0 && p == i)))
+            .collect();
+        s.push_str(&format!(":X{i} a :Cube ; {} .\n", attrs.join(" ; ")));
+    }
+    s
+}
