@@ -379,18 +379,30 @@ impl Lexicon {
     /// The names of qualities' regions as adjectives ("red" for SOMA's `door hasColor c .
     /// c hasRegion red`), for every (quality property, region property) pair the beliefs use directly.
     fn regions(&mut self, kb: &Snapshot, lang: &str, individuals: &[TermId]) {
+        let region_properties: Vec<TermId> = kb
+            .schema()
+            .properties()
+            .map(|(p, _)| p)
+            .filter(|p| gives_region(kb, *p))
+            .collect();
+        if region_properties.is_empty() {
+            return;
+        }
         let mut said: FxHashMap<TermId, Vec<(TermId, TermId, TermId)>> = FxHashMap::default();
         for x in individuals {
             for quality in &kb.entity(*x).out {
                 if !quality.direct() || !kb.is_individual(quality.o) || quality.o == *x {
                     continue;
                 }
-                for region in &kb.entity(quality.o).out {
-                    if region.direct() && kb.is_individual(region.o) && gives_region(kb, region.p) {
-                        let list = said.entry(region.o).or_default();
-                        let triple = (quality.p, region.p, region.o);
-                        if !list.contains(&triple) {
-                            list.push(triple);
+                let record = kb.entity(quality.o);
+                for r in &region_properties {
+                    for region in record.out_with(*r) {
+                        if region.direct() && kb.is_individual(region.o) {
+                            let list = said.entry(region.o).or_default();
+                            let triple = (quality.p, region.p, region.o);
+                            if !list.contains(&triple) {
+                                list.push(triple);
+                            }
                         }
                     }
                 }
