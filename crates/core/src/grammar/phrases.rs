@@ -18,6 +18,10 @@ pub struct PropertyWords {
     /// An unlabelled `has…` property (`hasColor`): its nameable values are said before the
     /// noun ("the blue cup").
     pub adjective: bool,
+    /// It gives the region of a quality (DUL's `hasRegion` or a sub-property): a quality
+    /// landmark whose region is named is said by that name, as an adjective of what has the
+    /// quality (SOMA's `door hasColor c . c hasRegion red` is "the red door").
+    pub region: bool,
     /// How a literal value is said.
     pub literal: LiteralWords,
     /// Every phrase read as this property before an object, in lower case, the spoken one
@@ -95,6 +99,7 @@ impl PropertyWords {
         PropertyWords {
             phrase: phrase.into(),
             adjective,
+            region: gives_region(kb, p),
             literal,
             readings: readings.into_iter().map(Arc::from).collect(),
         }
@@ -252,10 +257,8 @@ pub fn split_camel(name: &str) -> Vec<String> {
     words
 }
 
-/// True when `p` gives the region of a quality (DUL's `hasRegion` or a sub-property): a
-/// quality landmark whose region is named is said by that name, as an adjective of what has
-/// the quality (SOMA's `door hasColor c . c hasRegion red` is "the red door").
-pub fn gives_region(kb: &Snapshot, p: TermId) -> bool {
+/// True when `p` is DUL's `hasRegion` or a sub-property of it (see [`PropertyWords::region`]).
+fn gives_region(kb: &Snapshot, p: TermId) -> bool {
     std::iter::once(p)
         .chain(kb.schema().property_ancestors(p).iter().copied())
         .any(|a| {

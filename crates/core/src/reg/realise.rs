@@ -187,7 +187,7 @@ impl<'a> Reading<'a> {
         let (Some(region), None) = (relations.next(), relations.next()) else {
             return None;
         };
-        let is_region = crate::grammar::phrases::gives_region(self.kb, region.p?);
+        let is_region = self.index.words(self.kb, region.p?).region;
         (reaching == 1 && is_region && self.var_of(region.o).is_none() && k.s != e)
             .then_some(region.o)
     }

@@ -7,7 +7,7 @@
 
 use super::tokens::{Token, words};
 use crate::grammar::english::{self, Dimension};
-use crate::grammar::phrases::{LiteralPhrase, LiteralWords, PropertyWords, gives_region};
+use crate::grammar::phrases::{LiteralPhrase, LiteralWords, PropertyWords};
 use crate::kb::snapshot::Snapshot;
 use crate::reg::RegIndex;
 use crate::vocab::TermId;
@@ -371,20 +371,25 @@ impl Lexicon {
                 self.add(&format!("{stem} most"), Meaning::Adjective(ones));
             }
         }
-        self.regions(kb, lang, &individuals);
+        let region_properties: Vec<TermId> = properties
+            .iter()
+            .copied()
+            .filter(|p| words[p].region)
+            .collect();
+        self.regions(kb, lang, &individuals, &region_properties);
         self.synonyms();
         self.gradables(properties, words);
     }
 
     /// The names of qualities' regions as adjectives ("red" for SOMA's `door hasColor c .
     /// c hasRegion red`), for every (quality property, region property) pair the beliefs use directly.
-    fn regions(&mut self, kb: &Snapshot, lang: &str, individuals: &[TermId]) {
-        let region_properties: Vec<TermId> = kb
-            .schema()
-            .properties()
-            .map(|(p, _)| p)
-            .filter(|p| gives_region(kb, *p))
-            .collect();
+    fn regions(
+        &mut self,
+        kb: &Snapshot,
+        lang: &str,
+        individuals: &[TermId],
+        region_properties: &[TermId],
+    ) {
         if region_properties.is_empty() {
             return;
         }
@@ -395,7 +400,7 @@ impl Lexicon {
                     continue;
                 }
                 let record = kb.entity(quality.o);
-                for r in &region_properties {
+                for r in region_properties {
                     for region in record.out_with(*r) {
                         if region.direct() && kb.is_individual(region.o) {
                             let list = said.entry(region.o).or_default();
