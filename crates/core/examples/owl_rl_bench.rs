@@ -2,7 +2,7 @@
 //! modules) alone and with the bundled kitchen map, the memory the materialised closure takes,
 //! and the time of one fact added or removed on an agent of 100,000 facts, in each profile.
 //!
-//! `cargo run --release -p kbreg-core --example owl_rl_bench -- [--runs N] [closure|facts]`
+//! `cargo run --release -p kbreg-core --example owl_rl_bench -- [--runs N] [--profile P] [closure|facts]`
 //! (SOMA is read from `$KBREG_CORPORA/real_ontologies/soma_rdfxml`; without it, only the
 //! 100k-fact agent; `closure` or `facts` runs one part only).
 //!
@@ -159,7 +159,8 @@ fn big_agent(world: &World, profile: Profile, facts: usize) -> std::sync::Arc<kb
     agent
 }
 
-fn one_fact(runs: usize, profile: Profile) {
+/// One fact of `property` added to, then removed from, a random individual, `runs` times.
+fn one_fact(runs: usize, profile: Profile, property: &str) {
     let world = World::new();
     let start = Instant::now();
     let agent = big_agent(&world, profile, 100_000);
@@ -171,7 +172,7 @@ fn one_fact(runs: usize, profile: Profile) {
     for i in 0..runs {
         let t = Triple::new(
             format!("x{}", (i * 7919) % n),
-            "nextTo",
+            property,
             format!("y{i}").as_str(),
         );
         let start = Instant::now();
@@ -182,7 +183,7 @@ fn one_fact(runs: usize, profile: Profile) {
         removes.push(start.elapsed());
     }
     println!(
-        "| {profile} | {} | {} | {} KiB | {} | {} ({} p90) | {} ({} p90) |",
+        "| {profile} | `{property}` | {} | {} | {} KiB | {} | {} ({} p90) | {} ({} p90) |",
         kb.asserted_count(),
         kb.visible_count(),
         closure_bytes(&kb) / 1024,
@@ -202,6 +203,12 @@ fn main() {
             .get(i + 1)
             .and_then(|n| n.parse().ok())
             .expect("--runs N");
+        args.drain(i..i + 2);
+    }
+    let mut profiles = Profile::ALL.to_vec();
+    if let Some(i) = args.iter().position(|a| a == "--profile") {
+        let name = args.get(i + 1).expect("--profile NAME");
+        profiles = vec![name.parse().expect("a profile")];
         args.drain(i..i + 2);
     }
     let part = |name: &str| args.is_empty() || args.iter().any(|a| a == name);
@@ -229,11 +236,13 @@ fn main() {
     }
     let ops = runs.max(200) * 10;
     println!(
-        "One fact (`nextTo`) added, then removed, on an agent of 100,000 asserted facts (medians of {ops}):\n"
+        "One fact added, then removed, on an agent of 100,000 asserted facts (medians of {ops}; `holds` is read by a class definition, `nextTo` by none):\n"
     );
-    println!("| profile | asserted | visible | closure memory | load | add | remove |");
-    println!("|---|---|---|---|---|---|---|");
-    for profile in Profile::ALL {
-        one_fact(ops, profile);
+    println!("| profile | property | asserted | visible | closure memory | load | add | remove |");
+    println!("|---|---|---|---|---|---|---|---|");
+    for profile in profiles {
+        for property in ["nextTo", "holds"] {
+            one_fact(ops, profile, property);
+        }
     }
 }

@@ -3,8 +3,13 @@
 //!
 //! Two levels: a vector of shared chunks of 64 shared records. Cloning a table copies one
 //! pointer per chunk; changing a record copies that record and its chunk, nothing else.
+//!
+//! A table can also keep a *journal* of what a stretch of writes touched (the record each id
+//! held before its first write in the stretch), so that a writer learns which records changed
+//! at the cost of what it wrote, without cloning the table to compare against.
 
 use crate::vocab::TermId;
+use rustc_hash::FxHashMap;
 use std::sync::Arc;
 
 const CHUNK_BITS: usize = 6;
@@ -16,19 +21,30 @@ type Chunk<T> = [Option<Arc<T>>; CHUNK];
 #[derive(Debug)]
 pub struct Table<T> {
     chunks: Vec<Option<Arc<Chunk<T>>>>,
+    /// While a journal is open: each id written since, with the record it held before.
+    journal: Option<FxHashMap<TermId, Option<Arc<T>>>>,
 }
 
+/// The records a stretch of writes touched, each with what it held before (see
+/// [`Table::open_journal`]).
+pub type Journal<T> = FxHashMap<TermId, Option<Arc<T>>>;
+
 impl<T> Clone for Table<T> {
+    /// A copy of the records; an open journal stays with the original.
     fn clone(&self) -> Self {
         Table {
             chunks: self.chunks.clone(),
+            journal: None,
         }
     }
 }
 
 impl<T> Default for Table<T> {
     fn default() -> Self {
-        Table { chunks: Vec::new() }
+        Table {
+            chunks: Vec::new(),
+            journal: None,
+        }
     }
 }
 
@@ -53,7 +69,42 @@ impl<T: Clone + Default> Table<T> {
         }
         let chunk = self.chunks[c].get_or_insert_with(|| Arc::new(std::array::from_fn(|_| None)));
         let slot = &mut Arc::make_mut(chunk)[i & (CHUNK - 1)];
+        if let Some(journal) = &mut self.journal {
+            journal.entry(id).or_insert_with(|| slot.clone());
+        }
         Arc::make_mut(slot.get_or_insert_with(|| Arc::new(T::default())))
+    }
+
+    /// Starts recording which ids the following writes touch (a journal already open is
+    /// discarded).
+    pub fn open_journal(&mut self) {
+        self.journal = Some(FxHashMap::default());
+    }
+
+    /// Ends the journal: every id written since [`Table::open_journal`], with the record it
+    /// held before (`None` when it had none). Empty when no journal was open.
+    pub fn close_journal(&mut self) -> Journal<T> {
+        self.journal.take().unwrap_or_default()
+    }
+
+    /// The ids of a closed journal whose records differ now from before (by pointer: a record
+    /// written is a new one), with both records, in id order.
+    pub fn changed_since<'a>(
+        &'a self,
+        journal: &'a Journal<T>,
+    ) -> impl Iterator<Item = (TermId, Option<&'a T>, Option<&'a T>)> + 'a {
+        let mut ids: Vec<TermId> = journal.keys().copied().collect();
+        ids.sort_unstable();
+        ids.into_iter().filter_map(move |id| {
+            let before = journal[&id].as_deref();
+            let now = self.get(id);
+            let same = match (before, now) {
+                (Some(a), Some(b)) => std::ptr::eq(a, b),
+                (None, None) => true,
+                _ => false,
+            };
+            (!same).then_some((id, before, now))
+        })
     }
 
     /// The ids whose records differ between `self` and `other` (a table derived from it),
@@ -145,5 +196,37 @@ mod tests {
         b.get_mut(TermId(5000)).push(4);
         let changed: Vec<u32> = a.changed(&b).map(|(i, ..)| i.0).collect();
         assert_eq!(changed, vec![3, 5000]);
+    }
+
+    #[test]
+    fn a_journal_names_what_was_written_since_it_opened() {
+        let mut a: Table<Vec<u32>> = Table::default();
+        a.get_mut(TermId(3)).push(1);
+        a.get_mut(TermId(700)).push(2);
+        let published = a.clone();
+        a.open_journal();
+        a.get_mut(TermId(3)).push(9);
+        a.get_mut(TermId(3)).push(10);
+        a.get_mut(TermId(5000)).push(4);
+        let copy = a.clone();
+        let journal = a.close_journal();
+        let since: Vec<_> = a
+            .changed_since(&journal)
+            .map(|(i, x, y)| (i.0, x, y))
+            .collect();
+        let against_clone: Vec<_> = published.changed(&a).map(|(i, x, y)| (i.0, x, y)).collect();
+        assert_eq!(since, against_clone);
+        assert_eq!(
+            since,
+            vec![
+                (3, Some(&vec![1]), Some(&vec![1, 9, 10])),
+                (5000, None, Some(&vec![4]))
+            ]
+        );
+        // the clone took no journal with it, and a closed journal records nothing more
+        let mut copy = copy;
+        assert!(copy.close_journal().is_empty());
+        a.get_mut(TermId(700)).push(5);
+        assert!(a.close_journal().is_empty());
     }
 }

@@ -463,6 +463,7 @@ pub fn apply(
     removed.sort_unstable();
     added.sort_unstable();
     let mut kb = base.clone();
+    reason::begin_write(&mut kb);
     kb.schema = schema;
     let mut changed = net.schema_changed || !removed.is_empty() || !added.is_empty();
     let mut update = reason::Update::default();

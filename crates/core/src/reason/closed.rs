@@ -15,6 +15,7 @@ use super::rl::axioms::{Axioms, Expr};
 use super::rl::{equals, literal_in};
 use super::{Atom, insert_atoms, retract};
 use crate::kb::snapshot::{Entity, Snapshot};
+use crate::kb::table::{Journal, Table};
 use crate::vocab::TermId;
 use rustc_hash::FxHashSet;
 
@@ -22,11 +23,115 @@ use rustc_hash::FxHashSet;
 /// negation could flip for ever).
 const MAX_ROUNDS: usize = 32;
 
-/// Re-evaluates the definitions for `dirty` (and, round after round, the individuals the
-/// changes reach) until nothing changes. Each round takes back the classes it re-evaluates
-/// (with what followed from them) before recognising again, stratum by stratum, so that a
-/// class never holds by its own consequences.
-pub(crate) fn settle(kb: &mut Snapshot, ax: &Axioms, mut dirty: FxHashSet<TermId>) {
+/// The individuals whose closed-world recognition a write may have changed: `own` for a change
+/// in their own record, `values` for a change that also matters to the individuals whose values
+/// they are (re-evaluated as far back as the definitions look).
+#[derive(Debug, Default)]
+pub(crate) struct Dirty {
+    pub(crate) own: FxHashSet<TermId>,
+    pub(crate) values: FxHashSet<TermId>,
+}
+
+impl Dirty {
+    /// Every individual (after the rules changed).
+    pub(crate) fn all(kb: &Snapshot) -> Dirty {
+        Dirty {
+            own: kb.individuals().collect(),
+            values: FxHashSet::default(),
+        }
+    }
+
+    /// What the records a journal holds changed, as the definitions read them: a record new, or
+    /// made an individual, is re-evaluated itself (`not C` may hold of it); a change of the facts
+    /// or classes a definition reads is re-evaluated with the individuals it is a value of.
+    /// Changes no definition reads (facts with other properties, instance lists, labels) leave
+    /// every recognition as it was.
+    pub(crate) fn of(ax: &Axioms, journal: &Journal<Entity>, now: &Table<Entity>) -> Dirty {
+        let reads = Reads::of(ax);
+        let mut dirty = Dirty::default();
+        for (id, before, after) in now.changed_since(journal) {
+            match (before, after) {
+                (Some(b), Some(a)) if b.individual == a.individual => {
+                    if reads.differ(b, a) {
+                        dirty.values.insert(id);
+                    }
+                }
+                _ => {
+                    dirty.own.insert(id);
+                }
+            }
+        }
+        dirty
+    }
+
+    /// Marks the individuals whose facts or classes a definition reads lost a support among
+    /// `atoms` (over-deleted by DRed: re-derived, they look unchanged, yet may now hold only by
+    /// a closed-world class's own consequences).
+    pub(crate) fn add_atoms(&mut self, ax: &Axioms, atoms: &[Atom]) {
+        let reads = Reads::of(ax);
+        for a in atoms {
+            let read = if a.is_type() {
+                reads.classes.binary_search(&a.o).is_ok()
+            } else {
+                reads.props.contains(&a.p)
+            };
+            if read {
+                self.values.insert(a.s);
+            }
+        }
+    }
+
+    /// The individuals to re-evaluate: the own ones, and those that reach a changed value
+    /// through at most `hops` facts.
+    fn individuals(self, kb: &Snapshot, hops: usize) -> Vec<TermId> {
+        let mut all = reach(kb, self.values, hops);
+        all.extend(self.own);
+        let mut ids: Vec<TermId> = all
+            .into_iter()
+            .filter(|x| kb.entity(*x).individual && !kb.terms.is_literal(*x))
+            .collect();
+        ids.sort_unstable();
+        ids
+    }
+}
+
+/// What the definitions read of a record: the facts with the properties they restrict (and
+/// `owl:sameAs`, for equal values counted once) and membership of the named classes they name.
+struct Reads {
+    props: FxHashSet<TermId>,
+    classes: Vec<TermId>,
+}
+
+impl Reads {
+    fn of(ax: &Axioms) -> Reads {
+        let mut props = FxHashSet::default();
+        let mut classes = Vec::new();
+        for (c, def) in &ax.definitions {
+            classes.push(*c);
+            named_in(ax, *def, &mut classes, 0);
+            properties_in(ax, *def, &mut props, 0);
+        }
+        props.extend(ax.same_as);
+        classes.sort_unstable();
+        classes.dedup();
+        Reads { props, classes }
+    }
+
+    /// True when two records of one term differ in what the definitions read.
+    fn differ(&self, a: &Entity, b: &Entity) -> bool {
+        self.props.iter().any(|p| a.out_with(*p) != b.out_with(*p))
+            || self.classes.iter().any(|c| {
+                a.types.binary_search(c).is_ok() != b.types.binary_search(c).is_ok()
+                    || a.closed_types.contains(c) != b.closed_types.contains(c)
+            })
+    }
+}
+
+/// Re-evaluates the definitions for the `dirty` individuals (and, round after round, the
+/// individuals the changes reach) until nothing changes. Each round takes back the classes it
+/// re-evaluates (with what followed from them) before recognising again, stratum by stratum, so
+/// that a class never holds by its own consequences.
+pub(crate) fn settle(kb: &mut Snapshot, ax: &Axioms, mut dirty: Dirty) {
     if ax.definitions.is_empty() {
         return;
     }
@@ -38,15 +143,11 @@ pub(crate) fn settle(kb: &mut Snapshot, ax: &Axioms, mut dirty: FxHashSet<TermId
         .unwrap_or(0);
     let strata = strata(ax);
     for _ in 0..MAX_ROUNDS {
-        let mut ids: Vec<TermId> = reach(kb, dirty, hops)
-            .into_iter()
-            .filter(|x| kb.entity(*x).individual && !kb.terms.is_literal(*x))
-            .collect();
+        let ids = std::mem::take(&mut dirty).individuals(kb, hops);
         if ids.is_empty() {
             return;
         }
-        ids.sort_unstable();
-        let before = kb.clone();
+        kb.entities.open_journal();
         let mut taken = Vec::new();
         for x in &ids {
             let closed = std::mem::take(&mut kb.entities.get_mut(*x).closed_types);
@@ -72,28 +173,8 @@ pub(crate) fn settle(kb: &mut Snapshot, ax: &Axioms, mut dirty: FxHashSet<TermId
             }
             insert_atoms(kb, added.iter().map(|(x, c)| Atom::td(*x, *c)).collect());
         }
-        dirty = before
-            .entities
-            .changed(&kb.entities)
-            .filter(|(_, a, b)| !same_content(*a, *b))
-            .map(|(id, ..)| id)
-            .collect();
-    }
-}
-
-/// True when two records hold the same beliefs.
-fn same_content(a: Option<&Entity>, b: Option<&Entity>) -> bool {
-    match (a, b) {
-        (Some(a), Some(b)) => {
-            a.out == b.out
-                && a.inc == b.inc
-                && a.types == b.types
-                && a.direct_types == b.direct_types
-                && a.closed_types == b.closed_types
-                && a.instances == b.instances
-        }
-        (None, None) => true,
-        _ => false,
+        let journal = kb.entities.close_journal();
+        dirty = Dirty::of(ax, &journal, &kb.entities);
     }
 }
 
@@ -148,6 +229,29 @@ fn named_in(ax: &Axioms, e: TermId, out: &mut Vec<TermId>, level: usize) {
             filler.iter().for_each(go)
         }
         Expr::OneOf(_) | Expr::Value { .. } => {}
+    }
+}
+
+/// The properties an expression restricts.
+fn properties_in(ax: &Axioms, e: TermId, out: &mut FxHashSet<TermId>, level: usize) {
+    if level > 8 {
+        return;
+    }
+    let (p, below): (Option<TermId>, Vec<TermId>) = match ax.expr(e) {
+        Some(Expr::Inter(ms) | Expr::Union(ms)) => (None, ms.clone()),
+        Some(Expr::Complement(c)) => (None, vec![*c]),
+        Some(Expr::Some { p, filler } | Expr::All { p, filler }) => (Some(*p), vec![*filler]),
+        Some(
+            Expr::Min { p, filler, .. }
+            | Expr::Max { p, filler, .. }
+            | Expr::Exact { p, filler, .. },
+        ) => (Some(*p), filler.iter().copied().collect()),
+        Some(Expr::Value { p, .. }) => (Some(*p), Vec::new()),
+        Some(Expr::OneOf(_) | Expr::DatatypeComplement(_)) | None => (None, Vec::new()),
+    };
+    out.extend(p);
+    for c in below {
+        properties_in(ax, c, out, level + 1);
     }
 }
 

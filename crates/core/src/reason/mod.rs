@@ -713,8 +713,9 @@ pub(crate) fn remove_premises(kb: &mut Snapshot, facts: &[(TermId, TermId, TermI
 }
 
 /// DRed from atoms that lost a premise: over-deletes everything that used them as a
-/// premise, then re-derives what still follows from what is left.
-fn retract(kb: &mut Snapshot, seeds: Vec<Atom>) {
+/// premise, then re-derives what still follows from what is left. Returns the atoms
+/// over-deleted, sorted (those re-derived among them look unchanged, yet lost a support).
+fn retract(kb: &mut Snapshot, seeds: Vec<Atom>) -> Vec<Atom> {
     let mut marked: FxHashSet<Atom> = FxHashSet::default();
     let mut work = Vec::new();
     for a in seeds {
@@ -735,8 +736,13 @@ fn retract(kb: &mut Snapshot, seeds: Vec<Atom>) {
     let mut marked: Vec<Atom> = marked.into_iter().collect();
     marked.sort_unstable();
     kb.clear_atoms(&marked);
-    let rederived: Vec<Atom> = marked.into_iter().filter(|a| derivable(kb, *a)).collect();
+    let rederived: Vec<Atom> = marked
+        .iter()
+        .copied()
+        .filter(|a| derivable(kb, *a))
+        .collect();
     insert_atoms(kb, rederived);
+    marked
 }
 
 /// The asserted changes of a batch the reasoner follows, already applied to the snapshot's
@@ -754,8 +760,23 @@ pub(crate) struct Update {
     pub plain_added: Vec<(TermId, TermId, TermId)>,
 }
 
+/// Prepares `kb`, a clone of the snapshot a write starts from, before the write changes any
+/// record: the closed-world recognition that [`update`] ends with re-evaluates what the write
+/// touched, so the records it touches are journaled from here.
+pub(crate) fn begin_write(kb: &mut Snapshot) {
+    if kb
+        .schema
+        .rl
+        .as_ref()
+        .is_some_and(|ax| ax.rules.closed_world)
+    {
+        kb.entities.open_journal();
+    }
+}
+
 /// Maintains the inferences of `kb` under a batch's asserted changes: DRed for what was taken
-/// away, then forward chaining for what was added.
+/// away, then forward chaining for what was added (after [`begin_write`], before the write
+/// changed any record).
 pub(crate) fn update(kb: &mut Snapshot, u: &Update) {
     let Some(ax) = kb.schema.rl.clone() else {
         remove_facts(kb, &u.removed);
@@ -766,7 +787,6 @@ pub(crate) fn update(kb: &mut Snapshot, u: &Update) {
         refresh_types(kb, &typed);
         return;
     };
-    let before = ax.rules.closed_world.then(|| kb.clone());
     let mut premises: Vec<_> = u
         .removed
         .iter()
@@ -782,7 +802,7 @@ pub(crate) fn update(kb: &mut Snapshot, u: &Update) {
     seeds.extend(u.untyped.iter().map(|(x, c)| Atom::td(*x, *c)));
     let input = |&(s, p, o): &(TermId, TermId, TermId)| rl::input_atom(kb, &ax, s, p, o);
     seeds.extend(u.plain_removed.iter().filter_map(input));
-    retract(kb, seeds);
+    let over_deleted = retract(kb, seeds);
     let mut bits: Vec<_> = u
         .added
         .iter()
@@ -795,15 +815,12 @@ pub(crate) fn update(kb: &mut Snapshot, u: &Update) {
     let input = |&(s, p, o): &(TermId, TermId, TermId)| rl::input_atom(kb, &ax, s, p, o);
     work.extend(u.plain_added.iter().filter_map(input));
     insert_atoms(kb, work);
-    if let Some(before) = before {
-        let mut changed: FxHashSet<TermId> = before
-            .entities
-            .changed(&kb.entities)
-            .map(|(id, ..)| id)
-            .collect();
-        // a relation's subject may be recognised anew even where no record changed
-        changed.extend(u.removed.iter().chain(&u.added).map(|f| f.0));
-        closed::settle(kb, &ax, changed);
+    if ax.rules.closed_world {
+        let journal = kb.entities.close_journal();
+        let mut dirty = closed::Dirty::of(&ax, &journal, &kb.entities);
+        drop(journal);
+        dirty.add_atoms(&ax, &over_deleted);
+        closed::settle(kb, &ax, dirty);
     }
 }
 
@@ -852,6 +869,8 @@ pub(crate) fn refresh_types(kb: &mut Snapshot, ids: &[TermId]) {
 
 /// Recomputes every inference from the asserted facts (after a schema change).
 pub(crate) fn rematerialise(kb: &mut Snapshot) {
+    // everyone is re-evaluated: what a write touched no longer matters
+    kb.entities.close_journal();
     let ids: Vec<TermId> = kb.entities.iter().map(|(id, _)| id).collect();
     let mut asserted = Vec::new();
     for id in &ids {
@@ -914,7 +933,7 @@ pub(crate) fn rematerialise(kb: &mut Snapshot) {
     work.extend(asserted.iter().map(|&(s, p, o)| Atom::d(s, p, o)));
     insert_atoms(kb, work);
     if ax.rules.closed_world {
-        let everyone = kb.individuals().collect();
+        let everyone = closed::Dirty::all(kb);
         closed::settle(kb, &ax, everyone);
     }
 }
