@@ -1,10 +1,11 @@
 //! The figures of the reasoning profiles: the OWL 2 RL closure of SOMA (all its RDF/XML
 //! modules) alone and with the bundled kitchen map, the memory the materialised closure takes,
-//! and the time of one fact added or removed on an agent of 100,000 facts, in each profile.
+//! the time of one fact added or removed on an agent of 100,000 facts, in each profile, and
+//! REG on the bundled apartment and kitchen under each profile.
 //!
-//! `cargo run --release -p kbreg-core --example owl_rl_bench -- [--runs N] [--profile P] [closure|facts]`
-//! (SOMA is read from `$KBREG_CORPORA/real_ontologies/soma_rdfxml`; without it, only the
-//! 100k-fact agent; `closure` or `facts` runs one part only).
+//! `cargo run --release -p kbreg-core --example owl_rl_bench -- [--runs N] [--profile P] [closure|facts|reg]`
+//! (SOMA is read from `$KBREG_CORPORA/real_ontologies/soma_rdfxml`; without it, no closure;
+//! `closure`, `facts` or `reg` runs one part only).
 //!
 //! The closure is what switching a loaded agent to a profile costs: its rules read from the
 //! schema, then every inference re-materialised (`Agent::set_profile`, on a fresh fork each
@@ -13,6 +14,7 @@
 
 use kbreg_core::kb::snapshot::Snapshot;
 use kbreg_core::reason::profile::Profile;
+use kbreg_core::reg::{RegEngine, RegRequest};
 use kbreg_core::{Change, Triple, World};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -195,6 +197,68 @@ fn one_fact(runs: usize, profile: Profile, property: &str) {
     );
 }
 
+/// REG for every object of a scene on an agent under `profile`: the sum of the per-object
+/// medians, and how many answers (success and cost) are those of `core`.
+fn reg_under(runs: usize, name: &str, files: &[PathBuf], profiles: &[Profile]) {
+    let world = World::new();
+    world
+        .create_agent_reporting("base", &[], files)
+        .expect("load");
+    let mut core_answers = std::collections::BTreeMap::new();
+    for (k, profile) in profiles.iter().enumerate() {
+        let agent = world.fork("base", &format!("as_{k}")).expect("fork");
+        agent.set_profile(*profile).expect("profile");
+        let kb = agent.snapshot();
+        // the scene's objects, else (a map typed with SOMA) every individual
+        let mut targets: Vec<String> = match kb.find("Object") {
+            Some(object) => kb
+                .instances(object)
+                .iter()
+                .map(|i| kb.name(*i).to_string())
+                .collect(),
+            None => kb.individuals().map(|i| kb.name(i).to_string()).collect(),
+        };
+        targets.sort();
+        let engine = RegEngine::new();
+        let mut total = Duration::ZERO;
+        let mut answers = std::collections::BTreeMap::new();
+        for t in &targets {
+            let req = RegRequest::new(t.as_str());
+            let first = engine.refer(&kb, &req).expect("reg");
+            answers.insert(
+                t.clone(),
+                (first.success, (first.cost() * 1e6).round() as i64),
+            );
+            let samples = (0..runs.max(11))
+                .map(|_| {
+                    let start = Instant::now();
+                    std::hint::black_box(engine.refer(&kb, &req).expect("reg"));
+                    start.elapsed()
+                })
+                .collect();
+            total += median(samples);
+        }
+        if *profile == Profile::Core {
+            core_answers = answers.clone();
+        }
+        let same = if core_answers.is_empty() {
+            "–".to_string()
+        } else {
+            let n = answers
+                .iter()
+                .filter(|(t, a)| core_answers.get(*t) == Some(*a))
+                .count();
+            format!("{n} of {}", answers.len())
+        };
+        println!(
+            "| {name} | {profile} | {} | {} | {} | {same} |",
+            targets.len(),
+            kb.visible_count(),
+            us(total),
+        );
+    }
+}
+
 fn main() {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
     let mut runs = 15;
@@ -230,6 +294,23 @@ fn main() {
             println!();
         }
         Err(_) => println!("skipped SOMA: set KBREG_CORPORA to the corpus collection's corpora/\n"),
+    }
+    if part("reg") {
+        println!(
+            "REG for every object under each profile (sum of per-object medians of {} calls; answers equal to `core`'s: success and cost):\n",
+            runs.max(11)
+        );
+        println!("| scene | profile | objects | facts | REG, all objects | answers as core |");
+        println!("|---|---|---|---|---|---|");
+        let mut with_core = profiles.clone();
+        if !with_core.contains(&Profile::Core) {
+            with_core.insert(0, Profile::Core);
+        }
+        let apartment = kbreg_core::corpus::apartment_files_in(&repo);
+        reg_under(runs, "apartment", &apartment, &with_core);
+        let kitchen = repo.join("ontologies/kitchen/kitchen.ttl");
+        reg_under(runs, "kitchen", &[kitchen], &with_core);
+        println!();
     }
     if !part("facts") {
         return;
