@@ -225,10 +225,7 @@ fn reg_under(runs: usize, name: &str, files: &[PathBuf], profiles: &[Profile]) {
         for t in &targets {
             let req = RegRequest::new(t.as_str());
             let first = engine.refer(&kb, &req).expect("reg");
-            answers.insert(
-                t.clone(),
-                (first.success, (first.cost() * 1e6).round() as i64),
-            );
+            answers.insert(t.clone(), (first.success, format!("{:.6}", first.cost())));
             let samples = (0..runs.max(11))
                 .map(|_| {
                     let start = Instant::now();
