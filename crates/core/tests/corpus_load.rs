@@ -1,7 +1,6 @@
 //! Every shared ontology file loads unchanged and means what Ontologenius makes of it.
 
 use kbreg_core::World;
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 fn corpora() -> PathBuf {
@@ -27,28 +26,24 @@ fn owl_files(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
-/// A folder of the full corpus collection (`$KBREG_CORPORA`, the workplace's `corpora/`), or
-/// `None` after one line saying what is missing: the test then passes without checking.
-fn optional_corpus(folder: &str) -> Option<PathBuf> {
+/// A folder of the full corpus collection (`$KBREG_CORPORA`, the workplace's `corpora/`): the
+/// tests that read one are `#[ignore]`d, and fail when run without it.
+fn optional_corpus(folder: &str) -> PathBuf {
     let Some(root) = std::env::var_os("KBREG_CORPORA") else {
-        // straight to the process' stderr: the harness captures `eprintln!`
-        let _ = writeln!(
-            std::io::stderr(),
-            "skipped: needs the corpus collection's `{folder}`; set KBREG_CORPORA to its \
-             corpora/ folder (see corpora/README.md; .ci/run does)"
+        panic!(
+            "set KBREG_CORPORA to the corpus collection's corpora/ folder (see corpora/README.md; \
+             .ci/run does)"
         );
-        return None;
     };
     let dir = PathBuf::from(root).join(folder);
     assert!(dir.is_dir(), "KBREG_CORPORA has no {folder}");
-    Some(dir)
+    dir
 }
 
 #[test]
+#[ignore = "needs the corpus collection (KBREG_CORPORA)"]
 fn every_soma_and_knowrob_file_loads() {
-    let Some(dir) = optional_corpus("real_ontologies") else {
-        return;
-    };
+    let dir = optional_corpus("real_ontologies");
     let mut files = Vec::new();
     owl_files(&dir.join("soma_rdfxml"), &mut files);
     owl_files(&dir.join("knowrob"), &mut files);

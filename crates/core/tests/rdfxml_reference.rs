@@ -344,13 +344,13 @@ fn the_repository_files_read_as_plain_oxrdfxml_reads_them() {
 }
 
 #[test]
+#[ignore = "needs the corpus collection (KBREG_CORPORA)"]
 fn the_real_ontologies_read_as_plain_oxrdfxml_reads_them() {
     let Some(root) = std::env::var_os("KBREG_CORPORA") else {
-        say(
-            "skipped: needs the corpus collection's `real_ontologies`; set KBREG_CORPORA to its \
-             corpora/ folder (see corpora/README.md; .ci/run does)",
+        panic!(
+            "set KBREG_CORPORA to the corpus collection's corpora/ folder (see corpora/README.md; \
+             .ci/run does)"
         );
-        return;
     };
     let root = PathBuf::from(root).join("real_ontologies");
     let mut files = Vec::new();

@@ -3,7 +3,8 @@
 //! only under a top-level `ORDER BY`.
 //!
 //! The suite is read from `$KBREG_W3C` (`.ci/run` sets it to the workplace's copy of the suite, see corpora/README.md);
-//! without it every test here prints one `skipped:` line and passes. Test data are loaded as a
+//! the tests that need it are `#[ignore]`d, run by `cargo test -- --ignored` (and fail without
+//! it). Test data are loaded as a
 //! user loads them (the file through `Agent::load`, one agent per graph; named graphs queried
 //! with `query_graphs`), queries and updates given as the suite's text. Each category prints
 //! its summary (run, passed, failed, skipped; the causes; each failure) on stderr, and fails
@@ -70,14 +71,14 @@ fn say(text: &str) {
     let _ = std::io::stderr().write_all(format!("\n{text}").as_bytes());
 }
 
-/// The suite of `$KBREG_W3C`, or `None` after one line saying it is missing.
-fn suite() -> Option<(Suite, Vec<Case>, SkipList)> {
+/// The suite of `$KBREG_W3C` (the tests that call it are `#[ignore]`d: run on their own, they
+/// fail when it is missing).
+fn suite() -> (Suite, Vec<Case>, SkipList) {
     let Some(root) = std::env::var_os("KBREG_W3C") else {
-        say(
-            "skipped: needs the W3C SPARQL 1.1 test suite; set KBREG_W3C to its folder \
-             (the one holding manifest-all.ttl; .ci/run does)\n",
+        panic!(
+            "set KBREG_W3C to the W3C SPARQL 1.1 test suite's folder (the one holding \
+             manifest-all.ttl; .ci/run does)"
         );
-        return None;
     };
     let root = PathBuf::from(root);
     assert!(
@@ -90,7 +91,7 @@ fn suite() -> Option<(Suite, Vec<Case>, SkipList)> {
         .cases()
         .unwrap_or_else(|e| panic!("reading the manifests: {e}"));
     let skips = SkipList::load().unwrap_or_else(|e| panic!("{e}"));
-    Some((suite, cases, skips))
+    (suite, cases, skips)
 }
 
 fn threshold(table: &[(Category, usize)], category: Category) -> usize {
@@ -107,9 +108,7 @@ fn detailed() -> bool {
 /// Runs `categories` on kbreg, prints their summaries and checks them against
 /// [`KBREG_PASSES`].
 fn kbreg_passes(categories: &[Category]) {
-    let Some((suite, cases, skips)) = suite() else {
-        return;
-    };
+    let (suite, cases, skips) = suite();
     let engine = kbreg_engine::Kbreg;
     let mut short = Vec::new();
     for &category in categories {
@@ -139,30 +138,33 @@ fn kbreg_passes(categories: &[Category]) {
 }
 
 #[test]
+#[ignore = "needs the W3C SPARQL 1.1 test suite (KBREG_W3C)"]
 fn query_evaluation() {
     kbreg_passes(&[Category::QueryEvaluation]);
 }
 
 #[test]
+#[ignore = "needs the W3C SPARQL 1.1 test suite (KBREG_W3C)"]
 fn update_evaluation() {
     kbreg_passes(&[Category::UpdateEvaluation]);
 }
 
 #[test]
+#[ignore = "needs the W3C SPARQL 1.1 test suite (KBREG_W3C)"]
 fn query_and_update_syntax() {
     kbreg_passes(&[Category::QuerySyntax, Category::UpdateSyntax]);
 }
 
 #[test]
+#[ignore = "needs the W3C SPARQL 1.1 test suite (KBREG_W3C)"]
 fn result_formats() {
     kbreg_passes(&[Category::ResultFormats]);
 }
 
 #[test]
+#[ignore = "needs the W3C SPARQL 1.1 test suite (KBREG_W3C)"]
 fn protocol_tests_are_all_skipped() {
-    let Some((suite, cases, skips)) = suite() else {
-        return;
-    };
+    let (suite, cases, skips) = suite();
     let engine = kbreg_engine::Kbreg;
     let tally = Tally::of(&engine, &suite, &cases, &skips, Category::Protocol);
     say(&tally.summary(engine.name(), Category::Protocol, false));
@@ -173,10 +175,9 @@ fn protocol_tests_are_all_skipped() {
 }
 
 #[test]
+#[ignore = "needs the W3C SPARQL 1.1 test suite (KBREG_W3C)"]
 fn reference_engine_passes_through_the_harness() {
-    let Some((suite, cases, skips)) = suite() else {
-        return;
-    };
+    let (suite, cases, skips) = suite();
     let engine = reference::Reference { suite: &suite };
     let mut short = Vec::new();
     for (category, min) in REFERENCE_PASSES {
@@ -194,10 +195,9 @@ fn reference_engine_passes_through_the_harness() {
 }
 
 #[test]
+#[ignore = "needs the W3C SPARQL 1.1 test suite (KBREG_W3C)"]
 fn the_skip_list_matches_the_suite() {
-    let Some((_, cases, skips)) = suite() else {
-        return;
-    };
+    let (_, cases, skips) = suite();
     let unused: Vec<String> = skips
         .unused(&cases)
         .iter()
