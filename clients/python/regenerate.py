@@ -1,4 +1,4 @@
-"""Regenerates the gRPC stubs of kbreg.v1 (src/kbreg/v1/*_pb2*.py) from ../../proto.
+"""Regenerates the gRPC stubs of kbreg.v1 (src/kbreg/v1/*_pb2*.py) from crates/server/proto.
 
 The stubs are committed so that `pip install ./clients/python` needs only grpcio and protobuf;
 run this after changing a .proto (with the grpcio-tools version pinned below), and commit the
@@ -12,7 +12,7 @@ import sys
 
 GRPCIO_TOOLS = "1.85.4"
 HERE = pathlib.Path(__file__).resolve().parent
-PROTO_ROOT = HERE.parent.parent / "proto"
+PROTO_ROOT = HERE.parent.parent / "crates" / "server" / "proto"
 
 
 def protos():

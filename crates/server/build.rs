@@ -6,8 +6,8 @@
 use prost::Message;
 use std::path::PathBuf;
 
-/// The API's root, shared with the Python client's stubs: the workspace's `proto/`.
-const PROTO_ROOT: &str = "../../proto";
+/// The API's root, inside this package (the Python client's stubs are generated from it too).
+const PROTO_ROOT: &str = "proto";
 const PROTOS: &[&str] = &[
     "kbreg/v1/types.proto",
     "kbreg/v1/agents.proto",

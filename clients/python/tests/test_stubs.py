@@ -1,4 +1,4 @@
-"""The committed stubs are those the pinned generator makes from proto/kbreg/v1."""
+"""The committed stubs are those the pinned generator makes from crates/server/proto/kbreg/v1."""
 
 import importlib.util
 import pathlib
