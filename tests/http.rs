@@ -634,7 +634,7 @@ fn head_requests_and_the_body_limit() {
     assert_eq!(r.status, 413, "{r:?}");
 }
 
-// ------------------------------------------------------------ hardening (issue 11)
+// ------------------------------------------------------------ hardening: malformed and hostile requests
 
 #[test]
 fn cross_origin_browser_requests_and_foreign_hosts_are_refused() {

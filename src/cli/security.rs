@@ -1,4 +1,4 @@
-//! `kbreg serve`'s access control and TLS flags (issue 12): who may call (`--tokens`), how
+//! `kbreg serve`'s access control and TLS flags: who may call (`--tokens`), how
 //! the listeners are encrypted (`--tls-cert`, `--tls-key`), and the rule that a server
 //! without tokens listens on loopback only unless told `--insecure-public`.
 

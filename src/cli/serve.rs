@@ -94,7 +94,7 @@ pub struct ServeArgs {
     security: super::security::Security,
 }
 
-/// Where the agents live (issue 12): a durable store by default.
+/// Where the agents live: a durable store by default.
 #[derive(clap::Args, Debug)]
 struct Durability {
     /// The durable store's directory: every acknowledged write is on disk there, and a

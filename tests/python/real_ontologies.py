@@ -16,7 +16,7 @@ triples, and the difference kept - pyoxigraph's triples. A file pyoxigraph canno
 Exit status: 0 (after a ``skipped:`` line) without ``$KBREG_CORPORA``; with ``--strict``, 1
 when any count differs or kbreg cannot load a file pyoxigraph reads, except the refusals of
 ``EXPECTED_REFUSALS`` (each must still be refused, with its reason); otherwise 0 (the table is
-a measurement). ``.ci/run`` runs it with ``--strict`` (issue 13: equal counts).
+a measurement). ``.ci/run`` runs it with ``--strict`` (equal counts).
 """
 
 import argparse

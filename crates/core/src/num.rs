@@ -2,7 +2,7 @@
 //!
 //! Term ids, dense indices, search nodes and arena offsets are `u32` to keep the hot tables
 //! small. Every `usize → u32` conversion goes through [`u32_of`], which panics instead of
-//! wrapping: a wrapped index silently answers wrong (issue 10's `as u16` in the pair tables),
+//! wrapping: a wrapped index silently answers wrong (an `as u16` in the pair tables once did),
 //! a panic is caught by the adapters and reported. The limits that keep the panic unreachable
 //! are enforced where the counts grow: the interner's term count, the search's node budget.
 

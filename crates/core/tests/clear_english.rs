@@ -1,6 +1,6 @@
 //! Clear English: the apartment's texts before and after the grammar (the same triples, other
 //! words), and no text REG gives on the bundled corpora — partial expressions and names
-//! included — has the defects of issue 15: a named room without its article ("the ball in
+//! included — has the defects the grammar removed: a named room without its article ("the ball in
 //! office"), an acronym's case lost ("the tv"), "at left of", a literal value read raw ("the
 //! cube left most 4"), a landmark with the target's noun and nothing else where people say
 //! "the other shelf", a raw class name.
@@ -11,7 +11,7 @@ use kbreg_core::{Snapshot, World};
 use std::path::PathBuf;
 use std::sync::Arc;
 
-/// The apartment's 77 objects: REG's text before the grammar of issue 15 (main at 7e55e8e)
+/// The apartment's 77 objects: REG's text before the grammar (main at 7e55e8e)
 /// and now. The triples are the same (REG's choice did not change); only the words did.
 const APARTMENT_TEXTS: &[(&str, &str, &str)] = &[
     (
@@ -366,7 +366,7 @@ fn bundled_texts() -> Vec<(String, Vec<RegAnswer>, Arc<Snapshot>)> {
     out
 }
 
-/// The defects of a text, in the words of issue 15.
+/// The defects of a text, among those of the module's doc.
 fn defects(kb: &Snapshot, text: &str) -> Vec<String> {
     let mut found = Vec::new();
     let words: Vec<&str> = text.split(' ').collect();

@@ -318,7 +318,8 @@ fn apartment_all_77_objects_and_the_distribution() {
                 .any(|t| t.pattern[2].starts_with('?'))
         })
         .count();
-    // thesis: 41.6% (32), 32.5% (25), max 6, 49.4% (38); see the closing note of issue 3
+    // the thesis reports 41.6 % (32), 32.5 % (25), max 6, 49.4 % (38); kbreg's own figures
+    // differ at ≥ 4 triples and with a landmark (BENCHMARKS.md, Apartment)
     assert_eq!(at_most_2, 32);
     assert_eq!(at_least_4, 24);
     assert_eq!(*lens.iter().max().unwrap(), 6);
