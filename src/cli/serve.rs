@@ -8,7 +8,7 @@ use kbreg_core::World;
 use kbreg_server::http;
 use kbreg_server::net::{ConnectionLimits, LimitedListener};
 use kbreg_server::service::{self, Config};
-use kbreg_server::tls;
+use kbreg_server::{Server, tls};
 use kbreg_store::{SetAsideKind, Store};
 use std::io::IsTerminal;
 use std::net::SocketAddr;
@@ -111,10 +111,6 @@ struct Durability {
     #[arg(long)]
     reload: bool,
 }
-
-/// How long the calls in progress get to finish after Ctrl-C or SIGTERM (they are cancelled
-/// at once; this bounds what ignores it, like a load being read).
-const SHUTDOWN_GRACE: Duration = Duration::from_secs(10);
 
 /// The bundled scene: (name, Turtle), loaded into `robot` and `human_0`.
 const BUNDLED: &[(&str, &str)] = &[
@@ -509,47 +505,13 @@ pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
             let (core, store, stop) = (core.clone(), store.clone(), stop_checkpoints.clone());
             std::thread::spawn(move || checkpointer(core, store, stop));
         }
-        // one signal stops both servers, and cancels every call in progress
-        let (stop, stopped) = tokio::sync::watch::channel(false);
-        let on_signal = core.clone();
-        tokio::spawn(async move {
-            shutdown_signal().await;
-            on_signal.shut_down();
-            let _ = stop.send(true);
-        });
-        let mut signalled = stopped.clone();
-        let grace = async move {
-            let _ = signalled.wait_for(|s| *s).await;
-            tokio::time::sleep(SHUTDOWN_GRACE).await;
-        };
-        let until_stopped = move || {
-            let mut stopped = stopped.clone();
-            async move {
-                let _ = stopped.wait_for(|s| *s).await;
-            }
-        };
-        let grpc = service::serve(core.clone(), listener, until_stopped());
-        let web = async {
-            match http_listener {
-                Some(l) => {
-                    tracing::info!(addr = %l.local_addr()?, "serving the SPARQL 1.1 Protocol");
-                    http::serve(core.clone(), l, policy, until_stopped()).await
-                }
-                None => Ok(()),
-            }
-        };
-        let servers = async {
-            tokio::try_join!(async { grpc.await.context("gRPC server") }, async {
-                web.await.context("HTTP server")
-            })
-        };
-        tokio::select! {
-            done = servers => { done?; }
-            () = grace => tracing::warn!(
-                "calls still running {} s after the signal: stopping anyway",
-                SHUTDOWN_GRACE.as_secs()
-            ),
+        let mut server = Server::new(core.clone(), listener);
+        if let Some(l) = http_listener {
+            tracing::info!(addr = %l.local_addr()?, "serving the SPARQL 1.1 Protocol");
+            server = server.with_http(l, policy);
         }
+        // one signal stops both servers, and cancels every call in progress
+        server.serve(shutdown_signal()).await?;
         stop_checkpoints.store(true, Ordering::Relaxed);
         if let Some(store) = &store {
             // the next start reads one checkpoint instead of replaying the log
