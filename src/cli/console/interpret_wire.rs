@@ -1,12 +1,12 @@
 //! Interpretations ↔ gRPC messages, for the client mode ([`super::remote`]): the answer the
 //! server sends rebuilt into the library's, so that both modes print the same report.
 
-use super::wire::{answer, triple_pb};
+use super::wire::answer;
 use anyhow::{Result, anyhow};
 use kbreg_core::Triple;
 use kbreg_core::reg::Name;
 use kbreg_core::understand::{Candidate, Dialogue, Interpretation, Outcome, Unread};
-use kbreg_server::service::convert::triple;
+use kbreg_server::service::convert::{self, triple_pb};
 use kbreg_server::service::pb;
 
 /// A dialogue as a message.
@@ -19,10 +19,7 @@ pub fn context_pb(d: &Dialogue) -> pb::DialogueContext {
 }
 
 fn triples(ts: &[pb::Triple], field: &str) -> Result<Vec<Triple>> {
-    ts.iter()
-        .enumerate()
-        .map(|(i, t)| triple(t, &format!("{field}[{i}]")).map_err(|s| anyhow!("{}", s.message())))
-        .collect()
+    convert::triples(ts, field).map_err(|s| anyhow!("{}", s.message()))
 }
 
 /// An interpretation from its message.

@@ -1,31 +1,13 @@
 //! Console values ↔ gRPC messages, for the client mode ([`super::remote`]).
 
 use anyhow::{Context, Result};
+use kbreg_core::Change;
 use kbreg_core::reg::{ExprTriple, Expression, Name, RegAnswer, RegRequest};
 use kbreg_core::sparql::{QueryOutcome, ResultFormat};
 use kbreg_core::vocab::normalize_datatype;
-use kbreg_core::{Change, Triple, Value};
-use kbreg_server::service::convert::literal_pb;
+use kbreg_server::service::convert::{object_pb, triple_pb};
 use kbreg_server::service::pb;
 use oxrdf::{BlankNode, Literal, NamedNode, NamedOrBlankNode, Term};
-
-/// An object as a message.
-pub fn value_pb(v: &Value) -> pb::Value {
-    let kind = match v {
-        Value::Entity(e) => pb::value::Kind::Entity(e.clone()),
-        Value::Literal(l) => pb::value::Kind::Literal(literal_pb(l)),
-    };
-    pb::Value { kind: Some(kind) }
-}
-
-/// A triple as a message.
-pub fn triple_pb(t: &Triple) -> pb::Triple {
-    pb::Triple {
-        subject: t.subject.clone(),
-        predicate: t.predicate.clone(),
-        object: Some(value_pb(&t.object)),
-    }
-}
 
 /// A change as a message.
 pub fn change_pb(c: &Change) -> pb::Change {
@@ -40,7 +22,7 @@ pub fn change_pb(c: &Change) -> pb::Change {
         } => Kind::Replace(pb::ReplaceValues {
             subject: subject.clone(),
             predicate: predicate.clone(),
-            values: values.iter().map(value_pb).collect(),
+            values: values.iter().map(object_pb).collect(),
         }),
         Change::Place { subject, pose } => Kind::Place(pb::Place {
             subject: subject.clone(),
@@ -200,6 +182,7 @@ pub fn format_pb(f: ResultFormat) -> pb::ResultFormat {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use kbreg_core::Triple;
 
     fn literal(value: &str, datatype: &str, language: &str) -> pb::Term {
         pb::Term {

@@ -53,6 +53,32 @@ pub fn triple(t: &pb::Triple, field: &str) -> Result<Triple, Status> {
     ))
 }
 
+/// The triples of a repeated field (`field[i]` names a bad one).
+pub fn triples(ts: &[pb::Triple], field: &str) -> Result<Vec<Triple>, Status> {
+    ts.iter()
+        .enumerate()
+        .map(|(i, t)| triple(t, &format!("{field}[{i}]")))
+        .collect()
+}
+
+/// A triple's object, as a message.
+pub fn object_pb(v: &Value) -> pb::Value {
+    let kind = match v {
+        Value::Entity(e) => pb::value::Kind::Entity(e.clone()),
+        Value::Literal(l) => pb::value::Kind::Literal(literal_pb(l)),
+    };
+    pb::Value { kind: Some(kind) }
+}
+
+/// A triple, as a message.
+pub fn triple_pb(t: &Triple) -> pb::Triple {
+    pb::Triple {
+        subject: t.subject.clone(),
+        predicate: t.predicate.clone(),
+        object: Some(object_pb(&t.object)),
+    }
+}
+
 /// One change of a batch.
 pub fn change(c: &pb::Change, field: &str) -> Result<Change, Status> {
     use pb::change::Kind;

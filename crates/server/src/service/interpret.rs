@@ -2,15 +2,15 @@
 //! them), and the replies of a clarification dialogue, whose context travels in the request
 //! and the answer (the server keeps nothing).
 
-use super::convert::{answer_pb, literal_pb, reg_request, triple};
+use super::convert::{answer_pb, reg_request, triple_pb, triples};
 use super::error::{self, invalid};
 use super::pb::{self, interpret_server::Interpret};
 use super::{Call, Core, Shared, handle, view};
+use kbreg_core::Snapshot;
 use kbreg_core::understand::{
     Answer, Description, Dialogue, InterpretRequest, Interpretation, Options, Outcome, Reply,
     UnderstandError,
 };
-use kbreg_core::{Snapshot, Triple, Value};
 use std::sync::Arc;
 use tonic::{Request, Response, Status};
 
@@ -175,26 +175,6 @@ fn reply(core: &Core, r: pb::ReplyRequest, call: &Call) -> Result<pb::InterpretR
         .reply(&core.engine, &kb, &req)
         .map_err(understand)?;
     Ok(response(&heard))
-}
-
-fn triples(ts: &[pb::Triple], field: &str) -> Result<Vec<Triple>, Status> {
-    ts.iter()
-        .enumerate()
-        .map(|(i, t)| triple(t, &format!("{field}[{i}]")))
-        .collect()
-}
-
-/// A triple of a description, as sent back.
-fn triple_pb(t: &Triple) -> pb::Triple {
-    let kind = match &t.object {
-        Value::Entity(e) => pb::value::Kind::Entity(e.clone()),
-        Value::Literal(l) => pb::value::Kind::Literal(literal_pb(l)),
-    };
-    pb::Triple {
-        subject: t.subject.clone(),
-        predicate: t.predicate.clone(),
-        object: Some(pb::Value { kind: Some(kind) }),
-    }
 }
 
 /// An interpretation, as sent back.
