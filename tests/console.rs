@@ -163,10 +163,11 @@ fn client_mode_gives_the_embedded_output() {
     args.extend(files.iter().map(String::as_str));
     let (ok, embedded, err) = run_console(&args, SORTING_SCRIPT);
     assert!(ok, "{err}");
-    // a description names the rules only in embedded mode (the API carries no proofs)
+    // both modes print the same, descriptions with their rules and premises included (but
+    // for the time the last command took)
     let cut = |s: &str| {
         let n = normalised(s);
-        n[..n.find("C1 (agent").unwrap_or(n.len())].to_string()
+        n[..n.find("last command:").unwrap_or(n.len())].to_string()
     };
     assert_eq!(cut(&remote), cut(&embedded));
     for expected in [
@@ -182,7 +183,7 @@ fn client_mode_gives_the_embedded_output() {
     assert!(remote.contains("C1 (agent plan, version"), "{remote}");
     assert!(remote.contains("→ isOnTopOf C2 (asserted)"), "{remote}");
     assert!(
-        remote.contains("← isUnder C2 (direct, inferred)"),
+        remote.contains("← isUnder C2 (direct, Inverse from C1 isOnTopOf C2)"),
         "{remote}"
     );
     assert!(remote.contains("last command:"));

@@ -1,14 +1,14 @@
 //! What the console talks to: an in-process world (`--load`), or a running `kbreg serve`.
 
 use anyhow::Result;
-use kbreg_core::kb::describe::describe;
+use kbreg_core::kb::describe::{RelationLine, describe, why_relation, why_type};
 use kbreg_core::kb::diff::{Fact, diff};
-use kbreg_core::reason::explain::{explain_fact, explain_type};
 use kbreg_core::reg::{RegAnswer, RegEngine, RegRequest};
 use kbreg_core::sparql::{self, ResultFormat};
 use kbreg_core::understand::{
     Answer, Dialogue, InterpretRequest, Interpretation, Interpreter, Reply,
 };
+use kbreg_core::vocab::TermId;
 use kbreg_core::{Change, Snapshot, World};
 use std::fmt::Write as _;
 
@@ -99,62 +99,80 @@ pub fn diff_text(
     out
 }
 
+/// What the console prints of an entity, whichever mode it runs in: built from the library's
+/// description (embedded) or from the `Describe` answer (client mode).
+pub struct Described {
+    /// The entity, its agent and version.
+    pub entity: String,
+    pub agent: String,
+    pub version: u64,
+    /// (text, language tag).
+    pub labels: Vec<(String, String)>,
+    /// (class, why).
+    pub types: Vec<(String, String)>,
+    /// (property, object, why) of the facts whose subject it is.
+    pub outgoing: Vec<(String, String, String)>,
+    /// (property, subject, why) of the facts whose object it is.
+    pub incoming: Vec<(String, String, String)>,
+}
+
+impl Described {
+    /// The library's description of `name` in `kb`.
+    pub fn of(kb: &Snapshot, name: &str) -> Result<Described> {
+        let id = kb.require(name)?;
+        let d = describe(kb, id);
+        let line = |r: &RelationLine, other: TermId| {
+            (
+                kb.name(r.p).to_string(),
+                kb.name(other).to_string(),
+                why_relation(kb, r),
+            )
+        };
+        Ok(Described {
+            entity: name.to_string(),
+            agent: kb.agent().to_string(),
+            version: kb.version(),
+            labels: d
+                .labels
+                .iter()
+                .map(|l| (l.text.to_string(), l.lang.to_string()))
+                .collect(),
+            types: d
+                .types
+                .iter()
+                .map(|t| (kb.name(t.class).to_string(), why_type(kb, id, t)))
+                .collect(),
+            outgoing: d.outgoing.iter().map(|r| line(r, r.o)).collect(),
+            incoming: d.incoming.iter().map(|r| line(r, r.s)).collect(),
+        })
+    }
+
+    /// The text the console prints: each fact with how the agent comes to believe it.
+    pub fn text(&self) -> String {
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
+            "{} (agent {}, version {})",
+            self.entity, self.agent, self.version
+        );
+        for (text, lang) in &self.labels {
+            let _ = writeln!(out, "  label {text:?}@{lang}");
+        }
+        for (class, why) in &self.types {
+            let _ = writeln!(out, "  isA {class} ({why})");
+        }
+        for (dir, lines) in [("→", &self.outgoing), ("←", &self.incoming)] {
+            for (p, other, why) in lines {
+                let _ = writeln!(out, "  {dir} {p} {other} ({why})");
+            }
+        }
+        out
+    }
+}
+
 /// Describes an entity with, for each inferred fact, the rule and premises that give it.
 pub fn describe_text(kb: &Snapshot, name: &str) -> Result<String> {
-    let id = kb.require(name)?;
-    let d = describe(kb, id);
-    let mut out = String::new();
-    writeln!(
-        out,
-        "{name} (agent {}, version {})",
-        kb.agent(),
-        kb.version()
-    )?;
-    for l in &d.labels {
-        writeln!(out, "  label {:?}@{}", &*l.text, &*l.lang)?;
-    }
-    for t in &d.types {
-        let why = if t.asserted {
-            "asserted".to_string()
-        } else {
-            explain_type(kb, id, t.class)
-                .and_then(|p| {
-                    p.premises
-                        .first()
-                        .map(|q| format!("inferred from isA {}", kb.name(q.o)))
-                })
-                .unwrap_or_else(|| "inferred".into())
-        };
-        writeln!(out, "  isA {} ({why})", kb.name(t.class))?;
-    }
-    for (dir, lines) in [("→", &d.outgoing), ("←", &d.incoming)] {
-        for r in lines {
-            let why = if r.asserted {
-                "asserted".to_string()
-            } else {
-                let rule = explain_fact(kb, r.s, r.p, r.o)
-                    .map(|p| {
-                        let premises: Vec<String> = p
-                            .premises
-                            .iter()
-                            .map(|q| match q.p {
-                                Some(qp) => {
-                                    format!("{} {} {}", kb.name(q.s), kb.name(qp), kb.name(q.o))
-                                }
-                                None => format!("{} isA {}", kb.name(q.s), kb.name(q.o)),
-                            })
-                            .collect();
-                        format!("{:?} from {}", p.rule, premises.join(" and "))
-                    })
-                    .unwrap_or_else(|| "inferred".into());
-                let kind = if r.direct { "direct" } else { "lifted" };
-                format!("{kind}, {rule}")
-            };
-            let (other, rel) = if dir == "→" { (r.o, r.p) } else { (r.s, r.p) };
-            writeln!(out, "  {dir} {} {} ({why})", kb.name(rel), kb.name(other))?;
-        }
-    }
-    Ok(out)
+    Ok(Described::of(kb, name)?.text())
 }
 
 impl Backend for Embedded {

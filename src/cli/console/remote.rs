@@ -5,7 +5,7 @@
 //! each call. Output matches embedded mode where the API carries the information; a
 //! description says whether a fact is inferred, not by which rule (the API has no proofs).
 
-use super::backend::{Backend, diff_text};
+use super::backend::{Backend, Described, diff_text};
 use super::interpret_wire::{context_pb, interpretation};
 use super::wire::{answer, change_pb, format_pb, options_pb, outcome, triple_text, value_text};
 use anyhow::{Context, Result, anyhow};
@@ -21,7 +21,6 @@ use pb::facts_client::FactsClient;
 use pb::interpret_client::InterpretClient;
 use pb::reg_client::RegClient;
 use pb::sparql_client::SparqlClient;
-use std::fmt::Write as _;
 use std::future::Future;
 use std::sync::Mutex;
 use std::time::Duration;
@@ -109,14 +108,6 @@ impl Remote {
     }
 }
 
-fn why(asserted: bool, inferred: &str) -> String {
-    if asserted {
-        "asserted".into()
-    } else {
-        inferred.into()
-    }
-}
-
 impl Backend for Remote {
     fn agents(&self) -> Result<Vec<String>> {
         let r = self.call(self.agents_client().list_agents(pb::ListAgentsRequest {}))?;
@@ -151,36 +142,24 @@ impl Backend for Remote {
         };
         let mut client = FactsClient::new(self.channel.clone());
         let d = self.call(client.describe(req))?;
-        let mut out = String::new();
-        writeln!(out, "{entity} (agent {agent}, version {})", d.version)?;
-        for l in &d.labels {
-            writeln!(out, "  label {:?}@{}", l.text, l.language)?;
-        }
-        for t in &d.types {
-            writeln!(
-                out,
-                "  isA {} ({})",
-                t.class_name,
-                why(t.asserted, "inferred")
-            )?;
-        }
-        for (dir, lines) in [("→", &d.outgoing), ("←", &d.incoming)] {
-            for r in lines {
-                let kind = if r.direct {
-                    "direct, inferred"
-                } else {
-                    "lifted, inferred"
-                };
-                let other = if dir == "→" {
-                    value_text(r.object.as_ref())
-                } else {
-                    r.subject.clone()
-                };
-                let why = why(r.asserted, kind);
-                writeln!(out, "  {dir} {} {other} ({why})", r.predicate)?;
-            }
-        }
-        Ok(out)
+        let described = Described {
+            entity: entity.to_string(),
+            agent: agent.to_string(),
+            version: d.version,
+            labels: d.labels.into_iter().map(|l| (l.text, l.language)).collect(),
+            types: d.types.into_iter().map(|t| (t.class_name, t.why)).collect(),
+            outgoing: d
+                .outgoing
+                .into_iter()
+                .map(|r| (r.predicate, value_text(r.object.as_ref()), r.why))
+                .collect(),
+            incoming: d
+                .incoming
+                .into_iter()
+                .map(|r| (r.predicate, r.subject, r.why))
+                .collect(),
+        };
+        Ok(described.text())
     }
 
     fn diff(&self, a: &str, b: &str, entity: Option<&str>) -> Result<String> {

@@ -72,3 +72,41 @@ pub fn describe(kb: &Snapshot, id: TermId) -> Description {
         labels: ent.labels.clone(),
     }
 }
+
+/// How the agent comes to believe a type: `asserted`, else the class it is inherited from
+/// (`inferred from isA Cup`).
+pub fn why_type(kb: &Snapshot, id: TermId, t: &TypeLine) -> String {
+    if t.asserted {
+        return "asserted".into();
+    }
+    crate::reason::explain::explain_type(kb, id, t.class)
+        .and_then(|p| {
+            p.premises
+                .first()
+                .map(|q| format!("inferred from isA {}", kb.name(q.o)))
+        })
+        .unwrap_or_else(|| "inferred".into())
+}
+
+/// How the agent comes to believe a relation: `asserted`, else direct or lifted, with the rule
+/// and premises that give it (`direct, Inverse from cup_1 hasIn pen_a`).
+pub fn why_relation(kb: &Snapshot, r: &RelationLine) -> String {
+    if r.asserted {
+        return "asserted".into();
+    }
+    let rule = crate::reason::explain::explain_fact(kb, r.s, r.p, r.o)
+        .map(|p| {
+            let premises: Vec<String> = p
+                .premises
+                .iter()
+                .map(|q| match q.p {
+                    Some(qp) => format!("{} {} {}", kb.name(q.s), kb.name(qp), kb.name(q.o)),
+                    None => format!("{} isA {}", kb.name(q.s), kb.name(q.o)),
+                })
+                .collect();
+            format!("{:?} from {}", p.rule, premises.join(" and "))
+        })
+        .unwrap_or_else(|| "inferred".into());
+    let kind = if r.direct { "direct" } else { "lifted" };
+    format!("{kind}, {rule}")
+}

@@ -5,7 +5,7 @@ use super::error;
 use super::pb::{self, facts_server::Facts};
 use super::{Call, Core, Shared, handle, handle_write, view};
 use kbreg_core::Snapshot;
-use kbreg_core::kb::describe::{RelationLine, describe as describe_entity};
+use kbreg_core::kb::describe::{RelationLine, describe as describe_entity, why_relation, why_type};
 use tonic::{Request, Response, Status};
 
 /// The Facts service.
@@ -28,6 +28,7 @@ fn relation(kb: &Snapshot, r: &RelationLine) -> pb::RelationFact {
         object: Some(value_pb(kb, r.o)),
         asserted: r.asserted,
         direct: r.direct,
+        why: why_relation(kb, r),
     }
 }
 
@@ -52,6 +53,7 @@ fn describe(core: &Core, r: pb::DescribeRequest, _: &Call) -> Result<pb::Describ
             .map(|t| pb::TypeFact {
                 class_name: kb.name(t.class).to_string(),
                 asserted: t.asserted,
+                why: why_type(&kb, id, t),
             })
             .collect(),
         outgoing: d.outgoing.iter().map(|r| relation(&kb, r)).collect(),

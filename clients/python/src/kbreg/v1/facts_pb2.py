@@ -25,7 +25,7 @@ _sym_db = _symbol_database.Default()
 from kbreg.v1 import types_pb2 as kbreg_dot_v1_dot_types__pb2
 
 
-DESCRIPTOR = _descriptor_pool.Default().AddSerializedFile(b'\n\x14kbreg/v1/facts.proto\x12\x08kbreg.v1\x1a\x14kbreg/v1/types.proto\"u\n\rUpdateRequest\x12\r\n\x05\x61gent\x18\x01 \x01(\t\x12!\n\x07\x63hanges\x18\x02 \x03(\x0b\x32\x10.kbreg.v1.Change\x12\x1d\n\x10\x65xpected_version\x18\x03 \x01(\x04H\x00\x88\x01\x01\x42\x13\n\x11_expected_version\"!\n\x0eUpdateResponse\x12\x0f\n\x07version\x18\x01 \x01(\x04\"\x88\x01\n\x0f\x44\x65scribeRequest\x12\r\n\x05\x61gent\x18\x01 \x01(\t\x12\x0e\n\x06\x65ntity\x18\x02 \x01(\t\x12\"\n\x07overlay\x18\x03 \x01(\x0b\x32\x11.kbreg.v1.Overlay\x12\x1d\n\x10\x65xpected_version\x18\x04 \x01(\x04H\x00\x88\x01\x01\x42\x13\n\x11_expected_version\"0\n\x08TypeFact\x12\x12\n\nclass_name\x18\x01 \x01(\t\x12\x10\n\x08\x61sserted\x18\x02 \x01(\x08\"u\n\x0cRelationFact\x12\x0f\n\x07subject\x18\x01 \x01(\t\x12\x11\n\tpredicate\x18\x02 \x01(\t\x12\x1f\n\x06object\x18\x03 \x01(\x0b\x32\x0f.kbreg.v1.Value\x12\x10\n\x08\x61sserted\x18\x04 \x01(\x08\x12\x0e\n\x06\x64irect\x18\x05 \x01(\x08\"\'\n\x05Label\x12\x0c\n\x04text\x18\x01 \x01(\t\x12\x10\n\x08language\x18\x02 \x01(\t\"\xcb\x01\n\x10\x44\x65scribeResponse\x12\x0f\n\x07version\x18\x01 \x01(\x04\x12\x0e\n\x06\x65ntity\x18\x02 \x01(\t\x12!\n\x05types\x18\x03 \x03(\x0b\x32\x12.kbreg.v1.TypeFact\x12(\n\x08outgoing\x18\x04 \x03(\x0b\x32\x16.kbreg.v1.RelationFact\x12(\n\x08incoming\x18\x05 \x03(\x0b\x32\x16.kbreg.v1.RelationFact\x12\x1f\n\x06labels\x18\x06 \x03(\x0b\x32\x0f.kbreg.v1.Label2\x87\x01\n\x05\x46\x61\x63ts\x12;\n\x06Update\x12\x17.kbreg.v1.UpdateRequest\x1a\x18.kbreg.v1.UpdateResponse\x12\x41\n\x08\x44\x65scribe\x12\x19.kbreg.v1.DescribeRequest\x1a\x1a.kbreg.v1.DescribeResponseb\x06proto3')
+DESCRIPTOR = _descriptor_pool.Default().AddSerializedFile(b'\n\x14kbreg/v1/facts.proto\x12\x08kbreg.v1\x1a\x14kbreg/v1/types.proto\"u\n\rUpdateRequest\x12\r\n\x05\x61gent\x18\x01 \x01(\t\x12!\n\x07\x63hanges\x18\x02 \x03(\x0b\x32\x10.kbreg.v1.Change\x12\x1d\n\x10\x65xpected_version\x18\x03 \x01(\x04H\x00\x88\x01\x01\x42\x13\n\x11_expected_version\"!\n\x0eUpdateResponse\x12\x0f\n\x07version\x18\x01 \x01(\x04\"\x88\x01\n\x0f\x44\x65scribeRequest\x12\r\n\x05\x61gent\x18\x01 \x01(\t\x12\x0e\n\x06\x65ntity\x18\x02 \x01(\t\x12\"\n\x07overlay\x18\x03 \x01(\x0b\x32\x11.kbreg.v1.Overlay\x12\x1d\n\x10\x65xpected_version\x18\x04 \x01(\x04H\x00\x88\x01\x01\x42\x13\n\x11_expected_version\"=\n\x08TypeFact\x12\x12\n\nclass_name\x18\x01 \x01(\t\x12\x10\n\x08\x61sserted\x18\x02 \x01(\x08\x12\x0b\n\x03why\x18\x03 \x01(\t\"\x82\x01\n\x0cRelationFact\x12\x0f\n\x07subject\x18\x01 \x01(\t\x12\x11\n\tpredicate\x18\x02 \x01(\t\x12\x1f\n\x06object\x18\x03 \x01(\x0b\x32\x0f.kbreg.v1.Value\x12\x10\n\x08\x61sserted\x18\x04 \x01(\x08\x12\x0e\n\x06\x64irect\x18\x05 \x01(\x08\x12\x0b\n\x03why\x18\x06 \x01(\t\"\'\n\x05Label\x12\x0c\n\x04text\x18\x01 \x01(\t\x12\x10\n\x08language\x18\x02 \x01(\t\"\xcb\x01\n\x10\x44\x65scribeResponse\x12\x0f\n\x07version\x18\x01 \x01(\x04\x12\x0e\n\x06\x65ntity\x18\x02 \x01(\t\x12!\n\x05types\x18\x03 \x03(\x0b\x32\x12.kbreg.v1.TypeFact\x12(\n\x08outgoing\x18\x04 \x03(\x0b\x32\x16.kbreg.v1.RelationFact\x12(\n\x08incoming\x18\x05 \x03(\x0b\x32\x16.kbreg.v1.RelationFact\x12\x1f\n\x06labels\x18\x06 \x03(\x0b\x32\x0f.kbreg.v1.Label2\x87\x01\n\x05\x46\x61\x63ts\x12;\n\x06Update\x12\x17.kbreg.v1.UpdateRequest\x1a\x18.kbreg.v1.UpdateResponse\x12\x41\n\x08\x44\x65scribe\x12\x19.kbreg.v1.DescribeRequest\x1a\x1a.kbreg.v1.DescribeResponseb\x06proto3')
 
 _globals = globals()
 _builder.BuildMessageAndEnumDescriptors(DESCRIPTOR, _globals)
@@ -39,13 +39,13 @@ if not _descriptor._USE_C_DESCRIPTORS:
   _globals['_DESCRIBEREQUEST']._serialized_start=211
   _globals['_DESCRIBEREQUEST']._serialized_end=347
   _globals['_TYPEFACT']._serialized_start=349
-  _globals['_TYPEFACT']._serialized_end=397
-  _globals['_RELATIONFACT']._serialized_start=399
-  _globals['_RELATIONFACT']._serialized_end=516
-  _globals['_LABEL']._serialized_start=518
-  _globals['_LABEL']._serialized_end=557
-  _globals['_DESCRIBERESPONSE']._serialized_start=560
-  _globals['_DESCRIBERESPONSE']._serialized_end=763
-  _globals['_FACTS']._serialized_start=766
-  _globals['_FACTS']._serialized_end=901
+  _globals['_TYPEFACT']._serialized_end=410
+  _globals['_RELATIONFACT']._serialized_start=413
+  _globals['_RELATIONFACT']._serialized_end=543
+  _globals['_LABEL']._serialized_start=545
+  _globals['_LABEL']._serialized_end=584
+  _globals['_DESCRIBERESPONSE']._serialized_start=587
+  _globals['_DESCRIBERESPONSE']._serialized_end=790
+  _globals['_FACTS']._serialized_start=793
+  _globals['_FACTS']._serialized_end=928
 # @@protoc_insertion_point(module_scope)

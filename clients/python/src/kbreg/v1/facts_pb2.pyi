@@ -36,26 +36,30 @@ class DescribeRequest(_message.Message):
     def __init__(self, agent: _Optional[str] = ..., entity: _Optional[str] = ..., overlay: _Optional[_Union[_types_pb2.Overlay, _Mapping]] = ..., expected_version: _Optional[int] = ...) -> None: ...
 
 class TypeFact(_message.Message):
-    __slots__ = ("class_name", "asserted")
+    __slots__ = ("class_name", "asserted", "why")
     CLASS_NAME_FIELD_NUMBER: _ClassVar[int]
     ASSERTED_FIELD_NUMBER: _ClassVar[int]
+    WHY_FIELD_NUMBER: _ClassVar[int]
     class_name: str
     asserted: bool
-    def __init__(self, class_name: _Optional[str] = ..., asserted: _Optional[bool] = ...) -> None: ...
+    why: str
+    def __init__(self, class_name: _Optional[str] = ..., asserted: _Optional[bool] = ..., why: _Optional[str] = ...) -> None: ...
 
 class RelationFact(_message.Message):
-    __slots__ = ("subject", "predicate", "object", "asserted", "direct")
+    __slots__ = ("subject", "predicate", "object", "asserted", "direct", "why")
     SUBJECT_FIELD_NUMBER: _ClassVar[int]
     PREDICATE_FIELD_NUMBER: _ClassVar[int]
     OBJECT_FIELD_NUMBER: _ClassVar[int]
     ASSERTED_FIELD_NUMBER: _ClassVar[int]
     DIRECT_FIELD_NUMBER: _ClassVar[int]
+    WHY_FIELD_NUMBER: _ClassVar[int]
     subject: str
     predicate: str
     object: _types_pb2.Value
     asserted: bool
     direct: bool
-    def __init__(self, subject: _Optional[str] = ..., predicate: _Optional[str] = ..., object: _Optional[_Union[_types_pb2.Value, _Mapping]] = ..., asserted: _Optional[bool] = ..., direct: _Optional[bool] = ...) -> None: ...
+    why: str
+    def __init__(self, subject: _Optional[str] = ..., predicate: _Optional[str] = ..., object: _Optional[_Union[_types_pb2.Value, _Mapping]] = ..., asserted: _Optional[bool] = ..., direct: _Optional[bool] = ..., why: _Optional[str] = ...) -> None: ...
 
 class Label(_message.Message):
     __slots__ = ("text", "language")
