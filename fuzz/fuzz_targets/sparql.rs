@@ -2,10 +2,10 @@
 //! cancellation flag set by a watchdog after 200 ms, results bounded in bytes): an answer
 //! or an error, never a panic, a stack overflow or unbounded work.
 #![no_main]
-use kbreg_core::{Cancel, World, WriteOptions, sparql};
+use kbreg_core::{World, WriteOptions, sparql};
+use kbreg_fuzz::cancel_after;
 use libfuzzer_sys::fuzz_target;
-use std::sync::{LazyLock, Mutex, Once};
-use std::time::{Duration, Instant};
+use std::sync::LazyLock;
 
 const SCENE: &str = "@prefix : <http://kbreg.org/onto#> .\n\
     @prefix rdfs: <http://www.w3.org/2000/01/rdf-schema#> .\n\
@@ -22,42 +22,13 @@ static WORLD: LazyLock<World> = LazyLock::new(|| {
     w
 });
 
-/// Flags to cancel, each with its time: one watchdog thread for the whole run.
-static PENDING: Mutex<Vec<(Instant, Cancel)>> = Mutex::new(Vec::new());
-
-/// A flag that cancels itself after a while (the fuzzer must not hang on a slow query).
-fn watchdog() -> Cancel {
-    static THREAD: Once = Once::new();
-    THREAD.call_once(|| {
-        std::thread::spawn(|| {
-            loop {
-                std::thread::sleep(Duration::from_millis(20));
-                let now = Instant::now();
-                let mut pending = PENDING.lock().unwrap_or_else(|e| e.into_inner());
-                pending.retain(|(due, c)| {
-                    if *due <= now {
-                        c.cancel();
-                    }
-                    *due > now
-                });
-            }
-        });
-    });
-    let c = Cancel::new();
-    PENDING
-        .lock()
-        .unwrap_or_else(|e| e.into_inner())
-        .push((Instant::now() + Duration::from_millis(200), c.clone()));
-    c
-}
-
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
     let agent = WORLD.agent("a").expect("the agent");
     let _ = sparql::Query::parse(text).and_then(|q| {
-        q.with_cancel(watchdog())
+        q.with_cancel(cancel_after(200))
             .with_max_bytes(1 << 20)
             .run(&agent.snapshot())
     });
@@ -66,7 +37,7 @@ fuzz_target!(|data: &[u8]| {
     let before = fork.version();
     let options = WriteOptions {
         expected_version: None,
-        cancel: Some(watchdog()),
+        cancel: Some(cancel_after(200)),
     };
     if sparql::update_with(&fork, text, &options).is_err() {
         assert_eq!(fork.version(), before, "a failed update changes nothing");

@@ -5,10 +5,10 @@
 //! server's blocking pool: a bounded refusal or an answer, never a stack overflow (which
 //! would abort the process) or unbounded work.
 #![no_main]
-use kbreg_core::{Cancel, World, WriteOptions, sparql};
+use kbreg_core::{World, WriteOptions, sparql};
+use kbreg_fuzz::cancel_after;
 use libfuzzer_sys::fuzz_target;
 use std::sync::LazyLock;
-use std::time::Duration;
 
 const SCENE: &str = "@prefix : <http://kbreg.org/onto#> .\n\
     @prefix owl: <http://www.w3.org/2002/07/owl#> .\n\
@@ -83,12 +83,7 @@ fuzz_target!(|data: &[u8]| {
     let worker = std::thread::Builder::new()
         .stack_size(2 << 20)
         .spawn(move || {
-            let cancel = Cancel::new();
-            let stop = cancel.clone();
-            std::thread::spawn(move || {
-                std::thread::sleep(Duration::from_millis(500));
-                stop.cancel();
-            });
+            let cancel = cancel_after(500);
             let _ = sparql::Query::parse(&text).and_then(|q| {
                 q.with_cancel(cancel.clone())
                     .with_max_bytes(1 << 20)
