@@ -314,3 +314,64 @@ fn a_cut_sees_every_journaled_change_published() {
         writer.join().unwrap();
     });
 }
+
+/// A term the agent only knew because facts named it is forgotten with the last of them (an
+/// agent that adds and takes back facts about ever new objects stays its size); a declared
+/// individual stays until its declaration is taken back; the journal rebuilds both alike.
+#[test]
+fn an_individual_only_named_goes_with_its_last_fact() {
+    let (world, journal) = journaled_world();
+    let robot = world.agent("robot").unwrap();
+    robot
+        .load_text(
+            "@prefix : <http://kbreg.org/onto#> .\n\
+             @prefix owl: <http://www.w3.org/2002/07/owl#> .\n\
+             :box a owl:NamedIndividual .\n",
+            "ttl",
+            "box.ttl",
+        )
+        .unwrap();
+    let declaration = || Triple::new("declared", "rdf:type", "owl:NamedIndividual");
+    robot.apply(&[Change::Add(declaration())]).unwrap();
+    let records = |kb: &Snapshot| kb.entities().count();
+    let before = robot.snapshot();
+    let facts = |s: &str| {
+        vec![
+            Triple::new(s, "isIn", "box"),
+            Triple::with_value(s, "hasText", Value::Literal(Literal::string("a note"))),
+            Triple::new(s, "isA", "Cup"),
+        ]
+    };
+    for name in ["cup_1", "declared"] {
+        robot
+            .apply(&facts(name).into_iter().map(Change::Add).collect::<Vec<_>>())
+            .unwrap();
+    }
+    let cup = world.terms().find_name("cup_1").unwrap();
+    assert!(robot.snapshot().is_individual(cup));
+    check_rebuild(&world, &journal);
+    for name in ["cup_1", "declared"] {
+        robot
+            .apply(
+                &facts(name)
+                    .into_iter()
+                    .map(Change::Remove)
+                    .collect::<Vec<_>>(),
+            )
+            .unwrap();
+    }
+    let after = robot.snapshot();
+    assert!(!after.is_individual(cup), "cup_1 is no longer known");
+    let declared = world.terms().find_name("declared").unwrap();
+    assert!(after.is_individual(declared), "a declaration stays");
+    assert_eq!(
+        records(&after),
+        records(&before),
+        "no record is left behind"
+    );
+    check_rebuild(&world, &journal);
+    robot.apply(&[Change::Remove(declaration())]).unwrap();
+    assert!(!robot.snapshot().is_individual(declared));
+    assert_eq!(records(&robot.snapshot()), records(&before) - 1);
+    check_rebuild(&world, &journal);
+}

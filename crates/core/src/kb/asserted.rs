@@ -121,9 +121,17 @@ impl Asserted {
                 Stmt::Chain(p, c) => {
                     axioms.chains.insert((p, c));
                 }
-                Stmt::Individual(i) => kb.entities.get_mut(i).individual = true,
+                Stmt::Individual(i) => {
+                    let e = kb.entities.get_mut(i);
+                    e.individual = true;
+                    e.declared = true;
+                }
                 // sorted statements give sorted types and labels
-                Stmt::Type(i, c) => kb.entities.get_mut(i).asserted_types.push(c),
+                Stmt::Type(i, c) => {
+                    let e = kb.entities.get_mut(i);
+                    e.asserted_types.push(c);
+                    e.individual = true;
+                }
                 Stmt::Label(t, l) => kb.entities.get_mut(t).labels.push(l),
                 Stmt::Relation(s, p, o) => kb.set_bits(s, p, o, ASSERTED),
                 // sorted statements give a sorted `extra`
@@ -134,6 +142,12 @@ impl Asserted {
             }
         }
         kb.schema = Arc::new(Schema::build_for(axioms, self.profile, &kb));
+        // the terms facts name are individuals, as the write that asserted them made them
+        for s in &self.stmts {
+            if let Stmt::Relation(s, p, o) = *s {
+                super::write::mark_individuals(&mut kb, s, p, o);
+            }
+        }
         reason::rematerialise(&mut kb);
         crate::space::maintain_all(&mut kb);
         // a crowded entity's incoming edges are kept aside while a batch is built

@@ -203,10 +203,11 @@ fn schema_statements(kb: &Snapshot) -> Vec<Stmt> {
     out
 }
 
-/// The asserted statements about one term, in [`Stmt`] order (individual flag, asserted
-/// types, labels, asserted relations, triples kept as asserted).
+/// The asserted statements about one term, in [`Stmt`] order (its declaration as an
+/// individual, asserted types, labels, asserted relations, triples kept as asserted). An
+/// individual only named by statements is one again when they are read back.
 fn entity_statements(id: TermId, e: &Entity, out: &mut Vec<Stmt>) {
-    if e.individual {
+    if e.declared {
         out.push(Stmt::Individual(id));
     }
     out.extend(e.asserted_types.iter().map(|c| Stmt::Type(id, *c)));

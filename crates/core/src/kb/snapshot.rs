@@ -65,8 +65,12 @@ pub struct Label {
 /// Everything an agent believes of one term.
 #[derive(Debug, Clone, Default)]
 pub struct Entity {
-    /// Declared or used as an individual.
+    /// Declared an individual, or named by an asserted fact or type: an individual only named
+    /// stops being one when the last statement about it is taken back.
     pub individual: bool,
+    /// Declared an individual (`a owl:NamedIndividual`): stays one, with nothing said of it,
+    /// until the declaration is taken back.
+    pub declared: bool,
     /// Asserted types, sorted.
     pub asserted_types: Vec<TermId>,
     /// All types (asserted and inherited), sorted.
@@ -92,6 +96,21 @@ pub struct Entity {
 }
 
 impl Entity {
+    /// True when the agent says nothing of the term: no declaration, fact, type, label or
+    /// triple about it (its record can go).
+    pub(crate) fn is_unused(&self) -> bool {
+        !self.declared
+            && self.asserted_types.is_empty()
+            && self.types.is_empty()
+            && self.direct_types.is_empty()
+            && self.closed_types.is_empty()
+            && self.out.is_empty()
+            && self.inc.is_empty()
+            && self.labels.is_empty()
+            && self.instances.is_empty()
+            && self.extra.is_empty()
+    }
+
     /// The outgoing facts with property `p`.
     #[inline]
     pub fn out_with(&self, p: TermId) -> &[Edge] {

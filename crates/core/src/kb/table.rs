@@ -56,6 +56,26 @@ impl<T: Clone + Default> Table<T> {
         Arc::make_mut(slot.get_or_insert_with(|| Arc::new(T::default())))
     }
 
+    /// Removes the record of an id (nothing when absent), and its chunk when that was the
+    /// chunk's last record: a table holds what its records hold, not every id it ever had.
+    pub fn remove(&mut self, id: TermId) {
+        let i = id.index();
+        let c = i >> CHUNK_BITS;
+        let Some(Some(chunk)) = self.chunks.get_mut(c) else {
+            return;
+        };
+        if chunk[i & (CHUNK - 1)].is_none() {
+            return;
+        }
+        Arc::make_mut(chunk)[i & (CHUNK - 1)] = None;
+        if chunk.iter().all(Option::is_none) {
+            self.chunks[c] = None;
+            while self.chunks.last().is_some_and(Option::is_none) {
+                self.chunks.pop();
+            }
+        }
+    }
+
     /// The ids whose records differ between `self` and `other` (a table derived from it),
     /// with both records: shared chunks and shared records are skipped by pointer, so the cost
     /// follows what was copied since the clone, not the table's size.
@@ -145,5 +165,24 @@ mod tests {
         b.get_mut(TermId(5000)).push(4);
         let changed: Vec<u32> = a.changed(&b).map(|(i, ..)| i.0).collect();
         assert_eq!(changed, vec![3, 5000]);
+    }
+
+    #[test]
+    fn a_removed_record_goes_with_its_chunk_and_the_copy_keeps_it() {
+        let mut a: Table<Vec<u32>> = Table::default();
+        a.get_mut(TermId(3)).push(1);
+        a.get_mut(TermId(4)).push(2);
+        a.get_mut(TermId(700)).push(3);
+        let mut b = a.clone();
+        b.remove(TermId(700));
+        b.remove(TermId(3));
+        b.remove(TermId(9));
+        assert_eq!(b.iter().map(|(i, _)| i.0).collect::<Vec<_>>(), vec![4]);
+        assert_eq!(b.chunks.len(), 1, "the emptied last chunk is gone");
+        assert_eq!(a.get(TermId(700)), Some(&vec![3]));
+        let changed: Vec<u32> = a.changed(&b).map(|(i, ..)| i.0).collect();
+        assert_eq!(changed, vec![3, 700]);
+        b.remove(TermId(4));
+        assert!(b.chunks.is_empty());
     }
 }

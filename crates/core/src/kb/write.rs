@@ -6,7 +6,7 @@
 use super::KbError;
 use super::change::{Change, Triple, Value};
 use super::schema::{PropertyKind, Schema, SchemaAxioms};
-use super::snapshot::{ASSERTED, Label, Snapshot};
+use super::snapshot::{ASSERTED, Entity, Label, Snapshot};
 use crate::reason;
 use crate::reason::profile::Profile;
 use crate::vocab::{NameError, Named, TermId, Voc, Vocab, classify, vocab_iri};
@@ -370,7 +370,8 @@ struct Net {
     types: FxHashMap<(TermId, TermId), bool>,
     labels: FxHashMap<(TermId, Label), bool>,
     plain: FxHashMap<(TermId, TermId, TermId), bool>,
-    individuals: Vec<TermId>,
+    /// Individuals declared (true) or whose declaration is taken back (false).
+    individuals: Vec<(TermId, bool)>,
 }
 
 fn set_member<T: Ord>(set: &mut std::collections::BTreeSet<T>, add: bool, v: T) -> bool {
@@ -431,7 +432,7 @@ pub fn apply(
             Stmt::Label(t, l) => {
                 net.labels.insert((t, l), e.add);
             }
-            Stmt::Individual(i) => net.individuals.push(i),
+            Stmt::Individual(i) => net.individuals.push((i, e.add)),
             Stmt::Plain(s, p, o) => {
                 net.plain.insert((s, p, o), e.add);
             }
@@ -462,6 +463,30 @@ pub fn apply(
     }
     removed.sort_unstable();
     added.sort_unstable();
+    // the terms a statement taken back named: those the agent no longer says anything of
+    // are forgotten once the reasoner is done
+    let mut named: Vec<TermId> = removed
+        .iter()
+        .flat_map(|&(s, _, o)| [s, o])
+        .chain(
+            net.types
+                .iter()
+                .filter(|(_, add)| !**add)
+                .map(|((i, _), _)| *i),
+        )
+        .chain(
+            net.labels
+                .iter()
+                .filter(|(_, add)| !**add)
+                .map(|((t, _), _)| *t),
+        )
+        .chain(
+            net.plain
+                .iter()
+                .filter(|(_, add)| !**add)
+                .flat_map(|(&(s, _, o), _)| [s, o]),
+        )
+        .collect();
     let mut kb = base.clone();
     kb.schema = schema;
     let mut changed = net.schema_changed || !removed.is_empty() || !added.is_empty();
@@ -516,10 +541,13 @@ pub fn apply(
         }
         changed = true;
     }
-    for i in &net.individuals {
-        if !kb.entity(*i).individual {
-            kb.entities.get_mut(*i).individual = true;
+    for &(i, declare) in &net.individuals {
+        if kb.entity(i).declared != declare {
+            let e = kb.entities.get_mut(i);
+            e.declared = declare;
+            e.individual |= declare;
             changed = true;
+            named.push(i);
         }
     }
     for (s, p, o) in &added {
@@ -558,6 +586,7 @@ pub fn apply(
     let full = net.schema_changed || rules_changed;
     crate::space::maintain(base, &mut kb, &facts, &typed, full);
     kb.merge_pending_incoming();
+    forget_unused(&mut kb, named);
     if changed {
         kb.version = base.version + 1;
         kb.stamp = super::snapshot::next_stamp();
@@ -594,7 +623,20 @@ pub(crate) fn with_profile(base: &Snapshot, profile: Profile) -> Snapshot {
     kb
 }
 
-fn mark_individuals(kb: &mut Snapshot, s: TermId, _p: TermId, o: TermId) {
+/// Forgets the terms of `named` the agent no longer says anything of: an individual that was
+/// one only because statements named it stops being one, and the record goes (an agent that
+/// takes back what it said of a term holds nothing more for it than before).
+fn forget_unused(kb: &mut Snapshot, mut named: Vec<TermId>) {
+    named.sort_unstable();
+    named.dedup();
+    for id in named {
+        if kb.entities.get(id).is_some_and(Entity::is_unused) {
+            kb.entities.remove(id);
+        }
+    }
+}
+
+pub(crate) fn mark_individuals(kb: &mut Snapshot, s: TermId, _p: TermId, o: TermId) {
     if !kb.entity(s).individual {
         kb.entities.get_mut(s).individual = true;
     }
