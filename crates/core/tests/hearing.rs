@@ -294,22 +294,48 @@ fn superlatives_and_sides_are_read_on_the_geometry() {
     resolves_for(&kb, "the cube closest to you", "partner", "c4");
     resolves_for(&kb, "the cube closest to me", "partner", "c3");
     resolves_for(&kb, "Pick up the block nearest to you.", "partner", "c4");
-    resolves_for(&kb, "the second closest cube", "partner", "c1");
-    // the perspective the words name; words that name none are the hearer's, who faces
-    // the speaker
+    // the perspective the words name, for all the spatial words of the utterance
     resolves_for(&kb, "the green cube on your left", "partner", "c2");
     resolves_for(&kb, "the green cube on my left", "partner", "c1");
-    resolves_for(&kb, "the leftmost green cube", "partner", "c2");
-    resolves_for(&kb, "the closest cube", "partner", "c4");
+    resolves_for(
+        &kb,
+        "From your point of view, pick up the leftmost green cube",
+        "partner",
+        "c2",
+    );
+    resolves_for(
+        &kb,
+        "from my point of view the leftmost green cube",
+        "partner",
+        "c1",
+    );
     // the answer says whose perspective it took
-    let i = hear(&kb, "the leftmost green cube", Some("partner")).unwrap();
+    let i = hear(&kb, "the green cube on your left", Some("partner")).unwrap();
     assert!(
         i.message.contains("read from partner's place"),
         "{}",
         i.message
     );
-    // a side keeps what is beyond the middle: of the three in a row, the hearer's left one
-    resolves_for(&kb, "the cube on the left", "partner", "c2");
+    // words that name no perspective, where the hearer (facing the speaker) and the
+    // speaker see different things: a question, naming both
+    let asks = |text: &str, between: [&str; 2]| {
+        let i = hear(&kb, text, Some("partner")).unwrap();
+        assert_eq!(i.outcome, Outcome::Ambiguous, "{text}: {}", i.message);
+        let mut names: Vec<&str> = i.candidates.iter().map(|c| c.entity.as_str()).collect();
+        names.sort_unstable();
+        assert_eq!(names, between, "{text}");
+        assert!(i.message.contains("disagree"), "{}", i.message);
+    };
+    asks("the leftmost green cube", ["c1", "c2"]);
+    asks("the cube on the left", ["c1", "c2"]);
+    asks("the closest cube", ["c3", "c4"]);
+    asks("the second closest cube", ["c1", "c2"]);
+    // without a hearer, "you" names nobody: nothing is resolved
+    let i = hear(&kb, "the cube closest to you", None).unwrap();
+    assert_eq!(i.outcome, Outcome::Nothing, "{}", i.message);
+    assert!(i.message.contains("no hearer"), "{}", i.message);
+    // "from you" alone is no superlative: "furthest from you" is one
+    resolves_for(&kb, "the cube furthest from you", "partner", "c3");
     // a noun the speaker's vocabulary lacks, after a superlative of two words, is no cube
     let i = hear(&kb, "the right most bottle", Some("partner")).unwrap();
     assert_eq!(i.outcome, Outcome::Nothing, "{}", i.message);

@@ -377,6 +377,9 @@ pub const INTENSIFIERS: &[&str] = &[
 /// Words that name the hearer as a noun phrase ("the block closest to you").
 pub const SECOND_PERSON: &[&str] = &["you", "yourself"];
 
+/// Every word that names the hearer, as a noun phrase or a possessive ("you", "your left").
+pub const SECOND_PERSON_WORDS: &[&str] = &["you", "yourself", "your", "yours", "yourselves"];
+
 /// Words that name the speaker as a noun phrase ("the cube next to me").
 pub const FIRST_PERSON: &[&str] = &["me", "myself"];
 
@@ -471,6 +474,28 @@ pub const PHRASE_GROUPS: &[&[&str]] = &[
     &["next to", "beside", "near", "close to"],
     &["containing", "holding", "contains", "holds"],
     &["reachable by", "within reach of", "that can be reached by"],
+    // having a part or a feature: "the man with a beard"
+    &[
+        "with",
+        "having",
+        "that has",
+        "which has",
+        "who has",
+        "that have",
+        "who have",
+    ],
+    // clothes and what is worn: "the man with glasses", "the man in a suit"
+    &[
+        "wearing",
+        "wears",
+        "who wears",
+        "that wears",
+        "who is wearing",
+        "that is wearing",
+        "with",
+        "in",
+        "dressed in",
+    ],
 ];
 
 /// Phrases an ontology may give that are not English; said as the first phrase of their
@@ -497,10 +522,15 @@ pub fn well_formed(phrase: &str) -> String {
         .map_or_else(|| phrase.to_string(), |g| g[0].to_string())
 }
 
-/// Every phrase read as `phrase`: its group, or itself alone.
+/// Every phrase read as `phrase`: its group (the one it heads, else the first it is in), or
+/// itself alone.
 pub fn phrase_variants(phrase: &str) -> Vec<String> {
     let lower = phrase.to_lowercase();
-    match PHRASE_GROUPS.iter().find(|g| g.contains(&lower.as_str())) {
+    let group = PHRASE_GROUPS
+        .iter()
+        .find(|g| g[0] == lower)
+        .or_else(|| PHRASE_GROUPS.iter().find(|g| g.contains(&lower.as_str())));
+    match group {
         Some(g) => g.iter().map(|s| (*s).to_string()).collect(),
         None => vec![lower],
     }

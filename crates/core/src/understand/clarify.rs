@@ -61,7 +61,16 @@ impl Turn<'_> {
         // the speaker or the hearer
         let mut referents = Bits::full(self.index.len());
         referents.and_not(&self.index.bits_of(lex.never_referents()));
-        let d = decide(self.kb, heard, &ev, Some(&referents));
+        let mut d = decide(self.kb, heard, &ev, Some(&referents));
+        if d.outcome == Outcome::Resolved && !heard.skipped.is_empty() {
+            // words that describe the thing were not read: confirm, do not act
+            d.outcome = Outcome::Ambiguous;
+            let words: Vec<String> = heard.skipped.iter().map(|w| format!("“{w}”")).collect();
+            d.note = Some(format!(
+                "only a confirmation: {} could not be read with the rest",
+                words.join(", ")
+            ));
+        }
         let mut unread = heard.unread.clone();
         // an ordinal means nothing before a question has listed the candidates
         if let Some(r) = d.best.map(|i| &heard.readings[i])
@@ -137,7 +146,14 @@ impl Turn<'_> {
         let restrict = self.index.bits_of(ids.iter().copied());
         let heard = match answer {
             Answer::Entity(e) => return Ok(self.pointed(lex, dialogue, &ids, e)),
-            Answer::Text(t) => Heard::read(kb, lex, &Description::Text(t.clone()), "reply")?,
+            Answer::Text(t) => match assent(t) {
+                (Some(true), "") if ids.len() == 1 => {
+                    return Ok(self.pointed(lex, dialogue, &ids, &dialogue.candidates[0]));
+                }
+                (Some(false), "") => return Ok(self.declined(dialogue, &ids)),
+                (_, "") => Heard::read(kb, lex, &Description::Text(t.clone()), "reply")?,
+                (_, rest) => Heard::read(kb, lex, &Description::Text(rest.into()), "reply")?,
+            },
         };
         let ev = Evaluator::new(kb, self.index);
         let mut d = decide(kb, &heard, &ev, Some(&restrict));
@@ -181,6 +197,28 @@ impl Turn<'_> {
         ))
     }
 
+    /// The answer to "no" or "neither": none of the candidates, the dialogue as it was.
+    fn declined(&self, dialogue: &Dialogue, ids: &[TermId]) -> Interpretation {
+        let mut next = dialogue.clone();
+        next.turn += 1;
+        let d = Decision {
+            outcome: Outcome::Nothing,
+            candidates: Vec::new(),
+            best: None,
+            unmatched: Vec::new(),
+            closest: ids.to_vec(),
+            note: None,
+        };
+        self.answer(
+            d,
+            &[],
+            dialogue.triples.clone(),
+            Vec::new(),
+            false,
+            Some(&next),
+        )
+    }
+
     /// The answer to a pointing gesture.
     fn pointed(
         &self,
@@ -200,6 +238,7 @@ impl Turn<'_> {
                 best: None,
                 unmatched: vec![format!("the entity pointed at, `{e}`")],
                 closest: ids.to_vec(),
+                note: None,
             };
             return self.answer(
                 d,
@@ -217,6 +256,7 @@ impl Turn<'_> {
             best: Some(0),
             unmatched: Vec::new(),
             closest: Vec::new(),
+            note: None,
         };
         let readings: Vec<&Reading> = context.iter().collect();
         self.answer(
@@ -279,7 +319,9 @@ impl Turn<'_> {
             message: String::new(),
         };
         i.message = message(&i, previous.is_some());
-        if let Some(who) = d
+        if let Some(note) = &d.note {
+            let _ = write!(i.message, " ({note})");
+        } else if let Some(who) = d
             .best
             .and_then(|b| readings.get(b))
             .and_then(|r| self.perspective(r))
@@ -341,7 +383,12 @@ impl Turn<'_> {
             if let Some((r, b)) = &binding {
                 candidate.bindings = bindings(kb, r, b);
             }
-            let answer = self.expression(*x, binding.as_ref().map(|(r, b)| (*r, b.as_slice())));
+            // one candidate to confirm: said on its own, not against the description
+            let context = binding
+                .as_ref()
+                .filter(|_| found.len() > 1)
+                .map(|(r, b)| (*r, b.as_slice()));
+            let answer = self.expression(*x, context);
             expressed.push((candidate, answer));
         }
         let key = |e: &Option<RegAnswer>| {
@@ -372,6 +419,11 @@ impl Turn<'_> {
         }
         let more = out.len() + rest.len() > listed;
         out.extend(rest);
+        if let ([only], [text]) = (out.as_slice(), texts.as_slice())
+            && only.expression.as_ref().is_some_and(|e| e.success)
+        {
+            return (out, format!("Do you mean {text}?"));
+        }
         (out, question(&texts, more, unreferable))
     }
 
@@ -408,6 +460,34 @@ fn bindings(kb: &Snapshot, r: &Reading, binding: &[TermId]) -> BTreeMap<String, 
 
 /// "Do you mean A or B?", "Do you mean A, B, C or another one?"; a request to point when the
 /// expressions cannot tell every candidate apart.
+/// A reply's yes or no, and the words after it: "yes" (`Some(true)`, ""), "no, the red one"
+/// (`Some(false)`, "the red one"), "neither", "the first" (`None`, all of it).
+fn assent(text: &str) -> (Option<bool>, &str) {
+    const YES: &[&str] = &[
+        "yes", "yeah", "yep", "yup", "correct", "exactly", "sure", "right",
+    ];
+    const NO: &[&str] = &["no", "nope", "neither", "none", "wrong"];
+    let trimmed = text.trim();
+    let end = trimmed
+        .find(|c: char| !c.is_alphabetic())
+        .unwrap_or(trimmed.len());
+    let first = trimmed[..end].to_lowercase();
+    let said = if YES.contains(&first.as_str()) {
+        Some(true)
+    } else if NO.contains(&first.as_str()) {
+        Some(false)
+    } else {
+        return (None, "");
+    };
+    let rest = trimmed[end..].trim_start_matches(|c: char| !c.is_alphanumeric());
+    // "right" alone assents; "right one"/"right of it" is a side, read as words
+    if first == "right" && !rest.is_empty() {
+        return (None, "");
+    }
+    let rest = rest.strip_prefix("please").unwrap_or(rest).trim();
+    (said, rest)
+}
+
 fn question(texts: &[String], more: bool, unreferable: bool) -> String {
     let point = "Can you point at the one you mean?";
     if texts.len() < 2 && !(more && texts.len() == 1) {

@@ -4,14 +4,16 @@
 //! (resolved) or several (ambiguous); and when nothing matches, the parts that matched
 //! nothing and what matches without them.
 
-use super::evaluate::Evaluator;
+use super::evaluate::{Evaluated, Evaluator};
 use super::frame::described;
 use super::lexicon::Lexicon;
 use super::parse::parse;
+use super::perspective::{self, Perspective as P};
 use super::reading::{Part, Reading, from_triples, readings};
 use super::spelling::respell;
 use super::tokens::{Token, tokenize};
 use super::{Description, MAX_TEXT_BYTES, MAX_WORDS, Outcome, UnderstandError, Unread};
+use crate::grammar::english;
 use crate::kb::snapshot::Snapshot;
 use crate::reg::bits::Bits;
 use crate::vocab::TermId;
@@ -34,6 +36,12 @@ pub(crate) struct Heard {
     /// A noun the vocabulary does not know where a noun phrase's head stands ("the fridge
     /// *handle*"): the phrase cannot be read, so nothing it says resolves.
     pub unknown_head: Option<String>,
+    /// A word for the hearer ("you", "your") when no hearer is given: what it says cannot
+    /// be told, so nothing resolves.
+    pub unknown_person: Option<String>,
+    /// Words that say something of a thing ("green", "block") that no parse could take:
+    /// what resolves without them is not what was said, so it is asked, never answered.
+    pub skipped: Vec<String>,
 }
 
 impl Heard {
@@ -54,6 +62,8 @@ impl Heard {
                     readings: vec![from_triples(kb, lex, triples, field)?],
                     unread: Vec::new(),
                     unknown_head: None,
+                    unknown_person: None,
+                    skipped: Vec::new(),
                 })
             }
             Description::Text(text) => {
@@ -75,22 +85,49 @@ impl Heard {
                         tokens.len()
                     )));
                 }
+                let named = perspective::named(&tokens);
                 let (tokens, unsaid) = described(text, tokens);
                 let tokens = respell(lex, tokens);
                 let unknown_head = unknown_head(lex, &tokens);
+                let unknown_person = (!lex.has_hearer())
+                    .then(|| {
+                        tokens
+                            .iter()
+                            .find(|t| english::SECOND_PERSON_WORDS.contains(&t.norm.as_str()))
+                    })
+                    .flatten()
+                    .map(|t| format!("{} (no hearer is given: who it is is not known)", t.text));
                 let parsed = parse(lex, &tokens);
                 let mut all: Vec<Reading> = Vec::new();
                 for p in &parsed.parses {
-                    for r in readings(p, lex) {
+                    for mut r in readings(p, lex) {
                         if all.len() >= MAX_READINGS {
                             break;
                         }
-                        if !all.iter().any(|q| same(q, &r)) {
-                            all.push(r);
+                        if all.iter().any(|q| same(q, &r)) {
+                            continue;
+                        }
+                        // the reading in the viewpoint too, unless the words name the other
+                        let twin = lex.twin().of_reading(&mut r);
+                        for r in std::iter::once(r).chain(twin) {
+                            let other = match named {
+                                Some(P::Hearer) => P::Viewpoint,
+                                Some(P::Viewpoint) => P::Hearer,
+                                _ => P::Either,
+                            };
+                            if other == P::Either || r.perspective != other {
+                                all.push(r);
+                            }
                         }
                     }
                 }
                 all.sort_by_key(|r| r.score);
+                let skipped = parsed
+                    .dropped
+                    .iter()
+                    .filter(|t| lex.is_content(&t.norm))
+                    .map(|t| t.text.clone())
+                    .collect();
                 let mut dropped: Vec<&Token> = parsed.dropped.iter().chain(&unsaid).collect();
                 dropped.sort_by_key(|t| t.offset);
                 let unread = dropped
@@ -106,6 +143,8 @@ impl Heard {
                     readings: all,
                     unread,
                     unknown_head: unknown_head.map(|t| t.text.clone()),
+                    unknown_person,
+                    skipped,
                 })
             }
         }
@@ -156,6 +195,8 @@ pub(crate) struct Decision {
     pub unmatched: Vec<String>,
     /// For nothing: what matches without them.
     pub closest: Vec<TermId>,
+    /// Why it is ambiguous, when the words alone do not say (the perspectives disagree).
+    pub note: Option<String>,
 }
 
 /// Decides what a description designates, its target among `restrict` when given.
@@ -176,9 +217,14 @@ pub(crate) fn decide(
         .zip(&heard.readings)
         .map(|(e, r)| e.fit(r))
         .collect();
-    if let Some(head) = &heard.unknown_head {
-        // the words say what kind of thing it is, and that kind is not known: what the other
-        // words match is reported as the closest, never resolved
+    if let Some(head) = heard
+        .unknown_head
+        .as_ref()
+        .or(heard.unknown_person.as_ref())
+    {
+        // the words say what kind of thing it is, and that kind is not known (or whose place
+        // or side it is, and who that is is not known): what the other words match is
+        // reported as the closest, never resolved
         let mut closest: Vec<TermId> = evaluated
             .iter()
             .flat_map(|e| e.candidates.iter().map(|c| c.0))
@@ -192,9 +238,37 @@ pub(crate) fn decide(
             best: (!heard.readings.is_empty()).then_some(0),
             unmatched: vec![head.clone()],
             closest,
+            note: None,
         };
     }
-    let Some(best_fit) = fits.iter().flatten().max().copied() else {
+    let twins = heard.readings.iter().any(|r| r.perspective == P::Viewpoint);
+    let pick = |exclude: Option<P>| {
+        let among: Vec<usize> = (0..heard.readings.len())
+            .filter(|i| exclude != Some(heard.readings[*i].perspective))
+            .collect();
+        select(kb, heard, ev, restrict, &evaluated, &fits, &among)
+    };
+    let (chosen, note) = if twins {
+        // each perspective on its own: the hearer's, and the viewpoint's
+        match (pick(Some(P::Viewpoint)), pick(Some(P::Hearer))) {
+            (Some(h), Some(v)) if !same_entities(&h.0, &v.0) => {
+                let note = disagreement(kb, heard, &h, &v);
+                let mut both = h.0;
+                for c in v.0 {
+                    if !both.iter().any(|(y, _, _)| *y == c.0) {
+                        both.push(c);
+                    }
+                }
+                both.sort_by_key(|(x, _, _)| kb.name(*x));
+                (Some((both, h.1)), Some(note))
+            }
+            (Some(h), _) => (Some(h), None),
+            (None, v) => (v, None),
+        }
+    } else {
+        (pick(None), None)
+    };
+    let Some((candidates, best)) = chosen else {
         let (unmatched, closest) = relax(kb, heard, ev, restrict);
         return Decision {
             outcome: Outcome::Nothing,
@@ -202,21 +276,48 @@ pub(crate) fn decide(
             best: (!heard.readings.is_empty()).then_some(0),
             unmatched,
             closest,
+            note: None,
         };
     };
-    let mut tied: Vec<usize> = (0..fits.len())
+    Decision {
+        outcome: if candidates.len() == 1 {
+            Outcome::Resolved
+        } else {
+            Outcome::Ambiguous
+        },
+        candidates,
+        best: Some(best),
+        unmatched: Vec::new(),
+        closest: Vec::new(),
+        note,
+    }
+}
+
+/// The candidates of the readings `among` that fit the words best (sorted by name), and the
+/// first of those readings; `None` when none matches anything.
+fn select(
+    kb: &Snapshot,
+    heard: &Heard,
+    ev: &Evaluator<'_>,
+    restrict: Option<&Bits>,
+    evaluated: &[Evaluated],
+    fits: &[Option<u8>],
+    among: &[usize],
+) -> Option<(Vec<Found>, usize)> {
+    let best_fit = among.iter().filter_map(|i| fits[*i]).max()?;
+    let mut tied: Vec<usize> = among
+        .iter()
+        .copied()
         .filter(|i| fits[*i] == Some(best_fit))
         .collect();
-    let disagree = tied.windows(2).any(|w| {
-        let names = |i: usize| {
-            evaluated[i]
-                .candidates
-                .iter()
-                .map(|c| c.0)
-                .collect::<Vec<_>>()
-        };
-        names(w[0]) != names(w[1])
-    });
+    let names = |i: usize| {
+        evaluated[i]
+            .candidates
+            .iter()
+            .map(|c| c.0)
+            .collect::<Vec<_>>()
+    };
+    let disagree = tied.windows(2).any(|w| names(w[0]) != names(w[1]));
     if disagree {
         // readings that fit alike and disagree: the speaker meant every word to count
         let vacuous: Vec<usize> = tied
@@ -232,28 +333,55 @@ pub(crate) fn decide(
             .collect();
     }
     let mut candidates: Vec<Found> = Vec::new();
-    let mut best = None;
-    for i in tied {
-        let e = &evaluated[i];
-        best.get_or_insert(i);
-        for (x, binding) in &e.candidates {
+    for &i in &tied {
+        for (x, binding) in &evaluated[i].candidates {
             if !candidates.iter().any(|(y, _, _)| y == x) {
                 candidates.push((*x, binding.clone(), i));
             }
         }
     }
     candidates.sort_by_key(|(x, _, _)| kb.name(*x));
-    Decision {
-        outcome: if candidates.len() == 1 {
-            Outcome::Resolved
-        } else {
-            Outcome::Ambiguous
-        },
-        candidates,
-        best,
-        unmatched: Vec::new(),
-        closest: Vec::new(),
-    }
+    Some((candidates, *tied.first()?))
+}
+
+/// True when two lists of candidates name the same entities.
+fn same_entities(a: &[Found], b: &[Found]) -> bool {
+    a.len() == b.len() && a.iter().all(|(x, _, _)| b.iter().any(|(y, _, _)| x == y))
+}
+
+/// What each perspective picks, in words: "from partner's place: block_10; from
+/// participant's pose: block_5".
+fn disagreement(
+    kb: &Snapshot,
+    heard: &Heard,
+    hearer: &(Vec<Found>, usize),
+    viewpoint: &(Vec<Found>, usize),
+) -> String {
+    let hearer_place = heard.readings[hearer.1]
+        .gradables
+        .iter()
+        .filter_map(|g| g.spatial.as_ref())
+        .find(|sp| sp.unnamed)
+        .and_then(|sp| sp.from)
+        .map_or_else(
+            || "the hearer's place".to_string(),
+            |h| format!("{}'s place", kb.name(h)),
+        );
+    let view = kb
+        .space()
+        .viewpoint()
+        .map_or_else(|| "the viewpoint".to_string(), |v| v.describe(kb));
+    let list = |c: &[Found]| {
+        c.iter()
+            .map(|(x, _, _)| kb.name(*x).to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    format!(
+        "the words name no perspective, and the two disagree: from {hearer_place}, {}; from {view}, {}",
+        list(&hearer.0),
+        list(&viewpoint.0)
+    )
 }
 
 /// How many parts of a reading change nothing ("the cube in the red area that is not green"

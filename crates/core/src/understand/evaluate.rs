@@ -28,27 +28,26 @@ pub(crate) struct Evaluator<'a> {
     matcher: Matcher<'a>,
 }
 
-/// A reading's answer: each variable's possible individuals (dense indices), and the
-/// candidates with a witness binding (entity per variable).
+/// A reading's answer: the candidates with a witness binding (entity per variable).
 #[derive(Debug, Clone)]
 pub(crate) struct Evaluated {
-    pub domains: Vec<Bits>,
     pub candidates: Vec<(TermId, Vec<TermId>)>,
+    /// Every landmark said with "the" is one individual once the target is each candidate
+    /// ("a handle to the right of the drawer": the drawer that handle is right of), as REG
+    /// says "the" of a landmark.
+    pub landmarks_unique: bool,
 }
 
 impl Evaluated {
     /// How well the reading fits the words: 3 when the target and every landmark said with
-    /// "the" are one individual each, 2 when the target is, 1 when the landmarks are, 0
-    /// otherwise; `None` when nothing matches.
+    /// "the" are one individual each (the landmarks with the target fixed), 2 when the
+    /// target is, 1 when the landmarks are, 0 otherwise; `None` when nothing matches.
     pub fn fit(&self, r: &Reading) -> Option<u8> {
         if self.candidates.is_empty() {
             return None;
         }
         let unique_target = self.candidates.len() == 1 || !r.definite[0];
-        let unique_landmarks = (1..r.nvars)
-            .filter(|v| r.definite[*v] && !r.hidden(*v))
-            .all(|v| self.domains[v].count() <= 1);
-        Some(2 * u8::from(unique_target) + u8::from(unique_landmarks))
+        Some(2 * u8::from(unique_target) + u8::from(self.landmarks_unique))
     }
 }
 
@@ -66,10 +65,10 @@ impl<'a> Evaluator<'a> {
     /// `restrict` when given.
     pub fn evaluate(&self, r: &Reading, dropped: &[bool], restrict: Option<&Bits>) -> Evaluated {
         let (domains, patterns) = self.domains(r, dropped, restrict);
-        let candidates = self.candidates(r, &domains, &patterns);
+        let (candidates, landmarks_unique) = self.candidates(r, &domains, &patterns);
         Evaluated {
-            domains,
             candidates,
+            landmarks_unique,
         }
     }
 
@@ -251,28 +250,35 @@ impl<'a> Evaluator<'a> {
         out
     }
 
-    /// The target's candidates, each with a witness binding.
+    /// The target's candidates, each with a witness binding; and whether every landmark
+    /// said with "the" is one individual with each candidate as the target.
     fn candidates(
         &self,
         r: &Reading,
         domains: &[Bits],
         patterns: &[Pattern],
-    ) -> Vec<(TermId, Vec<TermId>)> {
+    ) -> (Vec<(TermId, Vec<TermId>)>, bool) {
         let mut out = Vec::new();
         if domains.iter().any(Bits::is_empty) {
-            return out;
+            return (out, false);
         }
+        let definite: Vec<usize> = (1..r.nvars)
+            .filter(|v| r.definite[*v] && !r.hidden(*v))
+            .collect();
+        let mut unique = true;
         for (i, x) in domains[0].iter().enumerate() {
             let e = self.index.universe[x];
             if i >= MAX_CHECKED {
                 out.push((e, Vec::new()));
+                unique &= definite.iter().all(|v| domains[*v].count() <= 1);
                 continue;
             }
-            if let Some(binding) = self.witness(r, domains, patterns, x) {
+            if let Some((binding, doms)) = self.witness(r, domains, patterns, x) {
+                unique &= definite.iter().all(|v| doms[*v].count() <= 1);
                 out.push((e, binding));
             }
         }
-        out
+        (out, unique)
     }
 
     /// One binding of every variable with the target at `x`, each variable a different
@@ -285,7 +291,7 @@ impl<'a> Evaluator<'a> {
         domains: &[Bits],
         patterns: &[Pattern],
         x: usize,
-    ) -> Option<Vec<TermId>> {
+    ) -> Option<(Vec<TermId>, Vec<Bits>)> {
         let mut doms = domains.to_vec();
         doms[0] = self.single(x);
         self.matcher.project(&mut doms, patterns);
@@ -300,7 +306,8 @@ impl<'a> Evaluator<'a> {
             for d in doms.iter().skip(chosen.len()) {
                 chosen.push(d.iter().next().unwrap_or(x));
             }
-            return Some(chosen.into_iter().map(|d| self.index.universe[d]).collect());
+            let binding = chosen.into_iter().map(|d| self.index.universe[d]).collect();
+            return Some((binding, doms));
         }
         None
     }

@@ -19,10 +19,19 @@ pub(crate) fn described(text: &str, tokens: Vec<Token>) -> (Vec<Token>, Vec<Toke
                 "the" | "a" | "an" | "your" | "my" | "his" | "her" | "their" | "left" | "right"
             )
     };
+    // "do not pick up the one behind it", "never grab…": what not to do names another object
+    let negated = |i: usize| {
+        (i.saturating_sub(3)..i).any(|j| {
+            matches!(
+                tokens[j].norm.as_str(),
+                "not" | "n't" | "never" | "dont" | "nor"
+            )
+        })
+    };
     let verb_in = |s: &(usize, usize)| {
         (s.0..s.1)
             .rev()
-            .find(|i| is_action(&tokens[*i].norm) && !noun_before(*i))
+            .find(|i| is_action(&tokens[*i].norm) && !noun_before(*i) && !negated(*i))
     };
     let Some((sentence, verb)) = sentences
         .iter()
@@ -112,5 +121,9 @@ mod tests {
             "the chair in the left hand corner"
         );
         assert_eq!(read("the red one, pick it up"), "the red one , pick it up");
+        assert_eq!(
+            read("Pick up the green block. Do not pick up the blue one."),
+            "the green block"
+        );
     }
 }

@@ -5,6 +5,7 @@
 //! gradable adjectives over measures ("small" over a diameter), every phrase of every
 //! property ([`PropertyWords::readings`]) and the function words.
 
+use super::perspective::Twin;
 use super::tokens::{Token, words};
 use crate::grammar::english::{self, Dimension, Toward};
 use crate::grammar::lexical;
@@ -68,6 +69,12 @@ pub(crate) struct Spatial {
     pub from: Option<TermId>,
     /// For a superlative: its rank ("the second closest": 2).
     pub rank: u8,
+    /// The words name nobody ("the left one", not "your left"): `from` is the perspective a
+    /// reading takes (see [`Lexicon::in_viewpoint`]).
+    pub unnamed: bool,
+    /// Said only with a rank ("second *from the left*", "the first block *from you*"):
+    /// alone, "from you" is no superlative.
+    pub ranked_only: bool,
 }
 
 /// One entry: its words and what they mean.
@@ -98,12 +105,16 @@ pub(crate) struct Lexicon {
     known: FxHashSet<String>,
     /// The speaker and the hearer, when they are individuals.
     persons: Vec<TermId>,
+    /// The individual "you" names, when the request gives one.
+    hearer: Option<TermId>,
     /// Blank nodes and what only geometry's plumbing links to (poses, shapes): nothing a
     /// person means.
     plumbing: Vec<TermId>,
     /// Whose perspective words that name nobody are read in: the hearer, when placed; else
     /// the viewpoint the beliefs hold.
     perspective: Option<TermId>,
+    /// How the viewpoint sees them otherwise, for the readings' twins.
+    twin: Twin,
 }
 
 impl Lexicon {
@@ -112,14 +123,25 @@ impl Lexicon {
         let Some(entries) = tokens.get(at).and_then(|t| self.entries.get(&t.norm)) else {
             return Vec::new();
         };
-        entries
+        let mut out: Vec<(usize, &Meaning)> = entries
             .iter()
             .filter(|e| {
                 e.words.len() <= tokens.len() - at
                     && e.words.iter().zip(&tokens[at..]).all(|(w, t)| *w == t.norm)
             })
             .map(|e| (e.words.len(), &e.meaning))
-            .collect()
+            .collect();
+        // of the spatial words starting here, only the longest: "farthest to your left" is
+        // one superlative, not "farthest" and then "to your left"
+        let longest = out
+            .iter()
+            .filter(|(_, m)| matches!(m, Meaning::Spatial(_)))
+            .map(|(n, _)| *n)
+            .max();
+        if let Some(longest) = longest {
+            out.retain(|(n, m)| *n == longest || !matches!(m, Meaning::Spatial(_)));
+        }
+        out
     }
 
     /// True when adjective properties hold this individual (a colour, a size) and it has no
@@ -155,6 +177,31 @@ impl Lexicon {
                     )
             })
         })
+    }
+
+    /// True when the word alone says something of a thing: a noun, a name, an adjective, a
+    /// spatial word or "one" (not a determiner, a phrase's first word or a filler).
+    pub fn is_content(&self, word: &str) -> bool {
+        self.entries.get(word).is_some_and(|es| {
+            es.iter().any(|e| {
+                e.words.len() == 1
+                    && matches!(
+                        e.meaning,
+                        Meaning::Noun(_)
+                            | Meaning::Name(_)
+                            | Meaning::Adjective(_)
+                            | Meaning::Region(_)
+                            | Meaning::Gradable { .. }
+                            | Meaning::Spatial(_)
+                            | Meaning::One
+                    )
+            })
+        })
+    }
+
+    /// True when the request named the individual "you" names.
+    pub fn has_hearer(&self) -> bool {
+        self.hearer.is_some()
     }
 
     /// Every word of the vocabulary's entries.
@@ -251,7 +298,7 @@ impl Lexicon {
             }
         }
         lex.keep_most_general_phrases(kb, &said);
-        lex.turn_phrases(kb);
+        lex.turn_phrases();
         lex
     }
 
@@ -393,6 +440,7 @@ impl Lexicon {
     /// The persons of a conversation as names: "you" the hearer, "me" the speaker (the
     /// individual named like the agent whose beliefs these are), when they are individuals.
     fn persons(&mut self, kb: &Snapshot, hearer: Option<TermId>) {
+        self.hearer = hearer;
         if let Some(h) = hearer {
             self.persons.push(h);
             for w in english::SECOND_PERSON {
@@ -409,22 +457,25 @@ impl Lexicon {
 
     /// Spatial superlatives and side words, when the beliefs hold geometry: "from you" only
     /// with a hearer, "from me" only when the speaker is an individual. Words that name
-    /// nobody are said from the hearer's place when the hearer has one: people instructing
-    /// a partner across a table mostly take the partner's perspective (Schober 1993; Scalise
-    /// et al. 2018), and "the closest" is the one nearest who will pick it up.
+    /// nobody ("the left one", "the closest") are read from the hearer's place when the
+    /// hearer has one, and each reading that has them has a twin in the beliefs' viewpoint
+    /// (the speaker's own) when that sees them otherwise ([`Lexicon::in_viewpoint`]): people
+    /// instructing a partner across a table take either perspective (Schober 1993; Scalise
+    /// et al. 2018), and when the two pick different things the interpreter asks.
     fn spatial(&mut self, kb: &Snapshot, hearer: Option<TermId>) {
         if kb.space().is_empty() {
             return;
         }
         let me = kb.find(kb.agent()).filter(|id| kb.is_individual(*id));
         self.perspective = hearer.filter(|h| kb.space().placement(*h).is_some());
+        self.twin = Twin::of(kb, self.perspective);
         let lists = [
             (english::SPATIAL_SUPERLATIVES, true),
             (english::SPATIAL_SIDES, false),
         ];
         for (list, most) in lists {
-            for (text, toward, from) in list {
-                let from = match from {
+            for (text, toward, said) in list {
+                let from = match said {
                     english::From::Viewpoint => self.perspective,
                     english::From::Hearer => match hearer {
                         Some(h) => Some(h),
@@ -440,6 +491,8 @@ impl Lexicon {
                     most,
                     from,
                     rank: 1,
+                    unnamed: *said == english::From::Viewpoint,
+                    ranked_only: text.starts_with("from "),
                 };
                 self.add(text, Meaning::Spatial(spatial));
                 if !most {
@@ -455,7 +508,11 @@ impl Lexicon {
                     // "second from the left", "third closest to you": a rank
                     for rank in 2..=5u8 {
                         let ordinal = english::ordinal_superlative(i64::from(rank), "");
-                        let ranked = Spatial { rank, ..spatial };
+                        let ranked = Spatial {
+                            rank,
+                            ranked_only: false,
+                            ..spatial
+                        };
                         self.add(
                             &format!("{} {text}", ordinal.trim()),
                             Meaning::Spatial(ranked),
@@ -724,35 +781,19 @@ impl Lexicon {
 
     /// The derived relations that depend on the viewer hold in the viewpoint of the beliefs;
     /// when words are read in the hearer's perspective and the hearer faces the other way
-    /// (within 45°), "left of" is the viewpoint's "right of" and "in front of" its "behind".
-    /// A hearer at right angles has no such reading: the phrases stay as they are.
-    fn turn_phrases(&mut self, kb: &Snapshot) {
-        use crate::space::vocab::Rel;
-        let space = kb.space();
-        let (Some(h), Some(view), Some(ids)) = (self.perspective, space.viewpoint(), space.ids())
-        else {
-            return;
-        };
-        let Some(forward) = space.placement(h).map(|p| p.pose.forward()) else {
-            return;
-        };
-        let Some(frame) = crate::space::relations::Frame::looking(forward) else {
-            return;
-        };
-        if frame.forward.dot(view.frame.forward) > -std::f64::consts::FRAC_1_SQRT_2 {
+    /// (within 45°), "left of" is the viewpoint's "right of" and "in front of" its "behind"
+    /// (the twin readings in the viewpoint turn them back). A hearer at right angles has no
+    /// such reading: the phrases stay as they are.
+    fn turn_phrases(&mut self) {
+        let turned = self.twin.relations.clone();
+        if turned.is_empty() {
             return;
         }
-        let pairs = [(Rel::LeftOf, Rel::RightOf), (Rel::InFrontOf, Rel::Behind)];
         let swap = |p: TermId| {
-            for (a, b) in pairs {
-                if p == ids.rel(a) {
-                    return ids.rel(b);
-                }
-                if p == ids.rel(b) {
-                    return ids.rel(a);
-                }
-            }
-            p
+            turned
+                .iter()
+                .find(|(_, viewpoint)| *viewpoint == p)
+                .map_or(p, |(hearer, _)| *hearer)
         };
         for es in self.entries.values_mut() {
             for e in es.iter_mut() {
@@ -761,6 +802,12 @@ impl Lexicon {
                 }
             }
         }
+    }
+
+    /// How the beliefs' viewpoint reads what words that name nobody say in the hearer's
+    /// perspective.
+    pub fn twin(&self) -> &Twin {
+        &self.twin
     }
 
     /// A phrase read as a property and as one of its sub-properties reads as the most general

@@ -45,6 +45,7 @@ mod evaluate;
 mod frame;
 mod lexicon;
 mod parse;
+mod perspective;
 mod reading;
 mod report;
 mod spelling;

@@ -9,6 +9,7 @@
 use super::UnderstandError;
 use super::lexicon::{Lexicon, Spatial};
 use super::parse::{Adjective, Head, LinkKind, Parse, Quality};
+use super::perspective::Perspective;
 use crate::kb::change::{Triple, Value};
 use crate::kb::snapshot::Snapshot;
 use crate::reg::matcher::{Pattern, Pred, Slot};
@@ -64,6 +65,8 @@ pub(crate) struct Reading {
     /// How far modifiers were attached from the phrase right before them (0: each to the
     /// nearest).
     pub score: u32,
+    /// The perspective its spatial words that name nobody are read in.
+    pub perspective: Perspective,
 }
 
 impl Part {
@@ -250,18 +253,34 @@ impl Choices<'_> {
         }
         // "the second closest", "the second block from the left": the target's ordinal is
         // the rank of its spatial superlative
+        // ("the first block from the left" before "the leftmost block first")
         if let Some((k, _)) = r.ordinal
             && let Ok(rank) = u8::try_from(k)
             && rank > 0
-            && let Some(sp) = r
+        {
+            let mut superlatives: Vec<&mut Spatial> = r
                 .gradables
                 .iter_mut()
                 .filter(|g| g.var == 0)
                 .filter_map(|g| g.spatial.as_mut())
-                .find(|sp| sp.most)
-        {
-            sp.rank = rank;
-            r.ordinal = None;
+                .filter(|sp| sp.most)
+                .collect();
+            superlatives.sort_by_key(|sp| !sp.ranked_only);
+            if let Some(sp) = superlatives.into_iter().next() {
+                sp.rank = rank;
+                sp.ranked_only = false;
+                r.ordinal = None;
+            }
+        }
+        // "from you" without a rank says no superlative: such a reading matches nothing
+        for part in &mut r.parts {
+            if part
+                .gradables
+                .iter()
+                .any(|g| r.gradables[*g].spatial.is_some_and(|sp| sp.ranked_only))
+            {
+                part.impossible = true;
+            }
         }
         // a relation's part holds everything said of its object
         let said = r.parts.clone();
