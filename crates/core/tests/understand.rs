@@ -450,3 +450,48 @@ fn not_takes_away_what_it_denies() {
     // what is denied is no triple of the description
     assert!(heard.understood.iter().all(|t| t.predicate != "hasColor"));
 }
+
+#[test]
+fn words_left_unread_ask_for_a_confirmation_that_yes_or_no_answers() {
+    let ear = Ear::new();
+    let kb = apartment();
+    // "blue" says something of the couch, and no parse could take it: ask, do not act
+    let heard = ear.hear(&kb, "the couch blue");
+    assert_eq!(heard.outcome, Outcome::Ambiguous, "{}", heard.report());
+    assert_eq!(heard.candidates.len(), 1);
+    assert!(
+        heard.question.starts_with("Do you mean "),
+        "{}",
+        heard.question
+    );
+    assert!(heard.message.contains("“blue”"), "{}", heard.message);
+    let yes = ear.reply(&kb, &heard, Answer::Text("Yes.".into()));
+    assert_eq!(yes.outcome, Outcome::Resolved, "{}", yes.report());
+    assert_eq!(entities(&yes), entities(&heard));
+    let no = ear.reply(&kb, &heard, Answer::Text("no".into()));
+    assert_eq!(no.outcome, Outcome::Nothing, "{}", no.report());
+    // a word only the frame holds is no part of the description: "pick up" is not read
+    let heard = ear.hear(&kb, "Please pick up the couch.");
+    assert_eq!(heard.outcome, Outcome::Resolved, "{}", heard.report());
+}
+
+#[test]
+fn yes_with_several_candidates_reads_the_words_after_it() {
+    let ear = Ear::new();
+    let kb = load(&[
+        ontologies().join("common/tabletop.ttl"),
+        ontologies().join("sorting"),
+    ]);
+    let heard = ear.hear(&kb, "the red cube");
+    assert_eq!(heard.outcome, Outcome::Ambiguous);
+    // "yes" alone picks none of four
+    let yes = ear.reply(&kb, &heard, Answer::Text("yes".into()));
+    assert_ne!(yes.outcome, Outcome::Resolved, "{}", yes.report());
+    let no = ear.reply(
+        &kb,
+        &heard,
+        Answer::Text("no, the one in the red area".into()),
+    );
+    assert_eq!(no.outcome, Outcome::Resolved, "{}", no.report());
+    assert_eq!(entities(&no), ["C2"]);
+}

@@ -63,8 +63,13 @@ pub fn run(ctx: &Ctx, failures: Option<&Path>) -> anyhow::Result<Outcome> {
          *development* split, whose failures were read while building the interpreter \
          (`--failures FILE` writes them, and only them); even-numbered speakers form the \
          *held-out* split, never read, only scored. A gap between the two is what fitting to \
-         the read sentences would show. The lexical resources (WordNet 3.0, the grammar's word \
-         lists) are general English, not drawn from these corpora.\n"
+         the read sentences would show. The scenes are common to both splits (the development \
+         failures were checked against them). The lexical resources (WordNet 3.0, the grammar's \
+         word lists) are general English, not drawn from these corpora. **Calibration.** A wrong \
+         answer is worse than a question: words that name no perspective (\"the left one\", \
+         \"the closest\") are read from the hearer's place and from the speaker's viewpoint, and \
+         when the two pick different objects the interpreter asks; \"you\" without a hearer, or \
+         words that describe the object and that no reading could take, are never answered.\n"
     );
     for corpus in corpora(ctx)? {
         let mut bar = Progress::new(format!("understand {}", corpus.name), ctx.progress);

@@ -90,11 +90,7 @@ impl Heard {
                 let tokens = respell(lex, tokens);
                 let unknown_head = unknown_head(lex, &tokens);
                 let unknown_person = (!lex.has_hearer())
-                    .then(|| {
-                        tokens
-                            .iter()
-                            .find(|t| english::SECOND_PERSON_WORDS.contains(&t.norm.as_str()))
-                    })
+                    .then(|| second_person(&tokens))
                     .flatten()
                     .map(|t| format!("{} (no hearer is given: who it is is not known)", t.text));
                 let parsed = parse(lex, &tokens);
@@ -501,6 +497,24 @@ fn combinations(n: usize, k: usize) -> impl Iterator<Item = Vec<usize>> {
             }
         }
         Some(out)
+    })
+}
+
+/// A word that names the hearer as a landmark or a side ("closest to *you*", "on *your*
+/// left"), not as who is asked ("could *you* open…", "*you* need to…").
+fn second_person(tokens: &[Token]) -> Option<&Token> {
+    const ASKING: &[&str] = &[
+        "could", "can", "would", "will", "do", "did", "should", "if", "please", "and", "that",
+        "when", "then", "so", "want", "need",
+    ];
+    tokens.iter().enumerate().find_map(|(i, t)| {
+        let w = t.norm.as_str();
+        let named = english::SECOND_PERSON_WORDS.contains(&w);
+        let asked = matches!(w, "you")
+            && (i == 0
+                || ASKING.contains(&tokens[i - 1].norm.as_str())
+                || tokens[i - 1].norm == ",");
+        (named && !asked).then_some(t)
     })
 }
 

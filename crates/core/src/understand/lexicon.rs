@@ -180,8 +180,17 @@ impl Lexicon {
     }
 
     /// True when the word alone says something of a thing: a noun, a name, an adjective, a
-    /// spatial word or "one" (not a determiner, a phrase's first word or a filler).
+    /// spatial word or "one" of the vocabulary (not a determiner, a phrase's first word or a
+    /// filler), or a noun the vocabulary knows only inside longer words ("row" of "the top
+    /// row": "the chair in the middle *row*" says where it is).
     pub fn is_content(&self, word: &str) -> bool {
+        let alone = self
+            .entries
+            .get(word)
+            .is_some_and(|es| es.iter().any(|e| e.words.len() == 1));
+        if !alone && self.known.contains(word) && lexical::is_noun(word) {
+            return true;
+        }
         self.entries.get(word).is_some_and(|es| {
             es.iter().any(|e| {
                 e.words.len() == 1
@@ -828,8 +837,20 @@ impl Lexicon {
                         .copied()
                         .filter(|p| said.get(p).is_some_and(|w| *w.phrase == *phrase))
                         .collect();
-                    let among = if spoken.is_empty() { &ps[..] } else { &spoken };
-                    *ps = most_general(kb.schema(), among);
+                    // a property the phrase is only a reading of gives way to a related one
+                    // it is the spoken phrase of ("next to": `nextTo`, not `near`); an
+                    // unrelated one stays ("with": `hasPart`'s phrase, and a reading of
+                    // `wears`)
+                    let schema = kb.schema();
+                    let related = |p: TermId, q: TermId| {
+                        schema.is_sub_property(p, q) || schema.is_sub_property(q, p)
+                    };
+                    let among: Vec<TermId> = ps
+                        .iter()
+                        .copied()
+                        .filter(|p| spoken.contains(p) || !spoken.iter().any(|q| related(*p, *q)))
+                        .collect();
+                    *ps = most_general(schema, &among);
                 }
             }
         }

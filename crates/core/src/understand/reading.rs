@@ -93,9 +93,13 @@ pub(crate) fn readings(parse: &Parse, lex: &Lexicon) -> Vec<Reading> {
     attachments.sort_by_key(|(_, score)| *score);
     let mut out = Vec::new();
     for (subjects, score) in attachments {
+        let again = repeated(parse, &subjects);
         let choices = Choices { parse, subjects };
         for mut r in choices.senses(lex, MAX_READINGS - out.len()) {
             r.score = score;
+            for &(c, j) in again.iter().rev() {
+                r.merge_vars(c, j);
+            }
             out.push(r);
         }
         if out.len() >= MAX_READINGS {
@@ -103,6 +107,28 @@ pub(crate) fn readings(parse: &Parse, lex: &Lexicon) -> Vec<Reading> {
         }
     }
     out
+}
+
+/// The noun phrases that say again a thing said before, each with the phrase it repeats
+/// (`(c, j)`, `j < c`): "the" and a noun of an earlier phrase, and nothing else — no
+/// adjective, no "other", no modifier of its own ("the small drawer in front of a handle to
+/// the right of *the drawer*": the drawer the phrase is about). A different thing of the
+/// same kind is "the other drawer", in REG's texts as in English.
+fn repeated(parse: &Parse, subjects: &[usize]) -> Vec<(usize, usize)> {
+    let chunks = &parse.chunks;
+    (1..chunks.len())
+        .filter_map(|c| {
+            let chunk = &chunks[c];
+            let bare = chunk.definite == Some(true)
+                && !chunk.other
+                && chunk.ordinal.is_none()
+                && chunk.adjectives.is_empty()
+                && matches!(chunk.head, Head::Noun(_))
+                && !subjects.contains(&c);
+            let j = (0..c).rev().find(|j| chunks[*j].head == chunk.head)?;
+            bare.then_some((c, j))
+        })
+        .collect()
 }
 
 /// Enumerates which chunk each link modifies: one on the right frontier (the chunk before
@@ -359,6 +385,37 @@ fn type_pattern(var: usize, class: TermId) -> Pattern {
 }
 
 impl Reading {
+    /// Makes variable `c` the same as variable `j < c`: what was said of `c` is said of `j`,
+    /// and the variables after `c` move down by one.
+    fn merge_vars(&mut self, c: usize, j: usize) {
+        let map = |v: usize| match v.cmp(&c) {
+            std::cmp::Ordering::Equal => j,
+            std::cmp::Ordering::Greater => v - 1,
+            std::cmp::Ordering::Less => v,
+        };
+        let slot = |s: Slot| match s {
+            Slot::Var(v) => Slot::Var(map(v)),
+            other => other,
+        };
+        for p in &mut self.patterns {
+            p.s = slot(p.s);
+            p.o = slot(p.o);
+        }
+        for (v, _) in &mut self.fixed {
+            *v = map(*v);
+        }
+        for g in &mut self.gradables {
+            g.var = map(g.var);
+        }
+        for part in &mut self.parts {
+            part.subject = map(part.subject);
+        }
+        if c < self.definite.len() {
+            self.definite.remove(c);
+        }
+        self.nvars -= 1;
+    }
+
     /// The part link `l` says of its subject `s` (sense `k`).
     fn link(&mut self, lex: &Lexicon, parse: &Parse, l: usize, s: usize, k: usize) -> Part {
         let link = &parse.links[l];
