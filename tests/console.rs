@@ -271,14 +271,12 @@ fn the_hearer_is_who_you_names() {
     std::fs::remove_dir_all(&dir).ok();
     assert!(ok, "{err}");
     let resolved: Vec<&str> = out.lines().filter(|l| l.starts_with("resolved")).collect();
-    assert_eq!(resolved.len(), 3, "{out}");
-    // without a hearer "you" names no one, and the answer says it left the word unread
-    assert!(
-        resolved[0].contains("not read") && resolved[0].contains("you"),
-        "{out}"
-    );
-    assert!(resolved[1].starts_with("resolved: near_partner"), "{out}");
-    assert!(resolved[2].starts_with("resolved: near_speaker"), "{out}");
+    assert_eq!(resolved.len(), 2, "{out}");
+    // without a hearer "you" names no one: nothing is resolved, and the answer says why
+    let first = out.lines().find(|l| l.starts_with("nothing")).unwrap_or("");
+    assert!(first.contains("no hearer is given"), "{out}");
+    assert!(resolved[0].starts_with("resolved: near_partner"), "{out}");
+    assert!(resolved[1].starts_with("resolved: near_speaker"), "{out}");
     assert!(
         out.contains("\"you\" is now `partner`") && out.contains("no hearer"),
         "{out}"

@@ -33,6 +33,14 @@ fn apartment() -> Arc<Snapshot> {
     load(&[ontologies().join("apartment")])
 }
 
+/// The sorting scene: four red cubes, two with the digit 1.
+fn sorting() -> Arc<Snapshot> {
+    load(&[
+        ontologies().join("common/tabletop.ttl"),
+        ontologies().join("sorting"),
+    ])
+}
+
 fn scalise() -> Arc<Snapshot> {
     let dir = ontologies().join("scalise");
     load(&[dir.join("common_ground.ttl"), dir.join("scene_1.ttl")])
@@ -270,10 +278,7 @@ fn nothing_says_which_part_matched_nothing_and_the_closest_candidates() {
 #[test]
 fn a_clarification_dialogue_keeps_its_context_until_one_entity_remains() {
     let ear = Ear::new();
-    let kb = load(&[
-        ontologies().join("common/tabletop.ttl"),
-        ontologies().join("sorting"),
-    ]);
+    let kb = sorting();
     // the sorting scene: four red cubes, two with the digit 1
     let heard = ear.hear(&kb, "the red cube");
     assert_eq!(heard.outcome, Outcome::Ambiguous);
@@ -429,10 +434,7 @@ fn the_small_apple_is_the_smallest_the_speaker_sees() {
 #[test]
 fn not_takes_away_what_it_denies() {
     let ear = Ear::new();
-    let kb = load(&[
-        ontologies().join("common/tabletop.ttl"),
-        ontologies().join("sorting"),
-    ]);
+    let kb = sorting();
     // four red cubes; C2 is the one in the red area
     let heard = ear.hear(&kb, "the red cube that is not in the red area");
     assert_eq!(entities(&heard), ["C11", "C5", "C8"]);
@@ -478,10 +480,7 @@ fn words_left_unread_ask_for_a_confirmation_that_yes_or_no_answers() {
 #[test]
 fn yes_with_several_candidates_reads_the_words_after_it() {
     let ear = Ear::new();
-    let kb = load(&[
-        ontologies().join("common/tabletop.ttl"),
-        ontologies().join("sorting"),
-    ]);
+    let kb = sorting();
     let heard = ear.hear(&kb, "the red cube");
     assert_eq!(heard.outcome, Outcome::Ambiguous);
     // "yes" alone picks none of four

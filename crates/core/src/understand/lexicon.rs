@@ -165,17 +165,14 @@ impl Lexicon {
     /// True when the word is a one-word adjective of the vocabulary (a value's, a region's
     /// or a gradable one).
     pub fn is_adjective(&self, word: &str) -> bool {
-        self.entries.get(word).is_some_and(|es| {
-            es.iter().any(|e| {
-                e.words.len() == 1
-                    && matches!(
-                        e.meaning,
-                        Meaning::Adjective(_)
-                            | Meaning::Region(_)
-                            | Meaning::Gradable { .. }
-                            | Meaning::Spatial(_)
-                    )
-            })
+        self.alone(word, |m| {
+            matches!(
+                m,
+                Meaning::Adjective(_)
+                    | Meaning::Region(_)
+                    | Meaning::Gradable { .. }
+                    | Meaning::Spatial(_)
+            )
         })
     }
 
@@ -184,28 +181,28 @@ impl Lexicon {
     /// filler), or a noun the vocabulary knows only inside longer words ("row" of "the top
     /// row": "the chair in the middle *row*" says where it is).
     pub fn is_content(&self, word: &str) -> bool {
-        let alone = self
-            .entries
-            .get(word)
-            .is_some_and(|es| es.iter().any(|e| e.words.len() == 1));
-        if !alone && self.known.contains(word) && lexical::is_noun(word) {
+        if !self.alone(word, |_| true) && self.known.contains(word) && lexical::is_noun(word) {
             return true;
         }
-        self.entries.get(word).is_some_and(|es| {
-            es.iter().any(|e| {
-                e.words.len() == 1
-                    && matches!(
-                        e.meaning,
-                        Meaning::Noun(_)
-                            | Meaning::Name(_)
-                            | Meaning::Adjective(_)
-                            | Meaning::Region(_)
-                            | Meaning::Gradable { .. }
-                            | Meaning::Spatial(_)
-                            | Meaning::One
-                    )
-            })
+        self.alone(word, |m| {
+            matches!(
+                m,
+                Meaning::Noun(_)
+                    | Meaning::Name(_)
+                    | Meaning::Adjective(_)
+                    | Meaning::Region(_)
+                    | Meaning::Gradable { .. }
+                    | Meaning::Spatial(_)
+                    | Meaning::One
+            )
         })
+    }
+
+    /// True when an entry of the word alone has a meaning `is` accepts.
+    fn alone(&self, word: &str, is: impl Fn(&Meaning) -> bool) -> bool {
+        self.entries
+            .get(word)
+            .is_some_and(|es| es.iter().any(|e| e.words.len() == 1 && is(&e.meaning)))
     }
 
     /// True when the request named the individual "you" names.
