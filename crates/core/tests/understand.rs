@@ -33,6 +33,14 @@ fn apartment() -> Arc<Snapshot> {
     load(&[ontologies().join("apartment")])
 }
 
+/// The sorting scene: four red cubes, two with the digit 1.
+fn sorting() -> Arc<Snapshot> {
+    load(&[
+        ontologies().join("common/tabletop.ttl"),
+        ontologies().join("sorting"),
+    ])
+}
+
 fn scalise() -> Arc<Snapshot> {
     let dir = ontologies().join("scalise");
     load(&[dir.join("common_ground.ttl"), dir.join("scene_1.ttl")])
@@ -270,10 +278,7 @@ fn nothing_says_which_part_matched_nothing_and_the_closest_candidates() {
 #[test]
 fn a_clarification_dialogue_keeps_its_context_until_one_entity_remains() {
     let ear = Ear::new();
-    let kb = load(&[
-        ontologies().join("common/tabletop.ttl"),
-        ontologies().join("sorting"),
-    ]);
+    let kb = sorting();
     // the sorting scene: four red cubes, two with the digit 1
     let heard = ear.hear(&kb, "the red cube");
     assert_eq!(heard.outcome, Outcome::Ambiguous);
@@ -429,10 +434,7 @@ fn the_small_apple_is_the_smallest_the_speaker_sees() {
 #[test]
 fn not_takes_away_what_it_denies() {
     let ear = Ear::new();
-    let kb = load(&[
-        ontologies().join("common/tabletop.ttl"),
-        ontologies().join("sorting"),
-    ]);
+    let kb = sorting();
     // four red cubes; C2 is the one in the red area
     let heard = ear.hear(&kb, "the red cube that is not in the red area");
     assert_eq!(entities(&heard), ["C11", "C5", "C8"]);
@@ -449,4 +451,46 @@ fn not_takes_away_what_it_denies() {
     assert_eq!(entities(&heard), ["C10", "C2", "C3"]);
     // what is denied is no triple of the description
     assert!(heard.understood.iter().all(|t| t.predicate != "hasColor"));
+}
+
+#[test]
+fn words_left_unread_ask_for_a_confirmation_that_yes_or_no_answers() {
+    let ear = Ear::new();
+    let kb = apartment();
+    // "blue" says something of the couch, and no parse could take it: ask, do not act
+    let heard = ear.hear(&kb, "the couch blue");
+    assert_eq!(heard.outcome, Outcome::Ambiguous, "{}", heard.report());
+    assert_eq!(heard.candidates.len(), 1);
+    assert!(
+        heard.question.starts_with("Do you mean "),
+        "{}",
+        heard.question
+    );
+    assert!(heard.message.contains("“blue”"), "{}", heard.message);
+    let yes = ear.reply(&kb, &heard, Answer::Text("Yes.".into()));
+    assert_eq!(yes.outcome, Outcome::Resolved, "{}", yes.report());
+    assert_eq!(entities(&yes), entities(&heard));
+    let no = ear.reply(&kb, &heard, Answer::Text("no".into()));
+    assert_eq!(no.outcome, Outcome::Nothing, "{}", no.report());
+    // a word only the frame holds is no part of the description: "pick up" is not read
+    let heard = ear.hear(&kb, "Please pick up the couch.");
+    assert_eq!(heard.outcome, Outcome::Resolved, "{}", heard.report());
+}
+
+#[test]
+fn yes_with_several_candidates_reads_the_words_after_it() {
+    let ear = Ear::new();
+    let kb = sorting();
+    let heard = ear.hear(&kb, "the red cube");
+    assert_eq!(heard.outcome, Outcome::Ambiguous);
+    // "yes" alone picks none of four
+    let yes = ear.reply(&kb, &heard, Answer::Text("yes".into()));
+    assert_ne!(yes.outcome, Outcome::Resolved, "{}", yes.report());
+    let no = ear.reply(
+        &kb,
+        &heard,
+        Answer::Text("no, the one in the red area".into()),
+    );
+    assert_eq!(no.outcome, Outcome::Resolved, "{}", no.report());
+    assert_eq!(entities(&no), ["C2"]);
 }
