@@ -46,8 +46,7 @@ impl Dirty {
     /// or classes a definition reads is re-evaluated with the individuals it is a value of.
     /// Changes no definition reads (facts with other properties, instance lists, labels) leave
     /// every recognition as it was.
-    pub(crate) fn of(ax: &Axioms, journal: &Journal<Entity>, now: &Table<Entity>) -> Dirty {
-        let reads = Reads::of(ax);
+    pub(crate) fn of(reads: &Reads, journal: &Journal<Entity>, now: &Table<Entity>) -> Dirty {
         let mut dirty = Dirty::default();
         for (id, before, after) in now.changed_since(journal) {
             match (before, after) {
@@ -67,8 +66,7 @@ impl Dirty {
     /// Marks the individuals whose facts or classes a definition reads lost a support among
     /// `atoms` (over-deleted by DRed: re-derived, they look unchanged, yet may now hold only by
     /// a closed-world class's own consequences).
-    pub(crate) fn add_atoms(&mut self, ax: &Axioms, atoms: &[Atom]) {
-        let reads = Reads::of(ax);
+    pub(crate) fn add_atoms(&mut self, reads: &Reads, atoms: &[Atom]) {
         for a in atoms {
             let read = if a.is_type() {
                 reads.classes.binary_search(&a.o).is_ok()
@@ -97,13 +95,13 @@ impl Dirty {
 
 /// What the definitions read of a record: the facts with the properties they restrict (and
 /// `owl:sameAs`, for equal values counted once) and membership of the named classes they name.
-struct Reads {
+pub(crate) struct Reads {
     props: FxHashSet<TermId>,
     classes: Vec<TermId>,
 }
 
 impl Reads {
-    fn of(ax: &Axioms) -> Reads {
+    pub(crate) fn of(ax: &Axioms) -> Reads {
         let mut props = FxHashSet::default();
         let mut classes = Vec::new();
         for (c, def) in &ax.definitions {
@@ -131,7 +129,7 @@ impl Reads {
 /// individuals the changes reach) until nothing changes. Each round takes back the classes it
 /// re-evaluates (with what followed from them) before recognising again, stratum by stratum, so
 /// that a class never holds by its own consequences.
-pub(crate) fn settle(kb: &mut Snapshot, ax: &Axioms, mut dirty: Dirty) {
+pub(crate) fn settle(kb: &mut Snapshot, ax: &Axioms, reads: &Reads, mut dirty: Dirty) {
     if ax.definitions.is_empty() {
         return;
     }
@@ -174,7 +172,7 @@ pub(crate) fn settle(kb: &mut Snapshot, ax: &Axioms, mut dirty: Dirty) {
             insert_atoms(kb, added.iter().map(|(x, c)| Atom::td(*x, *c)).collect());
         }
         let journal = kb.entities.close_journal();
-        dirty = Dirty::of(ax, &journal, &kb.entities);
+        dirty = Dirty::of(reads, &journal, &kb.entities);
     }
 }
 

@@ -817,10 +817,11 @@ pub(crate) fn update(kb: &mut Snapshot, u: &Update) {
     insert_atoms(kb, work);
     if ax.rules.closed_world {
         let journal = kb.entities.close_journal();
-        let mut dirty = closed::Dirty::of(&ax, &journal, &kb.entities);
+        let reads = closed::Reads::of(&ax);
+        let mut dirty = closed::Dirty::of(&reads, &journal, &kb.entities);
         drop(journal);
-        dirty.add_atoms(&ax, &over_deleted);
-        closed::settle(kb, &ax, dirty);
+        dirty.add_atoms(&reads, &over_deleted);
+        closed::settle(kb, &ax, &reads, dirty);
     }
 }
 
@@ -934,6 +935,6 @@ pub(crate) fn rematerialise(kb: &mut Snapshot) {
     insert_atoms(kb, work);
     if ax.rules.closed_world {
         let everyone = closed::Dirty::all(kb);
-        closed::settle(kb, &ax, everyone);
+        closed::settle(kb, &ax, &closed::Reads::of(&ax), everyone);
     }
 }
