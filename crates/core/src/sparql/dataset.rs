@@ -20,6 +20,7 @@
 //! a fully unbound pattern scans everything.
 
 use super::SparqlError;
+use super::plain::PlainIndex;
 use super::terms::{AmbiguousName, KbTerm, TermMap};
 use crate::Cancel;
 use crate::kb::snapshot::{Edge, Entity, Snapshot};
@@ -140,9 +141,13 @@ impl<'a> View<'a> {
                     .filter(move |e| keep(s, e))
                     .map(fact(s)),
             ),
-            None => Box::new(self.entities().flat_map(move |(s, ent)| {
-                ent.extra.iter().filter(move |e| keep(s, e)).map(fact(s))
-            })),
+            None if kb.plain_count() == 0 => none(),
+            None => match (p, o) {
+                (None, None) => Box::new(self.entities().flat_map(move |(s, ent)| {
+                    ent.extra.iter().filter(move |e| keep(s, e)).map(fact(s))
+                })),
+                _ => Box::new(PlainIndex::of(kb).matching(p, o).map(|t| t.map(KbTerm::Id))),
+            },
         }
     }
 

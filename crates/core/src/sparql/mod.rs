@@ -9,6 +9,7 @@
 
 mod bounds;
 pub(crate) mod dataset;
+mod plain;
 pub(crate) mod results;
 mod size;
 pub(crate) mod stack;
