@@ -82,8 +82,8 @@ pub fn common_word_form(label: &str) -> String {
 /// hearer can name), but writes no sentence: English words around French labels ("the
 /// livre") would be neither language.
 pub fn speaks(language: &str) -> bool {
-    let l = language.to_ascii_lowercase();
-    l.is_empty() || l == "en" || l.starts_with("en-")
+    let en = |l: &str| l.eq_ignore_ascii_case("en");
+    language.is_empty() || en(language) || language.split_once('-').is_some_and(|(l, _)| en(l))
 }
 
 /// The article a definite description takes in the speaker's language: "the" (only English
@@ -122,7 +122,8 @@ pub fn is_person_class(word: &str) -> bool {
     const PERSONS: &[&str] = &[
         "agent", "human", "person", "people", "robot", "man", "woman", "child", "user",
     ];
-    PERSONS.contains(&word.to_lowercase().as_str())
+    // the words are ASCII: no lower-cased copy needed
+    PERSONS.iter().any(|p| p.eq_ignore_ascii_case(word))
 }
 
 /// Determiners that open a noun phrase.

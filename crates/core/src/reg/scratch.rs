@@ -2,6 +2,7 @@
 //! asks thousands of questions, and most of a small search's cost would otherwise be growing
 //! and freeing the same vectors and maps.
 
+use super::bits::Bits;
 use super::evals::Arenas;
 use super::matcher::LocalBits;
 use super::pairs::Differences;
@@ -10,6 +11,7 @@ use rustc_hash::FxHashMap;
 use std::cell::RefCell;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
+use std::sync::Arc;
 
 /// A search's growable tables.
 #[derive(Default)]
@@ -26,6 +28,11 @@ pub(crate) struct Buffers {
     pub pairs: Differences,
     pub local_bits: LocalBits,
     pub arenas: Arenas,
+    /// The lower bound's ways out, by cost: (cost, which way).
+    pub ways: Vec<(f64, usize)>,
+    /// The lower bound's ways out beyond the target's candidates: (cost, who is not ruled
+    /// out by it; `None`: nobody).
+    pub extra_ways: Vec<(f64, Option<Arc<Bits>>)>,
 }
 
 const KEEP: usize = 4;
@@ -65,6 +72,8 @@ impl Buffers {
         self.pairs.clear();
         self.local_bits.clear();
         self.arenas.clear();
+        self.ways.clear();
+        self.extra_ways.clear();
         // a search that grew very large does not pin its memory
         if self.nodes.capacity() > 4096
             || self.sets.capacity() > 65536

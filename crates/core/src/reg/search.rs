@@ -12,19 +12,17 @@
 
 use super::answer::{self, Found};
 use super::bits::Bits;
-use super::evals::{Arenas, Eval, Span};
+use super::evals::{Eval, Span};
 use super::index::RegIndex;
-use super::matcher::{LocalBits, Matcher, Pattern, Pred, Since, Slot};
-use super::pairs::{Among, Differences, SPARSE};
+use super::matcher::{Matcher, Pattern, Pred, Since, Slot};
+use super::pairs::{Among, SPARSE};
 use super::problem::{GoalTest, Problem, RegRequest};
 use super::scratch::Buffers;
 use super::{RegAnswer, RegError};
 use crate::kb::snapshot::Snapshot;
 use crate::num::u32_of;
 use crate::vocab::TermId;
-use rustc_hash::FxHashMap;
 use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 use std::hash::{Hash, Hasher};
 use std::sync::Arc;
 use std::time::Instant;
@@ -129,32 +127,20 @@ pub struct Search {
     kb: Arc<Snapshot>,
     index: Arc<RegIndex>,
     problem: Problem,
-    keys: Vec<Key>,
-    key_ids: FxHashMap<Key, u32>,
-    nodes: Vec<Node>,
-    by_set: FxHashMap<u64, u32>,
-    sets: Vec<u32>,
-    heap: BinaryHeap<Reverse<Entry>>,
+    /// The growable tables (handed to the next search of this thread when dropped).
+    b: Buffers,
     seq: u32,
     expanded: usize,
     returned: Vec<Box<[u32]>>,
     best_partial: Option<(usize, f64, u32)>,
-    scratch: Vec<(u32, f64)>,
-    /// The set of the child being generated.
-    child_set: Vec<u32>,
     /// Distractors of the target that no reference can rule out (no usable difference): once
     /// one is known, success is impossible and the search looks for the cheapest reference
     /// that rules out all the others (the best partial).
     hopeless: Bits,
-    pairs: Differences,
-    local_bits: LocalBits,
-    arenas: Arenas,
     /// Scratch sets: a variable's distractors, the target's distractors still left.
     left: Bits,
     /// Every individual.
     full: Bits,
-    /// No individual.
-    nobody: Arc<Bits>,
     /// Scratch: the distractors no way rules out.
     stuck: Bits,
     /// The context holds of the entities themselves (see [`Search::lower_bound`]).
@@ -162,8 +148,6 @@ pub struct Search {
     /// Some individual that can become a landmark has a fact towards the target that no
     /// candidate of the target mirrors (see [`Search::loose_incoming`]).
     loose: bool,
-    /// Scratch: the members of a small set of distractors.
-    members: Vec<usize>,
     named_pending: bool,
     budget_exhausted: bool,
     /// False: a plain uniform-cost search (the heuristic only prunes dead ends), the
@@ -175,28 +159,13 @@ pub struct Search {
 
 impl Drop for Search {
     fn drop(&mut self) {
-        use std::mem::take;
-        Buffers {
-            keys: take(&mut self.keys),
-            key_ids: take(&mut self.key_ids),
-            nodes: take(&mut self.nodes),
-            by_set: take(&mut self.by_set),
-            sets: take(&mut self.sets),
-            heap: take(&mut self.heap),
-            scratch: take(&mut self.scratch),
-            child_set: take(&mut self.child_set),
-            pairs: take(&mut self.pairs),
-            local_bits: take(&mut self.local_bits),
-            arenas: take(&mut self.arenas),
-            members: take(&mut self.members),
-        }
-        .give();
+        std::mem::take(&mut self.b).give();
     }
 }
 
 impl std::fmt::Debug for Search {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "Search({} nodes)", self.nodes.len())
+        write!(f, "Search({} nodes)", self.b.nodes.len())
     }
 }
 
@@ -257,29 +226,17 @@ impl Search {
             kb,
             index,
             problem,
-            keys: b.keys,
-            key_ids: b.key_ids,
-            nodes: b.nodes,
-            by_set: b.by_set,
-            sets: b.sets,
-            heap: b.heap,
+            b,
             seq: 0,
             expanded: 0,
             returned: Vec::new(),
             best_partial: None,
-            scratch: b.scratch,
-            child_set: b.child_set,
             hopeless,
-            pairs: b.pairs,
-            local_bits: b.local_bits,
-            arenas: b.arenas,
             left: Bits::empty(0),
             full: Bits::full(index_len),
-            nobody: Arc::new(Bits::empty(index_len)),
             stuck: Bits::empty(0),
             identity_context: false,
             loose: true,
-            members: b.members,
             named_pending,
             budget_exhausted: false,
             guided: true,
@@ -289,13 +246,13 @@ impl Search {
             && s.problem.context_holds(&s.kb, |e| e);
         s.loose = s.loose_incoming();
         if decide && !s.named_pending {
-            let matcher = Matcher::with_local(&s.kb, &s.index, &s.local_bits);
+            let matcher = Matcher::with_local(&s.kb, &s.index, &s.b.local_bits);
             s.hopeless = super::inseparable::inseparable(
                 &s.kb,
                 &s.index,
                 &matcher,
                 &s.problem,
-                &mut s.pairs,
+                &mut s.b.pairs,
             );
         }
         s.push_node(ROOT, ROOT, 0.0, 0.0, &[], set_hash(&[]));
@@ -318,11 +275,11 @@ impl Search {
 
     /// A new node for `set` (whose hash is `hash`), queued at `f`.
     fn push_node(&mut self, parent: u32, triple: u32, g: f64, f: f64, set: &[u32], hash: u64) {
-        let id = u32_of(self.nodes.len(), "search nodes");
-        let next_same = self.by_set.insert(hash, id).unwrap_or(ROOT);
-        let set_start = u32_of(self.sets.len(), "search sets");
-        self.sets.extend_from_slice(set);
-        self.nodes.push(Node {
+        let id = u32_of(self.b.nodes.len(), "search nodes");
+        let next_same = self.b.by_set.insert(hash, id).unwrap_or(ROOT);
+        let set_start = u32_of(self.b.sets.len(), "search sets");
+        self.b.sets.extend_from_slice(set);
+        self.b.nodes.push(Node {
             parent,
             triple,
             g,
@@ -338,42 +295,44 @@ impl Search {
     /// The sorted triple ids of a node.
     #[inline]
     fn set_of(&self, id: usize) -> &[u32] {
-        let n = &self.nodes[id];
-        &self.sets[n.set_start as usize..(n.set_start + n.set_len) as usize]
+        let n = &self.b.nodes[id];
+        &self.b.sets[n.set_start as usize..(n.set_start + n.set_len) as usize]
     }
 
     /// The node whose set is `set` (whose hash is `hash`), if any.
     fn find_set(&self, set: &[u32], hash: u64) -> Option<u32> {
-        let mut cur = *self.by_set.get(&hash)?;
+        let mut cur = *self.b.by_set.get(&hash)?;
         while cur != ROOT {
             if self.set_of(cur as usize) == set {
                 return Some(cur);
             }
-            cur = self.nodes[cur as usize].next_same;
+            cur = self.b.nodes[cur as usize].next_same;
         }
         None
     }
 
     fn push_entry(&mut self, node: u32, f: f64, len: u32) {
         self.seq += 1;
-        let n = &self.nodes[node as usize];
+        let n = &self.b.nodes[node as usize];
         let g = n.g;
         let left = n.eval.map_or(0, |e| {
             let first = if e.proj.len() > 0 { e.proj } else { e.unary };
-            self.arenas
+            self.b
+                .arenas
                 .bits(first)
                 .first()
                 .map_or(0, |p| u32_of(p.count(), "distractors"))
         });
-        self.heap
+        self.b
+            .heap
             .push(Reverse(Entry::new(f, g, left, len, self.seq, node)));
     }
 
     fn key_id(&mut self, k: Key) -> u32 {
-        let next = u32_of(self.keys.len(), "triple keys");
-        let id = *self.key_ids.entry(k).or_insert(next);
+        let next = u32_of(self.b.keys.len(), "triple keys");
+        let id = *self.b.key_ids.entry(k).or_insert(next);
         if id == next {
-            self.keys.push(k);
+            self.b.keys.push(k);
         }
         id
     }
@@ -383,7 +342,7 @@ impl Search {
         b.max_nodes.is_some_and(|m| self.expanded >= m)
             || b.deadline.is_some_and(|d| Instant::now() >= d)
             || b.cancel.as_ref().is_some_and(crate::Cancel::is_cancelled)
-            || self.nodes.len().max(self.sets.len()) >= ARENA_LIMIT
+            || self.b.nodes.len().max(self.b.sets.len()) >= ARENA_LIMIT
     }
 
     /// The next answer: the optimal expression first, then the next-best different ones
@@ -393,40 +352,40 @@ impl Search {
             self.named_pending = false;
             return self.named_answer();
         }
-        while let Some(Reverse(entry)) = self.heap.pop() {
+        while let Some(Reverse(entry)) = self.b.heap.pop() {
             let id = entry.node as usize;
-            if self.nodes[id].closed || entry.f() < self.nodes[id].g {
+            if self.b.nodes[id].closed || entry.f() < self.b.nodes[id].g {
                 continue;
             }
-            if self.nodes[id].eval.is_none() {
+            if self.b.nodes[id].eval.is_none() {
                 self.evaluate(id);
-                let eval = self.nodes[id].eval.expect("evaluated");
+                let eval = self.b.nodes[id].eval.expect("evaluated");
                 if eval.goal {
-                    let success = self.arenas.bits(eval.proj)[0].count() == 1;
+                    let success = self.b.arenas.bits(eval.proj)[0].count() == 1;
                     if self.is_superset_of_returned(id) {
-                        self.nodes[id].closed = true;
+                        self.b.nodes[id].closed = true;
                         continue;
                     }
-                    self.nodes[id].closed = true;
+                    self.b.nodes[id].closed = true;
                     self.returned.push(self.set_of(id).into());
                     return self.answer(id, success);
                 }
                 let h = self.heuristic(id);
                 if h.is_infinite() {
-                    self.nodes[id].closed = true;
+                    self.b.nodes[id].closed = true;
                     continue;
                 }
                 // queued again at its own estimate, unless the parent's already covered it
-                let f = self.nodes[id].g + h;
+                let f = self.b.nodes[id].g + h;
                 if f > entry.f() {
-                    let len = self.nodes[id].set_len;
+                    let len = self.b.nodes[id].set_len;
                     self.push_entry(entry.node, f, len);
                     continue;
                 }
             }
             if self.out_of_budget() {
                 self.budget_exhausted = true;
-                self.heap.push(Reverse(entry));
+                self.b.heap.push(Reverse(entry));
                 break;
             }
             self.expand(id);
@@ -435,7 +394,7 @@ impl Search {
     }
 
     fn heuristic(&self, id: usize) -> f64 {
-        self.nodes[id].eval.map_or(0.0, |e| e.h)
+        self.b.nodes[id].eval.map_or(0.0, |e| e.h)
     }
 
     fn is_superset_of_returned(&self, id: usize) -> bool {
@@ -447,12 +406,12 @@ impl Search {
 
     /// The chosen triples of a node in path order (root first).
     fn path(&self, id: usize) -> Vec<Key> {
-        let mut out = Vec::with_capacity(self.nodes[id].set_len as usize);
+        let mut out = Vec::with_capacity(self.b.nodes[id].set_len as usize);
         let mut cur = u32_of(id, "search nodes");
         while cur != ROOT {
-            let n = &self.nodes[cur as usize];
+            let n = &self.b.nodes[cur as usize];
             if n.triple != ROOT {
-                out.push(self.keys[n.triple as usize]);
+                out.push(self.b.keys[n.triple as usize]);
             }
             cur = n.parent;
         }
@@ -462,7 +421,7 @@ impl Search {
 
     fn evaluate(&mut self, id: usize) {
         let (vars, patterns, unary) = self.reference(id);
-        let a = &self.arenas;
+        let a = &self.b.arenas;
         let ctx_vars = self.problem.var_entities.len();
         let pats = a.patterns(patterns);
         let mut untyped =
@@ -483,19 +442,19 @@ impl Search {
             self.project(id, &mut eval);
             self.conclude(id, &mut eval, ctx_vars);
         }
-        self.nodes[id].eval = Some(eval);
+        self.b.nodes[id].eval = Some(eval);
     }
 
     /// The reference of a node in the arenas: its variables, its patterns and their unary
     /// domains. Incremental: the parent's, plus the one new triple.
     fn reference(&mut self, id: usize) -> (Span, Span, Span) {
-        let parent = self.nodes[id].parent;
-        let matcher = Matcher::with_local(&self.kb, &self.index, &self.local_bits);
-        let a = &mut self.arenas;
+        let parent = self.b.nodes[id].parent;
+        let matcher = Matcher::with_local(&self.kb, &self.index, &self.b.local_bits);
+        let a = &mut self.b.arenas;
         let full = &self.full;
-        match self.nodes.get(parent as usize).and_then(|p| p.eval) {
+        match self.b.nodes.get(parent as usize).and_then(|p| p.eval) {
             Some(pe) => {
-                let k = self.keys[self.nodes[id].triple as usize];
+                let k = self.b.keys[self.b.nodes[id].triple as usize];
                 let landmark = k.p.is_some()
                     && is_variable_entity(&self.kb, &self.index, k.o)
                     && !a.vars(pe.vars).contains(&k.o);
@@ -532,13 +491,13 @@ impl Search {
     /// patterns down the path, so its projections only shrink), narrowed by the node's unary
     /// domains, and revises first what that narrowing and the later patterns touch.
     fn project(&mut self, id: usize, eval: &mut Eval) {
-        let a = &mut self.arenas;
+        let a = &mut self.b.arenas;
         eval.proj = a.copy_bits(eval.unary, eval.vars.len(), &self.full);
         match self.problem.goal_test {
             GoalTest::Index => {
-                let mut cur = self.nodes[id].parent;
+                let mut cur = self.b.nodes[id].parent;
                 let since = loop {
-                    let Some(node) = self.nodes.get(cur as usize) else {
+                    let Some(node) = self.b.nodes.get(cur as usize) else {
                         break None;
                     };
                     match node.eval {
@@ -554,7 +513,7 @@ impl Search {
                         _ => cur = node.parent,
                     }
                 };
-                let matcher = Matcher::with_local(&self.kb, &self.index, &self.local_bits);
+                let matcher = Matcher::with_local(&self.kb, &self.index, &self.b.local_bits);
                 let (patterns, proj) = a.patterns_and_bits(eval.patterns, eval.proj);
                 matcher.project_since(proj, patterns, since);
             }
@@ -572,7 +531,7 @@ impl Search {
 
     /// Goal or not, the best partial so far, and the bound on the cost still needed.
     fn conclude(&mut self, id: usize, eval: &mut Eval, ctx_vars: usize) {
-        let arenas = std::mem::take(&mut self.arenas);
+        let arenas = std::mem::take(&mut self.b.arenas);
         let vars = arenas.vars(eval.vars);
         let proj = arenas.bits(eval.proj);
         let target_ok = self
@@ -583,7 +542,7 @@ impl Search {
             && proj[0].count_and_not_up_to(&self.hopeless, 2) == 1
             && (!self.problem.complete || proj.iter().skip(1).all(|d| d.count_up_to(2) <= 1));
         let distractors = proj[0].count().saturating_sub(target_ok as usize);
-        let g = self.nodes[id].g;
+        let g = self.b.nodes[id].g;
         let better = self
             .best_partial
             .is_none_or(|(d, c, _)| (distractors, g) < (d, c));
@@ -597,7 +556,7 @@ impl Search {
                 eval.h = 0.0;
             }
         }
-        self.arenas = arenas;
+        self.b.arenas = arenas;
     }
 
     /// True unless every fact `(l p target)` that a future landmark `l` could add as
@@ -615,9 +574,9 @@ impl Search {
             return true;
         }
         let is_var = |e: TermId| index.dense(e).is_some() && !index.is_nameable(e);
-        let mine = self.pairs.of(kb, index, problem, target).cands.clone();
+        let mine = self.b.pairs.of(kb, index, problem, target).cands.clone();
         for &(p, l) in inc.iter().filter(|(_, l)| is_var(*l) && *l != target) {
-            let theirs = self.pairs.of(kb, index, problem, l);
+            let theirs = self.b.pairs.of(kb, index, problem, l);
             let Some(cost) = theirs
                 .cands
                 .iter()
@@ -670,7 +629,7 @@ impl Search {
             return step;
         }
         let target = self.problem.target;
-        let matcher = Matcher::with_local(&self.kb, &self.index, &self.local_bits);
+        let matcher = Matcher::with_local(&self.kb, &self.index, &self.b.local_bits);
         let (kb, index, problem) = (&*self.kb, &*self.index, &self.problem);
         let mut left = std::mem::take(&mut self.left);
         left.clone_from(&proj[0]);
@@ -679,13 +638,15 @@ impl Search {
             left.clear(d);
         }
         let typing = problem.typing_cost;
-        // the ways out besides the target's own candidates: (cost, who is not ruled out by it)
-        let mut extra: Vec<(f64, Arc<Bits>)> = Vec::new();
+        // the ways out besides the target's own candidates: (cost, who is not ruled out by
+        // it), `None` for a way that rules out every distractor
+        let mut extra = std::mem::take(&mut self.b.extra_ways);
+        extra.clear();
         if self.loose {
             // a new landmark pointing back at the target: a triple to it, its typing, the
             // triple back
             let cmin = problem.cheapest_property;
-            extra.push((2.0 * cmin + typing, self.nobody.clone()));
+            extra.push((2.0 * cmin + typing, None));
         }
         if others {
             for pat in patterns {
@@ -697,67 +658,91 @@ impl Search {
                 left.and_with(&matcher.unary_set((Pred::Prop(key.0), Slot::Const(key.1), key.2)));
             }
             for &e in vars.iter().skip(1) {
-                let theirs = self.pairs.of(kb, index, problem, e);
+                let theirs = self.b.pairs.of(kb, index, problem, e);
                 for c in theirs.cands.iter().filter(|c| c.o == target) {
                     let objects = (Pred::Prop(c.p), Slot::Const(e), false);
-                    extra.push((c.cost, matcher.unary_set(objects)));
+                    extra.push((c.cost, Some(matcher.unary_set(objects))));
                 }
             }
         }
-        let described = self.pairs.of(kb, index, problem, target);
-        let mut ways: Vec<(f64, &Bits)> = Vec::with_capacity(described.cands.len() + extra.len());
+        let described = self.b.pairs.of(kb, index, problem, target);
+        let n = described.cands.len();
+        // every way by its cost: the target's candidate `i < n`, else `extra[i - n]`
+        let mut ways = std::mem::take(&mut self.b.ways);
+        ways.clear();
         for (i, c) in described.cands.iter().enumerate() {
             let typed = if c.landmark && !vars.contains(&c.o) {
                 typing
             } else {
                 0.0
             };
-            ways.push((c.cost + typed, described.have_bits(i)));
+            ways.push((c.cost + typed, i));
         }
-        ways.extend(extra.iter().map(|(v, b)| (*v, &**b)));
+        ways.extend(extra.iter().enumerate().map(|(i, (v, _))| (*v, n + i)));
         ways.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let have = |i: usize| -> Option<&Bits> {
+            match i.checked_sub(n) {
+                None => Some(described.have_bits(i)),
+                Some(j) => extra[j].1.as_deref(),
+            }
+        };
         {
             // a distractor with no way out is never ruled out here (one the decision did not
             // catch: e.g. without the other typing class of the target); it does not bound
             // the others
             let stuck = &mut self.stuck;
             stuck.clone_from(&left);
-            ways.iter().for_each(|(_, have)| {
-                stuck.and_with(have);
-            });
+            for &(_, i) in &ways {
+                match have(i) {
+                    Some(h) => {
+                        stuck.and_with(h);
+                    }
+                    None => stuck.clear_all(),
+                }
+            }
             left.and_not(stuck);
         }
         let mut bound = step;
         if left.count_up_to(SPARSE + 1) <= SPARSE {
             // each distractor's cheapest way out; the bound is the dearest of them
             for x in left.iter() {
-                if let Some((v, _)) = ways.iter().find(|(_, have)| !have.get(x)) {
+                if let Some((v, _)) = ways
+                    .iter()
+                    .find(|(_, i)| have(*i).is_none_or(|h| !h.get(x)))
+                {
                     bound = bound.max(*v);
                 }
             }
         } else {
             // the distractors each way leaves, cheapest first: the bound is the cost at which
             // none is left
-            for (v, have) in &ways {
-                left.and_with(have);
+            for &(v, i) in &ways {
+                match have(i) {
+                    Some(h) => {
+                        left.and_with(h);
+                    }
+                    None => left.clear_all(),
+                }
                 if left.is_empty() {
-                    bound = *v;
+                    bound = v;
                     break;
                 }
             }
         }
+        self.b.ways = ways;
+        self.b.extra_ways = extra;
         self.left = left;
         bound.max(step)
     }
 
     fn expand(&mut self, id: usize) {
-        self.nodes[id].closed = true;
+        self.b.nodes[id].closed = true;
         self.expanded += 1;
-        let eval = self.nodes[id].eval.expect("evaluated before expansion");
-        let mut children = std::mem::take(&mut self.scratch);
+        let eval = self.b.nodes[id].eval.expect("evaluated before expansion");
+        let mut children = std::mem::take(&mut self.b.scratch);
         children.clear();
         if let Some(v) = eval.pending {
-            let e = self.arenas.vars(eval.vars)[v];
+            let e = self.b.arenas.vars(eval.vars)[v];
             for c in self.index.typing_classes(&self.kb, e).iter() {
                 let k = self.key_id(Key {
                     s: e,
@@ -772,10 +757,10 @@ impl Search {
         // a triple several distractors justify costs its cheapest justification
         children.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
         children.dedup_by_key(|c| c.0);
-        let g = self.nodes[id].g;
+        let g = self.b.nodes[id].g;
         // a goal below a child is below this node: it costs at least this node's estimate
         let f = g + eval.h;
-        let mut set = std::mem::take(&mut self.child_set);
+        let mut set = std::mem::take(&mut self.b.child_set);
         for &(t, cost) in &children {
             set.clear();
             set.extend_from_slice(self.set_of(id));
@@ -785,7 +770,7 @@ impl Search {
             let hash = set_hash(&set);
             match self.find_set(&set, hash) {
                 Some(existing) => {
-                    let n = &mut self.nodes[existing as usize];
+                    let n = &mut self.b.nodes[existing as usize];
                     if !n.closed && child_g < n.g {
                         n.g = child_g;
                         n.parent = u32_of(id, "search nodes");
@@ -805,15 +790,15 @@ impl Search {
                 ),
             }
         }
-        self.child_set = set;
-        self.scratch = children;
+        self.b.child_set = set;
+        self.b.scratch = children;
     }
 
     fn differences(&mut self, id: usize, eval: &Eval, children: &mut Vec<(u32, f64)>) {
-        let arenas = std::mem::take(&mut self.arenas);
-        let mut pairs = std::mem::take(&mut self.pairs);
+        let arenas = std::mem::take(&mut self.b.arenas);
+        let mut pairs = std::mem::take(&mut self.b.pairs);
         let mut others = std::mem::take(&mut self.left);
-        let mut members = std::mem::take(&mut self.members);
+        let mut members = std::mem::take(&mut self.b.members);
         let soft_extra = self.problem.soft_extra;
         let vars = arenas.vars(eval.vars);
         for (v, proj) in arenas.bits(eval.proj).iter().enumerate() {
@@ -857,10 +842,10 @@ impl Search {
                 children.push((k, cost));
             }
         }
-        self.arenas = arenas;
-        self.pairs = pairs;
+        self.b.arenas = arenas;
+        self.b.pairs = pairs;
         self.left = others;
-        self.members = members;
+        self.b.members = members;
     }
 
     fn inverse_present(&self, s: TermId, p: TermId, o: TermId, set: &[u32]) -> bool {
@@ -871,7 +856,8 @@ impl Search {
             .iter()
             .chain(&info.effective_inverses)
             .any(|q| {
-                self.key_ids
+                self.b
+                    .key_ids
                     .get(&Key {
                         s: o,
                         p: Some(*q),
@@ -904,10 +890,10 @@ impl Search {
     /// answered, and the problem it answered; `None` before any (or after a named target).
     pub(crate) fn last_reference(&self) -> Option<(Vec<Key>, Vec<TermId>, &Problem)> {
         let id = self.last? as usize;
-        let eval = self.nodes[id].eval?;
+        let eval = self.b.nodes[id].eval?;
         Some((
             self.path(id),
-            self.arenas.vars(eval.vars).to_vec(),
+            self.b.arenas.vars(eval.vars).to_vec(),
             &self.problem,
         ))
     }
@@ -915,15 +901,15 @@ impl Search {
     fn answer(&mut self, id: usize, success: bool) -> RegAnswer {
         self.last = Some(u32_of(id, "search nodes"));
         let keys = self.path(id);
-        let eval = self.nodes[id].eval.expect("evaluated");
+        let eval = self.b.nodes[id].eval.expect("evaluated");
         Found {
             kb: &self.kb,
             index: &self.index,
             problem: &self.problem,
             keys: &keys,
-            vars: self.arenas.vars(eval.vars),
-            proj: self.arenas.bits(eval.proj),
-            cost: self.nodes[id].g,
+            vars: self.b.arenas.vars(eval.vars),
+            proj: self.b.arenas.bits(eval.proj),
+            cost: self.b.nodes[id].g,
             success,
             nodes: self.expanded,
             budget_exhausted: self.budget_exhausted,
