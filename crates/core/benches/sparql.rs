@@ -10,7 +10,7 @@
 //! `--save FILE` records the figures as JSON (a baseline); `--check FILE` compares this run's
 //! kbreg/oxigraph ratios with a recorded baseline and names every query whose ratio got more
 //! than 20 % worse (ratios, not times: the two engines share the machine's load). The
-//! environment variable `KBREG_SPARQL_SCALES` (default `1,330`) chooses the synthetic sizes.
+//! environment variable `KBREG_SPARQL_SCALES` (default `1,506`: the apartment and about a million triples) chooses the synthetic sizes.
 
 use kbreg_core::sparql::{QueryOutcome, query};
 use kbreg_core::{Snapshot, World};
@@ -95,12 +95,16 @@ fn copy_into_oxigraph(kb: &Snapshot) -> (Store, usize) {
     };
     let store = Store::new().expect("an in-memory store");
     store
-        .bulk_loader()
-        .load_quads(
+        .extend(
             all.iter()
-                .map(|t| t.as_ref().in_graph(GraphNameRef::DefaultGraph)),
+                .map(|t| t.as_ref().in_graph(GraphNameRef::DefaultGraph).into_owned()),
         )
         .expect("loaded");
+    assert_eq!(
+        store.len().expect("a count"),
+        all.len(),
+        "every triple is in the store"
+    );
     (store, all.len())
 }
 
@@ -161,13 +165,15 @@ fn us(d: Duration) -> String {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
+    // a relative file is the repository root's (cargo runs benches in the package's folder)
     let flag = |name: &str| {
-        args.iter()
-            .position(|a| a == name)
-            .and_then(|i| args.get(i + 1).cloned())
+        let i = args.iter().position(|a| a == name)?;
+        let file = std::path::PathBuf::from(args.get(i + 1)?);
+        let root = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
+        Some(root.join(file).display().to_string())
     };
     let scales: Vec<usize> = std::env::var("KBREG_SPARQL_SCALES")
-        .unwrap_or_else(|_| "1,330".into())
+        .unwrap_or_else(|_| "1,506".into())
         .split(',')
         .filter_map(|s| s.trim().parse().ok())
         .collect();

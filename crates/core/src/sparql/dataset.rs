@@ -20,7 +20,7 @@
 //! a fully unbound pattern scans everything.
 
 use super::SparqlError;
-use super::plain::PlainIndex;
+use super::lookups::Lookups;
 use super::terms::{AmbiguousName, KbTerm, TermMap};
 use crate::Cancel;
 use crate::kb::snapshot::{Edge, Entity, Snapshot};
@@ -146,7 +146,7 @@ impl<'a> View<'a> {
                 (None, None) => Box::new(self.entities().flat_map(move |(s, ent)| {
                     ent.extra.iter().filter(move |e| keep(s, e)).map(fact(s))
                 })),
-                _ => Box::new(PlainIndex::of(kb).matching(p, o).map(|t| t.map(KbTerm::Id))),
+                _ => Box::new(Lookups::of(kb).matching(p, o).map(|t| t.map(KbTerm::Id))),
             },
         }
     }
@@ -189,10 +189,27 @@ impl<'a> View<'a> {
                         .map(move |&(p, s)| [KbTerm::Id(s), KbTerm::Id(p), KbTerm::Id(o)]),
                 )
             }
-            (None, None) => Box::new(
-                self.entities()
-                    .flat_map(move |(s, ent)| edges(ent).iter().map(move |e| fact(s, e))),
-            ),
+            (None, None) => match p {
+                // only the entities with such facts
+                Some(p) => {
+                    let cancel = self.cancel;
+                    let subjects = Lookups::of(kb).subjects(p);
+                    Box::new(
+                        (0..subjects.len())
+                            .take_while(move |i| {
+                                i % SCAN_CHECK != 0 || !cancel.is_some_and(Cancel::is_cancelled)
+                            })
+                            .flat_map(move |i| {
+                                let s = subjects[i];
+                                edges(kb.entity(s)).iter().map(move |e| fact(s, e))
+                            }),
+                    )
+                }
+                None => Box::new(
+                    self.entities()
+                        .flat_map(move |(s, ent)| edges(ent).iter().map(move |e| fact(s, e))),
+                ),
+            },
         }
     }
 

@@ -9,7 +9,7 @@
 
 mod bounds;
 pub(crate) mod dataset;
-mod plain;
+mod lookups;
 pub(crate) mod results;
 mod size;
 pub(crate) mod stack;

@@ -1,10 +1,12 @@
-//! The triples a snapshot keeps as asserted (`Stmt::Plain`: declarations, restrictions,
-//! annotations…) by predicate and by object, for the patterns whose subject is unbound.
+//! The lookups a snapshot's own indexes lack, for the patterns whose subject is unbound: the
+//! triples it keeps as asserted (`Stmt::Plain`: declarations, restrictions, annotations…) by
+//! predicate and by object, and the subjects of each property's facts.
 //!
-//! A snapshot keeps them by subject only (each entity's `extra`), so `?x a :Cup` or
-//! `?x :isOn :table` would have to read every entity to learn that no plain triple matches:
-//! in a goal test of a few patterns that scan was most of the cost. The index is built once
-//! per content (snapshots are immutable; the content stamp names it) and kept for the few
+//! A snapshot keeps both by subject only (each entity's `extra` and `out`), so `?x a :Cup`
+//! or `?x :isOn :table` would read every entity to learn that no plain triple matches (in a
+//! goal test of a few patterns that scan was most of the cost), and `?x :hasColor ?c` every
+//! entity for the few with a colour. The index is built in one pass on first use, once per
+//! content (snapshots are immutable; the content stamp names it), and kept for the few
 //! snapshots queried last.
 
 use crate::kb::snapshot::Snapshot;
@@ -13,9 +15,12 @@ use crate::vocab::TermId;
 use rustc_hash::FxHashMap;
 use std::sync::{Arc, Mutex};
 
-/// One snapshot's plain triples without those the reasoner's own triples already yield.
+/// One snapshot's plain triples (without those the reasoner's own triples already yield) and
+/// its facts' subjects by property.
 #[derive(Debug, Default)]
-pub(crate) struct PlainIndex {
+pub(crate) struct Lookups {
+    /// Property → the subjects of its visible facts, in id order.
+    subjects: FxHashMap<TermId, Arc<[TermId]>>,
     /// Predicate → (object, subject), sorted.
     by_predicate: FxHashMap<TermId, Arc<[(TermId, TermId)]>>,
     /// Object → (predicate, subject), sorted.
@@ -25,11 +30,11 @@ pub(crate) struct PlainIndex {
 /// The snapshots whose index is kept (the ones queried last, the most recent first).
 const KEEP: usize = 4;
 
-static CACHE: Mutex<Vec<(u64, Arc<PlainIndex>)>> = Mutex::new(Vec::new());
+static CACHE: Mutex<Vec<(u64, Arc<Lookups>)>> = Mutex::new(Vec::new());
 
-impl PlainIndex {
-    /// The index of a snapshot's plain triples, built on first use.
-    pub(crate) fn of(kb: &Snapshot) -> Arc<PlainIndex> {
+impl Lookups {
+    /// The lookups of a snapshot, built on first use.
+    pub(crate) fn of(kb: &Snapshot) -> Arc<Lookups> {
         let stamp = kb.stamp();
         {
             let mut cache = lock(&CACHE);
@@ -41,7 +46,7 @@ impl PlainIndex {
             }
         }
         // built outside the lock: another thread may build the same one meanwhile
-        let index = Arc::new(PlainIndex::build(kb));
+        let index = Arc::new(Lookups::build(kb));
         let mut cache = lock(&CACHE);
         if !cache.iter().any(|(s, _)| *s == stamp) {
             cache.insert(0, (stamp, Arc::clone(&index)));
@@ -50,16 +55,21 @@ impl PlainIndex {
         index
     }
 
-    fn build(kb: &Snapshot) -> PlainIndex {
+    fn build(kb: &Snapshot) -> Lookups {
         let mut by_predicate: FxHashMap<TermId, Vec<(TermId, TermId)>> = FxHashMap::default();
         let mut by_object: FxHashMap<TermId, Vec<(TermId, TermId)>> = FxHashMap::default();
-        if kb.plain_count() > 0 {
-            for (s, ent) in kb.entities() {
-                for &(p, o) in &ent.extra {
-                    if !kb.yields_plain(s, p, o) {
-                        by_predicate.entry(p).or_default().push((o, s));
-                        by_object.entry(o).or_default().push((p, s));
-                    }
+        let mut subjects: FxHashMap<TermId, Vec<TermId>> = FxHashMap::default();
+        for (s, ent) in kb.entities() {
+            for (i, e) in ent.out.iter().enumerate() {
+                // `out` is sorted by property: one entry per property
+                if i == 0 || ent.out[i - 1].p != e.p {
+                    subjects.entry(e.p).or_default().push(s);
+                }
+            }
+            for &(p, o) in &ent.extra {
+                if !kb.yields_plain(s, p, o) {
+                    by_predicate.entry(p).or_default().push((o, s));
+                    by_object.entry(o).or_default().push((p, s));
                 }
             }
         }
@@ -71,10 +81,23 @@ impl PlainIndex {
                 })
                 .collect()
         };
-        PlainIndex {
+        Lookups {
+            // the entities are read in id order
+            subjects: subjects
+                .into_iter()
+                .map(|(p, v)| (p, Arc::from(v)))
+                .collect(),
             by_predicate: sorted(by_predicate),
             by_object: sorted(by_object),
         }
+    }
+
+    /// The subjects of the facts with property `p`, in id order.
+    pub(crate) fn subjects(&self, p: TermId) -> Arc<[TermId]> {
+        self.subjects
+            .get(&p)
+            .cloned()
+            .unwrap_or_else(|| Arc::new([]))
     }
 
     /// The plain triples `(s, p, o)` with an unbound subject and `p` or `o` bound (nothing
@@ -101,7 +124,7 @@ impl PlainIndex {
     }
 }
 
-/// The plain triples of one lookup (see [`PlainIndex::matching`]).
+/// The plain triples of one lookup (see [`Lookups::matching`]).
 pub(crate) struct Matches {
     pairs: Arc<[(TermId, TermId)]>,
     range: std::ops::Range<usize>,
