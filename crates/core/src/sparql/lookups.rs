@@ -186,5 +186,13 @@ mod tests {
         assert_eq!(subjects(&a.snapshot(), by_object), 3);
         crate::sparql::update(&a, "DELETE DATA { :a a owl:NamedIndividual }").unwrap();
         assert_eq!(subjects(&a.snapshot(), q), 2);
+        // an overlay's content is its own: its lookups are not its base's
+        let base = a.snapshot();
+        let planned = base
+            .overlay(&[crate::Change::Add(crate::Triple::new("b", "isOn", "c"))])
+            .unwrap();
+        let on = "SELECT ?x WHERE { ?x :isOn ?y }";
+        assert_eq!(subjects(&planned, on), 2);
+        assert_eq!(subjects(&base, on), 1);
     }
 }
