@@ -50,3 +50,98 @@ pub fn cancel_after(ms: u64) -> kbreg_core::Cancel {
     ));
     c
 }
+
+/// Reads `data` as RDF/XML twice, with kbreg's reader (the dialect pre-pass, then oxrdfxml in
+/// lenient mode) and with plain oxrdfxml in strict mode. On a standard document that plain
+/// oxrdfxml reads, both must give the same statements (blank nodes compared as `_`), or kbreg
+/// must refuse it for one of its bounds. Documents with what the pre-pass changes on purpose
+/// (comments and CDATA inside literals, a second `xml:base`, empty `xml:lang`, other parse
+/// types, Ontologenius' probability) are not compared.
+pub fn rdfxml_agrees_with_oxrdfxml(data: &[u8]) {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let changed = ["<!--", "<![CDATA[", "lang=\"\"", "lang=''", "ontologenius"];
+    let nested_base = text.matches("xml:base").count() > 1;
+    if changed.iter().any(|c| text.contains(c)) || nested_base || !standard_parse_types(text) {
+        return;
+    }
+    let Ok(reference) = oxrdfxml::RdfXmlParser::new()
+        .for_slice(text.as_bytes())
+        .collect::<Result<Vec<_>, _>>()
+    else {
+        return;
+    };
+    let mine = match kbreg_core::load::parse_text(text, "owl") {
+        Ok(parsed) => parsed.triples,
+        Err(e) if e.message.contains("kbreg bounds") || e.message.contains("nested deeper") => {
+            return;
+        }
+        Err(e) => panic!("oxrdfxml reads it, kbreg refuses it: line {}: {}", e.line, e.message),
+    };
+    let mut mine: Vec<String> = mine
+        .iter()
+        .map(|t| {
+            let (s, o) = (raw_term(&t.subject), raw_term(&t.object));
+            format!("{s} <{}> {o}", t.predicate)
+        })
+        .collect();
+    let mut theirs: Vec<String> = reference
+        .iter()
+        .map(|t| {
+            let s = match &t.subject {
+                oxrdf::NamedOrBlankNode::NamedNode(n) => format!("<{}>", n.as_str()),
+                oxrdf::NamedOrBlankNode::BlankNode(_) => "_".to_owned(),
+            };
+            let o = match &t.object {
+                oxrdf::Term::NamedNode(n) => format!("<{}>", n.as_str()),
+                oxrdf::Term::Literal(l) => {
+                    literal(l.value(), Some(l.datatype().as_str()), l.language())
+                }
+                _ => "_".to_owned(),
+            };
+            format!("{s} <{}> {o}", t.predicate.as_str())
+        })
+        .collect();
+    mine.sort_unstable();
+    theirs.sort_unstable();
+    assert_eq!(mine, theirs, "kbreg and oxrdfxml read different statements");
+}
+
+/// Every `parseType` in `text` is one of the three RDF/XML defines.
+fn standard_parse_types(text: &str) -> bool {
+    text.match_indices("parseType=").all(|(at, key)| {
+        let value = &text[at + key.len()..];
+        ["Resource", "Collection", "Literal"]
+            .iter()
+            .any(|v| value.get(1..).is_some_and(|rest| rest.starts_with(v)))
+    })
+}
+
+/// A term of kbreg's raw triples as text: `<iri>`, `_` or a literal.
+fn raw_term(term: &kbreg_core::load::RawTerm) -> String {
+    use kbreg_core::load::RawTerm;
+    match term {
+        RawTerm::Iri(iri) => format!("<{iri}>"),
+        RawTerm::Blank(_) => "_".to_owned(),
+        RawTerm::Literal {
+            value,
+            datatype,
+            lang,
+        } => literal(value, datatype.as_deref(), lang.as_deref()),
+    }
+}
+
+/// A literal as text, a simple literal's `xsd:string` and a tagged one's `rdf:langString`
+/// left unsaid.
+fn literal(value: &str, datatype: Option<&str>, lang: Option<&str>) -> String {
+    const IMPLIED: [&str; 2] = [
+        "http://www.w3.org/2001/XMLSchema#string",
+        "http://www.w3.org/1999/02/22-rdf-syntax-ns#langString",
+    ];
+    match (lang, datatype) {
+        (Some(lang), _) => format!("{value:?}@{lang}"),
+        (None, Some(dt)) if !IMPLIED.contains(&dt) => format!("{value:?}^^<{dt}>"),
+        _ => format!("{value:?}"),
+    }
+}

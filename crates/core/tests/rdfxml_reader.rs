@@ -62,10 +62,32 @@ fn render(triples: &[RawTriple]) -> Vec<String> {
 }
 
 /// Parses `text`, which must succeed, and renders its triples.
-fn triples(text: &str) -> Vec<String> {
+fn triples(text: &str) -> Rendered {
     match parse(text) {
-        Ok(triples) => render(&triples),
+        Ok(triples) => Rendered(render(&triples)),
         Err(e) => panic!("parse failed at line {}: {}", e.line, e.message),
+    }
+}
+
+/// Rendered triples, equal to a list that holds the same ones in any order: the reader
+/// promises no order (it gives oxrdfxml's).
+#[derive(Debug)]
+struct Rendered(Vec<String>);
+
+impl std::ops::Deref for Rendered {
+    type Target = Vec<String>;
+    fn deref(&self) -> &Vec<String> {
+        &self.0
+    }
+}
+
+impl<T: AsRef<str>, const N: usize> PartialEq<[T; N]> for Rendered {
+    fn eq(&self, other: &[T; N]) -> bool {
+        let mut mine: Vec<&str> = self.0.iter().map(String::as_str).collect();
+        let mut theirs: Vec<&str> = other.iter().map(AsRef::as_ref).collect();
+        mine.sort_unstable();
+        theirs.sort_unstable();
+        mine == theirs
     }
 }
 
@@ -76,7 +98,7 @@ fn doc(extra: &str, body: &str) -> String {
 
 /// Reads `body` in an `rdf:RDF` element with `extra` declarations, which must succeed, and
 /// renders its triples.
-fn reads(extra: &str, body: &str) -> Vec<String> {
+fn reads(extra: &str, body: &str) -> Rendered {
     triples(&doc(extra, body))
 }
 
@@ -337,16 +359,17 @@ fn parse_type_collection() {
 </rdf:Description>"#
         ),
         [
-            "3 _:1 <owl:members> _:2",
-            "4 _:2 <rdf:first> <http://ex.org/A>",
-            "5 _:2 <rdf:rest> _:3",
-            "5 _:3 <rdf:first> <http://ex.org/B>",
-            "6 _:3 <rdf:rest> _:4",
-            "6 _:4 <rdf:first> _:5",
-            "6 _:5 <rdf:type> <http://ex.org/Thing>",
-            "6 _:4 <rdf:rest> <rdf:nil>",
-            "8 _:1 <http://ex.org/empty> <rdf:nil>",
-            "9 _:1 <http://ex.org/empty2> <rdf:nil>",
+            // the list is made where the collection ends, with the collection's line
+            "3 _:2 <owl:members> _:3",
+            "3 _:3 <rdf:first> <http://ex.org/A>",
+            "3 _:3 <rdf:rest> _:4",
+            "3 _:4 <rdf:first> <http://ex.org/B>",
+            "3 _:4 <rdf:rest> _:5",
+            "3 _:5 <rdf:first> _:1",
+            "6 _:1 <rdf:type> <http://ex.org/Thing>",
+            "3 _:5 <rdf:rest> <rdf:nil>",
+            "8 _:2 <http://ex.org/empty> <rdf:nil>",
+            "9 _:2 <http://ex.org/empty2> <rdf:nil>",
         ]
     );
 }

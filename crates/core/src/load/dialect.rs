@@ -14,7 +14,7 @@
 //!   meaning).
 //! * **`onto:probability`** on a property element (an attribute whose name expands to
 //!   `…ontologenius#probability`) is the probability of that element's statement, not a fact
-//!   about its object: it is lifted off the element (kept in [`Element::probability`]) and
+//!   about its object: it is lifted off the element (kept in [`Prepared::probabilities`]) and
 //!   the element gets an `rdf:ID` ([`PROBABILITY_ID`]) unless it has one, so that the parser
 //!   reifies the statement; the reader then says the probability of that reification.
 //! * **Entities**: the DOCTYPE's internal entities are bounded ([`super::entities`]) and every
@@ -28,8 +28,8 @@
 //!
 //! It also checks that the document is well-formed XML (tags balanced, attributes quoted),
 //! reporting a problem with its line, and records every tag: where it ends in the new text
-//! (the parser's position after reading it) → its element, with the line the element starts
-//! on and its role in the RDF/XML grammar ([`super::xml_grammar`]).
+//! (the parser's position after reading it) → the line its element starts on. Each element's
+//! role in the RDF/XML grammar ([`super::xml_grammar`]) says which attributes it may carry.
 
 use super::entities::{Entities, escape_into};
 use super::raw::ParseError;
@@ -38,6 +38,7 @@ use super::xml_grammar::{Content, Kind, RDF_NS, Role, XML_NS, check_attributes};
 use quick_xml::Reader;
 use quick_xml::escape::unescape;
 use quick_xml::events::{BytesStart, Event};
+use rustc_hash::FxHashMap;
 use std::borrow::Cow;
 use std::collections::BTreeSet;
 use std::rc::Rc;
@@ -51,15 +52,17 @@ const RDF_PREFIX: &str = "kbreg-rdf";
 /// Unprefixed attributes read as their `rdf:` forms.
 const LEGACY: &[&str] = &["about", "ID", "resource", "parseType", "type"];
 
-/// A document made standard RDF/XML, with where its tags came from.
+/// A document made standard RDF/XML, with the lines its tags came from.
 #[derive(Debug)]
 pub(crate) struct Prepared {
     /// The standard document.
     pub(crate) text: String,
-    /// Every element, in document order.
-    pub(crate) elements: Vec<Element>,
-    /// Every tag (and non-blank text) by the offset in `text` right after it, increasing.
-    tags: Vec<(usize, Tag)>,
+    /// The probabilities lifted off property elements, by the `rdf:ID` of the statement's
+    /// reification (the element's own, or one made with [`PROBABILITY_ID`]).
+    pub(crate) probabilities: FxHashMap<String, String>,
+    /// Every tag (and non-blank text) by the offset in `text` right after it, increasing,
+    /// with the source line it starts on.
+    tags: Vec<(usize, u32)>,
     /// `(prefix, namespace)` declared by the document, in order.
     pub(crate) prefixes: Vec<(String, String)>,
     /// Offsets of `text` → offsets of the source.
@@ -68,48 +71,13 @@ pub(crate) struct Prepared {
     lines: LineIndex,
 }
 
-/// An element of the document.
-#[derive(Debug)]
-pub(crate) struct Element {
-    /// Offset of its start tag in the new text.
-    pub(crate) start: usize,
-    /// The line its start tag starts on in the source.
-    pub(crate) line: u32,
-    /// Its role in the RDF/XML grammar.
-    pub(crate) role: Role,
-    /// The `onto:probability` lifted off it (a property element), as written.
-    pub(crate) probability: Option<String>,
-    /// Its items, for a `parseType="Collection"` property element (indices in `elements`).
-    pub(crate) items: Vec<usize>,
-}
-
-/// What ends at an offset of the new text.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Tag {
-    /// The start tag of an element.
-    Start(usize),
-    /// The end tag of an element.
-    End(usize),
-    /// The tag of an empty element (both).
-    Empty(usize),
-    /// Text that is not white space, starting (its first non-space byte) on a line.
-    Text(u32),
-}
-
 impl Prepared {
-    /// What ends at `offset` of the new text.
-    pub(crate) fn tag(&self, offset: usize) -> Option<Tag> {
-        let i = self.tags.binary_search_by_key(&offset, |t| t.0).ok()?;
-        Some(self.tags[i].1)
-    }
-
-    /// The source line of what the parser read last when it stands at `offset`: the element's
-    /// line when a tag ends there, the line of text that ends there, else the line of the byte.
+    /// The source line of what the parser read last when it stands at `offset`: the line the
+    /// tag or text that ends there starts on, else the line of the byte before.
     pub(crate) fn line_at(&self, offset: usize) -> u32 {
-        match self.tag(offset) {
-            Some(Tag::Start(e) | Tag::End(e) | Tag::Empty(e)) => self.elements[e].line,
-            Some(Tag::Text(line)) => line,
-            None => self
+        match self.tags.binary_search_by_key(&offset, |t| t.0) {
+            Ok(i) => self.tags[i].1,
+            Err(_) => self
                 .lines
                 .line(self.origins.source(offset.saturating_sub(1))),
         }
@@ -125,8 +93,10 @@ pub(crate) fn prepare(text: &str) -> Result<Prepared, ParseError> {
 
 /// An open element.
 struct Open {
-    /// Its index in `elements`.
-    element: usize,
+    /// Its role in the RDF/XML grammar.
+    role: Role,
+    /// The line its start tag starts on.
+    line: u32,
     /// Length of the namespace stack before its declarations.
     ns_len: usize,
     /// `xml:base` in scope, as the parser will see it.
@@ -150,15 +120,6 @@ struct Named<'t> {
     rewrite: bool,
 }
 
-/// The attributes an element is written with.
-struct Settled<'t> {
-    attributes: Vec<Attribute<'t>>,
-    /// The `onto:probability` lifted off it.
-    probability: Option<String>,
-    /// The tag must be written anew.
-    rewrite: bool,
-}
-
 /// A name's prefix that no declaration in scope binds (`rdf:` undeclared still means RDF).
 enum Unbound<'q> {
     Prefix(&'q str),
@@ -176,8 +137,8 @@ struct Walk<'a> {
     /// Namespace bindings in scope, innermost last (`""` is the default namespace).
     namespaces: Vec<(String, String)>,
     stack: Vec<Open>,
-    elements: Vec<Element>,
-    tags: Vec<(usize, Tag)>,
+    tags: Vec<(usize, u32)>,
+    probabilities: FxHashMap<String, String>,
     prefixes: Vec<(String, String)>,
     /// Prefixes used where no declaration was in scope.
     undeclared: BTreeSet<String>,
@@ -185,10 +146,8 @@ struct Walk<'a> {
     bare: bool,
     /// Where the root's declarations go: right after its name in `out`.
     root_declarations: Option<usize>,
-    /// Probabilities lifted so far.
-    lifted: usize,
-    /// Scratch: the kinds of an element's attributes.
-    kinds: Vec<Kind>,
+    /// Where the last non-blank text ends in the new text.
+    text_end: Option<usize>,
 }
 
 impl<'a> Walk<'a> {
@@ -201,14 +160,13 @@ impl<'a> Walk<'a> {
             entities: Entities::default(),
             namespaces: Vec::new(),
             stack: Vec::new(),
-            elements: Vec::new(),
             tags: Vec::new(),
+            probabilities: FxHashMap::default(),
             prefixes: Vec::new(),
             undeclared: BTreeSet::new(),
             bare: false,
             root_declarations: None,
-            lifted: 0,
-            kinds: Vec::new(),
+            text_end: None,
         }
     }
 
@@ -245,7 +203,7 @@ impl<'a> Walk<'a> {
             }
         }
         if let Some(open) = self.stack.last() {
-            let line = self.elements[open.element].line;
+            let line = open.line;
             let name = &self.source[open.name.0..open.name.1];
             return Err(error(
                 line,
@@ -254,12 +212,12 @@ impl<'a> Walk<'a> {
                 ),
             ));
         }
-        self.out.keep_to(self.source.len());
-        self.declare_on_root();
-        let (text, origins) = self.out.finish();
+        let declarations = self.root_declarations();
+        let at = self.root_declarations.unwrap_or(0);
+        let (text, origins) = self.out.finish(at, &declarations);
         Ok(Prepared {
             text,
-            elements: self.elements,
+            probabilities: self.probabilities,
             tags: self.tags,
             prefixes: self.prefixes,
             origins,
@@ -324,65 +282,36 @@ impl<'a> Walk<'a> {
         }
         let name = utf8(tag.name().into_inner(), line)?;
         let ns_len = self.namespaces.len();
-        let parent = self.stack.last().map(|o| self.elements[o.element].role);
+        let parent = self.stack.last().map(|o| o.role);
         let in_literal = parent.is_some_and(Role::holds_xml);
         let (attributes, rewritten) = self.attributes(tag, line, in_literal)?;
         let mut base = self.stack.last().and_then(|o| o.base.clone());
-        let (role, settled) = if in_literal {
-            let settled = Settled {
-                attributes,
-                probability: None,
-                rewrite: rewritten,
-            };
-            (Role::Literal, settled)
+        let (role, (attributes, rewrite)) = if in_literal {
+            (Role::Literal, (attributes, rewritten))
         } else {
             let mut named = self.name_attributes(attributes, &mut base, line)?;
             named.rewrite |= rewritten;
             let (ns, local, unbound) = self.resolve(name, true);
             let role = Role::of(parent, (ns, local), named.parse_type.as_deref());
             self.note(unbound);
-            let mut kinds = std::mem::take(&mut self.kinds);
-            kinds.clear();
-            kinds.extend(named.list.iter().map(|(_, k)| *k));
-            let checked = check_attributes(role, &kinds);
-            self.kinds = kinds;
-            checked.map_err(|m| error(line, m))?;
+            check_attributes(role, |kind| named.list.iter().any(|(_, k)| *k == kind))
+                .map_err(|m| error(line, m))?;
             (role, self.settle(role, named, empty, line)?)
         };
-        let element = self.elements.len();
-        self.elements.push(Element {
-            start: self.out.offset(at),
-            line,
-            role,
-            probability: settled.probability,
-            items: Vec::new(),
-        });
-        if let Some(open) = self.stack.last()
-            && parent == Some(Role::Property(Content::Collection))
-        {
-            let list = open.element;
-            self.elements[list].items.push(element);
-        }
         if self.stack.is_empty() && self.root_declarations.is_none() {
             self.root_declarations = Some(self.out.offset(at) + 1 + name.len());
         }
-        if settled.rewrite {
-            self.out.replace_with(at, end, |out| {
-                write_tag(name, &settled.attributes, empty, out)
-            });
+        if rewrite {
+            self.out
+                .replace_with(at, end, |out| write_tag(name, &attributes, empty, out));
         }
-        let after = self.out.offset(end);
-        let kind = if empty {
-            Tag::Empty(element)
-        } else {
-            Tag::Start(element)
-        };
-        self.tags.push((after, kind));
+        self.tags.push((self.out.offset(end), line));
         if empty {
             self.namespaces.truncate(ns_len);
         } else {
             self.stack.push(Open {
-                element,
+                role,
+                line,
                 ns_len,
                 base,
                 name: (at + 1, at + 1 + name.len()),
@@ -446,8 +375,9 @@ impl<'a> Walk<'a> {
         Ok(named)
     }
 
-    /// The attributes an RDF element of `role` is written with: a parse-type literal's type
-    /// made one oxrdfxml reads, the first `onto:probability` of a property element lifted
+    /// The attributes an RDF element of `role` is written with, and whether the tag must be
+    /// written anew: a parse-type literal's type made one oxrdfxml reads, the first
+    /// `onto:probability` of a property element lifted into [`Prepared::probabilities`]
     /// (with an `rdf:ID` to reify its statement when it has none).
     fn settle<'t>(
         &mut self,
@@ -455,13 +385,10 @@ impl<'a> Walk<'a> {
         named: Named<'t>,
         empty: bool,
         line: u32,
-    ) -> Result<Settled<'t>, ParseError> {
-        let has_id = named.list.iter().any(|(_, k)| *k == Kind::Syntax("ID"));
-        let mut settled = Settled {
-            attributes: Vec::with_capacity(named.list.len() + 1),
-            probability: None,
-            rewrite: named.rewrite,
-        };
+    ) -> Result<(Vec<Attribute<'t>>, bool), ParseError> {
+        let mut attributes = Vec::with_capacity(named.list.len() + 1);
+        let mut rewrite = named.rewrite;
+        let (mut id, mut probability) = (None, None);
         for (mut a, kind) in named.list {
             if role == Role::Property(Content::Literal) && kind == Kind::Syntax("parseType") {
                 // oxrdfxml makes no triple of another parse type, and refuses an empty
@@ -472,26 +399,34 @@ impl<'a> Walk<'a> {
                 } else {
                     a.raw = "Literal".into();
                 }
-                settled.rewrite = true;
+                rewrite = true;
+            }
+            if kind == Kind::Syntax("ID") {
+                id = Some(unescape_value(&a.raw, line)?);
             }
             let lift = matches!(role, Role::Property(_))
                 && kind == Kind::Probability
-                && settled.probability.is_none();
+                && probability.is_none();
             if lift {
-                settled.probability = Some(unescape_value(&a.raw, line)?);
-                settled.rewrite = true;
+                probability = Some(unescape_value(&a.raw, line)?);
+                rewrite = true;
             } else {
-                settled.attributes.push(a);
+                attributes.push(a);
             }
         }
-        if settled.probability.is_some() && !has_id {
-            settled.attributes.push(Attribute {
+        let Some(probability) = probability else {
+            return Ok((attributes, rewrite));
+        };
+        let id = id.unwrap_or_else(|| {
+            let made = format!("{PROBABILITY_ID}{}", self.probabilities.len());
+            attributes.push(Attribute {
                 key: format!("{RDF_PREFIX}:ID").into(),
-                raw: format!("{PROBABILITY_ID}{}", self.lifted).into(),
+                raw: made.clone().into(),
             });
-            self.lifted += 1;
-        }
-        Ok(settled)
+            made
+        });
+        self.probabilities.insert(id, probability);
+        Ok((attributes, rewrite))
     }
 
     /// The attributes of a tag, their values' entity references replaced; namespace
@@ -580,13 +515,14 @@ impl<'a> Walk<'a> {
         // the parser reads text up to the next tag as one: what a dropped comment or a
         // CDATA section joined to the text before it continues it
         let after = self.out.offset(end);
-        if let Some((offset, Tag::Text(_))) = self.tags.last_mut()
-            && *offset == start
+        if let Some((offset, _)) = self.tags.last_mut()
+            && self.text_end == Some(start)
         {
             *offset = after;
+            self.text_end = Some(after);
         } else if let Some(first) = raw.find(|c: char| !c.is_whitespace()) {
-            let line = self.lines.line(content + first);
-            self.tags.push((after, Tag::Text(line)));
+            self.tags.push((after, self.lines.line(content + first)));
+            self.text_end = Some(after);
         }
         Ok(())
     }
@@ -600,17 +536,13 @@ impl<'a> Walk<'a> {
             ));
         };
         self.namespaces.truncate(open.ns_len);
-        let after = self.out.offset(end);
-        self.tags.push((after, Tag::End(open.element)));
+        self.tags.push((self.out.offset(end), open.line));
         Ok(())
     }
 
-    /// Declares on the root element the prefixes used undeclared and [`BARE_NS`] as needed,
-    /// moving every later offset.
-    fn declare_on_root(&mut self) {
-        let Some(at) = self.root_declarations else {
-            return;
-        };
+    /// The declarations to put on the root element: the prefixes used undeclared and
+    /// [`BARE_NS`] as needed. Every tag after them moves by their length.
+    fn root_declarations(&mut self) -> String {
         let mut declarations = String::new();
         for prefix in &self.undeclared {
             let ns = if prefix == "rdf" {
@@ -625,21 +557,11 @@ impl<'a> Walk<'a> {
         if self.bare {
             declarations.push_str(&format!(" xmlns=\"{BARE_NS}\""));
         }
-        if declarations.is_empty() {
-            return;
+        let at = self.root_declarations.unwrap_or(0);
+        for (offset, _) in self.tags.iter_mut().filter(|(offset, _)| *offset > at) {
+            *offset += declarations.len();
         }
-        let len = declarations.len();
-        self.out.insert(at, &declarations);
-        for (offset, _) in &mut self.tags {
-            if *offset > at {
-                *offset += len;
-            }
-        }
-        for e in &mut self.elements {
-            if e.start > at {
-                e.start += len;
-            }
-        }
+        declarations
     }
 }
 
@@ -686,7 +608,7 @@ fn write_tag(name: &str, attributes: &[Attribute<'_>], empty: bool, out: &mut St
 fn unescape_value(raw: &str, line: u32) -> Result<String, ParseError> {
     unescape(raw)
         .map(Cow::into_owned)
-        .map_err(|e| error(line, super::entities::describe_escape_error(&e).1))
+        .map_err(|e| error(line, super::entities::describe_escape_error(&e)))
 }
 
 /// A byte position of the reader as an offset.

@@ -40,51 +40,14 @@ pub(crate) fn expanded_len(text: &str, size: impl Fn(&str) -> Option<usize>) -> 
     total.saturating_add(rest.len())
 }
 
-/// Counts what expansions add to one document, against [`MAX_EXPANSION_BYTES`].
-#[derive(Debug, Default)]
-pub(crate) struct ExpansionBudget {
-    added: usize,
-}
-
-impl ExpansionBudget {
-    /// Charges the growth of `raw` (written) into `expanded` bytes; an error message when the
-    /// document's total passes the bound.
-    pub(crate) fn charge(&mut self, raw: usize, expanded: usize) -> Result<(), String> {
-        self.added = self.added.saturating_add(expanded.saturating_sub(raw));
-        if self.added > MAX_EXPANSION_BYTES {
-            return Err(format!(
-                "entity references expand the document by more than {MAX_EXPANSION_BYTES} bytes \
-                 (kbreg bounds entity expansion)"
-            ));
-        }
-        Ok(())
-    }
-}
-
-/// The error when entity `name`, declared as `value`, would expand beyond
-/// [`MAX_ENTITY_BYTES`].
-pub(crate) fn check_declaration(
-    name: &str,
-    value: &str,
-    size: impl Fn(&str) -> Option<usize>,
-) -> Result<(), String> {
-    if expanded_len(value, size) > MAX_ENTITY_BYTES {
-        return Err(format!(
-            "entity `{name}` expands to more than {MAX_ENTITY_BYTES} bytes (kbreg bounds entity \
-             expansion)"
-        ));
-    }
-    Ok(())
-}
-
 /// The internal general entities a document declares, and what their references have added
 /// to it so far.
 #[derive(Debug, Default)]
 pub(crate) struct Entities {
     /// Name → replacement text (already expanded), and that text escaped for XML.
     declared: HashMap<String, (String, String)>,
-    /// What references have added to the document.
-    budget: ExpansionBudget,
+    /// What references have added to the document, against [`MAX_EXPANSION_BYTES`].
+    added: usize,
 }
 
 /// The message for a `&` that starts no reference.
@@ -96,7 +59,12 @@ impl Entities {
     /// text would pass [`MAX_ENTITY_BYTES`] is an error, found before anything expands.
     pub(crate) fn declare(&mut self, doctype: &str) -> Result<(), String> {
         for (name, value) in declarations(doctype) {
-            check_declaration(name, value, |n| self.len(n))?;
+            if expanded_len(value, |n| self.len(n)) > MAX_ENTITY_BYTES {
+                return Err(format!(
+                    "entity `{name}` expands to more than {MAX_ENTITY_BYTES} bytes (kbreg bounds \
+                     entity expansion)"
+                ));
+            }
             // An entity may use entities declared before it; keep the text when it can't.
             let expanded = match unescape_with(value, |n| self.resolve(n)) {
                 Ok(v) => v.into_owned(),
@@ -133,7 +101,14 @@ impl Entities {
             return Ok(None);
         };
         let len = expanded_len(raw, |n| self.len(n));
-        self.budget.charge(raw.len(), len).map_err(|m| (0, m))?;
+        self.added = self.added.saturating_add(len.saturating_sub(raw.len()));
+        if self.added > MAX_EXPANSION_BYTES {
+            let message = format!(
+                "entity references expand the document by more than {MAX_EXPANSION_BYTES} bytes \
+                 (kbreg bounds entity expansion)"
+            );
+            return Err((0, message));
+        }
         let mut out: Option<String> = None;
         let mut kept = 0; // `raw` is in `out` up to here
         loop {
@@ -145,7 +120,7 @@ impl Entities {
             let next = at + end + 2;
             if name.starts_with('#') {
                 if let Err(e) = unescape(&raw[at..next]) {
-                    return Err((at, describe_escape_error(&e).1));
+                    return Err((at, describe_escape_error(&e)));
                 }
             } else if resolve_predefined_entity(name).is_none() {
                 let Some((_, escaped)) = self.declared.get(name) else {
@@ -191,18 +166,12 @@ pub(crate) fn escape_into(text: &str, out: &mut String) {
     out.push_str(&text[kept..]);
 }
 
-/// Where in the text a reference error is, and what it is, in words.
-pub(crate) fn describe_escape_error(e: &EscapeError) -> (usize, String) {
+/// A reference error in words.
+pub(crate) fn describe_escape_error(e: &EscapeError) -> String {
     match e {
-        EscapeError::UnrecognizedEntity(range, name) => {
-            (range.start, format!("undefined entity `&{name};`"))
-        }
-        EscapeError::UnterminatedEntity(range) => (
-            range.start,
-            "`&` that starts no reference (no `;` follows; write `&amp;` for a literal `&`)"
-                .to_owned(),
-        ),
-        EscapeError::InvalidCharRef(cause) => (0, format!("invalid character reference: {cause}")),
+        EscapeError::UnrecognizedEntity(_, name) => format!("undefined entity `&{name};`"),
+        EscapeError::UnterminatedEntity(_) => UNTERMINATED.to_owned(),
+        EscapeError::InvalidCharRef(cause) => format!("invalid character reference: {cause}"),
     }
 }
 
@@ -270,20 +239,13 @@ mod tests {
 
     #[test]
     fn nested_declarations_are_refused_before_they_grow() {
-        let mut sizes = vec![("l0".to_string(), 10usize)];
-        let mut refused = None;
+        // l_i is ten references to l_{i-1}: l0 is 10 bytes, so l4 is 10^5, the first over 64 KiB
+        let mut doctype = r#"<!ENTITY l0 "0123456789">"#.to_owned();
         for i in 1..10 {
             let value = format!("&l{};", i - 1).repeat(10);
-            let size = |n: &str| sizes.iter().find(|(k, _)| k == n).map(|(_, s)| *s);
-            if let Err(e) = check_declaration(&format!("l{i}"), &value, size) {
-                refused = Some((i, e));
-                break;
-            }
-            let len = expanded_len(&value, size);
-            sizes.push((format!("l{i}"), len));
+            doctype.push_str(&format!(r#"<!ENTITY l{i} "{value}">"#));
         }
-        let (i, e) = refused.expect("refused");
-        assert_eq!(i, 4, "l4, of 10^5 bytes, is the first over 64 KiB");
+        let e = Entities::default().declare(&doctype).unwrap_err();
         assert!(e.contains("`l4`"), "{e}");
     }
 

@@ -12,7 +12,6 @@ mod names;
 pub(crate) mod raw;
 mod rewrite;
 mod xml_grammar;
-mod xml_order;
 mod xml_triples;
 
 use crate::kb::KbError;

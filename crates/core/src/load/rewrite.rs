@@ -23,11 +23,14 @@ impl LineIndex {
 }
 
 /// A rewritten text's offsets back to its source: the rewrite is a sequence of segments, each
-/// copied from the source or written anew in place of a source range.
+/// copied from the source or written anew in place of a source range, and at most one text
+/// inserted afterwards.
 #[derive(Debug, Default)]
 pub(crate) struct Origins {
     /// `(rewritten offset, source offset, copied)` at the start of every segment, in order.
     segments: Vec<(usize, usize, bool)>,
+    /// The inserted text: where it starts in the final text and its length.
+    inserted: Option<(usize, usize)>,
 }
 
 impl Origins {
@@ -43,27 +46,13 @@ impl Origins {
         self.segments.push((rewritten, source, copied));
     }
 
-    /// Records `len` bytes written anew at rewritten offset `at` (inside what was already
-    /// rewritten): later offsets move, and the inserted bytes map to where they were put.
-    pub(crate) fn insert(&mut self, at: usize, len: usize) {
-        let source = self.source(at);
-        let i = self.segments.partition_point(|s| s.0 < at);
-        let copied = i
-            .checked_sub(1)
-            .is_some_and(|j| self.segments[j].2 && self.segments.get(i).is_none_or(|s| s.0 > at));
-        for s in &mut self.segments[i..] {
-            s.0 += len;
-        }
-        let mut added = vec![(at, source, false)];
-        if copied {
-            added.push((at + len, source, true));
-        }
-        self.segments.splice(i..i, added);
-    }
-
     /// The source offset of the rewritten byte at `offset` (a byte written anew maps to the
-    /// start of the range it replaced).
+    /// start of the range it replaced, an inserted one to where it was put).
     pub(crate) fn source(&self, offset: usize) -> usize {
+        let offset = match self.inserted {
+            Some((at, len)) if offset >= at => offset.saturating_sub(len).max(at),
+            _ => offset,
+        };
         let i = self.segments.partition_point(|s| s.0 <= offset);
         match i.checked_sub(1).map(|i| self.segments[i]) {
             Some((rewritten, source, true)) => source + (offset - rewritten),
@@ -127,16 +116,13 @@ impl<'a> Rewrite<'a> {
         self.out.len() + (at - self.copied)
     }
 
-    /// Inserts `text` at `at`, an offset of what is written (every later offset moves by
-    /// its length).
-    pub(crate) fn insert(&mut self, at: usize, text: &str) {
-        self.out.insert_str(at, text);
-        self.origins.insert(at, text.len());
-    }
-
-    /// The rewritten text (the rest of the source copied) and its origins.
-    pub(crate) fn finish(mut self) -> (String, Origins) {
+    /// The rewritten text (the rest of the source copied) and its origins, with `text`
+    /// inserted at `at`, an offset of the rewritten text (every later offset moves by its
+    /// length).
+    pub(crate) fn finish(mut self, at: usize, text: &str) -> (String, Origins) {
         self.keep_to(self.source.len());
+        self.out.insert_str(at, text);
+        self.origins.inserted = Some((at, text.len()));
         (self.out, self.origins)
     }
 }
@@ -164,14 +150,11 @@ mod tests {
             [0, 1, 2, 2, 2, 5, 6]
         );
         // ten bytes inserted at 1, inside the first copied segment
-        o.insert(1, 10);
+        o.inserted = Some((1, 10));
         assert_eq!(
             [0, 1, 10, 11, 12, 15, 16].map(|i| o.source(i)),
             [0, 1, 1, 1, 2, 5, 6]
         );
-        // and at the start of a segment
-        o.insert(15, 1);
-        assert_eq!([14, 15, 16, 17].map(|i| o.source(i)), [2, 5, 5, 6]);
     }
 
     #[test]
@@ -180,8 +163,7 @@ mod tests {
         let mut r = Rewrite::new(source);
         r.replace(3, 6, "expanded\ntext");
         assert_eq!(r.offset(6), 16);
-        r.insert(2, " x='1'");
-        let (text, origins) = r.finish();
+        let (text, origins) = r.finish(2, " x='1'");
         assert_eq!(text, "<a x='1'>expanded\ntext</a>\nrest");
         let lines = LineIndex::new(source);
         let line = |offset| lines.line(origins.source(offset));

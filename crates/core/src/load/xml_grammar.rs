@@ -115,10 +115,10 @@ fn ends_together(a: &str, b: &str, suffix: &str) -> bool {
 }
 
 /// The combinations of RDF attributes RDF/XML forbids on an element of `role` with
-/// attributes of `kinds`; an error in words.
-pub(crate) fn check_attributes(role: Role, kinds: &[Kind]) -> Result<(), String> {
-    let has = |local: &'static str| kinds.contains(&Kind::Syntax(local));
-    let properties = kinds.contains(&Kind::Property);
+/// attributes of the kinds `present` says; an error in words.
+pub(crate) fn check_attributes(role: Role, present: impl Fn(Kind) -> bool) -> Result<(), String> {
+    let has = |local: &'static str| present(Kind::Syntax(local));
+    let properties = present(Kind::Property);
     match role {
         Role::Node { .. } | Role::Root => {
             for local in ["resource", "datatype", "parseType"] {
