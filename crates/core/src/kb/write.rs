@@ -398,16 +398,51 @@ impl Net {
 
 /// Applies a batch of edits to a copy of `base` and returns the new snapshot (not yet
 /// published). `base` is never modified.
+///
+/// The phases: the batch is netted and checked whole against the new schema ([`net`]); the
+/// relations it asserts or takes back are found against `base` ([`relation_delta`]); the
+/// copy's records change ([`edit_records`]); the reasoner and the spatial facts follow the
+/// change ([`reason_over`]); terms nothing names any more are forgotten, and the version moves
+/// on if anything changed.
 pub fn apply(
     base: &Snapshot,
     edits: Vec<Edit>,
     strictness: Strictness,
 ) -> Result<Snapshot, KbError> {
+    let (net, schema) = net(base, edits, strictness)?;
+    let mut update = relation_delta(base, &net, strictness)?;
+    let mut named = named_by_removals(&net, &update);
+    let mut kb = base.clone();
+    reason::begin_write(&mut kb);
+    kb.schema = schema;
+    let mut changed = net.schema_changed || !update.removed.is_empty() || !update.added.is_empty();
+    changed |= edit_records(&mut kb, &net, &mut update, &mut named);
+    for &(s, p, o) in &update.added {
+        mark_individuals(&mut kb, s, p, o);
+    }
+    reason_over(base, &mut kb, &net, update);
+    kb.merge_pending_incoming();
+    forget_unused(&mut kb, named);
+    if changed {
+        kb.version = base.version + 1;
+        kb.stamp = super::snapshot::next_stamp();
+    }
+    Ok(kb)
+}
+
+/// The batch netted (the last edit of a statement wins) and checked whole, with the schema it
+/// leaves: schema statements first (a file declares its properties after using them), then
+/// the declarations on first use a lenient write makes, then every other statement checked
+/// against that schema.
+fn net(
+    base: &Snapshot,
+    edits: Vec<Edit>,
+    strictness: Strictness,
+) -> Result<(Net, Arc<Schema>), KbError> {
     let mut net = Net {
         axioms: base.schema.axioms().clone(),
         ..Net::default()
     };
-    // Schema statements first: a file declares its properties after using them.
     for e in edits.iter().filter(|e| e.stmt.is_schema()) {
         net.schema_edit(e.add, e.stmt.clone());
     }
@@ -439,105 +474,87 @@ pub fn apply(
             _ => {}
         }
     }
-    let mut removed = Vec::new();
-    let mut added = Vec::new();
-    for ((s, p, o), (add, origin)) in &net.relations {
-        let flags = base.fact_flags(*s, *p, *o);
-        let asserted = flags & ASSERTED != 0;
-        match (add, asserted) {
-            (true, false) => added.push((*s, *p, *o)),
-            (false, true) => removed.push((*s, *p, *o)),
+    Ok((net, schema))
+}
+
+/// The relations the batch newly asserts and takes back, sorted, in an [`reason::Update`];
+/// taking back an inferred fact is an error in a strict write.
+fn relation_delta(
+    base: &Snapshot,
+    net: &Net,
+    strictness: Strictness,
+) -> Result<reason::Update, KbError> {
+    let mut update = reason::Update::default();
+    for (&(s, p, o), (add, origin)) in &net.relations {
+        let flags = base.fact_flags(s, p, o);
+        match (add, flags & ASSERTED != 0) {
+            (true, false) => update.added.push((s, p, o)),
+            (false, true) => update.removed.push((s, p, o)),
             (false, false) if flags != 0 && strictness == Strictness::Strict => {
+                let (s, p, o) = (base.name(s), base.name(p), base.name(o));
                 return Err(bad(
                     origin,
-                    format!(
-                        "({} {} {}) is inferred, not asserted: remove its premises instead",
-                        base.name(*s),
-                        base.name(*p),
-                        base.name(*o)
-                    ),
+                    format!("({s} {p} {o}) is inferred, not asserted: remove its premises instead"),
                 ));
             }
             _ => {}
         }
     }
-    removed.sort_unstable();
-    added.sort_unstable();
-    // the terms a statement taken back named: those the agent no longer says anything of
-    // are forgotten once the reasoner is done
-    let mut named: Vec<TermId> = removed
-        .iter()
-        .flat_map(|&(s, _, o)| [s, o])
-        .chain(
-            net.types
-                .iter()
-                .filter(|(_, add)| !**add)
-                .map(|((i, _), _)| *i),
-        )
-        .chain(
-            net.labels
-                .iter()
-                .filter(|(_, add)| !**add)
-                .map(|((t, _), _)| *t),
-        )
-        .chain(
-            net.plain
-                .iter()
-                .filter(|(_, add)| !**add)
-                .flat_map(|(&(s, _, o), _)| [s, o]),
-        )
-        .collect();
-    let mut kb = base.clone();
-    reason::begin_write(&mut kb);
-    kb.schema = schema;
-    let mut changed = net.schema_changed || !removed.is_empty() || !added.is_empty();
-    let mut update = reason::Update::default();
-    for ((i, c), add) in &net.types {
-        let ent = kb.entities.get_mut(*i);
-        let pos = ent.asserted_types.binary_search(c);
-        match (add, pos) {
-            (true, Err(at)) => ent.asserted_types.insert(at, *c),
-            (false, Ok(at)) => {
-                ent.asserted_types.remove(at);
-            }
-            _ => continue,
+    update.removed.sort_unstable();
+    update.added.sort_unstable();
+    Ok(update)
+}
+
+/// The terms a statement the batch takes back named: those the agent no longer says anything
+/// of are forgotten once the reasoner is done.
+fn named_by_removals(net: &Net, update: &reason::Update) -> Vec<TermId> {
+    let taken_back = |add: &bool| !*add;
+    let relations = update.removed.iter().flat_map(|&(s, _, o)| [s, o]);
+    let types = net.types.iter().filter(|(_, a)| taken_back(a));
+    let labels = net.labels.iter().filter(|(_, a)| taken_back(a));
+    let plain = net.plain.iter().filter(|(_, a)| taken_back(a));
+    relations
+        .chain(types.map(|((i, _), _)| *i))
+        .chain(labels.map(|((t, _), _)| *t))
+        .chain(plain.flat_map(|(&(s, _, o), _)| [s, o]))
+        .collect()
+}
+
+/// Edits the records of `kb` for the batch's types, labels, kept triples and declarations,
+/// noting them in `update` (and a declaration taken back in `named`); true if any changed.
+fn edit_records(
+    kb: &mut Snapshot,
+    net: &Net,
+    update: &mut reason::Update,
+    named: &mut Vec<TermId>,
+) -> bool {
+    let mut changed = false;
+    for (&(i, c), &add) in &net.types {
+        let ent = kb.entities.get_mut(i);
+        if !sorted_edit(&mut ent.asserted_types, add, c) {
+            continue;
         }
         ent.individual = true;
-        if *add {
-            update.typed.push((*i, *c));
+        let list = if add {
+            &mut update.typed
         } else {
-            update.untyped.push((*i, *c));
-        }
-        changed = true;
-    }
-    for ((t, l), add) in net.labels {
-        let labels = &mut kb.entities.get_mut(t).labels;
-        match (add, labels.binary_search(&l)) {
-            (true, Err(at)) => labels.insert(at, l),
-            (false, Ok(at)) => {
-                labels.remove(at);
-            }
-            _ => continue,
-        }
-        changed = true;
-    }
-    for ((s, p, o), add) in net.plain {
-        let extra = &mut kb.entities.get_mut(s).extra;
-        match (add, extra.binary_search(&(p, o))) {
-            (true, Err(at)) => extra.insert(at, (p, o)),
-            (false, Ok(at)) => {
-                extra.remove(at);
-            }
-            _ => continue,
-        }
-        kb.plain_count = if add {
-            kb.plain_count + 1
-        } else {
-            kb.plain_count - 1
+            &mut update.untyped
         };
+        list.push((i, c));
+        changed = true;
+    }
+    for ((t, l), &add) in &net.labels {
+        changed |= sorted_edit(&mut kb.entities.get_mut(*t).labels, add, l.clone());
+    }
+    for (&(s, p, o), &add) in &net.plain {
+        if !sorted_edit(&mut kb.entities.get_mut(s).extra, add, (p, o)) {
+            continue;
+        }
         if add {
+            kb.plain_count += 1;
             update.plain_added.push((s, p, o));
         } else {
+            kb.plain_count -= 1;
             update.plain_removed.push((s, p, o));
         }
         changed = true;
@@ -551,29 +568,43 @@ pub fn apply(
             named.push(i);
         }
     }
-    for (s, p, o) in &added {
-        mark_individuals(&mut kb, *s, *p, *o);
+    changed
+}
+
+/// Inserts `v` into (or removes it from) the sorted `list`; true if the list changed.
+fn sorted_edit<T: Ord>(list: &mut Vec<T>, add: bool, v: T) -> bool {
+    match (add, list.binary_search(&v)) {
+        (true, Err(at)) => list.insert(at, v),
+        (false, Ok(at)) => {
+            list.remove(at);
+        }
+        _ => return false,
     }
+    true
+}
+
+/// Brings the inferences of `kb` up to date with `update`: incrementally, unless the schema
+/// or the profile's rules changed, in which case everything is materialised again; then the
+/// spatial facts the changed geometry (or schema, or rules) gives.
+fn reason_over(base: &Snapshot, kb: &mut Snapshot, net: &Net, update: reason::Update) {
     let profile = base.schema.profile();
     let rules_changed =
-        profile != Profile::Core && (net.schema_changed || changes_rules(&kb, &update));
+        profile != Profile::Core && (net.schema_changed || changes_rules(kb, &update));
     if rules_changed {
-        kb.schema = Arc::new(Schema::build_for(net.axioms.clone(), profile, &kb));
+        kb.schema = Arc::new(Schema::build_for(net.axioms.clone(), profile, kb));
     }
-    update.removed = removed;
-    update.added = added;
-    if net.schema_changed || rules_changed {
+    let full = net.schema_changed || rules_changed;
+    if full {
         for &(s, p, o) in &update.removed {
             kb.clear_bits(s, p, o, ASSERTED);
         }
         for &(s, p, o) in &update.added {
             kb.set_bits(s, p, o, ASSERTED);
         }
-        reason::rematerialise(&mut kb);
+        reason::rematerialise(kb);
     } else {
-        reason::update(&mut kb, &update);
+        reason::update(kb, &update);
     }
-    // the spatial facts the changed geometry (or schema, or rules) gives
     let mut typed: Vec<TermId> = update
         .typed
         .iter()
@@ -584,15 +615,7 @@ pub fn apply(
     typed.dedup();
     let mut facts = update.removed;
     facts.extend_from_slice(&update.added);
-    let full = net.schema_changed || rules_changed;
-    crate::space::maintain(base, &mut kb, &facts, &typed, full);
-    kb.merge_pending_incoming();
-    forget_unused(&mut kb, named);
-    if changed {
-        kb.version = base.version + 1;
-        kb.stamp = super::snapshot::next_stamp();
-    }
-    Ok(kb)
+    crate::space::maintain(base, kb, &facts, &typed, full);
 }
 
 /// True when a batch changes a triple the rules of the profile read from the schema (a class
