@@ -1,5 +1,5 @@
-//! No request can crash, stall or half-do the service: the attacks and mistakes that once did
-//! (issue 11's table), each against a real `kbreg serve`, each answered with a clear status
+//! No request can crash, stall or half-do the service: the attacks and mistakes that once did,
+//! each against a real `kbreg serve`, each answered with a clear status
 //! while the server stays up, applies nothing it did not acknowledge, and stops working on
 //! what nobody waits for.
 

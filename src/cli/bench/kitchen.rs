@@ -12,7 +12,7 @@ use std::time::Instant;
 /// The classes whose instances are the targets.
 const TARGET_CLASSES: [&str; 3] = ["Drawer", "Door", "DesignedHandle"];
 
-/// The goal of issue 14: each target within this time (µs), without any budget.
+/// The goal: each target within this time (µs), without any budget.
 const GOAL_US: f64 = 10_000.0;
 
 /// Runs the kitchen benchmark.

@@ -1,8 +1,7 @@
 //! What an agent was heard to say, kept beside its beliefs: weighted tallies of how often it
 //! mentioned a kind of attribute when it could have, by situation. REG's adapted style reads
-//! them (`reg::style`); the knowledge base only keeps them, copies them with a fork and hands
-//! them to the journal, as it does with beliefs. Changing them never changes the beliefs'
-//! version.
+//! them (`reg::style`). This module is their record and its text form; no agent keeps one yet,
+//! so the adapted style is refused by the service (see `service::convert`).
 
 use std::collections::BTreeMap;
 
