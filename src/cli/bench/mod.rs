@@ -312,7 +312,9 @@ fn run_apartment(ctx: &Ctx) -> anyhow::Result<Outcome> {
     md.push('\n');
     md.push_str(&report::length_distribution(&rows));
     md.push_str(" (Thesis: 41.6%, 32.5%, 6, 49.4%.)\n\n");
-    md.push_str("| figure | thesis (i7-7700, C++ with an in-process ontology) | this run | goal | |\n");
+    md.push_str(
+        "| figure | thesis (i7-7700, C++ with an in-process ontology) | this run | goal | |\n",
+    );
     md.push_str("|---|---:|---:|---:|---|\n");
     let _ = writeln!(
         md,
