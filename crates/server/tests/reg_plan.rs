@@ -258,7 +258,7 @@ async fn a_plan_and_a_stream_stop_at_their_deadline() {
                 pb::Document {
                     name: "tabletop.ttl".into(),
                     format: "ttl".into(),
-                    content: include_str!("../ontologies/common/tabletop.ttl").into(),
+                    content: include_str!("../../../ontologies/common/tabletop.ttl").into(),
                 },
                 pb::Document {
                     name: "hard.ttl".into(),

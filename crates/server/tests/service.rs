@@ -36,7 +36,7 @@ async fn clients(server: &Server) -> Clients {
 }
 
 fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
 fn document(path: &str) -> pb::Document {
