@@ -943,3 +943,24 @@ fn lines_survive_the_rewrite() {
     assert_eq!(e.line, 10, "{}", e.message);
     assert!(e.message.contains("Unexpected text"), "{}", e.message);
 }
+
+#[test]
+fn a_byte_order_mark_is_no_part_of_the_document() {
+    // found by the differential fuzz target: a BOM then a carriage return cut a character
+    let body = "<rdf:Description rdf:about=\"http://ex.org/a\"><ex:p>v</ex:p></rdf:Description>";
+    let starts = [
+        ("\u{feff}", 2),
+        ("\u{feff}\r", 3),
+        ("\u{feff}\r\n<?xml version=\"1.0\"?>\r", 4),
+    ];
+    for (start, line) in starts {
+        assert_eq!(
+            triples(&format!("{start}{}", doc("", body))),
+            [format!("{line} <http://ex.org/a> <http://ex.org/p> \"v\"")]
+        );
+    }
+    // and garbage after one, with no element, says nothing (it panicked)
+    let garbage =
+        "\u{feff}\r<?xml ve\0\0\0\0\0\0\0\u{1}rsion=\"1.0\"?>\n<!DOCTYPE rdg/1999/0m/2>\n";
+    assert!(parse(garbage).is_ok_and(|t| t.is_empty()));
+}

@@ -87,6 +87,8 @@ impl Prepared {
 /// Rewrites `text` (see the module documentation); fails on malformed XML, an unbounded
 /// entity or a reference to no entity, naming the line.
 pub(crate) fn prepare(text: &str) -> Result<Prepared, ParseError> {
+    // a byte order mark is no part of the document
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let source = normalize_line_ends(text);
     Walk::new(&source).run()
 }
