@@ -141,6 +141,9 @@ fn literal(value: &str, datatype: Option<&str>, lang: Option<&str>) -> String {
         "http://www.w3.org/1999/02/22-rdf-syntax-ns#langString",
     ];
     const XML_LITERAL: &str = "http://www.w3.org/1999/02/22-rdf-syntax-ns#XMLLiteral";
+    // kbreg normalises line ends, and white space in attribute values, as XML says; oxrdfxml
+    // does neither
+    let value = value.replace("\r\n", "\n").replace(['\n', '\t', '\r'], " ");
     match (lang, datatype) {
         // the namespaces in scope are written into an XML literal's text, and kbreg declares
         // a dialect's undeclared prefixes on the root: the text is not compared
