@@ -45,7 +45,7 @@ fn status_of(code: Code) -> StatusCode {
 }
 
 /// The gRPC code's name as the proto3 JSON mapping writes it.
-fn code_name(code: Code) -> &'static str {
+pub(super) fn code_name(code: Code) -> &'static str {
     match code {
         Code::Ok => "OK",
         Code::Cancelled => "CANCELLED",
@@ -68,12 +68,12 @@ fn code_name(code: Code) -> &'static str {
 }
 
 /// A JSON error answer with the status of its code.
-fn failure(code: Code, message: &str) -> Response {
+pub(super) fn failure(code: Code, message: &str) -> Response {
     failure_as(status_of(code), code, message)
 }
 
 /// A JSON error answer: `{"code": …, "message": …}`, the message clipped.
-fn failure_as(status: StatusCode, code: Code, message: &str) -> Response {
+pub(super) fn failure_as(status: StatusCode, code: Code, message: &str) -> Response {
     let problem = Problem::new(status, message);
     let body = serde_json::json!({ "code": code_name(code), "message": problem.message });
     (
@@ -85,7 +85,7 @@ fn failure_as(status: StatusCode, code: Code, message: &str) -> Response {
 }
 
 /// True when the request says its body is JSON (UTF-8, the only charset JSON has).
-fn is_json(headers: &HeaderMap) -> bool {
+pub(super) fn is_json(headers: &HeaderMap) -> bool {
     let Some(value) = headers
         .get(header::CONTENT_TYPE)
         .and_then(|v| v.to_str().ok())

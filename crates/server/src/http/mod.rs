@@ -8,8 +8,9 @@
 //! - `/sparql` — the dataset: every agent (forks included) is a named graph
 //!   `http://kbreg.org/agent/{name}` and the default graph is empty (name graphs with `GRAPH`,
 //!   `FROM` or `default-graph-uri`); read-only, an update there is 403;
-//! - `/api/…` — the JSON API (`api`): the gRPC API's unary calls in JSON, the prefixes, the
-//!   agents' versions as server-sent events;
+//! - `/api/…` — the JSON API (`api`): the gRPC API's unary calls in JSON, `ReferStream` as
+//!   newline-delimited JSON (`stream`), the prefixes, the
+//!   agents' versions as server-sent events, the geometry an agent holds (`space`);
 //! - `/` in a browser, `/workbench/…` — the workbench page (`workbench`), embedded.
 //!
 //! The endpoint serves the gRPC service's [`Core`](crate::service::Core): an update through
@@ -23,6 +24,8 @@ mod error;
 mod guard;
 mod negotiate;
 mod protocol;
+mod space;
+mod stream;
 mod workbench;
 
 pub use guard::Policy;
@@ -62,6 +65,8 @@ pub fn router(core: Shared, policy: Policy) -> Router {
         .route("/agents/{name}/sparql", sparql())
         .route("/api/prefixes", get(api::prefixes))
         .route("/api/events", get(api::events))
+        .route("/api/space", post(space::space))
+        .route("/api/kbreg.v1.Reg/ReferStream", post(stream::refer_stream))
         .route(
             "/api/{service}/{method}",
             post(api::call).fallback(|method: Method| async move {

@@ -50,7 +50,8 @@ fn request<Q>(message: Q, grant: Option<Arc<Grant>>) -> tonic::Request<Q> {
 
 macro_rules! methods {
     ($($name:literal => $module:ident :: $trait:ident :: $method:ident on $service:path;)*) => {
-        /// The methods served in JSON (`Service/Method`, under `kbreg.v1.`): every unary one.
+        /// The methods served in JSON (`Service/Method`, under `kbreg.v1.`): every unary one (the
+        /// streaming `Reg/ReferStream` has a route of its own, in newline-delimited JSON).
         pub const METHODS: &[&str] = &[$($name),*];
 
         /// Calls `method` (`Reg/Refer`) with the JSON `body` on behalf of `grant`, whose role
@@ -81,6 +82,7 @@ methods! {
     "Agents/ListAgents" => agents_server::Agents::list_agents on agents::Service;
     "Agents/GetAgent" => agents_server::Agents::get_agent on agents::Service;
     "Agents/Load" => agents_server::Agents::load on agents::Service;
+    "Agents/SetProfile" => agents_server::Agents::set_profile on agents::Service;
     "Facts/Update" => facts_server::Facts::update on facts::Service;
     "Facts/Describe" => facts_server::Facts::describe on facts::Service;
     "Sparql/Query" => sparql_server::Sparql::query on sparql::Service;

@@ -18,7 +18,7 @@ mod files;
 mod interpret;
 pub mod json;
 mod limits;
-mod plan;
+pub(crate) mod plan;
 mod reg;
 mod sparql;
 

@@ -117,9 +117,26 @@ pub fn stream(
 ) -> Result<Response<ResponseStream>, Status> {
     let ends = Deadline::requested(&request).map(|t| Instant::now() + t);
     let grant = grant(&request);
+    Ok(Response::new(answers(
+        core,
+        request.into_inner(),
+        grant,
+        ends,
+    )))
+}
+
+/// The answers of a stream of plan requests, whatever carries it (gRPC, or the HTTP
+/// listener's newline-delimited JSON): each message checked against `grant`, answered with
+/// what remains until `ends`, in order; the first error (a message that could not be read
+/// included) ends the stream, naming the message.
+pub fn answers(
+    core: &Shared,
+    messages: impl futures_core::Stream<Item = Result<pb::ReferPlanRequest, Status>> + Send + 'static,
+    grant: Option<Arc<crate::auth::Grant>>,
+    ends: Option<Instant>,
+) -> ResponseStream {
     let core = Arc::clone(core);
-    let answers = request
-        .into_inner()
+    let answers = messages
         .enumerate()
         .map(move |(i, message)| {
             let (core, grant) = (Arc::clone(&core), grant.clone());
@@ -140,5 +157,5 @@ pub fn stream(
             *ended |= answer.is_err();
             std::future::ready(send.then_some(answer))
         });
-    Ok(Response::new(Box::pin(answers)))
+    Box::pin(answers)
 }
