@@ -252,11 +252,9 @@ fn bad_input_is_a_4xx_naming_the_bad_part() {
     assert!(r.body.contains("EOF while parsing"), "{}", r.body);
     let r = post(&s, "Reg/Refer", &[], "[1, 2]");
     assert_eq!(r.status, 400, "{r:?}");
-    // no such method, a streaming one, another package
+    // no such method, another package (ReferStream has a route of its own: NDJSON)
     let m = refusal(&s, "Reg/Guess", &json!({}), 404, "NOT_FOUND");
     assert!(m.contains("Reg/Guess") && m.contains("Reg/Refer"), "{m}");
-    let m = refusal(&s, "Reg/ReferStream", &json!({}), 404, "NOT_FOUND");
-    assert!(m.contains("no unary method"), "{m}");
     let r = s.request(
         "POST",
         "/api/grpc.health.v1.Health/Check",
