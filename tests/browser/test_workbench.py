@@ -218,23 +218,37 @@ POSES = """@prefix soma: <http://www.ease-crc.org/ont/SOMA.owl#> .
 @prefix rdfs: <http://www.w3.org/2000/01/rdf-schema#> .
 @prefix owl: <http://www.w3.org/2002/07/owl#> .
 :Box rdfs:subClassOf dul:PhysicalObject . :Box rdfs:label "box"@en .
+:Table rdfs:subClassOf dul:PhysicalObject . :Table rdfs:label "table"@en .
 :red_box a :Box ; :hasColour :red .
 :blue_box a :Box ; :hasColour :blue .
+:table_1 a :Table .
+:wb_table a dul:PhysicalObject .
 :red rdfs:label "red"@en . :blue rdfs:label "blue"@en .
 :hasColour a owl:ObjectProperty .
 """
 
+QUARTER_TURN = "0 0 0.7071068 0.7071068"
 
-def pose(name, x, y):
+
+def pose(name, x, y, z=0.8, quaternion="0 0 0 1", frame=None):
+    relative = f"; knowrob:relativeTo :{frame}" if frame else ""
     return f"""
 :{name} soma:hasLocalization [ a soma:Localization ; soma:hasSpaceRegion [ a soma:6DPose ;
-    knowrob:translation "{x} {y} 0.8" ; knowrob:quaternion "0 0 0 1" ] ] ;
+    knowrob:translation "{x} {y} {z}" ; knowrob:quaternion "{quaternion}" {relative} ] ] ;
   soma:hasShape [ a soma:Shape ; dul:hasRegion [ a soma:BoxShape ; soma:hasWidth 0.3 ; soma:hasDepth 0.2 ; soma:hasHeight 0.1 ] ] .
 """
 
 
-def test_objects_picked_from_above(page):
-    doc = POSES + pose("red_box", 0.2, 0.5) + pose("blue_box", 1.1, -0.3)
+def test_objects_picked_from_above_where_kbreg_places_them(page):
+    # the red box is posed in the frame of a table turned a quarter turn at (1, 1): kbreg
+    # places it at (1, 1.4) in the world; the agent's own individual is the viewpoint
+    doc = (
+        POSES
+        + pose("table_1", 1.0, 1.0, 0.4, QUARTER_TURN)
+        + pose("red_box", 0.4, 0.0, 0.45, frame="table_1")
+        + pose("blue_box", 2.1, -0.3)
+        + pose("wb_table", 0.0, -1.0, 1.2, QUARTER_TURN)
+    )
     try:
         api("Agents/DeleteAgent", {"name": "wb_table"})
     except urllib.error.HTTPError:
@@ -248,15 +262,116 @@ def test_objects_picked_from_above(page):
             box.set_checked(box.get_attribute("value") == "wb_table")
         page.check('input[name="reg-view"][value="top"]')
         boxes = page.locator("#reg-top g.pose")
-        expect(boxes).to_have_count(2)
-        blue = page.locator('#reg-top g.pose[aria-label^="blue_box"]')
+        expect(boxes).to_have_count(4)
+        red = page.locator('#reg-top g.pose[data-entity="red_box"]')
+        expect(red).to_have_attribute("aria-label", "red_box, Box at 1, 1.4 (posed on table_1)")
+        # the viewer, where its pose is, and the caption saying so
+        expect(page.locator("#reg-top .viewer")).to_have_attribute("aria-label", "the viewpoint: wb_table's pose, looking along 0, 1")
+        expect(page.locator("#reg-top-caption")).to_contain_text("seen from wb_table's pose")
+        blue = page.locator('#reg-top g.pose[data-entity="blue_box"]')
         blue.focus()
         page.keyboard.press("Enter")
         expect(page.locator("#reg-answers .said").first).to_contain_text("blue")
         expect(blue).to_have_class("pose selected")
         shot(page, "reg-top-down")
+        # a hypothetical move, typed in: the view shows the planned state, the agent keeps its own
+        page.fill("#reg-overlay", "@ blue_box 3 2 0.8")
+        page.click("#reg-run")
+        expect(blue).to_have_attribute("aria-label", "blue_box, Box at 3, 2")
+        expect(page.locator("#reg-top-caption")).to_contain_text("hypothetical change")
+        page.fill("#reg-overlay", "@ blue_box 3")
+        page.click("#reg-run")
+        expect(page.locator("#reg-status")).to_contain_text("line 1: @ needs an object, then x y z")
+        space = json.loads(
+            urllib.request.urlopen(
+                urllib.request.Request(
+                    f"{BASE}/api/space",
+                    data=json.dumps({"agent": "wb_table"}).encode(),
+                    headers={"Content-Type": "application/json"},
+                ),
+                timeout=30,
+            ).read()
+        )
+        at = {p["entity"]: p["position"][:2] for p in space["placements"]}
+        assert at["blue_box"] == [2.1, -0.3], at
     finally:
         api("Agents/DeleteAgent", {"name": "wb_table"})
+
+
+def open_options(page):
+    if not page.locator("#reg-options").evaluate("d => d.open"):
+        page.locator("#reg-options summary").click()
+
+
+def only_hearers(page, names):
+    hearers = page.locator("#reg-hearers input")
+    for i in range(hearers.count()):
+        box = hearers.nth(i)
+        box.set_checked(box.get_attribute("value") in names)
+
+
+def test_the_options_of_the_search_change_what_the_robot_says(page):
+    open_page(page, "reg")
+    only_hearers(page, ["human_0"])
+    page.locator("#reg-objects button", has_text="C2").first.click()
+    card = page.locator("#reg-answers article", has_text="to human_0")
+    expect(card.locator(".said").first).to_contain_text("the red cube in the red area")
+    # a colour-blind hearer: no colour
+    open_options(page)
+    page.fill("#reg-unusable", "hasColor")
+    page.click("#reg-run")
+    said = card.locator(".said").first
+    expect(said).to_contain_text("digit")
+    expect(said).not_to_contain_text("red cube")
+    expect(page.locator("#reg-status")).to_contain_text("not hasColor")
+    # only colours: C2 cannot be told from the other red cubes, and the options say why
+    page.fill("#reg-unusable", "")
+    page.fill("#reg-usable", "hasColor")
+    page.click("#reg-run")
+    expect(card.locator(".answer.failed")).to_be_visible()
+    expect(card.locator(".why li", has_text="C8")).to_contain_text("the options bar those properties")
+    # costs: the colour made dear, the digit cheap
+    page.fill("#reg-usable", "")
+    page.fill("#reg-costs", "hasColor=5, hasDigit=0.1")
+    page.click("#reg-run")
+    expect(card.locator(".said").first).to_contain_text("digit")
+    expect(card.locator(".said").first).not_to_contain_text("red cube")
+    shot(page, "reg-options")
+    # what people would say, and a budget; a cost that is not a number is refused by name
+    page.fill("#reg-costs", "")
+    page.select_option("#reg-style", "REG_STYLE_HUMAN")
+    page.click("#reg-run")
+    expect(page.locator("#reg-status")).to_contain_text("style human")
+    expect(card.locator(".answer.ok")).to_be_visible()
+    page.fill("#reg-costs", "hasColor=cheap")
+    page.click("#reg-run")
+    expect(page.locator("#reg-status")).to_contain_text("options, property costs: `hasColor=cheap`")
+    # an unknown property: the server's message, in the card
+    page.fill("#reg-costs", "")
+    page.fill("#reg-unusable", "hasColour")
+    page.click("#reg-run")
+    expect(card.locator(".status.error")).to_contain_text("hasColour")
+
+
+def test_several_states_are_answered_as_a_stream(page):
+    open_page(page, "reg")
+    only_hearers(page, ["robot", "human_0"])
+    page.fill("#reg-overlay", "# as believed\n---\n= C8 isInArea area_red\n---\n= C11 isInArea area_red")
+    page.locator("#reg-objects button", has_text="C2").first.click()
+    card = page.locator("#reg-answers article", has_text="to human_0")
+    rows = card.locator("table.states tbody tr")
+    expect(rows).to_have_count(3)
+    expect(rows.nth(0).locator(".said")).to_contain_text("the red cube in the red area")
+    expect(rows.nth(1).locator(".said")).to_contain_text("the cube with the digit 1 in the red area")
+    expect(rows.nth(2).locator(".said")).to_contain_text("no expression: 1 distractor left (C11)")
+    expect(card).to_contain_text("3 states answered in order")
+    expect(page.locator("#reg-status")).to_contain_text("in 3 hypothetical states")
+    shot(page, "reg-states")
+    # a bad change in the second state: the stream ends there, naming the state and the line
+    page.fill("#reg-overlay", "---\n+ C8 noSuchProperty area_red")
+    page.click("#reg-run")
+    expect(card.locator(".status.error")).to_contain_text("state 2:")
+    expect(card.locator(".status.error")).to_contain_text("(line 2)")
 
 
 def test_interpret_and_answer_the_question(page):

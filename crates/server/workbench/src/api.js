@@ -1,6 +1,7 @@
 // The listener's APIs: the JSON API (/api/kbreg.v1.SERVICE/METHOD, the gRPC calls in the
-// proto3 JSON mapping), the SPARQL 1.1 Protocol endpoints, the event stream. A bearer token,
-// when the server wants one, is asked for once and kept for the tab (sessionStorage).
+// proto3 JSON mapping; ReferStream in newline-delimited JSON; /api/space, an agent's
+// geometry), the SPARQL 1.1 Protocol endpoints, the event stream. A bearer token, when the
+// server wants one, is asked for once and kept for the tab (sessionStorage).
 
 const TOKEN_KEY = "kbreg-token";
 
@@ -45,30 +46,77 @@ export async function authed(url, init = {}) {
   }
 }
 
-/**
- * A JSON API call: call("Reg/Refer", {agent, target}) → the response message, with
- * `_ms` (the server's time for the call, from Server-Timing) added.
- */
-export async function call(method, request) {
-  const response = await authed(`/api/kbreg.v1.${method}`, {
+/** The error of a refused answer's text: its JSON `{code, message}`, or the plain text. */
+function refusal(status, text) {
+  let code = "", message = text;
+  try {
+    ({ code, message } = JSON.parse(text));
+  } catch {
+    /* a plain-text error from the listener */
+  }
+  return new ApiError(status, code, String(message).trim());
+}
+
+/** POSTs `body` as JSON to `path`: the decoded answer, with `_ms` (Server-Timing) added. */
+export async function post(path, body) {
+  const response = await authed(path, {
     method: "POST",
     headers: { "Content-Type": "application/json" },
-    body: JSON.stringify(request || {}),
+    body: JSON.stringify(body || {}),
   });
   const text = await response.text();
-  if (!response.ok) {
-    let code = "", message = text;
-    try {
-      ({ code, message } = JSON.parse(text));
-    } catch {
-      /* a plain-text error from the listener */
-    }
-    throw new ApiError(response.status, code, message.trim());
-  }
+  if (!response.ok) throw refusal(response.status, text);
   const answer = JSON.parse(text);
   const timing = /dur=([0-9.]+)/.exec(response.headers.get("server-timing") || "");
   answer._ms = timing ? Number(timing[1]) : null;
   return answer;
+}
+
+/**
+ * A JSON API call: call("Reg/Refer", {agent, target}) → the response message, with
+ * `_ms` (the server's time for the call, from Server-Timing) added.
+ */
+export function call(method, request) {
+  return post(`/api/kbreg.v1.${method}`, request);
+}
+
+/** The geometry `agent` holds as kbreg reads it (poses in the world, shapes, viewpoint). */
+export function space(agent, overlay) {
+  return post("/api/space", { agent, overlay });
+}
+
+/**
+ * ReferStream in newline-delimited JSON: one ReferPlanRequest per element of `requests`;
+ * `onAnswer(i, response)` as each answer arrives, in order. An error line (the stream's
+ * end) is thrown as an ApiError.
+ */
+export async function referStream(requests, onAnswer) {
+  const response = await authed("/api/kbreg.v1.Reg/ReferStream", {
+    method: "POST",
+    headers: { "Content-Type": "application/x-ndjson" },
+    body: requests.map((r) => JSON.stringify(r)).join("\n") + "\n",
+  });
+  if (!response.ok) throw refusal(response.status, await response.text());
+  const reader = response.body.pipeThrough(new TextDecoderStream()).getReader();
+  let buffer = "";
+  let i = 0;
+  const take = (line) => {
+    if (!line.trim()) return;
+    const message = JSON.parse(line);
+    if (message.code) throw new ApiError(200, message.code, message.message);
+    onAnswer(i++, message);
+  };
+  for (;;) {
+    const { value, done } = await reader.read();
+    if (done) break;
+    buffer += value;
+    let end;
+    while ((end = buffer.indexOf("\n")) >= 0) {
+      take(buffer.slice(0, end));
+      buffer = buffer.slice(end + 1);
+    }
+  }
+  take(buffer);
 }
 
 /** GET a JSON document of the listener (api/prefixes). */

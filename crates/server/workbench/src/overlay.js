@@ -1,6 +1,8 @@
 // Hypothetical changes as a person types them, one per line, into the API's overlay:
 //   + S P O     adds a fact          - S P O     removes one
 //   = S P O…    replaces every asserted value of (S, P) (none: removes them all)
+//   @ S x y z [qx qy qz qw]   places S (a posed object) there, in the frame its pose is in
+// A line `---` separates hypothetical states (a plan's), each answered on its own.
 // An object is a name (`area_red`, `dul:Region`, `<http://…>`) or a literal: "5", "5"^^xsd:int,
 // "red"@en, or a bare number.
 
@@ -42,18 +44,25 @@ export class OverlayError extends Error {
  * The changes typed in `text`, each with the line it came from: {changes, lines}.
  * Empty lines and lines starting with `#` are skipped.
  */
-export function parseOverlay(text) {
+export function parseOverlay(text, first = 0) {
   const changes = [];
   const lines = [];
-  text.split("\n").forEach((raw, i) => {
+  text.split("\n").forEach((raw, at) => {
+    const i = at + first;
     const line = raw.trim();
     if (!line || line.startsWith("#")) return;
     const op = line[0];
-    if (!"+-=".includes(op)) {
-      throw new OverlayError(i + 1, `starts with \`${op}\`: use + (add), - (remove) or = (replace)`);
+    if (!"+-=@".includes(op)) {
+      throw new OverlayError(i + 1, `starts with \`${op}\`: use + (add), - (remove), = (replace) or @ (place)`);
     }
     const t = tokens(line.slice(1));
-    if (op === "=") {
+    if (op === "@") {
+      const numbers = t.slice(1).map(Number);
+      if (!t.length || ![3, 7].includes(numbers.length) || !numbers.every(Number.isFinite)) {
+        throw new OverlayError(i + 1, "@ needs an object, then x y z (and a quaternion qx qy qz qw, or none to keep its rotation)");
+      }
+      changes.push({ place: { subject: name(t[0]), translation: numbers.slice(0, 3), rotation: numbers.slice(3) } });
+    } else if (op === "=") {
       if (t.length < 2) throw new OverlayError(i + 1, "= needs a subject and a property, then the new values");
       changes.push({ replace: { subject: name(t[0]), predicate: name(t[1]), values: t.slice(2).map(value) } });
     } else {
@@ -64,6 +73,28 @@ export function parseOverlay(text) {
     lines.push(i + 1);
   });
   return { changes, lines };
+}
+
+/**
+ * The hypothetical states typed in `text`, separated by lines `---`: [{changes, lines}], one
+ * per state (a single state when there is no separator; line numbers count from the text's
+ * first line).
+ */
+export function parseStates(text) {
+  const states = [];
+  let block = [];
+  let first = 0;
+  text.split("\n").forEach((raw, i) => {
+    if (raw.trim() === "---") {
+      states.push(parseOverlay(block.join("\n"), first));
+      block = [];
+      first = i + 1;
+    } else {
+      block.push(raw);
+    }
+  });
+  states.push(parseOverlay(block.join("\n"), first));
+  return states;
 }
 
 /** A server message naming `overlay.changes[N]…`, with N replaced by the line it came from. */

@@ -1,13 +1,16 @@
 // The REG explorer: an object picked in a list, in the graph of the hearer's beliefs or in
-// the top-down view of the poses; what the robot would say to each hearer (Reg/Refer in the
-// hearer's beliefs), on the agents or under a typed-in hypothetical change; cost, nodes and
-// time; on failure the distractors and why each is left; the next-best expressions (Reg/Next).
+// the top-down view of kbreg's geometry; what the robot would say to each hearer (Reg/Refer
+// in the hearer's beliefs, with the options filled in), on the agents or under a typed-in
+// hypothetical change; cost, nodes and time; on failure the distractors and why each is left;
+// the next-best expressions (Reg/Next). Several typed states (separated by `---`) are sent
+// as one ReferStream, each state's answer shown as it arrives.
 
 import { byId, fill, h, say, num } from "./dom.js";
 import * as api from "./api.js";
 import { drawGraph, mark } from "./graph.js";
 import { apiName, valueText } from "./entity.js";
-import { parseOverlay, locate, OverlayError } from "./overlay.js";
+import { parseStates, locate, OverlayError } from "./overlay.js";
+import { readOptions, OptionsError } from "./options.js";
 import { TopDown } from "./topdown.js";
 
 const META_CLASSES = [
@@ -92,7 +95,7 @@ export class RegView {
       fill(byId("reg-target-list"), this.objects.map((o) => h("option", { value: o.name }, o.type)));
       this.showList();
       if (this.view === "graph") await this.showGraph();
-      if (this.view === "top") await this.topdown.load(agent, this.objects);
+      if (this.view === "top") await this.topdown.load(agent, this.objects, this.overlay());
     } catch (e) {
       say(this.status, `cannot list ${agent}'s objects: ${e.message}`, "error");
     }
@@ -104,7 +107,7 @@ export class RegView {
     byId("reg-graph-view").hidden = view !== "graph";
     byId("reg-top-view").hidden = view !== "top";
     if (view === "graph") this.showGraph();
-    if (view === "top") this.topdown.load(this.source(), this.objects);
+    if (view === "top") this.topdown.load(this.source(), this.objects, this.overlay());
   }
 
   showList() {
@@ -155,9 +158,22 @@ export class RegView {
     this.pick(name);
   }
 
+  /** The typed states and options, or null (and the status says why) when one is unreadable. */
+  typed() {
+    try {
+      return { states: parseStates(byId("reg-overlay").value), ...readOptions() };
+    } catch (e) {
+      if (e instanceof OverlayError) say(this.status, `hypothetical change, ${e.message}`, "error");
+      else if (e instanceof OptionsError) say(this.status, `options, ${e.message}`, "error");
+      else throw e;
+      return null;
+    }
+  }
+
+  /** The first typed state as an overlay (undefined when it changes nothing). */
   overlay() {
-    const parsed = parseOverlay(byId("reg-overlay").value);
-    return parsed;
+    const first = this.typed()?.states[0];
+    return first?.changes.length ? { changes: first.changes } : undefined;
   }
 
   async refer() {
@@ -166,40 +182,90 @@ export class RegView {
       say(this.status, "pick an object first", "error");
       return;
     }
-    let typed;
-    try {
-      typed = this.overlay();
-    } catch (e) {
-      if (e instanceof OverlayError) {
-        say(this.status, `hypothetical change, ${e.message}`, "error");
-        return;
-      }
-      throw e;
-    }
-    const overlay = typed.changes.length ? { changes: typed.changes } : undefined;
+    const typed = this.typed();
+    if (!typed) return;
+    const { states, options, said } = typed;
+    const first = states[0];
+    const overlay = first.changes.length ? { changes: first.changes } : undefined;
+    if (this.view === "top") this.topdown.load(this.source(), this.objects, overlay);
     const hearers = this.hearers();
     say(this.status, `referring to ${target} for ${hearers.join(", ")}…`);
-    const cards = hearers.map((hearer) => this.card(hearer, target, overlay, typed.lines));
+    const cards = hearers.map((hearer) =>
+      states.length > 1 ? this.planCard(hearer, target, states, options) : this.card(hearer, target, overlay, first.lines, options),
+    );
     fill(this.answers, cards.map((c) => c.el));
     const results = await Promise.all(cards.map((c) => c.done));
     const distractors = results.flatMap((r) => r?.answer?.distractors || []);
     mark(this.cy, this.iriOf(target), distractors.map((d) => this.iriOf(d)).filter(Boolean));
     this.topdown.mark(target, distractors);
     const failed = results.filter((r) => r === null).length;
+    const changes = first.changes.length;
+    const under = states.length > 1 ? `, in ${states.length} hypothetical states` : overlay ? `, under ${changes} hypothetical change${changes === 1 ? "" : "s"}` : "";
     say(
       this.status,
-      `${target}${overlay ? `, under ${typed.changes.length} hypothetical change${typed.changes.length === 1 ? "" : "s"}` : ""}: ${hearers.length - failed} answer${hearers.length - failed === 1 ? "" : "s"}${failed ? `, ${failed} error${failed === 1 ? "" : "s"}` : ""}`,
+      `${target}${under}${said.length ? ` (${said.join("; ")})` : ""}: ${hearers.length - failed} answer${hearers.length - failed === 1 ? "" : "s"}${failed ? `, ${failed} error${failed === 1 ? "" : "s"}` : ""}`,
       failed ? "error" : "ok",
     );
   }
 
+  /**
+   * One hearer's answers in several states, as a card: one ReferStream, a row per state
+   * filled in as its answer arrives; `done` resolves to the first state's answer (null on
+   * error).
+   */
+  planCard(hearer, target, states, options) {
+    const rows = states.map((s, i) =>
+      h("tr", {}, h("th", { scope: "row" }, `state ${i + 1}`), h("td", { class: "small" }, s.changes.length ? `${s.changes.length} change${s.changes.length === 1 ? "" : "s"}` : "as believed"), h("td", { class: "said" }, "…"), h("td", {}, ""), h("td", {}, "")),
+    );
+    const table = h(
+      "table",
+      { class: "grid compact states" },
+      h("caption", { class: "small" }, `what the robot would say to ${hearer} in each state (one ReferStream)`),
+      h("thead", {}, h("tr", {}, h("th", { scope: "col" }, "state"), h("th", { scope: "col" }, "changes"), h("th", { scope: "col" }, "expression"), h("th", { scope: "col" }, "cost"), h("th", { scope: "col" }, "search"))),
+      h("tbody", {}, rows),
+    );
+    const status = h("p", { class: "small" }, "streaming…");
+    const el = h("article", { class: "card", "aria-label": `what the robot would say to ${hearer}` }, h("h3", {}, `to ${hearer}`), table, status);
+    const requests = states.map((s) => ({
+      agent: hearer,
+      defaults: options,
+      states: [{ overlay: s.changes.length ? { changes: s.changes } : undefined, targets: [{ target }] }],
+    }));
+    const done = (async () => {
+      let firstAnswer = null;
+      let version = "";
+      try {
+        await api.referStream(requests, (i, response) => {
+          version = response.version;
+          const a = response.states[0].answers[0];
+          if (i === 0) firstAnswer = { answer: a };
+          const cells = rows[i].children;
+          fill(cells[2], a.success ? `“${a.text}”` : `no expression: ${a.distractors.length} distractor${a.distractors.length === 1 ? "" : "s"} left (${a.distractors.join(", ")})`);
+          cells[2].className = a.success ? "said ok" : "said failed";
+          fill(cells[3], num(a.cost));
+          fill(cells[4], `${a.nodes} nodes`);
+        });
+        fill(status, `${states.length} states answered in order, on version ${version} of ${hearer}`);
+        return firstAnswer;
+      } catch (e) {
+        const m = /^requests\[(\d+)\]: ?(.*)$/s.exec(e.message);
+        const i = m ? Number(m[1]) : -1;
+        fill(status, h("span", { class: "status error" }, m ? `state ${i + 1}: ${locate(m[2].replace(/^states\[0\]\./, ""), states[i]?.lines || [])}` : e.message));
+        return null;
+      }
+    })();
+    return { el, done };
+  }
+
   /** One hearer's answer, as a card; `done` resolves to the response (null on error). */
-  card(hearer, target, overlay, lines) {
+  card(hearer, target, overlay, lines, options) {
     const body = h("div", {}, h("p", { class: "small" }, "searching…"));
     const el = h("article", { class: "card", "aria-label": `what the robot would say to ${hearer}` }, h("h3", {}, `to ${hearer}`), body);
     const done = (async () => {
       try {
-        const r = await api.call("Reg/Refer", { agent: hearer, target, overlay, keepCursor: true });
+        // the search resumes for the next-best in the optimal style only (the server says so)
+        const resumable = !options?.style;
+        const r = await api.call("Reg/Refer", { agent: hearer, target, overlay, options, keepCursor: resumable });
         fill(body, this.answer(r.answer, r._ms, r.version, overlay));
         const alternatives = h("ol", { class: "alternatives", "aria-label": `next-best expressions for ${hearer}` });
         const next = h("button", { type: "button" }, "Next-best expression");
@@ -217,8 +283,9 @@ export class RegView {
             next.disabled = true;
           }
         });
-        if (r.answer.success) body.append(h("div", { class: "row" }, next), alternatives);
-        if (!r.answer.success && r.answer.distractors.length) body.append(await this.why(hearer, target, r.answer, overlay));
+        if (r.answer.success && r.cursor) body.append(h("div", { class: "row" }, next), alternatives);
+        else if (r.answer.success) body.append(h("p", { class: "small" }, "next-best expressions are searched in the optimal style"));
+        if (!r.answer.success && r.answer.distractors.length) body.append(await this.why(hearer, target, r.answer, overlay, options));
         return r;
       } catch (e) {
         fill(body, h("p", { class: "status error" }, locate(e.message, lines)));
@@ -254,7 +321,9 @@ export class RegView {
    * Why each distractor is left: it fits every part of the best partial expression, and the
    * facts of the target it lacks (in the hearer's beliefs) are none, or not ones REG may say.
    */
-  async why(hearer, target, a, overlay) {
+  async why(hearer, target, a, overlay, options) {
+    const unusable = new Set(options?.unusableProperties || []);
+    const usable = options?.usableProperties || [];
     const describe = (entity) => api.call("Facts/Describe", { agent: hearer, entity, overlay }).catch(() => null);
     const facts = (d) =>
       new Set([
@@ -268,9 +337,12 @@ export class RegView {
       const other = facts(theirs[i]);
       const lacks = [...own].filter((f) => !other.has(f));
       const fits = a.triples.length ? `fits all of “${a.text}”` : "fits an empty description";
-      const because = lacks.length
-        ? `${target} has ${lacks.slice(0, 4).join("; ")}${lacks.length > 4 ? "…" : ""}, which ${d} lacks, but REG may not say it here (unusable or unlabelled property, or beyond the budget)`
-        : `${hearer} believes nothing of ${target} that ${d} lacks`;
+      const barred = lacks.filter((f) => unusable.has(f.split(" ")[0]) || (usable.length && !usable.includes(f.split(" ")[0]) && !f.startsWith("isA ")));
+      const because = !lacks.length
+        ? `${hearer} believes nothing of ${target} that ${d} lacks`
+        : barred.length === lacks.length
+          ? `${target} has ${barred.slice(0, 4).join("; ")}, which ${d} lacks, but the options bar ${barred.length === 1 ? "that property" : "those properties"} for this hearer`
+          : `${target} has ${lacks.slice(0, 4).join("; ")}${lacks.length > 4 ? "…" : ""}, which ${d} lacks, but REG may not say it here (unusable or unlabelled property, or beyond the budget)`;
       return h(
         "li",
         {},
