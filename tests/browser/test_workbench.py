@@ -143,6 +143,45 @@ def test_a_query_shows_a_table_of_clickable_iris_a_graph_and_downloads(page):
     expect(page.locator("#sparql-status")).to_contain_text("at line 1, column ")
 
 
+def download(page, label):
+    page.select_option("#sparql-format", label=label)
+    with page.expect_download() as d:
+        page.click("#sparql-download")
+    return d.value.suggested_filename, Path(d.value.path()).read_text()
+
+
+def test_results_download_in_the_w3c_formats(page):
+    open_page(page)
+    page.locator("#sparql-editor .cm-content").click()
+    page.keyboard.press("Control+a")
+    page.keyboard.type("SELECT ?area WHERE { :C8 :isInArea ?area }")
+    page.click("#sparql-run")
+    expect(page.locator("#sparql-results td")).to_have_text(":area_black")
+    area = "http://kbreg.org/onto#area_black"
+    name, text = download(page, "SPARQL JSON")
+    assert name == "robot-query.json", name
+    results = json.loads(text)
+    assert results["head"]["vars"] == ["area"]
+    assert results["results"]["bindings"] == [{"area": {"type": "uri", "value": area}}]
+    name, text = download(page, "SPARQL XML")
+    assert name.endswith(".srx")
+    assert '<sparql xmlns="http://www.w3.org/2005/sparql-results#">' in text, text
+    assert f"<uri>{area}</uri>" in text, text
+    _, text = download(page, "CSV")
+    assert text.splitlines() == ["area", area], text
+    _, text = download(page, "TSV")
+    assert text.splitlines() == ["?area", f"<{area}>"], text
+    # a graph in Turtle: the prefixes declared, the fact there
+    page.locator("#sparql-editor .cm-content").click()
+    page.keyboard.press("Control+a")
+    page.keyboard.type("CONSTRUCT { :C8 :isInArea ?area } WHERE { :C8 :isInArea ?area }")
+    page.click("#sparql-run")
+    expect(page.locator("#sparql-status")).to_contain_text("1 triple")
+    name, text = download(page, "Turtle")
+    assert name.endswith(".ttl")
+    assert "@prefix" in text and "area_black" in text, text
+
+
 def test_two_agents_side_by_side(page, agents):
     robot = agents("wb_robot", "robot")
     replace(robot, "C8", "isInArea", "area_red")
@@ -294,13 +333,16 @@ def test_objects_picked_from_above_where_kbreg_places_them(page):
         )
         at = {p["entity"]: p["position"][:2] for p in space["placements"]}
         assert at["blue_box"] == [2.1, -0.3], at
+        # perception moves the box (a write through the API): the view follows, no reload
+        page.fill("#reg-overlay", "")
+        page.click("#reg-run")
+        expect(blue).to_have_attribute("aria-label", "blue_box, Box at 2.1, -0.3")
+        place = {"place": {"subject": "blue_box", "translation": [0.5, 2.5, 0.8]}}
+        api("Facts/Update", {"agent": "wb_table", "changes": [place]})
+        expect(blue).to_have_attribute("aria-label", "blue_box, Box at 0.5, 2.5", timeout=5000)
+        expect(page.locator("#reg-top-caption")).to_contain_text("version 2")
     finally:
         api("Agents/DeleteAgent", {"name": "wb_table"})
-
-
-def open_options(page):
-    if not page.locator("#reg-options").evaluate("d => d.open"):
-        page.locator("#reg-options summary").click()
 
 
 def only_hearers(page, names):
@@ -316,8 +358,11 @@ def test_the_options_of_the_search_change_what_the_robot_says(page):
     page.locator("#reg-objects button", has_text="C2").first.click()
     card = page.locator("#reg-answers article", has_text="to human_0")
     expect(card.locator(".said").first).to_contain_text("the red cube in the red area")
-    # a colour-blind hearer: no colour
-    open_options(page)
+    # a colour-blind hearer: no colour (the options open from the keyboard, every field named)
+    page.locator("#reg-options summary").focus()
+    page.keyboard.press("Enter")
+    expect(page.locator("#reg-unusable")).to_be_visible()
+    assert unnamed(page) == []
     page.fill("#reg-unusable", "hasColor")
     page.click("#reg-run")
     said = card.locator(".said").first
