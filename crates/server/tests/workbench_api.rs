@@ -20,13 +20,17 @@ struct Local {
 
 impl Local {
     fn start(world: World) -> Local {
+        Local::start_with(world, Config::default())
+    }
+
+    fn start_with(world: World, config: Config) -> Local {
         let runtime = tokio::runtime::Builder::new_multi_thread()
             .worker_threads(2)
             .enable_all()
             .build()
             .unwrap();
         let server = runtime
-            .block_on(Server::local(Core::new(world, Config::default())))
+            .block_on(Server::local(Core::new(world, config)))
             .expect("binds loopback port 0");
         let http = server.http_addr().expect("an HTTP listener").unwrap();
         let (stop, stopped) = oneshot::channel::<()>();
@@ -42,11 +46,23 @@ impl Local {
 
     /// A POST of `body` as `content_type`: the status and the body (chunks joined).
     fn post(&self, path: &str, content_type: &str, body: &str) -> (u16, String) {
+        self.post_as(None, path, content_type, body)
+    }
+
+    /// A POST with a bearer token, when given.
+    fn post_as(
+        &self,
+        token: Option<&str>,
+        path: &str,
+        content_type: &str,
+        body: &str,
+    ) -> (u16, String) {
         let mut stream = TcpStream::connect(self.http).unwrap();
+        let auth = token.map_or(String::new(), |t| format!("Authorization: Bearer {t}\r\n"));
         write!(
             stream,
             "POST {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: {content_type}\r\n\
-             Content-Length: {}\r\nConnection: close\r\n\r\n{body}",
+             {auth}Content-Length: {}\r\nConnection: close\r\n\r\n{body}",
             body.len()
         )
         .unwrap();
@@ -411,4 +427,40 @@ fn set_profile_is_a_json_call_too() {
         (status, answer["code"].as_str()),
         (400, Some("INVALID_ARGUMENT"))
     );
+}
+
+#[test]
+fn tokens_guard_space_and_the_stream_by_agent() {
+    let token = "workbench-limited-0123456789";
+    let tokens =
+        kbreg_server::auth::Tokens::parse(&format!("viewer read human_0 {token}\n"), "test")
+            .unwrap();
+    let config = Config {
+        access: kbreg_server::auth::Access::Tokens(tokens),
+        ..Config::default()
+    };
+    let s = Local::start_with(pens_and_cups(), config);
+    let body = json!({ "agent": "robot" }).to_string();
+    let (status, _) = s.post("/api/space", "application/json", &body);
+    assert_eq!(status, 401);
+    let (status, text) = s.post_as(Some(token), "/api/space", "application/json", &body);
+    assert_eq!(status, 403, "{text}");
+    assert!(text.contains("may not touch agent `robot`"), "{text}");
+    let line = format!("{}\n", plan_line(None));
+    let (status, _) = s.post(
+        "/api/kbreg.v1.Reg/ReferStream",
+        "application/x-ndjson",
+        &line,
+    );
+    assert_eq!(status, 401);
+    let (status, text) = s.post_as(
+        Some(token),
+        "/api/kbreg.v1.Reg/ReferStream",
+        "application/x-ndjson",
+        &line,
+    );
+    assert_eq!(status, 200, "{text}");
+    let lines = ndjson(&text);
+    assert_eq!(lines.len(), 1, "{text}");
+    assert_eq!(lines[0]["code"], "PERMISSION_DENIED", "{text}");
 }
