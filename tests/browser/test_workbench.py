@@ -345,6 +345,66 @@ def test_objects_picked_from_above_where_kbreg_places_them(page):
         api("Agents/DeleteAgent", {"name": "wb_table"})
 
 
+def test_agents_made_from_files_forked_and_deleted_in_the_page(page, tmp_path):
+    scene = tmp_path / "boxes.ttl"
+    scene.write_text(POSES + pose("red_box", 0.2, 0.5) + pose("blue_box", 1.1, -0.3))
+    more = tmp_path / "more.ttl"
+    more.write_text(POSES + ":green_box a :Box ; :hasColour :green .\n:green rdfs:label \"green\"@en .\n" + pose("green_box", 0.6, 1.2))
+    for name in ("wb_files", "wb_files_copy"):
+        try:
+            api("Agents/DeleteAgent", {"name": name})
+        except urllib.error.HTTPError:
+            pass
+    page.on("dialog", lambda d: d.accept())
+    try:
+        open_page(page, "agents")
+        page.fill("#create-name", "wb_files")
+        page.set_input_files("#create-files", str(scene))
+        page.click("#create-run")
+        expect(page.locator("#agents-status")).to_contain_text("wb_files created")
+        expect(page.locator("#agents-detail")).to_contain_text("statements read from boxes.ttl")
+        row = page.locator("#agents-table tbody tr", has=page.locator("th", has_text="wb_files"))
+        expect(row.first).to_contain_text("core")
+        # the same name again: the server's refusal, said
+        page.fill("#create-name", "wb_files")
+        page.click("#create-run")
+        expect(page.locator("#agents-status")).to_have_class("status error")
+        expect(page.locator("#agents-status")).to_contain_text("wb_files")
+        # more files into it, another profile, a copy
+        page.select_option("#load-agent", "wb_files")
+        page.set_input_files("#load-files", str(more))
+        page.click("#load-run")
+        expect(page.locator("#agents-status")).to_contain_text("loaded into wb_files: now version 2")
+        page.select_option("#profile-agent", "wb_files")
+        page.select_option("#profile-name", "owl-rl")
+        page.click("#profile-run")
+        expect(page.locator("#agents-status")).to_contain_text("wb_files reasons by owl-rl now")
+        expect(page.locator("#agents-table tbody tr", has=page.locator("th", has_text="wb_files")).first).to_contain_text("owl-rl")
+        page.fill("#create-name", "wb_files_copy")
+        page.select_option("#create-fork", "wb_files")
+        page.click("#create-run")
+        expect(page.locator("#agents-status")).to_contain_text("wb_files_copy created as a copy of wb_files")
+        shot(page, "agents")
+        # the copy's geometry, from above: all three boxes
+        page.locator("#tab-reg").click()
+        only_hearers(page, ["wb_files_copy"])
+        page.check('input[name="reg-view"][value="top"]')
+        expect(page.locator("#reg-top g.pose")).to_have_count(3)
+        page.locator('#reg-top g.pose[data-entity="green_box"]').click()
+        expect(page.locator("#reg-answers .said").first).to_contain_text("green")
+        # deleted from the table
+        page.locator("#tab-agents").click()
+        page.get_by_role("button", name="delete wb_files_copy").click()
+        expect(page.locator("#agents-status")).to_contain_text("wb_files_copy deleted")
+        expect(page.locator("#agents li", has_text="wb_files_copy")).to_have_count(0, timeout=5000)
+    finally:
+        for name in ("wb_files", "wb_files_copy"):
+            try:
+                api("Agents/DeleteAgent", {"name": name})
+            except urllib.error.HTTPError:
+                pass
+
+
 def only_hearers(page, names):
     hearers = page.locator("#reg-hearers input")
     for i in range(hearers.count()):
@@ -487,7 +547,7 @@ def test_accessibility_basics(page):
     expect(page.locator("h1")).to_have_count(1)
     # the tabs by keyboard: arrows move between them, each panel has named controls
     page.locator("#tab-sparql").focus()
-    for tab in ["diff", "reg", "interpret"]:
+    for tab in ["diff", "reg", "interpret", "agents"]:
         page.keyboard.press("ArrowRight")
         expect(page.locator(f"#tab-{tab}")).to_be_focused()
         expect(page.locator(f"#tab-{tab}")).to_have_attribute("aria-selected", "true")
@@ -512,7 +572,7 @@ def test_accessibility_basics(page):
     expect(page.locator("#reg-answers article").first).to_be_visible()
     assert unnamed(page) == []
     # live regions announce results
-    for region in ["#sparql-status", "#diff-status", "#reg-status", "#dialogue"]:
+    for region in ["#sparql-status", "#diff-status", "#reg-status", "#dialogue", "#agents-status"]:
         assert page.get_attribute(region, "aria-live") == "polite", region
 
 

@@ -7,9 +7,10 @@ import { SparqlView } from "./sparql.js";
 import { DiffView } from "./diff.js";
 import { RegView } from "./reg.js";
 import { InterpretView } from "./interpret.js";
+import { AgentsView } from "./agents.js";
 import { EntityPanel } from "./entity.js";
 
-const TABS = ["sparql", "diff", "reg", "interpret"];
+const TABS = ["sparql", "diff", "reg", "interpret", "agents"];
 
 function select(tab, focus = false) {
   for (const t of TABS) {
@@ -80,7 +81,7 @@ async function start() {
   const diff = new DiffView({ onEntity });
   const reg = new RegView({ onEntity });
   const interpret = new InterpretView({ onEntity });
-  const views = [sparql, diff, reg, interpret];
+  const views = [sparql, diff, reg, interpret, new AgentsView()];
   const versions = new Map();
 
   const onAgents = (agents) => {

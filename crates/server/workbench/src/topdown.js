@@ -61,7 +61,7 @@ export class TopDown {
     }
     const items = space.placements;
     if (!items.length) {
-      fill(this.container, h("p", { class: "small" }, `${agent}'s beliefs hold no poses (SOMA's hasLocalization → a 6D pose, or KnowRob 1's perceptions): nothing to draw from above.`));
+      fill(this.container, h("p", { class: "small" }, `${agent}'s beliefs hold no poses (SOMA's hasLocalization → a 6D pose, or KnowRob 1's perceptions): nothing to draw from above. Load a scene with poses into an agent in the Agents tab.`));
       return;
     }
     const types = new Map(objects.map((o) => [o.name, o.type]));
