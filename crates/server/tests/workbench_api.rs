@@ -57,6 +57,18 @@ impl Local {
         content_type: &str,
         body: &str,
     ) -> (u16, String) {
+        let (status, _, body) = self.exchange(token, path, content_type, body);
+        (status, body)
+    }
+
+    /// A POST: the status, the head (lower-cased) and the body.
+    fn exchange(
+        &self,
+        token: Option<&str>,
+        path: &str,
+        content_type: &str,
+        body: &str,
+    ) -> (u16, String, String) {
         let mut stream = TcpStream::connect(self.http).unwrap();
         let auth = token.map_or(String::new(), |t| format!("Authorization: Bearer {t}\r\n"));
         write!(
@@ -71,17 +83,14 @@ impl Local {
         let text = String::from_utf8(raw).unwrap();
         let (head, rest) = text.split_once("\r\n\r\n").unwrap();
         let status = head[9..12].parse().unwrap();
-        let chunked = head
-            .to_ascii_lowercase()
-            .contains("transfer-encoding: chunked");
-        (
-            status,
-            if chunked {
-                unchunk(rest)
-            } else {
-                rest.to_string()
-            },
-        )
+        let head = head.to_ascii_lowercase();
+        let chunked = head.contains("transfer-encoding: chunked");
+        let body = if chunked {
+            unchunk(rest)
+        } else {
+            rest.to_string()
+        };
+        (status, head, body)
     }
 
     /// A JSON POST: the status and the body as JSON.
@@ -191,8 +200,11 @@ fn close(got: &Value, want: [f64; 3]) {
 #[test]
 fn space_gives_world_poses_shapes_and_the_viewpoint() {
     let s = Local::start(table_scene());
-    let (status, answer) = s.json("/api/space", &json!({ "agent": "robot" }));
-    assert_eq!(status, 200, "{answer}");
+    let body = json!({ "agent": "robot" }).to_string();
+    let (status, head, text) = s.exchange(None, "/api/space", "application/json", &body);
+    assert_eq!(status, 200, "{text}");
+    assert!(head.contains("server-timing: call;dur="), "{head}");
+    let answer: Value = serde_json::from_str(&text).unwrap();
     assert_eq!(answer["hypothetical"], false);
     // the cup, 0.5 along the table's x, which points along the world's y
     let cup = placement(&answer, "cup_1");

@@ -4,7 +4,7 @@
 //!
 //! The body names the agent and, optionally, a hypothetical change in the JSON API's form
 //! (`{"agent": "robot", "overlay": {"changes": [{"place": …}]}}`); the answer is the state's
-//! version, its viewpoint and its placements:
+//! version, its viewpoint and its placements (the time it took in `Server-Timing`):
 //!
 //! ```json
 //! {"agent": "robot", "version": 3, "hypothetical": false,
@@ -135,12 +135,19 @@ pub async fn space(
         let hypothetical = request.overlay.is_some_and(|o| !o.changes.is_empty());
         Ok::<_, Status>(answer(&agent, &kb, hypothetical))
     };
+    let started = std::time::Instant::now();
     match run(&core, core.call(None), work).await {
-        Ok(body) => (
-            [(header::CONTENT_TYPE, "application/json")],
-            body.to_string(),
-        )
-            .into_response(),
+        Ok(body) => {
+            let took = format!("call;dur={:.3}", started.elapsed().as_secs_f64() * 1e3);
+            (
+                [
+                    (header::CONTENT_TYPE, "application/json".to_string()),
+                    (header::HeaderName::from_static("server-timing"), took),
+                ],
+                body.to_string(),
+            )
+                .into_response()
+        }
         Err(status) => failure(status.code(), status.message()),
     }
 }
