@@ -36,6 +36,8 @@ fn is_ndjson(headers: &HeaderMap) -> bool {
 struct Lines<S> {
     body: S,
     buffer: Vec<u8>,
+    /// How much of `buffer` is known to hold no line end.
+    scanned: usize,
     limit: usize,
     ended: bool,
 }
@@ -44,20 +46,28 @@ impl<S> Lines<S>
 where
     S: futures_core::Stream<Item = Result<Bytes, axum::Error>> + Unpin,
 {
-    /// The next complete line (without its end), or what remains at the end of the body.
+    /// The next complete line (with its end), or what remains at the end of the body.
     async fn next_line(&mut self) -> Option<Result<Vec<u8>, Status>> {
         loop {
-            if let Some(end) = self.buffer.iter().position(|&b| b == b'\n') {
-                let line: Vec<u8> = self.buffer.drain(..=end).collect();
-                return Some(Ok(line));
-            }
-            if self.buffer.len() > self.limit {
+            // bytes already looked at hold no line end: each byte is looked at once
+            let end = self.buffer[self.scanned..]
+                .iter()
+                .position(|&b| b == b'\n')
+                .map(|at| at + self.scanned);
+            self.scanned = end.unwrap_or(self.buffer.len());
+            if end.unwrap_or(self.buffer.len()) > self.limit {
                 return Some(Err(Status::resource_exhausted(format!(
                     "a line is longer than the message limit ({} bytes)",
                     self.limit
                 ))));
             }
+            if let Some(end) = end {
+                let line: Vec<u8> = self.buffer.drain(..=end).collect();
+                self.scanned = 0;
+                return Some(Ok(line));
+            }
             if self.ended {
+                self.scanned = 0;
                 let rest = std::mem::take(&mut self.buffer);
                 return (!rest.is_empty()).then_some(Ok(rest));
             }
@@ -119,6 +129,7 @@ pub async fn refer_stream(
     let lines = Lines {
         body: body.into_data_stream(),
         buffer: Vec::new(),
+        scanned: 0,
         limit: core.config().max_message_bytes,
         ended: false,
     };
@@ -131,6 +142,7 @@ pub async fn refer_stream(
                     // nothing is read after a broken line
                     lines.ended = true;
                     lines.buffer.clear();
+                    lines.scanned = 0;
                     return Some((Err(e), lines));
                 }
             }
@@ -162,6 +174,7 @@ mod tests {
         let mut lines = Lines {
             body,
             buffer: Vec::new(),
+            scanned: 0,
             limit,
             ended: false,
         };
@@ -195,6 +208,10 @@ mod tests {
     fn a_line_over_the_limit_is_an_error() {
         let got = lines_of(&["{\"a\":1}\n", "0123456789", "0123456789"], 12);
         assert_eq!(got[0], Ok("{\"a\":1}\n".to_string()));
+        assert!(got[1].as_ref().unwrap_err().contains("12 bytes"), "{got:?}");
+        // a long line that arrives with its end in one chunk is too long all the same
+        let got = lines_of(&["{\"a\":1}\n01234567890123456789\n{\"b\":2}\n"], 12);
+        assert_eq!(got.len(), 2, "{got:?}");
         assert!(got[1].as_ref().unwrap_err().contains("12 bytes"), "{got:?}");
     }
 }
