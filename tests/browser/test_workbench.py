@@ -134,6 +134,12 @@ def test_a_query_shows_a_table_of_clickable_iris_a_graph_and_downloads(page):
     text = Path(download.value.path()).read_text()
     assert "<http://kbreg.org/onto#isInArea>" in text, text[:500]
     shot(page, "sparql-graph")
+    # a node of the graph opened by keyboard
+    page.locator("#sparql-results .graph").focus()
+    page.keyboard.press("Home")
+    first = page.locator("#sparql-results .graph-focus").text_content().split(" (")[0]
+    page.keyboard.press("Enter")
+    expect(page.locator("#entity-title")).to_have_text(first.lstrip(":"))
     # a malformed query: the parser's message, with its position
     page.locator("#sparql-editor .cm-content").click()
     page.keyboard.press("Control+a")
@@ -244,10 +250,21 @@ def test_what_the_robot_would_say_to_each_hearer(page, agents):
     page.fill("#reg-overlay", "\n+ C8 noSuchProperty area_red")
     page.click("#reg-run")
     expect(card.locator(".status.error")).to_contain_text("(line 2)")
-    # the graph of the hearer's objects
+    # the graph of the hearer's objects; by keyboard, an object picked as a click picks it
     page.fill("#reg-overlay", "")
     page.check('input[name="reg-view"][value="graph"]')
     expect(page.locator("#reg-graph canvas").first).to_be_attached()
+    live = page.locator("#reg-graph + .graph-focus")
+    expect(live).to_contain_text("arrow keys")
+    page.locator("#reg-graph").focus()
+    for _ in range(100):
+        page.keyboard.press("ArrowRight")
+        if live.text_content().lstrip(":").startswith("C11 ("):
+            break
+    expect(live).to_contain_text("C11 (")
+    page.keyboard.press("Enter")
+    expect(page.locator("#reg-target")).to_have_value("C11")
+    expect(page.locator("#reg-status")).to_contain_text("C11: 2 answers")
 
 
 POSES = """@prefix soma: <http://www.ease-crc.org/ont/SOMA.owl#> .

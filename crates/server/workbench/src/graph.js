@@ -26,6 +26,7 @@ const STYLE = [
   { selector: "node.literal", style: { "background-color": "#e3e3e3", shape: "rectangle" } },
   { selector: "node.selected", style: { "background-color": "#e5735c", color: "#fff" } },
   { selector: "node.distractor", style: { "background-color": "#f2b134" } },
+  { selector: "node.focused", style: { "border-width": 3, "border-color": "#1d5fa8" } },
   {
     selector: "edge",
     style: {
@@ -83,7 +84,48 @@ export function drawGraph(container, triples, { onNode }) {
     const iri = e.target.data("iri");
     if (iri) onNode(iri);
   });
+  keyboard(container, cy, onNode);
   return cy;
+}
+
+/**
+ * The graph by keyboard: focused, the arrows (and Home, End) move among the IRI nodes in the
+ * order of their labels, each announced in a live line under the graph; Enter or Space picks
+ * it, as a click does.
+ */
+function keyboard(container, cy, onNode) {
+  const order = cy
+    .nodes()
+    .filter((n) => n.data("iri"))
+    .sort((a, b) => a.data("label").localeCompare(b.data("label"), "en", { numeric: true }));
+  let live = container.nextElementSibling;
+  if (!live?.classList.contains("graph-focus")) {
+    live = document.createElement("p");
+    live.className = "small graph-focus";
+    live.setAttribute("aria-live", "polite");
+    container.after(live);
+  }
+  live.textContent = order.length ? "Focus the graph, then the arrow keys move among its nodes and Enter picks one." : "";
+  container.tabIndex = 0;
+  let at = -1;
+  const move = (to) => {
+    if (!order.length) return;
+    order.removeClass("focused");
+    at = (to + order.length) % order.length;
+    const n = order[at];
+    n.addClass("focused");
+    live.textContent = `${n.data("label")} (${at + 1} of ${order.length}): Enter picks it`;
+  };
+  // one handler per container, however often it is drawn again
+  container.onkeydown = (e) => {
+    const step = { ArrowRight: 1, ArrowDown: 1, ArrowLeft: -1, ArrowUp: -1 }[e.key];
+    if (step) move(at + step);
+    else if (e.key === "Home") move(0);
+    else if (e.key === "End") move(order.length - 1);
+    else if ((e.key === "Enter" || e.key === " ") && at >= 0) onNode(order[at].data("iri"));
+    else return;
+    e.preventDefault();
+  };
 }
 
 /** Marks the node of `iri` as selected, and those of `others` as distractors. */
