@@ -994,3 +994,32 @@ async fn silent_connections_do_not_lock_real_clients_out() {
     );
     drop(silent);
 }
+
+/// The listener's connection limits (`--idle-timeout`, `--max-connections`): slow headers
+/// and idle connections are closed, and the endpoint still answers.
+#[test]
+fn slow_headers_and_idle_connections_are_closed() {
+    use std::io::{Read, Write};
+    use std::net::TcpStream;
+    use support::http::http_addr;
+    let s = Server::start_with_http(&["--idle-timeout", "1", "--max-connections", "4"]);
+    let addr = http_addr(&s).to_string();
+    let mut slow: Vec<TcpStream> = (0..6)
+        .map(|_| {
+            let mut t = TcpStream::connect(&addr).unwrap();
+            t.write_all(b"GET /sparql?query=ASK%20%7B%7D HTTP/1.1\r\nHost: localhost\r\n")
+                .unwrap();
+            t
+        })
+        .collect();
+    std::thread::sleep(Duration::from_millis(1800));
+    for t in &mut slow {
+        t.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+        let mut buf = Vec::new();
+        let _ = t.read_to_end(&mut buf); // closed: end of stream or a reset, never a hang
+    }
+    assert!(
+        s.get("/agents/robot/sparql?query=ASK%20%7B%7D", None)
+            .boolean()
+    );
+}

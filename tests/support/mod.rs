@@ -5,6 +5,7 @@
 pub mod certs;
 #[path = "../../crates/server/tests/support/common.rs"]
 mod common;
+#[path = "../../crates/server/tests/support/http.rs"]
 pub mod http;
 #[allow(unused_imports)] // each test crate uses part of it
 pub use common::*;

@@ -5,6 +5,7 @@
 #![allow(dead_code)]
 
 mod common;
+pub mod http;
 #[allow(unused_imports)] // each test crate uses part of it
 pub use common::*;
 
@@ -51,9 +52,22 @@ pub struct Server {
 
 impl Server {
     /// The service on the bundled scene, configured by `flags` (`kbreg serve`'s: `--tokens`,
-    /// `--allow-load`, `--cursor-ttl`, `--max-cursors`, `--max-message-mib`).
+    /// `--allow-load`, `--cursor-ttl`, `--max-cursors`, `--max-message-mib`), or on the
+    /// agents `--agent NAME=FILE` name instead.
     pub fn start(flags: &[&str]) -> Server {
-        Server::on(bundled_world(), config(flags))
+        let (config, agents) = config(flags);
+        let world = if agents.is_empty() {
+            bundled_world()
+        } else {
+            let world = World::new();
+            for (name, file) in agents {
+                world
+                    .create_agent_from(&name, &[], &[file])
+                    .expect("the agent's file loads");
+            }
+            world
+        };
+        Server::on(world, config)
     }
 
     /// The same, the SPARQL endpoint's address given too.
@@ -95,6 +109,21 @@ impl Server {
         }
     }
 
+    /// Stops the server; true if it stopped within `within`.
+    pub fn stop(&mut self, within: Duration) -> bool {
+        if let Some(stop) = self.stop.take() {
+            let _ = stop.send(());
+        }
+        let started = std::time::Instant::now();
+        while self.thread.as_ref().is_some_and(|t| !t.is_finished()) {
+            if started.elapsed() > within {
+                return false;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        true
+    }
+
     /// A gRPC channel to the server.
     pub async fn channel(&self) -> Channel {
         Channel::from_shared(format!("http://{}", self.grpc))
@@ -116,9 +145,11 @@ impl Drop for Server {
     }
 }
 
-/// The configuration `kbreg serve` makes of `flags` (those the tests use).
-fn config(flags: &[&str]) -> Config {
+/// The configuration `kbreg serve` makes of `flags` (those the tests use), and the agents
+/// they name.
+fn config(flags: &[&str]) -> (Config, Vec<(String, PathBuf)>) {
     let mut config = Config::default();
+    let mut agents = Vec::new();
     let mut flags = flags.iter();
     while let Some(flag) = flags.next() {
         let value = *flags
@@ -137,8 +168,12 @@ fn config(flags: &[&str]) -> Config {
             "--cursor-ttl" => config.cursor_ttl = Duration::from_secs_f64(seconds()),
             "--max-cursors" => config.max_cursors = count(),
             "--max-message-mib" => config.max_message_bytes = count() << 20,
+            "--agent" => {
+                let (name, file) = value.split_once('=').expect("--agent NAME=FILE");
+                agents.push((name.to_owned(), PathBuf::from(file)));
+            }
             other => panic!("the in-process server takes no {other}"),
         }
     }
-    config
+    (config, agents)
 }

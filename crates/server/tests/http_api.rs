@@ -397,10 +397,7 @@ fn the_event_stream_follows_writes_and_ends_at_shutdown() {
     let third = events.next();
     assert_eq!(version_of(&third, "plan"), 1, "{third}");
     // an open stream does not hold the server up
-    let status = s
-        .terminate(Duration::from_secs(5))
-        .expect("exits within 5 s");
-    assert!(status.success(), "{status:?}");
+    assert!(s.stop(Duration::from_secs(5)), "stops within 5 s");
 }
 
 const READER: &str = "reader-0123456789abcdef";

@@ -5,9 +5,6 @@
 //! seen across HTTP and gRPC.
 
 use percent_encoding::{NON_ALPHANUMERIC, utf8_percent_encode};
-use std::io::{Read, Write};
-use std::net::TcpStream;
-use std::time::Duration;
 
 mod support;
 use support::Server;
@@ -789,27 +786,6 @@ fn long_flat_requests_are_400s_and_the_server_stays_up() {
                 r.body
             );
         }
-    }
-    assert!(s.get(&query_url(ROBOT, "ASK {}"), None).boolean());
-}
-
-#[test]
-fn slow_headers_and_idle_connections_are_closed() {
-    let s = Server::start_with_http(&["--idle-timeout", "1", "--max-connections", "4"]);
-    let addr = http_addr(&s).to_string();
-    let mut slow: Vec<TcpStream> = (0..6)
-        .map(|_| {
-            let mut t = TcpStream::connect(&addr).unwrap();
-            t.write_all(b"GET /sparql?query=ASK%20%7B%7D HTTP/1.1\r\nHost: localhost\r\n")
-                .unwrap();
-            t
-        })
-        .collect();
-    std::thread::sleep(Duration::from_millis(1800));
-    for t in &mut slow {
-        t.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
-        let mut buf = Vec::new();
-        let _ = t.read_to_end(&mut buf); // closed: end of stream or a reset, never a hang
     }
     assert!(s.get(&query_url(ROBOT, "ASK {}"), None).boolean());
 }
