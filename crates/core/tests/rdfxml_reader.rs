@@ -62,10 +62,32 @@ fn render(triples: &[RawTriple]) -> Vec<String> {
 }
 
 /// Parses `text`, which must succeed, and renders its triples.
-fn triples(text: &str) -> Vec<String> {
+fn triples(text: &str) -> Rendered {
     match parse(text) {
-        Ok(triples) => render(&triples),
+        Ok(triples) => Rendered(render(&triples)),
         Err(e) => panic!("parse failed at line {}: {}", e.line, e.message),
+    }
+}
+
+/// Rendered triples, equal to a list that holds the same ones in any order: the reader
+/// promises no order (it gives oxrdfxml's).
+#[derive(Debug)]
+struct Rendered(Vec<String>);
+
+impl std::ops::Deref for Rendered {
+    type Target = Vec<String>;
+    fn deref(&self) -> &Vec<String> {
+        &self.0
+    }
+}
+
+impl<T: AsRef<str>, const N: usize> PartialEq<[T; N]> for Rendered {
+    fn eq(&self, other: &[T; N]) -> bool {
+        let mut mine: Vec<&str> = self.0.iter().map(String::as_str).collect();
+        let mut theirs: Vec<&str> = other.iter().map(AsRef::as_ref).collect();
+        mine.sort_unstable();
+        theirs.sort_unstable();
+        mine == theirs
     }
 }
 
@@ -76,7 +98,7 @@ fn doc(extra: &str, body: &str) -> String {
 
 /// Reads `body` in an `rdf:RDF` element with `extra` declarations, which must succeed, and
 /// renders its triples.
-fn reads(extra: &str, body: &str) -> Vec<String> {
+fn reads(extra: &str, body: &str) -> Rendered {
     triples(&doc(extra, body))
 }
 
@@ -337,16 +359,17 @@ fn parse_type_collection() {
 </rdf:Description>"#
         ),
         [
-            "3 _:1 <owl:members> _:2",
-            "4 _:2 <rdf:first> <http://ex.org/A>",
-            "5 _:2 <rdf:rest> _:3",
-            "5 _:3 <rdf:first> <http://ex.org/B>",
-            "6 _:3 <rdf:rest> _:4",
-            "6 _:4 <rdf:first> _:5",
-            "6 _:5 <rdf:type> <http://ex.org/Thing>",
-            "6 _:4 <rdf:rest> <rdf:nil>",
-            "8 _:1 <http://ex.org/empty> <rdf:nil>",
-            "9 _:1 <http://ex.org/empty2> <rdf:nil>",
+            // the list is made where the collection ends, with the collection's line
+            "3 _:2 <owl:members> _:3",
+            "3 _:3 <rdf:first> <http://ex.org/A>",
+            "3 _:3 <rdf:rest> _:4",
+            "3 _:4 <rdf:first> <http://ex.org/B>",
+            "3 _:4 <rdf:rest> _:5",
+            "3 _:5 <rdf:first> _:1",
+            "6 _:1 <rdf:type> <http://ex.org/Thing>",
+            "3 _:5 <rdf:rest> <rdf:nil>",
+            "8 _:2 <http://ex.org/empty> <rdf:nil>",
+            "9 _:2 <http://ex.org/empty2> <rdf:nil>",
         ]
     );
 }
@@ -919,4 +942,25 @@ fn lines_survive_the_rewrite() {
     let e = failure(&broken);
     assert_eq!(e.line, 10, "{}", e.message);
     assert!(e.message.contains("Unexpected text"), "{}", e.message);
+}
+
+#[test]
+fn a_byte_order_mark_is_no_part_of_the_document() {
+    // found by the differential fuzz target: a BOM then a carriage return cut a character
+    let body = "<rdf:Description rdf:about=\"http://ex.org/a\"><ex:p>v</ex:p></rdf:Description>";
+    let starts = [
+        ("\u{feff}", 2),
+        ("\u{feff}\r", 3),
+        ("\u{feff}\r\n<?xml version=\"1.0\"?>\r", 4),
+    ];
+    for (start, line) in starts {
+        assert_eq!(
+            triples(&format!("{start}{}", doc("", body))),
+            [format!("{line} <http://ex.org/a> <http://ex.org/p> \"v\"")]
+        );
+    }
+    // and garbage after one, with no element, says nothing (it panicked)
+    let garbage =
+        "\u{feff}\r<?xml ve\0\0\0\0\0\0\0\u{1}rsion=\"1.0\"?>\n<!DOCTYPE rdg/1999/0m/2>\n";
+    assert!(parse(garbage).is_ok_and(|t| t.is_empty()));
 }

@@ -252,11 +252,9 @@ fn bad_input_is_a_4xx_naming_the_bad_part() {
     assert!(r.body.contains("EOF while parsing"), "{}", r.body);
     let r = post(&s, "Reg/Refer", &[], "[1, 2]");
     assert_eq!(r.status, 400, "{r:?}");
-    // no such method, a streaming one, another package
+    // no such method, another package (ReferStream has a route of its own: NDJSON)
     let m = refusal(&s, "Reg/Guess", &json!({}), 404, "NOT_FOUND");
     assert!(m.contains("Reg/Guess") && m.contains("Reg/Refer"), "{m}");
-    let m = refusal(&s, "Reg/ReferStream", &json!({}), 404, "NOT_FOUND");
-    assert!(m.contains("no unary method"), "{m}");
     let r = s.request(
         "POST",
         "/api/grpc.health.v1.Health/Check",
@@ -399,10 +397,7 @@ fn the_event_stream_follows_writes_and_ends_at_shutdown() {
     let third = events.next();
     assert_eq!(version_of(&third, "plan"), 1, "{third}");
     // an open stream does not hold the server up
-    let status = s
-        .terminate(Duration::from_secs(5))
-        .expect("exits within 5 s");
-    assert!(status.success(), "{status:?}");
+    assert!(s.stop(Duration::from_secs(5)), "stops within 5 s");
 }
 
 const READER: &str = "reader-0123456789abcdef";
