@@ -8,7 +8,7 @@ use std::process::ExitCode;
 
 /// Arguments of `kbreg convert`.
 #[derive(clap::Args, Debug)]
-pub struct ConvertArgs {
+pub(super) struct ConvertArgs {
     #[command(flatten)]
     load: LoadArgs,
     /// Common-ground files loaded first: the output then holds only what `--load` adds to
@@ -30,7 +30,7 @@ fn command_line() -> String {
 }
 
 /// Runs `kbreg convert`.
-pub fn run(args: ConvertArgs) -> anyhow::Result<ExitCode> {
+pub(super) fn run(args: ConvertArgs) -> anyhow::Result<ExitCode> {
     let world = kbreg_core::World::new();
     let full = world.create_agent_from(&args.load.agent, &args.base, &args.load.files)?;
     let base = if args.base.is_empty() {
@@ -81,7 +81,7 @@ pub fn run(args: ConvertArgs) -> anyhow::Result<ExitCode> {
 
 /// Arguments of `kbreg convert-gre3d3`.
 #[derive(clap::Args, Debug)]
-pub struct Gre3d3Args {
+pub(super) struct Gre3d3Args {
     /// The scene annotation (`gre3d3_scenes.json`).
     #[arg(long)]
     scenes: PathBuf,
@@ -91,7 +91,7 @@ pub struct Gre3d3Args {
 }
 
 /// Runs `kbreg convert-gre3d3`.
-pub fn run_gre3d3(args: Gre3d3Args) -> anyhow::Result<ExitCode> {
+pub(super) fn run_gre3d3(args: Gre3d3Args) -> anyhow::Result<ExitCode> {
     let scenes = gre3d3::read_scenes(&args.scenes).map_err(anyhow::Error::msg)?;
     let source = args.scenes.display().to_string();
     let written = gre3d3::write_scenes(&scenes, &source, &args.out).map_err(anyhow::Error::msg)?;
@@ -116,7 +116,7 @@ pub fn run_gre3d3(args: Gre3d3Args) -> anyhow::Result<ExitCode> {
 
 /// Arguments of `kbreg convert-tuna`.
 #[derive(clap::Args, Debug)]
-pub struct TunaArgs {
+pub(super) struct TunaArgs {
     /// The singular trials (`tuna_singular.jsonl`).
     #[arg(long)]
     trials: PathBuf,
@@ -127,7 +127,7 @@ pub struct TunaArgs {
 
 /// Runs `kbreg convert-tuna`: writes the files, then loads each trial with the vocabulary
 /// and checks its target is there.
-pub fn run_tuna(args: TunaArgs) -> anyhow::Result<ExitCode> {
+pub(super) fn run_tuna(args: TunaArgs) -> anyhow::Result<ExitCode> {
     let trials = tuna::read_trials(&args.trials).map_err(anyhow::Error::msg)?;
     let source = args.trials.display().to_string();
     let written = tuna::write_trials(&trials, &source, &args.out).map_err(anyhow::Error::msg)?;
@@ -152,7 +152,7 @@ pub fn run_tuna(args: TunaArgs) -> anyhow::Result<ExitCode> {
 
 /// Arguments of `kbreg convert-scalise`.
 #[derive(clap::Args, Debug)]
-pub struct ScaliseArgs {
+pub(super) struct ScaliseArgs {
     /// The reconstructed configurations (`scalise_scenes.json`).
     #[arg(long)]
     scenes: PathBuf,
@@ -163,7 +163,7 @@ pub struct ScaliseArgs {
 
 /// Runs `kbreg convert-scalise`: writes one ontology per configuration, then loads each and
 /// checks its targets are there.
-pub fn run_scalise(args: ScaliseArgs) -> anyhow::Result<ExitCode> {
+pub(super) fn run_scalise(args: ScaliseArgs) -> anyhow::Result<ExitCode> {
     let scenes = scalise::read_scenes(&args.scenes).map_err(anyhow::Error::msg)?;
     let source = args.scenes.display().to_string();
     let written = scalise::write_scenes(&scenes, &source, &args.out).map_err(anyhow::Error::msg)?;

@@ -13,7 +13,7 @@ use std::process::ExitCode;
 
 /// Arguments of `kbreg dump`.
 #[derive(clap::Args, Debug)]
-pub struct DumpArgs {
+pub(super) struct DumpArgs {
     /// The store's directory (the default is `kbreg serve`'s).
     #[arg(long, value_name = "DIR")]
     data: Option<PathBuf>,
@@ -27,7 +27,7 @@ pub struct DumpArgs {
 
 /// Arguments of `kbreg restore`.
 #[derive(clap::Args, Debug)]
-pub struct RestoreArgs {
+pub(super) struct RestoreArgs {
     /// The new store's directory (must not hold a store).
     #[arg(long, value_name = "DIR")]
     data: Option<PathBuf>,
@@ -37,7 +37,7 @@ pub struct RestoreArgs {
 
 /// Arguments of `kbreg repair`.
 #[derive(clap::Args, Debug)]
-pub struct RepairArgs {
+pub(super) struct RepairArgs {
     /// The store's directory (the default is `kbreg serve`'s); no server may be running on
     /// it.
     #[arg(long, value_name = "DIR")]
@@ -49,7 +49,7 @@ fn data_dir(data: &Option<PathBuf>) -> PathBuf {
 }
 
 /// Runs `kbreg dump`.
-pub fn run_dump(args: DumpArgs) -> anyhow::Result<ExitCode> {
+pub(super) fn run_dump(args: DumpArgs) -> anyhow::Result<ExitCode> {
     let dir = data_dir(&args.data);
     if !dir.is_dir() {
         anyhow::bail!("{} holds no store", dir.display());
@@ -84,7 +84,7 @@ pub fn run_dump(args: DumpArgs) -> anyhow::Result<ExitCode> {
 }
 
 /// Runs `kbreg restore`.
-pub fn run_restore(args: RestoreArgs) -> anyhow::Result<ExitCode> {
+pub(super) fn run_restore(args: RestoreArgs) -> anyhow::Result<ExitCode> {
     let dir = data_dir(&args.data);
     let (text, source) = if args.file.as_os_str() == "-" {
         let mut text = String::new();
@@ -112,7 +112,7 @@ pub fn run_restore(args: RestoreArgs) -> anyhow::Result<ExitCode> {
 
 /// Runs `kbreg repair`: what the store lost, where its bytes were kept, how far versions
 /// moved.
-pub fn run_repair(args: RepairArgs) -> anyhow::Result<ExitCode> {
+pub(super) fn run_repair(args: RepairArgs) -> anyhow::Result<ExitCode> {
     let dir = data_dir(&args.data);
     let report = Store::repair(&dir)?;
     eprintln!("set aside: {}", report.lost);

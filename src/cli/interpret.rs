@@ -11,7 +11,7 @@ use std::process::ExitCode;
 
 /// Arguments of `kbreg interpret`.
 #[derive(clap::Args, Debug)]
-pub struct InterpretArgs {
+pub(super) struct InterpretArgs {
     /// The speaker's beliefs (`--agent` names the speaker).
     #[command(flatten)]
     load: LoadArgs,
@@ -52,7 +52,7 @@ fn show(i: &Interpretation, json: bool) -> anyhow::Result<()> {
 }
 
 /// Runs `kbreg interpret`: exit status 0 when the last turn resolved, 2 when it did not.
-pub fn run(mut args: InterpretArgs) -> anyhow::Result<ExitCode> {
+pub(super) fn run(mut args: InterpretArgs) -> anyhow::Result<ExitCode> {
     if args.text.is_none() && args.triple.is_empty() {
         args.text = args.load.trailing_text();
     }

@@ -64,7 +64,7 @@ enum Command {
 
 /// Files and the agent they load into, shared by several subcommands.
 #[derive(clap::Args, Debug, Clone)]
-pub struct LoadArgs {
+pub(crate) struct LoadArgs {
     /// Ontology files or directories (Turtle, N-Triples, RDF/XML, Ontologenius RDF/XML).
     #[arg(long = "load", short = 'l', required = true, num_args = 1..)]
     pub files: Vec<PathBuf>,
@@ -87,7 +87,7 @@ impl LoadArgs {
     /// The text that followed the files (`--load a.owl b.owl 'the red cube'`): `--load` takes
     /// several values, so a trailing text lands among them; it is the last value when that
     /// names no file (and another value is left for `--load`).
-    pub fn trailing_text(&mut self) -> Option<String> {
+    pub(crate) fn trailing_text(&mut self) -> Option<String> {
         match self.files.last() {
             Some(last) if !last.exists() && self.files.len() > 1 => {
                 self.files.pop().map(|p| p.to_string_lossy().into_owned())
@@ -98,7 +98,9 @@ impl LoadArgs {
 
     /// A world with one agent holding the files; what the load did is said on standard
     /// error (see [`create_agent_saying`]).
-    pub fn world(&self) -> anyhow::Result<(kbreg_core::World, std::sync::Arc<kbreg_core::Agent>)> {
+    pub(crate) fn world(
+        &self,
+    ) -> anyhow::Result<(kbreg_core::World, std::sync::Arc<kbreg_core::Agent>)> {
         let world = kbreg_core::World::new();
         let agent =
             create_agent_saying(&world, &self.agent, &self.files, self.dialect, self.profile)?;
@@ -108,7 +110,7 @@ impl LoadArgs {
 
 /// Creates an agent from files, and says on standard error what the load did when there is
 /// more to say than "read" (the dialect, imports, names met by local name, triples left out).
-pub fn create_agent_saying(
+pub(crate) fn create_agent_saying(
     world: &kbreg_core::World,
     agent: &str,
     files: &[PathBuf],
@@ -128,7 +130,7 @@ pub fn create_agent_saying(
 
 /// One line on what a profile beyond `core` reasons with, leaves out, and finds
 /// inconsistent.
-pub fn reasoning_summary(kb: &kbreg_core::Snapshot) -> Option<String> {
+pub(crate) fn reasoning_summary(kb: &kbreg_core::Snapshot) -> Option<String> {
     let read = kb.schema().read_axioms()?;
     let list = |m: &std::collections::BTreeMap<String, usize>| {
         m.iter()
@@ -153,7 +155,7 @@ pub fn reasoning_summary(kb: &kbreg_core::Snapshot) -> Option<String> {
 }
 
 /// One paragraph on what a load did beyond reading its files, if anything.
-pub fn load_summary(report: &kbreg_core::LoadReport) -> Option<String> {
+pub(crate) fn load_summary(report: &kbreg_core::LoadReport) -> Option<String> {
     let mut notes = Vec::new();
     if report.dialect == Dialect::Ontologenius {
         notes.push(format!(
@@ -201,7 +203,7 @@ pub fn load_summary(report: &kbreg_core::LoadReport) -> Option<String> {
 }
 
 /// Parses arguments and runs the subcommand.
-pub fn main() -> ExitCode {
+pub(crate) fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Console(args) => console::run(args),

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 /// Arguments of `kbreg query`.
 #[derive(clap::Args, Debug)]
-pub struct QueryArgs {
+pub(super) struct QueryArgs {
     #[command(flatten)]
     load: LoadArgs,
     /// Output format: table, json, xml, csv, tsv (ttl or nt for CONSTRUCT/DESCRIBE).
@@ -31,7 +31,7 @@ impl QueryArgs {
 }
 
 /// Runs `kbreg query`.
-pub fn run(args: QueryArgs) -> anyhow::Result<ExitCode> {
+pub(super) fn run(args: QueryArgs) -> anyhow::Result<ExitCode> {
     let (update, format) = (args.update, args.format.clone());
     let (load, text) = args.split()?;
     let (world, agent) = load.world()?;

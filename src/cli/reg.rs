@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 
 /// Arguments of `kbreg reg`.
 #[derive(clap::Args, Debug)]
-pub struct RegArgs {
+pub(super) struct RegArgs {
     #[command(flatten)]
     load: LoadArgs,
     /// The entity to refer to.
@@ -72,7 +72,7 @@ pub struct RegArgs {
 
 /// The styles of `--style`.
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum StyleArg {
+pub(super) enum StyleArg {
     /// The cheapest expression for the hearer.
     Optimal,
     /// What people would say (kbreg's model of people).
@@ -237,7 +237,7 @@ fn json_line(a: &RegAnswer, micros: f64) -> serde_json::Value {
 }
 
 /// Runs `kbreg reg`.
-pub fn run(args: RegArgs) -> anyhow::Result<ExitCode> {
+pub(super) fn run(args: RegArgs) -> anyhow::Result<ExitCode> {
     let (_world, agent) = args.load.world()?;
     let kb: Arc<Snapshot> = agent.snapshot();
     let engine = RegEngine::new();

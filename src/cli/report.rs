@@ -12,7 +12,7 @@ use std::process::ExitCode;
 
 /// Arguments of `kbreg load-report`.
 #[derive(clap::Args, Debug)]
-pub struct LoadReportArgs {
+pub(super) struct LoadReportArgs {
     /// Ontology files (or directories), each loaded alone into a fresh agent.
     #[arg(required = true, num_args = 1..)]
     files: Vec<PathBuf>,
@@ -117,7 +117,7 @@ fn one(file: &Path, dialect: Dialect, profile: Profile) -> Result<Value, String>
 /// the spatial facts derived, or null; with `--profile` beyond `core`, `"reasoning"`: the
 /// profile, the axioms its rules use and leave out, the inconsistencies), or `{"file",
 /// "error"}` for a file that did not load; the exit status is 1 when any did not.
-pub fn run(args: LoadReportArgs) -> anyhow::Result<ExitCode> {
+pub(super) fn run(args: LoadReportArgs) -> anyhow::Result<ExitCode> {
     let mut failed = false;
     for file in &args.files {
         let line = match one(file, args.dialect, args.profile) {

@@ -11,7 +11,7 @@ use std::sync::Arc;
 
 /// The flags.
 #[derive(clap::Args, Debug)]
-pub struct Security {
+pub(super) struct Security {
     /// Bearer tokens, one a line: `NAME ROLE AGENTS TOKEN` (role read, write or admin; agents
     /// `*` or a comma-separated list). Every call then needs `authorization: Bearer TOKEN`
     /// (gRPC metadata or HTTP header), except health checks and reflection.
@@ -30,7 +30,7 @@ pub struct Security {
 }
 
 /// What the flags set up: who may call, and the TLS identity of both listeners.
-pub struct Secured {
+pub(super) struct Secured {
     /// Who may call.
     pub access: Access,
     /// The certificate and key, when TLS is on.
@@ -40,7 +40,11 @@ pub struct Secured {
 impl Security {
     /// Reads the token file and the certificate, and checks the addresses against the
     /// public-bind rule.
-    pub fn load(&self, grpc: SocketAddr, http: Option<SocketAddr>) -> anyhow::Result<Secured> {
+    pub(super) fn load(
+        &self,
+        grpc: SocketAddr,
+        http: Option<SocketAddr>,
+    ) -> anyhow::Result<Secured> {
         let access = match &self.tokens {
             Some(path) => {
                 warn_if_readable_by_others(path);
@@ -103,7 +107,10 @@ impl Security {
 
 impl Secured {
     /// The TLS configuration of a listener speaking `alpn`, when TLS is on.
-    pub fn server_config(&self, alpn: &[u8]) -> anyhow::Result<Option<Arc<tls::ServerConfig>>> {
+    pub(super) fn server_config(
+        &self,
+        alpn: &[u8],
+    ) -> anyhow::Result<Option<Arc<tls::ServerConfig>>> {
         self.tls
             .as_ref()
             .map(|t| t.server_config(alpn).map_err(anyhow::Error::msg))

@@ -15,7 +15,7 @@ const FILE: &str = "seeds.txt";
 
 /// One agent's seeding.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Seeded {
+pub(super) struct Seeded {
     /// The version the agent had once seeded.
     pub version: u64,
     /// A digest of the files' paths and bytes.
@@ -26,13 +26,13 @@ pub struct Seeded {
 
 /// The record of a store's startup agents.
 #[derive(Debug, Default)]
-pub struct Seeds {
+pub(super) struct Seeds {
     agents: BTreeMap<String, Seeded>,
 }
 
 impl Seeds {
     /// The record in `dir` (empty when there is none).
-    pub fn read(dir: &Path) -> Seeds {
+    pub(super) fn read(dir: &Path) -> Seeds {
         let mut seeds = Seeds::default();
         let Ok(text) = std::fs::read_to_string(dir.join(FILE)) else {
             return seeds;
@@ -61,17 +61,17 @@ impl Seeds {
     }
 
     /// The agent's seeding, if recorded.
-    pub fn get(&self, agent: &str) -> Option<&Seeded> {
+    pub(super) fn get(&self, agent: &str) -> Option<&Seeded> {
         self.agents.get(agent)
     }
 
     /// Records an agent's seeding.
-    pub fn set(&mut self, agent: &str, seeded: Seeded) {
+    pub(super) fn set(&mut self, agent: &str, seeded: Seeded) {
         self.agents.insert(agent.to_string(), seeded);
     }
 
     /// Writes the record into `dir` (a temporary file renamed over the old one).
-    pub fn write(&self, dir: &Path) -> std::io::Result<()> {
+    pub(super) fn write(&self, dir: &Path) -> std::io::Result<()> {
         let tmp = dir.join(format!("{FILE}.tmp"));
         let mut out = std::fs::File::create(&tmp)?;
         writeln!(
@@ -103,7 +103,7 @@ fn fnv(hash: u64, bytes: &[u8]) -> u64 {
 const FNV_START: u64 = 0xcbf2_9ce4_8422_2325;
 
 /// A digest of named texts (the bundled scene).
-pub fn digest_texts(texts: &[(&str, &str)]) -> u64 {
+pub(super) fn digest_texts(texts: &[(&str, &str)]) -> u64 {
     texts.iter().fold(FNV_START, |h, (name, text)| {
         fnv(fnv(fnv(h, name.as_bytes()), &[0]), text.as_bytes())
     })
@@ -111,7 +111,7 @@ pub fn digest_texts(texts: &[(&str, &str)]) -> u64 {
 
 /// The files of `paths` (directories expanded as a load expands them), with a digest of
 /// their real paths and bytes.
-pub fn digest_files(paths: &[PathBuf]) -> anyhow::Result<(Vec<String>, u64)> {
+pub(super) fn digest_files(paths: &[PathBuf]) -> anyhow::Result<(Vec<String>, u64)> {
     let files = kbreg_core::load::expand_paths(paths)?;
     let mut hash = FNV_START;
     let mut names = Vec::with_capacity(files.len());

@@ -20,7 +20,7 @@ use std::time::Duration;
 
 /// Arguments of `kbreg serve`.
 #[derive(clap::Args, Debug)]
-pub struct ServeArgs {
+pub(super) struct ServeArgs {
     /// Address to listen on (`127.0.0.1:0` picks a free port; the bound address is printed).
     #[arg(long, default_value = "127.0.0.1:50051")]
     addr: SocketAddr,
@@ -430,7 +430,7 @@ fn admission_limits(max_calls: Option<usize>) -> service::admission::Limits {
 }
 
 /// Runs `kbreg serve`.
-pub fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
+pub(super) fn run(args: ServeArgs) -> anyhow::Result<ExitCode> {
     tracing_subscriber::fmt()
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env()

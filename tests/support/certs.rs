@@ -52,7 +52,7 @@ fn serial() -> SerialNumber {
 }
 
 /// The files of a test PKI.
-pub struct Pki {
+pub(crate) struct Pki {
     /// The CA certificate clients trust.
     pub ca: PathBuf,
     /// The server's certificate and key.
@@ -61,12 +61,12 @@ pub struct Pki {
 }
 
 /// Writes a CA and a server certificate (for `localhost` and 127.0.0.1) into `dir`.
-pub fn make(dir: &Path) -> Pki {
+pub(crate) fn make(dir: &Path) -> Pki {
     make_with(dir, false)
 }
 
 /// [`make`], with a server certificate that expired on 2002-01-01 when `expired`.
-pub fn make_with(dir: &Path, expired: bool) -> Pki {
+pub(crate) fn make_with(dir: &Path, expired: bool) -> Pki {
     std::fs::create_dir_all(dir).unwrap();
     let ca_key = Key::new();
     let mut ca = CertificateParams::new(Vec::<String>::new()).unwrap();
@@ -105,7 +105,7 @@ pub fn make_with(dir: &Path, expired: bool) -> Pki {
 /// Writes one self-signed certificate for `names` (host names or IP addresses) that says
 /// `CA:TRUE`, as `openssl req -x509` makes by default, both as the server's certificate and
 /// as the file clients trust (`ca` and `cert` are the same file).
-pub fn self_signed(dir: &Path, names: &[&str]) -> Pki {
+pub(crate) fn self_signed(dir: &Path, names: &[&str]) -> Pki {
     std::fs::create_dir_all(dir).unwrap();
     let key = Key::new();
     let names = names.iter().map(|n| n.to_string()).collect::<Vec<_>>();

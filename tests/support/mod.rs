@@ -2,20 +2,20 @@
 //! uses part of it.
 #![allow(dead_code)]
 
-pub mod certs;
+pub(crate) mod certs;
 #[path = "../../crates/server/tests/support/common.rs"]
 mod common;
 #[path = "../../crates/server/tests/support/http.rs"]
-pub mod http;
+pub(crate) mod http;
 #[allow(unused_imports)] // each test crate uses part of it
-pub use common::*;
+pub(crate) use common::*;
 
 use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
 use tonic::transport::Channel;
 
 /// A `kbreg serve` process (gRPC, and the SPARQL endpoint if asked), killed on drop.
-pub struct Server {
+pub(crate) struct Server {
     child: Child,
     /// The gRPC address.
     pub grpc: String,
@@ -25,17 +25,17 @@ pub struct Server {
 
 impl Server {
     /// `kbreg serve` on a free port, with `extra` arguments.
-    pub fn start(extra: &[&str]) -> Server {
+    pub(crate) fn start(extra: &[&str]) -> Server {
         Server::spawn(false, extra)
     }
 
     /// `kbreg serve` with the SPARQL endpoint too, both on free ports.
-    pub fn start_with_http(extra: &[&str]) -> Server {
+    pub(crate) fn start_with_http(extra: &[&str]) -> Server {
         Server::spawn(true, extra)
     }
 
     /// `kbreg serve` on a free port keeping its agents in the store at `dir`.
-    pub fn start_on(dir: &std::path::Path, extra: &[&str]) -> Server {
+    pub(crate) fn start_on(dir: &std::path::Path, extra: &[&str]) -> Server {
         let dir = dir.to_str().expect("a UTF-8 path");
         let mut args = vec!["--data", dir];
         args.extend_from_slice(extra);
@@ -78,7 +78,7 @@ impl Server {
     }
 
     /// A gRPC channel to the server.
-    pub async fn channel(&self) -> Channel {
+    pub(crate) async fn channel(&self) -> Channel {
         Channel::from_shared(format!("http://{}", self.grpc))
             .unwrap()
             .connect()
@@ -89,18 +89,18 @@ impl Server {
 
 impl Server {
     /// Kills the server with SIGKILL (no shutdown, no final checkpoint) and waits for it.
-    pub fn kill(mut self) {
+    pub(crate) fn kill(mut self) {
         let _ = self.child.kill();
         let _ = self.child.wait();
     }
 
     /// The server's process id.
-    pub fn pid(&self) -> u32 {
+    pub(crate) fn pid(&self) -> u32 {
         self.child.id()
     }
 
     /// The server's resident memory now, in bytes (`VmRSS` in `/proc`).
-    pub fn rss_bytes(&self) -> u64 {
+    pub(crate) fn rss_bytes(&self) -> u64 {
         let status =
             std::fs::read_to_string(format!("/proc/{}/status", self.pid())).expect("/proc");
         let kib: u64 = status
@@ -112,7 +112,7 @@ impl Server {
     }
 
     /// CPU time the server has used so far, in seconds (user + system, from `/proc`).
-    pub fn cpu_seconds(&self) -> f64 {
+    pub(crate) fn cpu_seconds(&self) -> f64 {
         let stat = std::fs::read_to_string(format!("/proc/{}/stat", self.pid())).expect("/proc");
         // the fields after the command name, which is in parentheses
         let fields: Vec<&str> = stat
@@ -126,7 +126,10 @@ impl Server {
     }
 
     /// Sends SIGTERM and waits up to `within` for the process to exit; its status, or `None`.
-    pub fn terminate(&mut self, within: std::time::Duration) -> Option<std::process::ExitStatus> {
+    pub(crate) fn terminate(
+        &mut self,
+        within: std::time::Duration,
+    ) -> Option<std::process::ExitStatus> {
         let _ = Command::new("kill")
             .args(["-TERM", &self.pid().to_string()])
             .status();
@@ -143,7 +146,7 @@ impl Server {
 
 /// `kbreg console ARGS` with `env` set (and `$KBREG_TOKEN` unset unless given), fed `script`:
 /// (success, stdout, stderr).
-pub fn console(args: &[&str], env: &[(&str, &str)], script: &str) -> (bool, String, String) {
+pub(crate) fn console(args: &[&str], env: &[(&str, &str)], script: &str) -> (bool, String, String) {
     use std::io::Write;
     let mut child = Command::new(env!("CARGO_BIN_EXE_kbreg"))
         .arg("console")

@@ -27,7 +27,7 @@ const GOALS: &[(&str, f64, f64, &str)] = &[
 ];
 
 /// The case sets found in the bundled ontologies and corpora.
-pub fn sets(ctx: &Ctx) -> anyhow::Result<Vec<CaseSet>> {
+pub(super) fn sets(ctx: &Ctx) -> anyhow::Result<Vec<CaseSet>> {
     let gold = ctx
         .gold
         .clone()
@@ -53,7 +53,7 @@ pub fn sets(ctx: &Ctx) -> anyhow::Result<Vec<CaseSet>> {
 
 /// Runs the benchmark; with `write_model`, also fits the population model on every
 /// description of every set and writes it there (what kbreg ships).
-pub fn run(ctx: &Ctx, write_model: Option<&Path>) -> anyhow::Result<Outcome> {
+pub(super) fn run(ctx: &Ctx, write_model: Option<&Path>) -> anyhow::Result<Outcome> {
     let engine = RegEngine::new();
     let sets = sets(ctx)?;
     let mut md = String::new();

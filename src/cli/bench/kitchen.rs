@@ -16,7 +16,7 @@ const TARGET_CLASSES: [&str; 3] = ["Drawer", "Door", "DesignedHandle"];
 const GOAL_US: f64 = 10_000.0;
 
 /// Runs the kitchen benchmark.
-pub fn run(ctx: &Ctx) -> anyhow::Result<Outcome> {
+pub(super) fn run(ctx: &Ctx) -> anyhow::Result<Outcome> {
     let file = ctx.ontologies.join("kitchen").join("kitchen.ttl");
     let started = Instant::now();
     let (_w, kb) = load("robot", std::slice::from_ref(&file))?;

@@ -4,7 +4,7 @@ use serde::Serialize;
 
 /// What the report says of the machine.
 #[derive(Debug, Clone, Serialize)]
-pub struct Machine {
+pub(super) struct Machine {
     /// CPU model (`model name` of /proc/cpuinfo).
     pub cpu: String,
     /// Logical processors listed in /proc/cpuinfo.
@@ -40,7 +40,7 @@ fn git(args: &[&str]) -> Option<String> {
 
 impl Machine {
     /// Reads the machine's description (Linux /proc; "unknown" elsewhere).
-    pub fn detect() -> Machine {
+    pub(super) fn detect() -> Machine {
         let cpuinfo = read("/proc/cpuinfo");
         let field = |name: &str| {
             cpuinfo
@@ -95,7 +95,7 @@ impl Machine {
     }
 
     /// One markdown line.
-    pub fn markdown(&self) -> String {
+    pub(super) fn markdown(&self) -> String {
         format!(
             "Machine: {}, {} logical CPUs ({} available to the run), {} memory, Linux {}; \
              load average at start {}. kbreg {}, {} build.",

@@ -32,7 +32,7 @@ use std::time::{Duration, Instant};
 
 /// Which benchmark.
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Corpus {
+pub(super) enum Corpus {
     /// The three-room apartment: REG for each of its 77 objects.
     Apartment,
     /// The 20 GRE3D3 scenes, compared with the corpus' 630 human descriptions.
@@ -62,14 +62,14 @@ pub enum Corpus {
 
 /// A baseline to time against.
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Baseline {
+pub(super) enum Baseline {
     /// Every goal test as a SPARQL query through oxigraph's evaluator (the thesis' design).
     Sparql,
 }
 
 /// Arguments of `kbreg bench`.
 #[derive(clap::Args, Debug)]
-pub struct BenchArgs {
+pub(super) struct BenchArgs {
     /// The benchmark to run.
     #[arg(value_enum)]
     corpus: Corpus,
@@ -814,7 +814,7 @@ fn write_plot(
 }
 
 /// Runs `kbreg bench`.
-pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
+pub(super) fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
     let machine = Machine::detect();
     let ctx = Ctx {
         settings: Settings {

@@ -116,7 +116,7 @@ fn max_of(pairs: &[Pair], f: impl Fn(&Pair) -> f64) -> f64 {
 }
 
 /// Runs the overlay benchmark over `ctx.scales`.
-pub fn run(ctx: &Ctx, objects: &[String]) -> anyhow::Result<Outcome> {
+pub(super) fn run(ctx: &Ctx, objects: &[String]) -> anyhow::Result<Outcome> {
     let mut sizes = Vec::new();
     for &k in &ctx.scales {
         sizes.push(measure_size(ctx, k, objects).with_context(|| format!("overlay ×{k}"))?);

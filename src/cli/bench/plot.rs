@@ -13,7 +13,7 @@ use std::fmt::Write as _;
 
 /// One bar.
 #[derive(Debug, Clone)]
-pub struct Bar {
+pub(super) struct Bar {
     /// The target.
     pub label: String,
     /// Its time, in microseconds.
@@ -84,7 +84,7 @@ enum Shape {
 
 /// A laid-out figure.
 #[derive(Debug, Clone)]
-pub struct Figure {
+pub(super) struct Figure {
     width: f64,
     height: f64,
     shapes: Vec<Shape>,
@@ -130,7 +130,7 @@ fn format_tick(v: f64, unit_ms: bool) -> String {
 }
 
 /// Lays out the figure: `bars` sorted by time, a title and a subtitle.
-pub fn figure(title: &str, subtitle: &str, bars: &[Bar]) -> Figure {
+pub(super) fn figure(title: &str, subtitle: &str, bars: &[Bar]) -> Figure {
     let mut bars = bars.to_vec();
     bars.sort_by(|a, b| a.micros.total_cmp(&b.micros));
     let (left, top, plot_w, plot_h, legend_w) = (70.0, 64.0, 780.0, 330.0, 120.0);
@@ -322,7 +322,7 @@ fn xml_escape(s: &str) -> String {
 
 impl Figure {
     /// The figure as SVG.
-    pub fn svg(&self) -> String {
+    pub(super) fn svg(&self) -> String {
         let mut s = String::new();
         let _ = writeln!(
             s,
@@ -382,7 +382,7 @@ impl Figure {
     }
 
     /// The figure rasterised, as PNG bytes.
-    pub fn png(&self) -> Vec<u8> {
+    pub(super) fn png(&self) -> Vec<u8> {
         let (w, h) = (self.width.ceil() as usize, self.height.ceil() as usize);
         let mut raster = Raster::new(w, h);
         for shape in &self.shapes {

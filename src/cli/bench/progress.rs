@@ -6,7 +6,7 @@ use std::io::{IsTerminal, Write};
 use std::time::{Duration, Instant};
 
 /// A progress bar for one phase.
-pub struct Progress {
+pub(super) struct Progress {
     label: String,
     enabled: bool,
     last: Option<Instant>,
@@ -15,7 +15,7 @@ pub struct Progress {
 
 impl Progress {
     /// A bar for a phase (`apartment`, `scaling ×10`…).
-    pub fn new(label: impl Into<String>, enabled: bool) -> Progress {
+    pub(super) fn new(label: impl Into<String>, enabled: bool) -> Progress {
         Progress {
             label: label.into(),
             enabled: enabled && std::io::stderr().is_terminal(),
@@ -25,7 +25,7 @@ impl Progress {
     }
 
     /// Shows `done` of `total`, working on `current`.
-    pub fn update(&mut self, done: usize, total: usize, current: &str) {
+    pub(super) fn update(&mut self, done: usize, total: usize, current: &str) {
         if !self.enabled {
             return;
         }

@@ -4,7 +4,7 @@ use kbreg_core::corpus::measure::{Measured, Summary};
 use std::fmt::Write as _;
 
 /// A time in microseconds, readably: `3.41 µs`, `357.2 µs`, `4.33 ms`, `1.20 s`.
-pub fn us(x: f64) -> String {
+pub(super) fn us(x: f64) -> String {
     if x < 10.0 {
         format!("{x:.2} µs")
     } else if x < 1000.0 {
@@ -17,7 +17,7 @@ pub fn us(x: f64) -> String {
 }
 
 /// A ratio: `57.3×`.
-pub fn ratio(x: f64) -> String {
+pub(super) fn ratio(x: f64) -> String {
     if x >= 100.0 {
         format!("{x:.0}×")
     } else {
@@ -30,7 +30,7 @@ fn cell(s: &str) -> String {
 }
 
 /// The summary table of a set of targets.
-pub fn summary_table(s: &Summary) -> String {
+pub(super) fn summary_table(s: &Summary) -> String {
     let mut out = String::new();
     out.push_str("| targets | referable | p50 | p75 | p90 | max | mean | all targets once | mean nodes | time per node | mean length |\n");
     out.push_str("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
@@ -70,7 +70,7 @@ pub fn summary_table(s: &Summary) -> String {
 }
 
 /// The expression-length distribution, as the thesis reports it.
-pub fn length_distribution(rows: &[Measured]) -> String {
+pub(super) fn length_distribution(rows: &[Measured]) -> String {
     let ok: Vec<&Measured> = rows.iter().filter(|r| r.answer.success).collect();
     let n = ok.len().max(1) as f64;
     let at_most_2 = ok.iter().filter(|r| r.length() <= 2).count();
@@ -87,7 +87,7 @@ pub fn length_distribution(rows: &[Measured]) -> String {
 }
 
 /// One row per target. `label` gives the first column (the target's name by default).
-pub fn targets_table(rows: &[Measured], label: &dyn Fn(&Measured) -> String) -> String {
+pub(super) fn targets_table(rows: &[Measured], label: &dyn Fn(&Measured) -> String) -> String {
     let baseline = rows.iter().any(|r| r.baseline.is_some());
     let mut out = String::new();
     out.push_str("| target | referable | expression | cost | triples | relations | nodes | time (median) | runs |");
@@ -138,7 +138,7 @@ pub fn targets_table(rows: &[Measured], label: &dyn Fn(&Measured) -> String) -> 
 }
 
 /// The JSON of one measured target.
-pub fn row_json(r: &Measured) -> serde_json::Value {
+pub(super) fn row_json(r: &Measured) -> serde_json::Value {
     let a = &r.answer;
     serde_json::json!({
         "target": a.target,

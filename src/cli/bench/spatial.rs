@@ -258,7 +258,7 @@ fn map_reg(ctx: &Ctx) -> anyhow::Result<(String, Vec<Spoken>, Summary, serde_jso
 }
 
 /// Runs the spatial benchmark.
-pub fn run(ctx: &Ctx) -> anyhow::Result<Outcome> {
+pub(super) fn run(ctx: &Ctx) -> anyhow::Result<Outcome> {
     let mut md = String::new();
     let _ = writeln!(
         md,

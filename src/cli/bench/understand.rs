@@ -42,7 +42,7 @@ fn corpora(ctx: &Ctx) -> anyhow::Result<Vec<Corpus>> {
 
 /// Runs the benchmark; `failures` receives the development split's utterances that were not
 /// correct (never the held-out split's).
-pub fn run(ctx: &Ctx, failures: Option<&Path>) -> anyhow::Result<Outcome> {
+pub(super) fn run(ctx: &Ctx, failures: Option<&Path>) -> anyhow::Result<Outcome> {
     let how = Listening::default();
     let mut md = String::new();
     let mut json = serde_json::Map::new();

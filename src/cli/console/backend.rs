@@ -13,7 +13,7 @@ use kbreg_core::{Change, Snapshot, World};
 use std::fmt::Write as _;
 
 /// The operations the console needs, whatever serves them.
-pub trait Backend {
+pub(crate) trait Backend {
     /// Agent names.
     fn agents(&self) -> Result<Vec<String>>;
     /// Forks `source` into `name`.
@@ -45,7 +45,7 @@ pub trait Backend {
 }
 
 /// Files loaded in this process.
-pub struct Embedded {
+pub(crate) struct Embedded {
     world: World,
     engine: RegEngine,
     interpreter: Interpreter,
@@ -53,7 +53,7 @@ pub struct Embedded {
 
 impl Embedded {
     /// A backend over a world.
-    pub fn new(world: World) -> Embedded {
+    pub(crate) fn new(world: World) -> Embedded {
         Embedded {
             world,
             engine: RegEngine::new(),
@@ -77,7 +77,7 @@ fn fact_text(kb: &Snapshot, f: &Fact) -> (String, String, String) {
 /// A belief difference as the console prints it: the facts only `a` holds (`+`), then those
 /// only `b` holds (`-`), each sorted by subject, predicate and object (as the gRPC service
 /// sorts them), and the count.
-pub fn diff_text(
+pub(super) fn diff_text(
     mut plus: Vec<(String, String, String)>,
     mut minus: Vec<(String, String, String)>,
     a: &str,
@@ -101,7 +101,7 @@ pub fn diff_text(
 
 /// What the console prints of an entity, whichever mode it runs in: built from the library's
 /// description (embedded) or from the `Describe` answer (client mode).
-pub struct Described {
+pub(super) struct Described {
     /// The entity, its agent and version.
     pub entity: String,
     pub agent: String,
@@ -118,7 +118,7 @@ pub struct Described {
 
 impl Described {
     /// The library's description of `name` in `kb`.
-    pub fn of(kb: &Snapshot, name: &str) -> Result<Described> {
+    pub(super) fn of(kb: &Snapshot, name: &str) -> Result<Described> {
         let id = kb.require(name)?;
         let d = describe(kb, id);
         let line = |r: &RelationLine, other: TermId| {
@@ -148,7 +148,7 @@ impl Described {
     }
 
     /// The text the console prints: each fact with how the agent comes to believe it.
-    pub fn text(&self) -> String {
+    pub(super) fn text(&self) -> String {
         let mut out = String::new();
         let _ = writeln!(
             out,
@@ -171,7 +171,7 @@ impl Described {
 }
 
 /// Describes an entity with, for each inferred fact, the rule and premises that give it.
-pub fn describe_text(kb: &Snapshot, name: &str) -> Result<String> {
+pub(super) fn describe_text(kb: &Snapshot, name: &str) -> Result<String> {
     Ok(Described::of(kb, name)?.text())
 }
 

@@ -9,7 +9,7 @@ use kbreg_core::{Change, Triple};
 use std::time::{Duration, Instant};
 
 /// The console's command words, for help and completion.
-pub const COMMANDS: &[(&str, &str)] = &[
+pub(super) const COMMANDS: &[(&str, &str)] = &[
     ("help", "this list"),
     ("agents", "list the agents"),
     ("use", "use AGENT — switch the current agent"),
@@ -56,7 +56,7 @@ pub const COMMANDS: &[(&str, &str)] = &[
 ];
 
 /// The console's state.
-pub struct Console {
+pub(super) struct Console {
     backend: Box<dyn Backend>,
     /// The current agent.
     pub agent: String,
@@ -69,7 +69,7 @@ pub struct Console {
 }
 
 /// What a line asked for.
-pub enum Outcome {
+pub(super) enum Outcome {
     /// Print this.
     Print(String),
     /// Leave the console.
@@ -100,13 +100,13 @@ fn is_update(text: &str) -> bool {
 }
 
 /// True when `text` starts a SPARQL statement (which may span several lines).
-pub fn starts_sparql(text: &str) -> bool {
+pub(super) fn starts_sparql(text: &str) -> bool {
     is_sparql(text)
 }
 
 impl Console {
     /// A console on a backend, starting on `agent`.
-    pub fn new(backend: Box<dyn Backend>, agent: String) -> Console {
+    pub(super) fn new(backend: Box<dyn Backend>, agent: String) -> Console {
         Console {
             backend,
             agent,
@@ -118,12 +118,12 @@ impl Console {
     }
 
     /// The backend.
-    pub fn backend(&self) -> &dyn Backend {
+    pub(super) fn backend(&self) -> &dyn Backend {
         &*self.backend
     }
 
     /// Runs one command or SPARQL statement.
-    pub fn run(&mut self, line: &str) -> Result<Outcome> {
+    pub(super) fn run(&mut self, line: &str) -> Result<Outcome> {
         let line = line.trim().trim_end_matches(';').trim();
         if line.is_empty() {
             return Ok(Outcome::Print(String::new()));

@@ -85,7 +85,7 @@ fn refresh(console: &Console, completion: &mut Completion) {
 }
 
 /// The interactive loop.
-pub fn interactive(console: &mut Console) -> anyhow::Result<()> {
+pub(super) fn interactive(console: &mut Console) -> anyhow::Result<()> {
     let mut rl: rustyline::Editor<Completion, rustyline::history::DefaultHistory> =
         rustyline::Editor::new()?;
     let mut completion = Completion::default();

@@ -10,7 +10,7 @@ use kbreg_server::service::convert::{self, triple_pb};
 use kbreg_server::service::pb;
 
 /// A dialogue as a message.
-pub fn context_pb(d: &Dialogue) -> pb::DialogueContext {
+pub(super) fn context_pb(d: &Dialogue) -> pb::DialogueContext {
     pb::DialogueContext {
         triples: d.triples.iter().map(triple_pb).collect(),
         candidates: d.candidates.clone(),
@@ -23,7 +23,7 @@ fn triples(ts: &[pb::Triple], field: &str) -> Result<Vec<Triple>> {
 }
 
 /// An interpretation from its message.
-pub fn interpretation(r: pb::InterpretResponse) -> Result<Interpretation> {
+pub(super) fn interpretation(r: pb::InterpretResponse) -> Result<Interpretation> {
     let outcome = match pb::Outcome::try_from(r.outcome) {
         Ok(pb::Outcome::Resolved) => Outcome::Resolved,
         Ok(pb::Outcome::Ambiguous) => Outcome::Ambiguous,

@@ -11,16 +11,16 @@ mod interpret_wire;
 mod remote;
 mod wire;
 
-pub use backend::{Backend, Embedded};
+pub(super) use backend::{Backend, Embedded};
 use commands::{Console, Outcome};
-pub use remote::Remote;
+pub(super) use remote::Remote;
 use std::io::{BufRead, IsTerminal};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Arguments of `kbreg console`.
 #[derive(clap::Args, Debug)]
-pub struct ConsoleArgs {
+pub(super) struct ConsoleArgs {
     /// A running `kbreg serve` (`HOST:PORT`, or `https://HOST:PORT` for TLS): client mode,
     /// the same commands through its gRPC API.
     #[arg(long, value_name = "ADDR", conflicts_with_all = ["files", "agent_files"])]
@@ -162,7 +162,7 @@ fn backend(args: &ConsoleArgs) -> anyhow::Result<(Box<dyn Backend>, String)> {
 }
 
 /// Runs `kbreg console`.
-pub fn run(args: ConsoleArgs) -> anyhow::Result<ExitCode> {
+pub(super) fn run(args: ConsoleArgs) -> anyhow::Result<ExitCode> {
     let (backend, agent) = backend(&args)?;
     let mut console = Console::new(backend, agent);
     if std::io::stdin().is_terminal() {

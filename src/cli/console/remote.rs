@@ -27,7 +27,7 @@ use std::time::Duration;
 use tonic::transport::Channel;
 
 /// A running `kbreg serve`.
-pub struct Remote {
+pub(crate) struct Remote {
     runtime: tokio::runtime::Runtime,
     channel: Connection,
     /// Completion names of one agent at one version.
@@ -53,7 +53,7 @@ fn status_error(s: tonic::Status) -> anyhow::Error {
 impl Remote {
     /// Connects to `addr` (`host:port`, `http://host:port`, or `https://host:port` with the
     /// CA file `tls_ca`), sending `token` with every call.
-    pub fn connect(
+    pub(crate) fn connect(
         addr: &str,
         token: Option<&str>,
         tls_ca: Option<&std::path::Path>,

@@ -10,7 +10,7 @@ use kbreg_server::service::pb;
 use oxrdf::{BlankNode, Literal, NamedNode, NamedOrBlankNode, Term};
 
 /// A change as a message.
-pub fn change_pb(c: &Change) -> pb::Change {
+pub(super) fn change_pb(c: &Change) -> pb::Change {
     use pb::change::Kind;
     let kind = match c {
         Change::Add(t) => Kind::Add(triple_pb(t)),
@@ -34,7 +34,7 @@ pub fn change_pb(c: &Change) -> pb::Change {
 }
 
 /// A REG request's options as a message.
-pub fn options_pb(r: &RegRequest) -> pb::RegOptions {
+pub(super) fn options_pb(r: &RegRequest) -> pb::RegOptions {
     pb::RegOptions {
         context: r.context.iter().map(triple_pb).collect(),
         symbols: r.symbols.clone().into_iter().collect(),
@@ -56,7 +56,7 @@ pub fn options_pb(r: &RegRequest) -> pb::RegOptions {
 }
 
 /// A REG answer from its message and the version it was computed on.
-pub fn answer(a: pb::RegAnswer, version: u64) -> RegAnswer {
+pub(super) fn answer(a: pb::RegAnswer, version: u64) -> RegAnswer {
     let triples = a
         .triples
         .into_iter()
@@ -92,7 +92,7 @@ pub fn answer(a: pb::RegAnswer, version: u64) -> RegAnswer {
 
 /// The text of an object: an entity's name or a literal's lexical form (as embedded mode
 /// prints them).
-pub fn value_text(v: Option<&pb::Value>) -> String {
+pub(super) fn value_text(v: Option<&pb::Value>) -> String {
     match v.and_then(|v| v.kind.as_ref()) {
         Some(pb::value::Kind::Entity(e)) => e.clone(),
         Some(pb::value::Kind::Literal(l)) => l.value.clone(),
@@ -101,7 +101,7 @@ pub fn value_text(v: Option<&pb::Value>) -> String {
 }
 
 /// A triple as (subject, predicate, object) text.
-pub fn triple_text(t: &pb::Triple) -> (String, String, String) {
+pub(super) fn triple_text(t: &pb::Triple) -> (String, String, String) {
     (
         t.subject.clone(),
         t.predicate.clone(),
@@ -110,7 +110,7 @@ pub fn triple_text(t: &pb::Triple) -> (String, String, String) {
 }
 
 /// An RDF term from its message (`None`: unbound).
-pub fn term(t: Option<&pb::Term>) -> Result<Option<Term>> {
+pub(super) fn term(t: Option<&pb::Term>) -> Result<Option<Term>> {
     use pb::term::Kind;
     Ok(match t.and_then(|t| t.kind.as_ref()) {
         None => None,
@@ -131,7 +131,7 @@ pub fn term(t: Option<&pb::Term>) -> Result<Option<Term>> {
 }
 
 /// The typed answer of a query, back as the library's outcome (for the table).
-pub fn outcome(r: pb::QueryResponse) -> Result<QueryOutcome> {
+pub(super) fn outcome(r: pb::QueryResponse) -> Result<QueryOutcome> {
     use pb::query_response::Result as R;
     match r.result.context("the server sent no result")? {
         R::Boolean(b) => Ok(QueryOutcome::Boolean(b)),
@@ -166,7 +166,7 @@ pub fn outcome(r: pb::QueryResponse) -> Result<QueryOutcome> {
 }
 
 /// A result format as the API names it (the table is the typed answer).
-pub fn format_pb(f: ResultFormat) -> pb::ResultFormat {
+pub(super) fn format_pb(f: ResultFormat) -> pb::ResultFormat {
     use pb::ResultFormat as F;
     match f {
         ResultFormat::Json => F::Json,

@@ -4,7 +4,7 @@
 
 /// `a` or `an` before a word, by its first sound: "an orange cube", "a unique", "an hour",
 /// "an 8", "an LED", "a TV".
-pub fn indefinite_article(word: &str) -> &'static str {
+pub(crate) fn indefinite_article(word: &str) -> &'static str {
     if starts_with_vowel_sound(word) {
         "an"
     } else {
@@ -45,7 +45,7 @@ fn starts_with_vowel_sound(word: &str) -> bool {
 /// capital that only starts a sentence-case label goes ("Designed artifact" → "designed
 /// artifact") and a label that is an acronym's letters in lower case takes the class name's
 /// capitals back ("tv" for `TV` → "TV").
-pub fn noun_form(label: &str, class_name: &str) -> String {
+pub(crate) fn noun_form(label: &str, class_name: &str) -> String {
     let acronym = class_name.chars().count() >= 2
         && class_name
             .chars()
@@ -59,7 +59,7 @@ pub fn noun_form(label: &str, class_name: &str) -> String {
 /// A common word's case: a capital that only starts a sentence-case word goes ("Task" →
 /// "task", "Designed artifact" → "designed artifact"); acronyms and mixed case stay ("TV",
 /// "PR2", "iPhone").
-pub fn common_word_form(label: &str) -> String {
+pub(crate) fn common_word_form(label: &str) -> String {
     let mut words = label.split(' ');
     let first = words.next().unwrap_or("");
     let mut chars = first.chars();
@@ -81,21 +81,21 @@ pub fn common_word_form(label: &str) -> String {
 /// for. In another language REG still chooses among that language's labels (the classes a
 /// hearer can name), but writes no sentence: English words around French labels ("the
 /// livre") would be neither language.
-pub fn speaks(language: &str) -> bool {
+pub(crate) fn speaks(language: &str) -> bool {
     let en = |l: &str| l.eq_ignore_ascii_case("en");
     language.is_empty() || en(language) || language.split_once('-').is_some_and(|(l, _)| en(l))
 }
 
 /// The article a definite description takes in the speaker's language: "the" (only English
 /// is spoken; other languages' labels are said as they are).
-pub const DEFINITE: &str = "the";
+pub(crate) const DEFINITE: &str = "the";
 
 /// How a named individual is said: its label, with "the" when the label is a common noun
 /// phrase ("office" → "the office", "living room" → "the living room"); without it when the
 /// label has a determiner already ("the red area"), is a proper name (a capital: "Bob",
 /// "PR2"), a number ("1") or names a person (`person`: an agent, whatever the case of its
 /// label).
-pub fn name_phrase(label: &str, person: bool) -> String {
+pub(crate) fn name_phrase(label: &str, person: bool) -> String {
     if person || !needs_article(label) {
         label.to_string()
     } else {
@@ -104,7 +104,7 @@ pub fn name_phrase(label: &str, person: bool) -> String {
 }
 
 /// True when a name's label reads as a common noun phrase that needs "the".
-pub fn needs_article(label: &str) -> bool {
+pub(crate) fn needs_article(label: &str) -> bool {
     let first = label.split_whitespace().next().unwrap_or("");
     let lower = first.to_lowercase();
     if DETERMINERS.contains(&lower.as_str()) {
@@ -118,7 +118,7 @@ pub fn needs_article(label: &str) -> bool {
 }
 
 /// Class names and labels whose instances are people or agents, named without an article.
-pub fn is_person_class(word: &str) -> bool {
+pub(crate) fn is_person_class(word: &str) -> bool {
     const PERSONS: &[&str] = &[
         "agent", "human", "person", "people", "robot", "man", "woman", "child", "user",
     ];
@@ -127,10 +127,10 @@ pub fn is_person_class(word: &str) -> bool {
 }
 
 /// Determiners that open a noun phrase.
-pub const DETERMINERS: &[&str] = &["the", "a", "an", "this", "that", "these", "those"];
+pub(crate) const DETERMINERS: &[&str] = &["the", "a", "an", "this", "that", "these", "those"];
 
 /// A determiner: definite (`the`, `this`, `that`) or indefinite (`a`, `an`, `any`, `some`).
-pub fn determiner(word: &str) -> Option<bool> {
+pub(crate) fn determiner(word: &str) -> Option<bool> {
     match word {
         "the" | "this" | "that" | "these" | "those" => Some(true),
         "a" | "an" | "any" | "some" => Some(false),
@@ -139,16 +139,16 @@ pub fn determiner(word: &str) -> Option<bool> {
 }
 
 /// The head noun that stands for any class ("the red one").
-pub const ONE: &[&str] = &["one", "ones", "thing", "things"];
+pub(crate) const ONE: &[&str] = &["one", "ones", "thing", "things"];
 
 /// Relative pronouns that open a clause on the noun before ("the cube that is …").
-pub const RELATIVES: &[&str] = &["that", "which", "who", "whose"];
+pub(crate) const RELATIVES: &[&str] = &["that", "which", "who", "whose"];
 
 /// Forms of "to be" (and its contractions, split by the tokenizer) after a relative pronoun.
-pub const COPULAS: &[&str] = &["is", "are", "'s", "s", "was", "were"];
+pub(crate) const COPULAS: &[&str] = &["is", "are", "'s", "s", "was", "were"];
 
 /// Words that say where a thing is without adding to it ("the cup placed on the table").
-pub const FILLERS: &[&str] = &[
+pub(crate) const FILLERS: &[&str] = &[
     "located",
     "placed",
     "situated",
@@ -166,11 +166,11 @@ pub const FILLERS: &[&str] = &[
 
 /// Words that deny the modifier after them ("the cube that is not red"; `isn't` is split
 /// into `is` `n't`).
-pub const NEGATIONS: &[&str] = &["not", "n't"];
+pub(crate) const NEGATIONS: &[&str] = &["not", "n't"];
 
 /// Verbs of acting on a thing, whose object is the thing an instruction is about ("pick up
 /// the red block", "could you grab the cube…").
-pub const ACTION_VERBS: &[&str] = &[
+pub(crate) const ACTION_VERBS: &[&str] = &[
     "pick", "grab", "take", "get", "lift", "select", "choose", "fetch", "bring", "hand", "give",
     "touch", "move", "remove", "find", "point", "hold", "collect", "retrieve", "pass", "want",
     "need", "raise", "seize", "snatch", "grasp", "pickup",
@@ -178,12 +178,12 @@ pub const ACTION_VERBS: &[&str] = &[
 
 /// Words right after an action verb that are not yet its object ("pick *up* the…", "hand *me*
 /// the…", "point *at* the…").
-pub const PARTICLES: &[&str] = &["up", "out", "off", "away", "me", "us", "please", "at"];
+pub(crate) const PARTICLES: &[&str] = &["up", "out", "off", "away", "me", "us", "please", "at"];
 
 /// What people call a solid in a picture, after its outline or its everyday look: a cube
 /// seen face on is "the red square", or "the box"; a ball "the circle". General English usage
 /// for solids; the lexical resource's synonyms are added beside them.
-pub fn outline_words(noun: &str) -> &'static [&'static str] {
+pub(crate) fn outline_words(noun: &str) -> &'static [&'static str] {
     match noun {
         "cube" | "block" => &["square", "box"],
         "ball" | "sphere" => &["circle"],
@@ -195,7 +195,7 @@ pub fn outline_words(noun: &str) -> &'static [&'static str] {
 
 /// A direction in space that words point along: to the viewer's left, up, nearer…
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Toward {
+pub(crate) enum Toward {
     /// To the left, in a viewer's frame.
     Left,
     /// To the right.
@@ -218,7 +218,7 @@ pub enum Toward {
 
 /// Whose place or frame a spatial word is said from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum From {
+pub(crate) enum From {
     /// Nobody named: the viewpoint the beliefs hold.
     Viewpoint,
     /// "your", "you": the hearer.
@@ -229,7 +229,7 @@ pub enum From {
 
 /// Spatial superlatives, each the one thing furthest along its direction among the
 /// candidates ("the leftmost cube", "the block closest to you"): (words, direction, from).
-pub const SPATIAL_SUPERLATIVES: &[(&str, Toward, From)] = &[
+pub(crate) const SPATIAL_SUPERLATIVES: &[(&str, Toward, From)] = &[
     ("leftmost", Toward::Left, From::Viewpoint),
     ("left most", Toward::Left, From::Viewpoint),
     ("furthest left", Toward::Left, From::Viewpoint),
@@ -316,7 +316,7 @@ pub const SPATIAL_SUPERLATIVES: &[(&str, Toward, From)] = &[
 
 /// Spatial side words: the candidates on that side of the others ("the left one", "the
 /// block on your right", "the cube in the back"): (words, direction, from).
-pub const SPATIAL_SIDES: &[(&str, Toward, From)] = &[
+pub(crate) const SPATIAL_SIDES: &[(&str, Toward, From)] = &[
     ("left", Toward::Left, From::Viewpoint),
     ("right", Toward::Right, From::Viewpoint),
     ("front", Toward::Front, From::Viewpoint),
@@ -379,7 +379,7 @@ pub const SPATIAL_SIDES: &[(&str, Toward, From)] = &[
 ];
 
 /// Words that only stress the relation after them ("*right* next to", "*directly* behind").
-pub const INTENSIFIERS: &[&str] = &[
+pub(crate) const INTENSIFIERS: &[&str] = &[
     "right",
     "directly",
     "just",
@@ -389,19 +389,19 @@ pub const INTENSIFIERS: &[&str] = &[
 ];
 
 /// Words that name the hearer as a noun phrase ("the block closest to you").
-pub const SECOND_PERSON: &[&str] = &["you", "yourself"];
+pub(crate) const SECOND_PERSON: &[&str] = &["you", "yourself"];
 
 /// Every word that names the hearer, as a noun phrase or a possessive ("you", "your left").
-pub const SECOND_PERSON_WORDS: &[&str] = &["you", "yourself", "your", "yours", "yourselves"];
+pub(crate) const SECOND_PERSON_WORDS: &[&str] = &["you", "yourself", "your", "yours", "yourselves"];
 
 /// Words that name the speaker as a noun phrase ("the cube next to me").
-pub const FIRST_PERSON: &[&str] = &["me", "myself"];
+pub(crate) const FIRST_PERSON: &[&str] = &["me", "myself"];
 
 /// Words that join two modifiers of one noun phrase ("in the red area and to the left of …").
-pub const CONJUNCTIONS: &[&str] = &["and"];
+pub(crate) const CONJUNCTIONS: &[&str] = &["and"];
 
 /// An ordinal: its position, 1-based, with `-1` for "last" ("the first", "the second one").
-pub fn ordinal(word: &str) -> Option<i32> {
+pub(crate) fn ordinal(word: &str) -> Option<i32> {
     const ORDINALS: &[&str] = &[
         "first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth",
         "tenth",
@@ -422,7 +422,7 @@ pub fn ordinal(word: &str) -> Option<i32> {
 
 /// A rank said with a superlative: 1 as the superlative ("leftmost"), n with its ordinal
 /// ("second leftmost", "11th leftmost").
-pub fn ordinal_superlative(n: i64, superlative: &str) -> String {
+pub(crate) fn ordinal_superlative(n: i64, superlative: &str) -> String {
     const ORDINALS: &[&str] = &[
         "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth", "tenth",
     ];
@@ -440,7 +440,7 @@ const NUMBER_WORDS: &[&str] = &[
 ];
 
 /// A whole number as a word, up to twelve ("four"); larger ones as digits.
-pub fn number_text(n: i64) -> String {
+pub(crate) fn number_text(n: i64) -> String {
     usize::try_from(n)
         .ok()
         .and_then(|i| NUMBER_WORDS.get(i))
@@ -448,7 +448,7 @@ pub fn number_text(n: i64) -> String {
 }
 
 /// A number written as digits ("4", "2.5", "-1") or as a word ("four").
-pub fn parse_number(word: &str) -> Option<f64> {
+pub(crate) fn parse_number(word: &str) -> Option<f64> {
     if let Some(i) = NUMBER_WORDS.iter().position(|w| *w == word) {
         return Some(i as f64);
     }
@@ -461,7 +461,7 @@ pub fn parse_number(word: &str) -> Option<f64> {
 /// Groups of phrases that say the same relation. The first of a group is said when the
 /// ontology's own phrase is one of the group's ill-formed variants (see [`well_formed`]); the
 /// interpreter reads every member of the group as any other.
-pub const PHRASE_GROUPS: &[&[&str]] = &[
+pub(crate) const PHRASE_GROUPS: &[&[&str]] = &[
     &[
         "to the left of",
         "left of",
@@ -525,7 +525,7 @@ const ILL_FORMED: &[&str] = &[
 
 /// The phrase to say for a phrase an ontology gives: itself, unless it is an ill-formed
 /// variant of a group ("at left of" → "to the left of").
-pub fn well_formed(phrase: &str) -> String {
+pub(crate) fn well_formed(phrase: &str) -> String {
     let lower = phrase.to_lowercase();
     if !ILL_FORMED.contains(&lower.as_str()) {
         return phrase.to_string();
@@ -538,7 +538,7 @@ pub fn well_formed(phrase: &str) -> String {
 
 /// Every phrase read as `phrase`: its group (the one it heads, else the first it is in), or
 /// itself alone.
-pub fn phrase_variants(phrase: &str) -> Vec<String> {
+pub(crate) fn phrase_variants(phrase: &str) -> Vec<String> {
     let lower = phrase.to_lowercase();
     let group = PHRASE_GROUPS
         .iter()
@@ -552,7 +552,7 @@ pub fn phrase_variants(phrase: &str) -> Vec<String> {
 
 /// The phrase of a well-known property name, when the ontology labels it in no language
 /// kbreg can use: the defaults of English (`atLeftOf` → "to the left of").
-pub fn default_phrase(property: &str) -> Option<&'static str> {
+pub(crate) fn default_phrase(property: &str) -> Option<&'static str> {
     Some(match property {
         "atLeftOf" | "isLeftOf" | "leftOf" | "isAtLeftOf" | "toTheLeftOf" => "to the left of",
         "atRightOf" | "isRightOf" | "rightOf" | "isAtRightOf" | "toTheRightOf" => "to the right of",
@@ -574,7 +574,7 @@ pub fn default_phrase(property: &str) -> Option<&'static str> {
 }
 
 /// Adjectives read as another one of the vocabulary ("big" as "large").
-pub fn adjective_synonyms(word: &str) -> &'static [&'static str] {
+pub(crate) fn adjective_synonyms(word: &str) -> &'static [&'static str] {
     match word {
         "big" | "huge" | "great" => &["large", "big"],
         "large" => &["big"],
@@ -592,7 +592,7 @@ pub fn adjective_synonyms(word: &str) -> &'static [&'static str] {
 
 /// A dimension a gradable adjective measures, by the nouns of the properties that hold it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Dimension {
+pub(crate) enum Dimension {
     /// "small", "big", "large".
     Size,
     /// "short", "tall", "low", "high".
@@ -607,7 +607,7 @@ pub enum Dimension {
 
 impl Dimension {
     /// The dimension a property noun measures ("diameter" → size).
-    pub fn of_noun(noun: &str) -> Option<Dimension> {
+    pub(crate) fn of_noun(noun: &str) -> Option<Dimension> {
         Some(match noun {
             "size" | "diameter" | "volume" | "radius" | "dimension" => Dimension::Size,
             "height" => Dimension::Height,
@@ -623,7 +623,7 @@ impl Dimension {
 /// largest value ("big", "bigger", "biggest") or the smallest ("small"). The positive,
 /// comparative and superlative forms all pick the extreme among the candidates ("the small
 /// apple" is the smallest apple the speaker sees).
-pub const GRADABLES: &[(&[&str], Dimension, bool)] = &[
+pub(crate) const GRADABLES: &[(&[&str], Dimension, bool)] = &[
     (
         &[
             "small", "smaller", "smallest", "little", "tiny", "tinier", "tiniest",
@@ -658,7 +658,7 @@ pub const GRADABLES: &[(&[&str], Dimension, bool)] = &[
 
 /// The plural of a noun's last word ("cube" → "cubes", "box" → "boxes", "shelf" →
 /// "shelves"), for reading.
-pub fn plural(noun: &str) -> String {
+pub(crate) fn plural(noun: &str) -> String {
     let (head, last) = match noun.rsplit_once(' ') {
         Some((h, l)) => (format!("{h} "), l),
         None => (String::new(), noun),
@@ -677,7 +677,7 @@ pub fn plural(noun: &str) -> String {
 
 /// Verbs in the third person that a property name may be ("follows", "precedes"): such a
 /// phrase is said in a relative clause ("the task that follows the task").
-pub fn is_verb_phrase(phrase: &str) -> bool {
+pub(crate) fn is_verb_phrase(phrase: &str) -> bool {
     const NOT_VERBS: &[&str] = &[
         "is", "has", "was", "its", "this", "across", "towards", "besides", "plus", "minus", "as",
         "us", "upon",

@@ -68,12 +68,12 @@ fn wordnet() -> &'static Wordnet {
 }
 
 /// True when the word (lower-case) is an English word: a lemma or an inflected form.
-pub fn is_word(word: &str) -> bool {
+pub(crate) fn is_word(word: &str) -> bool {
     wordnet().words.contains_key(word)
 }
 
 /// True when the word (lower-case) is an English noun (whatever else it may be too).
-pub fn is_noun(word: &str) -> bool {
+pub(crate) fn is_noun(word: &str) -> bool {
     wordnet()
         .words
         .get(word)
@@ -81,12 +81,12 @@ pub fn is_noun(word: &str) -> bool {
 }
 
 /// The words that may stand for a noun (lower-case, one or more words).
-pub fn noun_alternatives(noun: &str) -> &'static [&'static str] {
+pub(crate) fn noun_alternatives(noun: &str) -> &'static [&'static str] {
     wordnet().nouns.get(noun).map_or(&[], Vec::as_slice)
 }
 
 /// The words that may stand for an adjective, in the senses it heads.
-pub fn adjective_alternatives(adjective: &str) -> &'static [&'static str] {
+pub(crate) fn adjective_alternatives(adjective: &str) -> &'static [&'static str] {
     wordnet()
         .adjectives
         .get(adjective)

@@ -10,8 +10,8 @@
 //! - [`nouns`]: the words of classes no label names, from their local names;
 //! - [`unsayable`]: the properties a person never says, which REG leaves out by default.
 
-pub mod english;
-pub mod lexical;
-pub mod nouns;
-pub mod phrases;
-pub mod unsayable;
+pub(crate) mod english;
+pub(crate) mod lexical;
+pub(crate) mod nouns;
+pub(crate) mod phrases;
+pub(crate) mod unsayable;

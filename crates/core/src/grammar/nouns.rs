@@ -10,7 +10,7 @@ use super::phrases::split_camel;
 
 /// The words a class name can be said by: its head noun phrase first, then all its words
 /// (when they differ). `None` for a name that is not a word (a blank node, a number).
-pub fn from_name(local: &str) -> Option<Vec<String>> {
+pub(crate) fn from_name(local: &str) -> Option<Vec<String>> {
     if !local.chars().next().is_some_and(char::is_alphabetic) {
         return None;
     }

@@ -258,7 +258,7 @@ impl NameWords {
 }
 
 /// `isReachableBy` → `["is", "reachable", "by"]`.
-pub fn split_camel(name: &str) -> Vec<String> {
+pub(crate) fn split_camel(name: &str) -> Vec<String> {
     let mut words = Vec::new();
     let mut cur = String::new();
     let mut prev_upper = false;

@@ -74,7 +74,7 @@ const BOOKKEEPING: &[&str] = &[
 ];
 
 /// True when a person would never say `p` (see the module doc).
-pub fn is_unsayable(kb: &Snapshot, p: TermId) -> bool {
+pub(crate) fn is_unsayable(kb: &Snapshot, p: TermId) -> bool {
     let name = kb.name(p);
     // the geometry's names are plumbing only where geometry is read through them (the
     // perception demo's `hasShape round` is said)
@@ -95,7 +95,7 @@ pub fn is_unsayable(kb: &Snapshot, p: TermId) -> bool {
 /// True when a name is of the joints and links of a robot model or an articulated map
 /// (`hasJoint`, `minJointValue`, `PrismaticJoint`, `hasChildLink`): properties so named are
 /// never said, nor classes so named given a word of their name.
-pub fn names_model_parts(name: &str) -> bool {
+pub(crate) fn names_model_parts(name: &str) -> bool {
     super::phrases::split_camel(name)
         .iter()
         .any(|w| w == "joint" || w == "link" || w == "urdf")

@@ -19,7 +19,7 @@ type Chunk<T> = [Option<Arc<T>>; CHUNK];
 
 /// A copy-on-write map from dense ids to records.
 #[derive(Debug)]
-pub struct Table<T> {
+pub(crate) struct Table<T> {
     chunks: Vec<Option<Arc<Chunk<T>>>>,
     /// While a journal is open: each id written since, with the record it held before.
     journal: Option<FxHashMap<TermId, Option<Arc<T>>>>,
@@ -27,7 +27,7 @@ pub struct Table<T> {
 
 /// The records a stretch of writes touched, each with what it held before (see
 /// [`Table::open_journal`]).
-pub type Journal<T> = FxHashMap<TermId, Option<Arc<T>>>;
+pub(crate) type Journal<T> = FxHashMap<TermId, Option<Arc<T>>>;
 
 impl<T> Clone for Table<T> {
     /// A copy of the records; an open journal stays with the original.
@@ -51,7 +51,7 @@ impl<T> Default for Table<T> {
 impl<T: Clone + Default> Table<T> {
     /// The record of an id, if any.
     #[inline]
-    pub fn get(&self, id: TermId) -> Option<&T> {
+    pub(crate) fn get(&self, id: TermId) -> Option<&T> {
         let i = id.index();
         self.chunks
             .get(i >> CHUNK_BITS)?
@@ -61,7 +61,7 @@ impl<T: Clone + Default> Table<T> {
     }
 
     /// The record of an id for writing, created empty when absent. Copies on write.
-    pub fn get_mut(&mut self, id: TermId) -> &mut T {
+    pub(crate) fn get_mut(&mut self, id: TermId) -> &mut T {
         let i = id.index();
         let c = i >> CHUNK_BITS;
         if self.chunks.len() <= c {
@@ -77,19 +77,19 @@ impl<T: Clone + Default> Table<T> {
 
     /// Starts recording which ids the following writes touch (a journal already open is
     /// discarded).
-    pub fn open_journal(&mut self) {
+    pub(crate) fn open_journal(&mut self) {
         self.journal = Some(FxHashMap::default());
     }
 
     /// Ends the journal: every id written since [`Table::open_journal`], with the record it
     /// held before (`None` when it had none). Empty when no journal was open.
-    pub fn close_journal(&mut self) -> Journal<T> {
+    pub(crate) fn close_journal(&mut self) -> Journal<T> {
         self.journal.take().unwrap_or_default()
     }
 
     /// The ids of a closed journal whose records differ now from before (by pointer: a record
     /// written is a new one), with both records, in id order.
-    pub fn changed_since<'a>(
+    pub(crate) fn changed_since<'a>(
         &'a self,
         journal: &'a Journal<T>,
     ) -> impl Iterator<Item = (TermId, Option<&'a T>, Option<&'a T>)> + 'a {
@@ -109,7 +109,7 @@ impl<T: Clone + Default> Table<T> {
 
     /// Removes the record of an id (nothing when absent), and its chunk when that was the
     /// chunk's last record: a table holds what its records hold, not every id it ever had.
-    pub fn remove(&mut self, id: TermId) {
+    pub(crate) fn remove(&mut self, id: TermId) {
         let i = id.index();
         let c = i >> CHUNK_BITS;
         let Some(Some(chunk)) = self.chunks.get_mut(c) else {
@@ -133,7 +133,7 @@ impl<T: Clone + Default> Table<T> {
     /// The ids whose records differ between `self` and `other` (a table derived from it),
     /// with both records: shared chunks and shared records are skipped by pointer, so the cost
     /// follows what was copied since the clone, not the table's size.
-    pub fn changed<'a>(
+    pub(crate) fn changed<'a>(
         &'a self,
         other: &'a Table<T>,
     ) -> impl Iterator<Item = (TermId, Option<&'a T>, Option<&'a T>)> + 'a {
@@ -168,7 +168,7 @@ impl<T: Clone + Default> Table<T> {
 
     /// True when two tables share the record of `id` (no copy happened since a clone).
     #[cfg(test)]
-    pub fn shares(&self, other: &Table<T>, id: TermId) -> bool {
+    pub(crate) fn shares(&self, other: &Table<T>, id: TermId) -> bool {
         let i = id.index();
         let get = |t: &Table<T>| {
             t.chunks
@@ -184,7 +184,7 @@ impl<T: Clone + Default> Table<T> {
     }
 
     /// Every (id, record), in id order.
-    pub fn iter(&self) -> impl Iterator<Item = (TermId, &T)> + '_ {
+    pub(crate) fn iter(&self) -> impl Iterator<Item = (TermId, &T)> + '_ {
         self.chunks.iter().enumerate().flat_map(|(c, chunk)| {
             chunk.iter().flat_map(move |chunk| {
                 chunk.iter().enumerate().filter_map(move |(j, slot)| {

@@ -112,7 +112,7 @@ fn bad(origin: &Origin, message: impl Into<String>) -> KbError {
 
 /// Resolves API changes to edits against a snapshot (which supplies the current values for
 /// replace-values operations).
-pub fn resolve_changes(kb: &Snapshot, changes: &[Change]) -> Result<Vec<Edit>, KbError> {
+pub(crate) fn resolve_changes(kb: &Snapshot, changes: &[Change]) -> Result<Vec<Edit>, KbError> {
     let mut edits = Vec::new();
     // (subject, property) → the change that replaces its values
     let mut replaced: rustc_hash::FxHashMap<(TermId, TermId), usize> = Default::default();
@@ -288,7 +288,7 @@ fn check_literal(l: &crate::vocab::Literal, origin: &Origin) -> Result<(), KbErr
 }
 
 /// Resolves one named triple to a statement.
-pub fn resolve_triple(kb: &Snapshot, t: &Triple, origin: &Origin) -> Result<Stmt, KbError> {
+pub(crate) fn resolve_triple(kb: &Snapshot, t: &Triple, origin: &Origin) -> Result<Stmt, KbError> {
     let s = entity_name(kb, &t.subject, origin, "subject")?;
     let pred = if t.predicate == "isA" || t.predicate == "a" {
         Named::Vocab(Vocab::Type)
@@ -404,7 +404,7 @@ impl Net {
 /// copy's records change ([`edit_records`]); the reasoner and the spatial facts follow the
 /// change ([`reason_over`]); terms nothing names any more are forgotten, and the version moves
 /// on if anything changed.
-pub fn apply(
+pub(crate) fn apply(
     base: &Snapshot,
     edits: Vec<Edit>,
     strictness: Strictness,

@@ -58,7 +58,7 @@ pub(crate) struct Atom {
 }
 
 impl Atom {
-    pub fn d(s: TermId, p: TermId, o: TermId) -> Atom {
+    pub(crate) fn d(s: TermId, p: TermId, o: TermId) -> Atom {
         Atom {
             layer: DIRECT,
             s,
@@ -66,7 +66,7 @@ impl Atom {
             o,
         }
     }
-    pub fn inherited(s: TermId, p: TermId, o: TermId) -> Atom {
+    pub(crate) fn inherited(s: TermId, p: TermId, o: TermId) -> Atom {
         Atom {
             layer: INHERITED,
             s,
@@ -74,7 +74,7 @@ impl Atom {
             o,
         }
     }
-    pub fn c(s: TermId, p: TermId, o: TermId) -> Atom {
+    pub(crate) fn c(s: TermId, p: TermId, o: TermId) -> Atom {
         Atom {
             layer: VISIBLE,
             s,
@@ -82,19 +82,19 @@ impl Atom {
             o,
         }
     }
-    pub fn layered(layer: u8, s: TermId, p: TermId, o: TermId) -> Atom {
+    pub(crate) fn layered(layer: u8, s: TermId, p: TermId, o: TermId) -> Atom {
         Atom { layer, s, p, o }
     }
     /// T(x, c).
-    pub fn t(x: TermId, c: TermId) -> Atom {
+    pub(crate) fn t(x: TermId, c: TermId) -> Atom {
         Atom::layered(TYPE, x, Voc::Type.id(), c)
     }
     /// TD(x, c).
-    pub fn td(x: TermId, c: TermId) -> Atom {
+    pub(crate) fn td(x: TermId, c: TermId) -> Atom {
         Atom::layered(TYPE_DIRECT, x, Voc::Type.id(), c)
     }
     /// True for T and TD atoms.
-    pub fn is_type(&self) -> bool {
+    pub(crate) fn is_type(&self) -> bool {
         self.layer & (TYPE | TYPE_DIRECT) != 0
     }
 }

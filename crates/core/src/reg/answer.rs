@@ -52,7 +52,7 @@ fn is_a() -> Name {
 
 impl Found<'_> {
     /// The answer for this node.
-    pub fn answer(&self) -> RegAnswer {
+    pub(crate) fn answer(&self) -> RegAnswer {
         if self.problem.brief {
             return self.verdict();
         }

@@ -21,7 +21,7 @@ impl Span {
     }
 
     /// Number of items.
-    pub fn len(self) -> usize {
+    pub(crate) fn len(self) -> usize {
         self.len as usize
     }
 }
@@ -66,14 +66,14 @@ fn span_at(len: usize, n: usize) -> Span {
 
 impl Arenas {
     /// Forgets every evaluation, keeping the capacity.
-    pub fn clear(&mut self) {
+    pub(crate) fn clear(&mut self) {
         self.vars.clear();
         self.patterns.clear();
         self.bits_len = 0;
     }
 
     /// Number of bitsets kept for reuse.
-    pub fn bits_kept(&self) -> usize {
+    pub(crate) fn bits_kept(&self) -> usize {
         self.bits.len()
     }
 
@@ -98,7 +98,7 @@ impl Arenas {
     /// Narrows the bitsets of `dst` by those of `src` (an earlier span, as long or shorter),
     /// position by position; returns the positions where the result is smaller than `src`'s
     /// set (bit `i`, for the first 64).
-    pub fn narrow_by(&mut self, dst: Span, src: Span) -> u64 {
+    pub(crate) fn narrow_by(&mut self, dst: Span, src: Span) -> u64 {
         debug_assert!(src.start < dst.start && src.len <= dst.len);
         let (before, after) = self.bits.split_at_mut(dst.start as usize);
         let mut changed = 0u64;
@@ -114,36 +114,36 @@ impl Arenas {
 
     /// The entities of a span of variables.
     #[inline]
-    pub fn vars(&self, s: Span) -> &[TermId] {
+    pub(crate) fn vars(&self, s: Span) -> &[TermId] {
         &self.vars[s.range()]
     }
 
     /// The patterns of a span.
     #[inline]
-    pub fn patterns(&self, s: Span) -> &[Pattern] {
+    pub(crate) fn patterns(&self, s: Span) -> &[Pattern] {
         &self.patterns[s.range()]
     }
 
     /// The bitsets of a span (unary domains or projections).
     #[inline]
-    pub fn bits(&self, s: Span) -> &[Bits] {
+    pub(crate) fn bits(&self, s: Span) -> &[Bits] {
         &self.bits[s.range()]
     }
 
     /// The patterns and, mutably, the bitsets of two spans (to match in place).
     #[inline]
-    pub fn patterns_and_bits(&mut self, p: Span, b: Span) -> (&[Pattern], &mut [Bits]) {
+    pub(crate) fn patterns_and_bits(&mut self, p: Span, b: Span) -> (&[Pattern], &mut [Bits]) {
         (&self.patterns[p.range()], &mut self.bits[b.range()])
     }
 
     /// Mutable bitsets of a span.
     #[inline]
-    pub fn bits_mut(&mut self, s: Span) -> &mut [Bits] {
+    pub(crate) fn bits_mut(&mut self, s: Span) -> &mut [Bits] {
         &mut self.bits[s.range()]
     }
 
     /// New variables at the end of the arena: a copy of `from`, then `extra`.
-    pub fn copy_vars(&mut self, from: Span, extra: Option<TermId>) -> Span {
+    pub(crate) fn copy_vars(&mut self, from: Span, extra: Option<TermId>) -> Span {
         let start = self.vars.len();
         self.vars.extend_from_within(from.range());
         self.vars.extend(extra);
@@ -151,14 +151,18 @@ impl Arenas {
     }
 
     /// New variables at the end of the arena.
-    pub fn push_vars(&mut self, vars: impl IntoIterator<Item = TermId>) -> Span {
+    pub(crate) fn push_vars(&mut self, vars: impl IntoIterator<Item = TermId>) -> Span {
         let start = self.vars.len();
         self.vars.extend(vars);
         span_at(start, self.vars.len() - start)
     }
 
     /// New patterns at the end of the arena: a copy of `from`, then `extra`.
-    pub fn copy_patterns(&mut self, from: Span, extra: impl IntoIterator<Item = Pattern>) -> Span {
+    pub(crate) fn copy_patterns(
+        &mut self,
+        from: Span,
+        extra: impl IntoIterator<Item = Pattern>,
+    ) -> Span {
         let start = self.patterns.len();
         self.patterns.extend_from_within(from.range());
         self.patterns.extend(extra);
@@ -166,7 +170,7 @@ impl Arenas {
     }
 
     /// New bitsets at the end of the arena: a copy of `from`, padded with `fill` to `len`.
-    pub fn copy_bits(&mut self, from: Span, len: usize, fill: &Bits) -> Span {
+    pub(crate) fn copy_bits(&mut self, from: Span, len: usize, fill: &Bits) -> Span {
         debug_assert!(from.len() <= len, "domains only grow");
         let start = self.bits_len;
         for i in from.range() {

@@ -32,7 +32,7 @@ use std::sync::{Arc, OnceLock, RwLock};
 
 /// The properties an individual has, each with all its values (sub-properties included) and
 /// whether the individual uses it directly. Sorted by property.
-pub type Profile = Arc<[ProfileEntry]>;
+pub(crate) type Profile = Arc<[ProfileEntry]>;
 
 /// One property of a [`Profile`].
 #[derive(Debug, Clone)]
@@ -47,7 +47,7 @@ pub struct ProfileEntry {
 
 /// The neighbours of every individual through one property in one direction (see
 /// [`RegIndex::neighbours`]).
-pub type Neighbours = Arc<NeighbourTable>;
+pub(crate) type Neighbours = Arc<NeighbourTable>;
 
 /// Neighbour lists by dense index: a published snapshot's table holds every individual's in
 /// one array, built on first use; a derived index's table reads its base's for every
@@ -212,12 +212,12 @@ impl<K: std::hash::Hash + Eq, V: Clone> Memo<K, V> {
 }
 
 /// The cost of every property under the default profile.
-pub const DEFAULT_PROPERTY_COST: f64 = 1.0;
+pub(crate) const DEFAULT_PROPERTY_COST: f64 = 1.0;
 
 /// A unary pattern's key: `(Type(c), Const(c), _)` for the instances of `c`, `(Prop(p),
 /// Const(c), true)` for the subjects of (p, c), `(Prop(p), Const(c), false)` for the objects
 /// of (c, p).
-pub type UnaryKey = (Pred, Slot, bool);
+pub(crate) type UnaryKey = (Pred, Slot, bool);
 
 #[derive(Debug)]
 struct Memos {

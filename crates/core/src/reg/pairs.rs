@@ -145,7 +145,7 @@ impl Described {
     /// distractor has `p` with other values, C(p) + `soft_extra` when some has no `p`, none
     /// when every distractor has the fact.
     #[inline]
-    pub fn cost_against(&self, i: usize, d: Among<'_>, soft_extra: f64) -> Option<f64> {
+    pub(crate) fn cost_against(&self, i: usize, d: Among<'_>, soft_extra: f64) -> Option<f64> {
         let (have, holders, cost) = (&self.have[i], &self.holders[i], self.cands[i].cost);
         let (hard, soft) = match d {
             Among::Dense(d) => {
@@ -168,7 +168,7 @@ impl Described {
 
     /// The individuals with candidate `i`.
     #[inline]
-    pub fn have_bits(&self, i: usize) -> &Bits {
+    pub(crate) fn have_bits(&self, i: usize) -> &Bits {
         &self.have[i]
     }
 }
@@ -204,13 +204,13 @@ pub(crate) struct Differences {
 
 impl Differences {
     /// Forgets every entry, keeping the capacity.
-    pub fn clear(&mut self) {
+    pub(crate) fn clear(&mut self) {
         self.tables.clear();
     }
 
     /// The description of an entity.
     #[inline]
-    pub fn of(
+    pub(crate) fn of(
         &mut self,
         kb: &Snapshot,
         index: &RegIndex,

@@ -117,7 +117,7 @@ impl RegRequest {
 
 /// A request resolved against a snapshot.
 #[derive(Debug)]
-pub struct Problem {
+pub(crate) struct Problem {
     /// The target.
     pub target: TermId,
     /// The context as patterns.
@@ -183,7 +183,11 @@ fn var_index(name: &str) -> Option<u32> {
 
 impl Problem {
     /// Validates and compiles a request.
-    pub fn compile(kb: &Snapshot, index: &RegIndex, req: &RegRequest) -> Result<Problem, RegError> {
+    pub(crate) fn compile(
+        kb: &Snapshot,
+        index: &RegIndex,
+        req: &RegRequest,
+    ) -> Result<Problem, RegError> {
         // an individual's equals are one referent, said as their representative
         let target = kb.representative(kb.require(&req.target)?);
         if !kb.is_individual(target) {

@@ -9,13 +9,13 @@ use super::problem::{Problem, variable};
 use super::search::Key;
 use crate::grammar::english;
 use crate::grammar::phrases::LiteralPhrase;
-pub use crate::grammar::phrases::PropertyWords;
+pub(crate) use crate::grammar::phrases::PropertyWords;
 use crate::kb::snapshot::Snapshot;
 use crate::reg::matcher::{Pred, Slot};
 use crate::vocab::{Name, TermId};
 
 /// An expression prepared for reading.
-pub struct Reading<'a> {
+pub(crate) struct Reading<'a> {
     kb: &'a Snapshot,
     index: &'a RegIndex,
     problem: &'a Problem,
@@ -334,7 +334,7 @@ pub(crate) fn is_person(kb: &Snapshot, e: TermId) -> bool {
 }
 
 /// The English rendering of an expression.
-pub fn render(reading: &Reading<'_>) -> String {
+pub(crate) fn render(reading: &Reading<'_>) -> String {
     let mut out = String::with_capacity(64);
     reading.write_noun_phrase(0, None, &mut Bits::empty(reading.vars.len()), &mut out);
     out

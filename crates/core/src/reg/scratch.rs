@@ -43,7 +43,7 @@ thread_local! {
 
 impl Buffers {
     /// Empty tables, reusing a previous search's capacity when there is one.
-    pub fn take() -> Buffers {
+    pub(crate) fn take() -> Buffers {
         POOL.with(|p| p.borrow_mut().pop())
             .unwrap_or_else(|| Buffers {
                 keys: Vec::with_capacity(32),
@@ -59,7 +59,7 @@ impl Buffers {
     }
 
     /// Clears the tables and keeps them for the next search of this thread.
-    pub fn give(mut self) {
+    pub(crate) fn give(mut self) {
         self.keys.clear();
         self.key_ids.clear();
         self.nodes.clear();

@@ -22,7 +22,7 @@ fn slot_text(kb: &Snapshot, s: Slot) -> String {
 }
 
 /// The SPARQL text of a reference: `SELECT DISTINCT ?v0 … WHERE { … }`.
-pub fn query_text(kb: &Snapshot, nvars: usize, patterns: &[Pattern]) -> String {
+pub(crate) fn query_text(kb: &Snapshot, nvars: usize, patterns: &[Pattern]) -> String {
     let mut body = String::new();
     for p in patterns {
         let (pred, obj) = match p.p {
@@ -36,7 +36,12 @@ pub fn query_text(kb: &Snapshot, nvars: usize, patterns: &[Pattern]) -> String {
 }
 
 /// Each variable's bindings, by SPARQL. A variable no pattern mentions binds to anything.
-pub fn project(kb: &Snapshot, index: &RegIndex, nvars: usize, patterns: &[Pattern]) -> Vec<Bits> {
+pub(crate) fn project(
+    kb: &Snapshot,
+    index: &RegIndex,
+    nvars: usize,
+    patterns: &[Pattern],
+) -> Vec<Bits> {
     let mentioned = |v: usize| {
         patterns
             .iter()

@@ -177,7 +177,7 @@ impl Reader<'_> {
     }
 
     /// Everything `o`'s facts say of its geometry.
-    pub fn geometry(&self, o: TermId) -> Geometry {
+    pub(crate) fn geometry(&self, o: TermId) -> Geometry {
         let mut g = Geometry::default();
         let name = self.kb.name(o);
         match self.soma_pose(o).or_else(|| self.knowrob1_pose(o)) {
@@ -197,7 +197,7 @@ impl Reader<'_> {
     }
 
     /// Where `o`'s pose is written (the region or matrix [`Reader::geometry`] reads it from).
-    pub fn pose_slot(&self, o: TermId) -> Option<PoseSlot> {
+    pub(crate) fn pose_slot(&self, o: TermId) -> Option<PoseSlot> {
         if let Some(region) = self
             .regions(o, Role::Localization, Role::SpaceRegion)
             .into_iter()
@@ -358,7 +358,7 @@ impl Reader<'_> {
     /// The entities whose geometry a fact about `x` may change: `x` itself and the objects
     /// it is (part of) the geometry of, up the SOMA pattern's links and from a KnowRob 1
     /// perception or matrix to its object.
-    pub fn owners(&self, x: TermId, out: &mut Vec<TermId>) {
+    pub(crate) fn owners(&self, x: TermId, out: &mut Vec<TermId>) {
         out.push(x);
         let qualities = |n: TermId| {
             let mut q = self.subjects(n, Role::Localization);
@@ -381,7 +381,7 @@ impl Reader<'_> {
     }
 
     /// The objects whose pose is written in `o`'s frame.
-    pub fn dependents(&self, o: TermId) -> Vec<TermId> {
+    pub(crate) fn dependents(&self, o: TermId) -> Vec<TermId> {
         let mut out = Vec::new();
         for region in self.subjects(o, Role::RelativeTo) {
             let mut qualities = self.subjects(region, Role::SpaceRegion);

@@ -356,7 +356,7 @@ impl<'a> View<'a> {
 
 /// A dataset of snapshots: an optional default graph and named graphs, all of one world.
 #[derive(Clone, Copy)]
-pub struct KbDataset<'a> {
+pub(crate) struct KbDataset<'a> {
     default: Option<&'a Snapshot>,
     named: &'a [&'a Snapshot],
     map: TermMap<'a>,
@@ -365,7 +365,7 @@ pub struct KbDataset<'a> {
 
 /// Why a lookup in a [`KbDataset`] failed.
 #[derive(Debug, thiserror::Error)]
-pub enum DatasetError {
+pub(crate) enum DatasetError {
     /// A bare name the request used stands for several terms.
     #[error(transparent)]
     Ambiguous(#[from] AmbiguousName),
@@ -378,7 +378,7 @@ static NO_TERMS: LazyLock<Arc<Interner>> = LazyLock::new(Arc::default);
 
 impl<'a> KbDataset<'a> {
     /// A dataset whose default graph is one snapshot.
-    pub fn single(kb: &'a Snapshot) -> KbDataset<'a> {
+    pub(crate) fn single(kb: &'a Snapshot) -> KbDataset<'a> {
         KbDataset {
             default: Some(kb),
             named: &[],
@@ -388,7 +388,7 @@ impl<'a> KbDataset<'a> {
     }
 
     /// The same dataset, whose lookups stop when `cancel` is set.
-    pub fn with_cancel(mut self, cancel: Option<&'a Cancel>) -> KbDataset<'a> {
+    pub(crate) fn with_cancel(mut self, cancel: Option<&'a Cancel>) -> KbDataset<'a> {
         self.cancel = cancel;
         self
     }
@@ -396,7 +396,7 @@ impl<'a> KbDataset<'a> {
     /// A dataset with an optional default graph and named graphs (`graphs[i]` is the IRI of
     /// `named[i]`). The snapshots must share one interner (be of one world) and the graph IRIs
     /// must be distinct absolute IRIs outside the knowledge base's and the RDF namespaces.
-    pub fn new(
+    pub(crate) fn new(
         default: Option<&'a Snapshot>,
         named: &'a [&'a Snapshot],
         graphs: &'a [String],
@@ -446,7 +446,7 @@ impl<'a> KbDataset<'a> {
     /// A CONSTRUCT whose template names terms by bare names (`:x`, see `terms`) with those
     /// names resolved, as the pattern's are (`None`: nothing to resolve). The template is
     /// built into the answer as written, not matched, so it is resolved here.
-    pub fn resolve_template(
+    pub(crate) fn resolve_template(
         &self,
         query: &spargebra::Query,
     ) -> Result<Option<spargebra::Query>, SparqlError> {

@@ -23,7 +23,7 @@ use std::sync::Arc;
 
 /// The internal form of an RDF term during query evaluation.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
-pub enum KbTerm {
+pub(crate) enum KbTerm {
     /// An interned IRI, blank node or literal.
     Id(TermId),
     /// The IRI of the named graph at this index of the dataset.
@@ -46,7 +46,7 @@ pub struct AmbiguousName {
 }
 
 /// A knowledge-base literal as an RDF literal.
-pub fn to_rdf_literal(l: &KbLiteral) -> Literal {
+pub(crate) fn to_rdf_literal(l: &KbLiteral) -> Literal {
     match &l.lang {
         Some(lang) => Literal::new_language_tagged_literal_unchecked(&*l.value, &**lang),
         None if l.datatype.strip_prefix(XSD) == Some("string") => {
@@ -69,7 +69,7 @@ pub fn from_rdf_literal(l: &Literal) -> KbLiteral {
 }
 
 /// A label as a knowledge-base literal (a plain string when it has no language).
-pub fn label_literal(l: &Label) -> KbLiteral {
+pub(crate) fn label_literal(l: &Label) -> KbLiteral {
     if l.lang.is_empty() {
         KbLiteral::string(&l.text)
     } else {
@@ -83,7 +83,7 @@ pub fn label_literal(l: &Label) -> KbLiteral {
 
 /// Maps terms both ways against a world's interner, as it was when the mapper was made.
 #[derive(Clone, Copy)]
-pub struct TermMap<'a> {
+pub(crate) struct TermMap<'a> {
     terms: &'a Interner,
     limit: u32,
     graphs: &'a [String],
@@ -93,7 +93,7 @@ pub struct TermMap<'a> {
 
 impl<'a> TermMap<'a> {
     /// A mapper over an interner, with the IRIs of the named graphs (index = graph number).
-    pub fn new(terms: &'a Interner, graphs: &'a [String]) -> Self {
+    pub(crate) fn new(terms: &'a Interner, graphs: &'a [String]) -> Self {
         TermMap {
             terms,
             limit: u32_of(terms.len(), "terms"),
@@ -104,7 +104,7 @@ impl<'a> TermMap<'a> {
 
     /// The same mapper, a bare name `:X` meaning the term `kb` has with that local name (so
     /// that another agent's `:isUnder` is not this one's), as [`crate::Snapshot::find`].
-    pub fn naming_by(self, kb: &'a crate::kb::snapshot::Snapshot) -> Self {
+    pub(crate) fn naming_by(self, kb: &'a crate::kb::snapshot::Snapshot) -> Self {
         TermMap {
             names: Some(kb),
             ..self
@@ -124,13 +124,13 @@ impl<'a> TermMap<'a> {
     }
 
     /// The internal form of a label's literal.
-    pub fn label(&self, l: &Label) -> KbTerm {
+    pub(crate) fn label(&self, l: &Label) -> KbTerm {
         self.literal(label_literal(l))
     }
 
     /// The internal form of an RDF term; a bare name `:X` that is not a term's IRI stands for
     /// the one term whose local name is `X`.
-    pub fn internalize(&self, term: Term) -> Result<KbTerm, AmbiguousName> {
+    pub(crate) fn internalize(&self, term: Term) -> Result<KbTerm, AmbiguousName> {
         match &term {
             Term::NamedNode(n) => {
                 let iri = n.as_str();
@@ -179,7 +179,7 @@ impl<'a> TermMap<'a> {
     }
 
     /// The RDF term of an internal one.
-    pub fn externalize(&self, term: &KbTerm) -> Term {
+    pub(crate) fn externalize(&self, term: &KbTerm) -> Term {
         match term {
             KbTerm::Id(id) => term_of(&self.terms.get(*id)),
             KbTerm::Graph(i) => NamedNode::new_unchecked(

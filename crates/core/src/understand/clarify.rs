@@ -33,7 +33,7 @@ pub(crate) struct Template {
 
 impl Template {
     /// The template of a request's options.
-    pub fn of(options: &Options) -> Template {
+    pub(super) fn of(options: &Options) -> Template {
         let mut request = options.clarify.clone();
         if request.language.is_none() {
             request.language = options.language.clone();
@@ -55,7 +55,7 @@ pub(crate) struct Turn<'a> {
 
 impl Turn<'_> {
     /// The answer to a first description.
-    pub fn first(&self, lex: &Lexicon, heard: &Heard) -> Interpretation {
+    pub(super) fn first(&self, lex: &Lexicon, heard: &Heard) -> Interpretation {
         let ev = Evaluator::new(self.kb, self.index);
         // what an utterance is about is never a value ("the right one" is no direction), nor
         // the speaker or the hearer
@@ -92,7 +92,7 @@ impl Turn<'_> {
     }
 
     /// The answer to a reply in a dialogue.
-    pub fn reply(
+    pub(super) fn reply(
         &self,
         lex: &Lexicon,
         dialogue: &Dialogue,

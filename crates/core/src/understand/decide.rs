@@ -46,7 +46,7 @@ pub(crate) struct Heard {
 
 impl Heard {
     /// Reads a description with the speaker's vocabulary; `field` names triples in errors.
-    pub fn read(
+    pub(super) fn read(
         kb: &Snapshot,
         lex: &Lexicon,
         description: &Description,
@@ -147,7 +147,7 @@ impl Heard {
     }
 
     /// The words of a part ("green", "in the red area"), or its triple.
-    pub fn words(&self, part: &Part) -> String {
+    pub(super) fn words(&self, part: &Part) -> String {
         if !part.text.is_empty() {
             return part.text.clone();
         }
@@ -163,7 +163,7 @@ impl Heard {
     }
 
     /// True when the description said "a" of its target.
-    pub fn indefinite(&self) -> bool {
+    pub(super) fn indefinite(&self) -> bool {
         self.readings.first().is_some_and(|r| !r.definite[0])
     }
 }

@@ -42,7 +42,7 @@ impl Evaluated {
     /// How well the reading fits the words: 3 when the target and every landmark said with
     /// "the" are one individual each (the landmarks with the target fixed), 2 when the
     /// target is, 1 when the landmarks are, 0 otherwise; `None` when nothing matches.
-    pub fn fit(&self, r: &Reading) -> Option<u8> {
+    pub(super) fn fit(&self, r: &Reading) -> Option<u8> {
         if self.candidates.is_empty() {
             return None;
         }
@@ -53,7 +53,7 @@ impl Evaluated {
 
 impl<'a> Evaluator<'a> {
     /// An evaluator over a snapshot and its REG index.
-    pub fn new(kb: &'a Snapshot, index: &'a RegIndex) -> Evaluator<'a> {
+    pub(super) fn new(kb: &'a Snapshot, index: &'a RegIndex) -> Evaluator<'a> {
         Evaluator {
             kb,
             index,
@@ -63,7 +63,12 @@ impl<'a> Evaluator<'a> {
 
     /// Evaluates a reading without the parts `dropped` says, the target restricted to
     /// `restrict` when given.
-    pub fn evaluate(&self, r: &Reading, dropped: &[bool], restrict: Option<&Bits>) -> Evaluated {
+    pub(super) fn evaluate(
+        &self,
+        r: &Reading,
+        dropped: &[bool],
+        restrict: Option<&Bits>,
+    ) -> Evaluated {
         let (domains, patterns) = self.domains(r, dropped, restrict);
         let (candidates, landmarks_unique) = self.candidates(r, &domains, &patterns);
         Evaluated {
@@ -73,7 +78,7 @@ impl<'a> Evaluator<'a> {
     }
 
     /// The target's possible individuals (no witness search).
-    pub fn target(&self, r: &Reading, dropped: &[bool], restrict: Option<&Bits>) -> Bits {
+    pub(super) fn target(&self, r: &Reading, dropped: &[bool], restrict: Option<&Bits>) -> Bits {
         let (mut domains, _) = self.domains(r, dropped, restrict);
         domains.swap_remove(0)
     }

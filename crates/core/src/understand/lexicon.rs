@@ -119,7 +119,7 @@ pub(crate) struct Lexicon {
 
 impl Lexicon {
     /// The meanings of the words starting at `at`: (number of words, meaning).
-    pub fn matches<'a>(&'a self, tokens: &[Token], at: usize) -> Vec<(usize, &'a Meaning)> {
+    pub(super) fn matches<'a>(&'a self, tokens: &[Token], at: usize) -> Vec<(usize, &'a Meaning)> {
         let Some(entries) = tokens.get(at).and_then(|t| self.entries.get(&t.norm)) else {
             return Vec::new();
         };
@@ -147,14 +147,14 @@ impl Lexicon {
     /// True when adjective properties hold this individual (a colour, a size) and it has no
     /// facts of its own, or it is what several things have and nothing more (a direction
     /// they face).
-    pub fn is_value(&self, id: TermId) -> bool {
+    pub(super) fn is_value(&self, id: TermId) -> bool {
         self.values.contains(&id)
     }
 
     /// What an utterance is never about: the values (see [`Lexicon::is_value`]), the
     /// persons of the conversation (the speaker and the hearer), blank nodes and geometry's
     /// plumbing (poses, shapes).
-    pub fn never_referents(&self) -> impl Iterator<Item = TermId> + '_ {
+    pub(super) fn never_referents(&self) -> impl Iterator<Item = TermId> + '_ {
         self.values
             .iter()
             .chain(&self.persons)
@@ -164,7 +164,7 @@ impl Lexicon {
 
     /// True when the word is a one-word adjective of the vocabulary (a value's, a region's
     /// or a gradable one).
-    pub fn is_adjective(&self, word: &str) -> bool {
+    pub(super) fn is_adjective(&self, word: &str) -> bool {
         self.alone(word, |m| {
             matches!(
                 m,
@@ -180,7 +180,7 @@ impl Lexicon {
     /// spatial word or "one" of the vocabulary (not a determiner, a phrase's first word or a
     /// filler), or a noun the vocabulary knows only inside longer words ("row" of "the top
     /// row": "the chair in the middle *row*" says where it is).
-    pub fn is_content(&self, word: &str) -> bool {
+    pub(super) fn is_content(&self, word: &str) -> bool {
         if !self.alone(word, |_| true) && self.known.contains(word) && lexical::is_noun(word) {
             return true;
         }
@@ -206,22 +206,22 @@ impl Lexicon {
     }
 
     /// True when the request named the individual "you" names.
-    pub fn has_hearer(&self) -> bool {
+    pub(super) fn has_hearer(&self) -> bool {
         self.hearer.is_some()
     }
 
     /// Every word of the vocabulary's entries.
-    pub fn words(&self) -> impl Iterator<Item = &str> {
+    pub(super) fn words(&self) -> impl Iterator<Item = &str> {
         self.known.iter().map(String::as_str)
     }
 
     /// True when some entry starts with this word.
-    pub fn knows(&self, word: &str) -> bool {
+    pub(super) fn knows(&self, word: &str) -> bool {
         self.known.contains(word) || english::parse_number(word).is_some()
     }
 
     /// The literal values of a property equal to a number or a word.
-    pub fn literal_values(&self, p: TermId, text: &str, number: Option<f64>) -> Vec<TermId> {
+    pub(super) fn literal_values(&self, p: TermId, text: &str, number: Option<f64>) -> Vec<TermId> {
         self.literals
             .get(&p)
             .map(|vs| {
@@ -237,7 +237,7 @@ impl Lexicon {
     }
 
     /// The numeric values an individual holds for some of these properties.
-    pub fn numbers(kb: &Snapshot, e: TermId, properties: &[TermId]) -> Vec<f64> {
+    pub(super) fn numbers(kb: &Snapshot, e: TermId, properties: &[TermId]) -> Vec<f64> {
         let ent = kb.entity(e);
         properties
             .iter()
@@ -278,7 +278,7 @@ impl Lexicon {
 
     /// Builds the vocabulary of a snapshot from its REG index (the realiser's nouns and
     /// names, in the index's language); `hearer` is the individual "you" names.
-    pub fn build(kb: &Snapshot, index: &RegIndex, hearer: Option<TermId>) -> Lexicon {
+    pub(super) fn build(kb: &Snapshot, index: &RegIndex, hearer: Option<TermId>) -> Lexicon {
         let lang: &str = &index.language;
         let mut lex = Lexicon::default();
         lex.function_words();
@@ -812,7 +812,7 @@ impl Lexicon {
 
     /// How the beliefs' viewpoint reads what words that name nobody say in the hearer's
     /// perspective.
-    pub fn twin(&self) -> &Twin {
+    pub(super) fn twin(&self) -> &Twin {
         &self.twin
     }
 

@@ -48,7 +48,7 @@ pub(crate) struct Twin {
 
 impl Twin {
     /// How the viewpoint differs from the perspective of `hearer` (placed), if at all.
-    pub fn of(kb: &Snapshot, hearer: Option<TermId>) -> Twin {
+    pub(super) fn of(kb: &Snapshot, hearer: Option<TermId>) -> Twin {
         let space = kb.space();
         let (Some(h), Some(view)) = (hearer, space.viewpoint()) else {
             return Twin::default();
@@ -82,7 +82,7 @@ impl Twin {
     /// The reading in the beliefs' viewpoint, when it says something else there: its
     /// unnamed spatial words seen from the viewpoint, its viewer-dependent relations turned
     /// back. The reading itself is then in the hearer's perspective.
-    pub fn of_reading(&self, r: &mut Reading) -> Option<Reading> {
+    pub(super) fn of_reading(&self, r: &mut Reading) -> Option<Reading> {
         let mut twin = r.clone();
         let mut changed = false;
         for sp in twin.gradables.iter_mut().filter_map(|g| g.spatial.as_mut()) {

@@ -516,12 +516,12 @@ impl Reading {
     }
 
     /// True when pattern `i` (or name `i`, with `fixed`) is said under a "not".
-    pub fn denied(&self, i: usize, fixed: bool) -> bool {
+    pub(super) fn denied(&self, i: usize, fixed: bool) -> bool {
         self.parts.iter().any(|p| p.negated && p.holds(i, fixed))
     }
 
     /// True when part `p` is said under a "not" (it is one, or inside one).
-    pub fn denied_part(&self, p: &Part) -> bool {
+    pub(super) fn denied_part(&self, p: &Part) -> bool {
         p.negated
             || (!p.tokens.is_empty()
                 && self
@@ -532,7 +532,7 @@ impl Reading {
 
     /// True when variable `v` appears only under a "not" ("the cube not on the table": the
     /// table).
-    pub fn hidden(&self, v: usize) -> bool {
+    pub(super) fn hidden(&self, v: usize) -> bool {
         let in_pattern = |p: &Pattern| p.s == Slot::Var(v) || p.o == Slot::Var(v);
         v != 0
             && !self
@@ -549,7 +549,7 @@ impl Reading {
 
     /// The variable names of the reading's triples: `?0` for the target, `?1`… for the other
     /// variables in order, the entity's name for a named one (empty for a hidden one).
-    pub fn var_names(&self, kb: &Snapshot) -> Vec<String> {
+    pub(super) fn var_names(&self, kb: &Snapshot) -> Vec<String> {
         let mut next = 1;
         (0..self.nvars)
             .map(|v| match self.fixed.iter().find(|(x, _)| *x == v) {
@@ -566,7 +566,7 @@ impl Reading {
 
     /// The reading's patterns as triples with variables, in REG's form (`?0 isA Cube`); what
     /// is said under a "not" is not a triple.
-    pub fn triples(&self, kb: &Snapshot) -> Vec<Triple> {
+    pub(super) fn triples(&self, kb: &Snapshot) -> Vec<Triple> {
         let names = self.var_names(kb);
         let slot = |s: Slot| match s {
             Slot::Var(v) => Value::entity(names[v].as_str()),

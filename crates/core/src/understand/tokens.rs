@@ -3,7 +3,7 @@
 
 /// One word of an utterance.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Token {
+pub(super) struct Token {
     /// As written.
     pub text: String,
     /// Lower-cased, for matching.
@@ -13,7 +13,7 @@ pub struct Token {
 }
 
 /// The words of a text, in one pass.
-pub fn tokenize(text: &str) -> Vec<Token> {
+pub(super) fn tokenize(text: &str) -> Vec<Token> {
     let mut out = Vec::new();
     let mut start: Option<usize> = None;
     // the word so far is all digits (a `.` between digits then continues it: `2.5`)
@@ -87,7 +87,7 @@ fn push_word(out: &mut Vec<Token>, word: &str, offset: usize) {
 }
 
 /// The lower-cased words of a label or phrase, as [`tokenize`] splits them.
-pub fn words(text: &str) -> Vec<String> {
+pub(super) fn words(text: &str) -> Vec<String> {
     tokenize(text).into_iter().map(|t| t.norm).collect()
 }
 

@@ -7,7 +7,7 @@ use spargebra::SparqlParser;
 use spargebra::algebra::GraphPattern;
 
 /// One SPARQL implementation under test.
-pub trait Engine {
+pub(crate) trait Engine {
     /// A name for the summary.
     fn name(&self) -> &'static str;
 
@@ -43,7 +43,7 @@ fn parsed(text: &str, base: Option<&str>) -> Option<spargebra::Query> {
 
 /// True when the query orders its solutions (a top-level `ORDER BY`, not a subquery's):
 /// only then are rows compared in order.
-pub fn is_ordered(text: &str, base: Option<&str>) -> bool {
+pub(crate) fn is_ordered(text: &str, base: Option<&str>) -> bool {
     let Some(spargebra::Query::Select { pattern, .. }) = parsed(text, base) else {
         return false;
     };
@@ -68,7 +68,7 @@ pub fn is_ordered(text: &str, base: Option<&str>) -> bool {
 /// The named graphs of a query's dataset: the test's `qt:graphData`, and the suite's files
 /// that the query's `FROM` / `FROM NAMED` name (resolved against the query's IRI), as the
 /// suite intends; each graph once.
-pub fn dataset_graphs(suite: &Suite, case: &Case, text: &str) -> Vec<NamedGraph> {
+pub(crate) fn dataset_graphs(suite: &Suite, case: &Case, text: &str) -> Vec<NamedGraph> {
     let mut graphs = case.graph_data.clone();
     let dataset = parsed(text, case.query_iri.as_deref()).and_then(|q| q.dataset().cloned());
     if let Some(dataset) = dataset {

@@ -14,7 +14,7 @@ use oxrdf::Graph;
 use std::sync::Arc;
 
 /// kbreg's core library.
-pub struct Kbreg;
+pub(crate) struct Kbreg;
 
 /// `text` with `base` as its base IRI.
 fn based(text: &str, base: Option<&str>) -> String {

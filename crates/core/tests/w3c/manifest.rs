@@ -10,7 +10,7 @@ use oxttl::TurtleParser;
 use std::path::{Path, PathBuf};
 
 /// Where the suite's files were published: every manifest IRI lies under it.
-pub const PUBLISHED: &str = "http://www.w3.org/2009/sparql/docs/tests/data-sparql11/";
+pub(crate) const PUBLISHED: &str = "http://www.w3.org/2009/sparql/docs/tests/data-sparql11/";
 
 const MF: &str = "http://www.w3.org/2001/sw/DataAccess/tests/test-manifest#";
 const QT: &str = "http://www.w3.org/2001/sw/DataAccess/tests/test-query#";
@@ -21,7 +21,7 @@ const DAWGT: &str = "http://www.w3.org/2001/sw/DataAccess/tests/test-dawg#";
 
 /// What a test asks for, from its `rdf:type`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
+pub(crate) enum Kind {
     /// `mf:QueryEvaluationTest`.
     QueryEvaluation,
     /// `mf:UpdateEvaluationTest`.
@@ -57,7 +57,7 @@ impl Kind {
 
 /// A graph of a test's dataset: its name and the file holding it.
 #[derive(Debug, Clone)]
-pub struct NamedGraph {
+pub(crate) struct NamedGraph {
     /// The graph's IRI.
     pub iri: String,
     /// Its data.
@@ -66,7 +66,7 @@ pub struct NamedGraph {
 
 /// One test of the suite.
 #[derive(Debug, Clone)]
-pub struct Case {
+pub(crate) struct Case {
     /// `folder/name`, e.g. `aggregates/agg01`: how the skip list and the report name it.
     pub id: String,
     /// The test's IRI.
@@ -98,32 +98,32 @@ pub struct Case {
 }
 
 /// The suite on disk.
-pub struct Suite {
+pub(crate) struct Suite {
     root: PathBuf,
 }
 
 impl Suite {
     /// The suite whose `manifest-all.ttl` lies in `root`.
-    pub fn new(root: &Path) -> Suite {
+    pub(crate) fn new(root: &Path) -> Suite {
         Suite {
             root: root.to_path_buf(),
         }
     }
 
     /// The file an IRI under [`PUBLISHED`] names, or `None` for any other IRI.
-    pub fn local(&self, iri: &str) -> Option<PathBuf> {
+    pub(crate) fn local(&self, iri: &str) -> Option<PathBuf> {
         iri.strip_prefix(PUBLISHED).map(|rel| self.root.join(rel))
     }
 
     /// The IRI a file of the suite was published under (the base IRI of its relative IRIs).
-    pub fn published(&self, file: &Path) -> String {
+    pub(crate) fn published(&self, file: &Path) -> String {
         let rel = file.strip_prefix(&self.root).unwrap_or(file);
         format!("{PUBLISHED}{}", rel.display())
     }
 
     /// Every test reachable from `manifest-all.ttl` through `mf:include`, in manifest order,
     /// less those the W3C rejected (`dawgt:approval dawgt:Rejected`).
-    pub fn cases(&self) -> Result<Vec<Case>, String> {
+    pub(crate) fn cases(&self) -> Result<Vec<Case>, String> {
         let mut out = Vec::new();
         let mut todo = vec![format!("{PUBLISHED}manifest-all.ttl")];
         let mut seen = Vec::new();

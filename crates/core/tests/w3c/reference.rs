@@ -13,7 +13,7 @@ use oxrdf::{Graph, GraphName, GraphNameRef, NamedNode};
 use std::path::Path;
 
 /// oxigraph's in-memory store.
-pub struct Reference<'s> {
+pub(crate) struct Reference<'s> {
     /// The suite, to give each file its published IRI.
     pub suite: &'s Suite,
 }

@@ -9,7 +9,7 @@ use std::fmt::Write as _;
 
 /// What one category gave.
 #[derive(Debug, Default)]
-pub struct Tally {
+pub(crate) struct Tally {
     /// Tests run.
     pub run: usize,
     /// Tests passed.
@@ -22,7 +22,7 @@ pub struct Tally {
 
 impl Tally {
     /// Runs every test of `category` on `engine` (those of the skip list counted, not run).
-    pub fn of(
+    pub(crate) fn of(
         engine: &dyn Engine,
         suite: &Suite,
         cases: &[Case],
@@ -45,13 +45,13 @@ impl Tally {
     }
 
     /// Tests skipped.
-    pub fn skipped_count(&self) -> usize {
+    pub(crate) fn skipped_count(&self) -> usize {
         self.skipped.values().sum()
     }
 
     /// The summary: one count line, the causes of failure by frequency, then each failure
     /// (with its particulars when `detailed`).
-    pub fn summary(&self, engine: &str, category: Category, detailed: bool) -> String {
+    pub(crate) fn summary(&self, engine: &str, category: Category, detailed: bool) -> String {
         let mut out = String::new();
         let _ = writeln!(
             out,

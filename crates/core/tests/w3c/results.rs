@@ -22,11 +22,11 @@ const RS: &str = "http://www.w3.org/2001/sw/DataAccess/tests/result-set#";
 const RDF_TYPE: &str = "http://www.w3.org/1999/02/22-rdf-syntax-ns#type";
 
 /// One solution: `(variable, value)` for its bound variables, sorted by variable.
-pub type Row = Vec<(String, Term)>;
+pub(crate) type Row = Vec<(String, Term)>;
 
 /// A query's result, in the form the comparison works on.
 #[derive(Debug, Clone)]
-pub enum Results {
+pub(crate) enum Results {
     /// `SELECT`: the variables (sorted) and the solutions.
     Solutions {
         /// Projected variables, sorted.
@@ -42,7 +42,7 @@ pub enum Results {
 
 impl Results {
     /// The variables and rows of solutions (`None` for a boolean or a graph).
-    pub fn solutions(&self) -> Option<(&[String], &[Row])> {
+    pub(crate) fn solutions(&self) -> Option<(&[String], &[Row])> {
         match self {
             Results::Solutions { variables, rows } => Some((variables, rows)),
             _ => None,
@@ -50,7 +50,7 @@ impl Results {
     }
 
     /// A query outcome of kbreg's API.
-    pub fn from_outcome(outcome: &QueryOutcome) -> Results {
+    pub(crate) fn from_outcome(outcome: &QueryOutcome) -> Results {
         match outcome {
             QueryOutcome::Solutions { variables, rows } => {
                 let rows = rows
@@ -75,7 +75,7 @@ impl Results {
     }
 
     /// Results in one of the SPARQL results formats.
-    pub fn parse(bytes: &[u8], format: QueryResultsFormat) -> Result<Results, String> {
+    pub(crate) fn parse(bytes: &[u8], format: QueryResultsFormat) -> Result<Results, String> {
         let parsed = QueryResultsParser::from_format(format)
             .for_slice(bytes)
             .map_err(|e| e.to_string())?;
@@ -107,7 +107,7 @@ impl Results {
     /// The expected results of a test, from its file (by extension); `base` is the IRI the
     /// file was published under. Returns the results and whether their order is given (an
     /// RDF result set with `rs:index` on every solution).
-    pub fn read_expected(file: &Path, base: &str) -> Result<(Results, bool), String> {
+    pub(crate) fn read_expected(file: &Path, base: &str) -> Result<(Results, bool), String> {
         let bytes = std::fs::read(file).map_err(|e| format!("{}: {e}", file.display()))?;
         let ext = file.extension().and_then(|x| x.to_str()).unwrap_or("");
         let format = match ext {
@@ -128,7 +128,7 @@ impl Results {
 
 /// An RDF file (Turtle, N-Triples or RDF/XML, by extension) as a graph, relative IRIs
 /// resolved against `base`.
-pub fn read_graph(file: &Path, base: &str) -> Result<Graph, String> {
+pub(crate) fn read_graph(file: &Path, base: &str) -> Result<Graph, String> {
     let bytes = std::fs::read(file).map_err(|e| format!("{}: {e}", file.display()))?;
     let format = match file.extension().and_then(|x| x.to_str()) {
         Some("rdf" | "owl" | "xml") => RdfFormat::RdfXml,
@@ -213,7 +213,7 @@ fn from_result_graph(graph: Graph) -> (Results, bool) {
 
 /// CSV results (`text/csv`, RFC 4180) as solutions: a field `_:x` is a blank node, any other
 /// non-empty field a plain literal (CSV keeps no more), an empty field unbound.
-pub fn parse_csv(text: &str) -> Result<Results, String> {
+pub(crate) fn parse_csv(text: &str) -> Result<Results, String> {
     let records = csv_records(text)?;
     let mut records = records.into_iter();
     let mut variables = records.next().ok_or("no header line")?;
@@ -434,14 +434,18 @@ fn canonical_term(term: &Term) -> Term {
 }
 
 /// The results with every typed literal in oxigraph's canonical form.
-pub fn canonical_literals(results: &Results) -> Results {
+pub(crate) fn canonical_literals(results: &Results) -> Results {
     results.map_terms(|_| true, canonical_term)
 }
 
 impl Results {
     /// The results with every term (of a graph: subjects and predicates too) mapped by `map`,
     /// less the rows and triples holding a term `keep` refuses.
-    pub fn map_terms(&self, keep: impl Fn(&Term) -> bool, map: impl Fn(&Term) -> Term) -> Results {
+    pub(crate) fn map_terms(
+        &self,
+        keep: impl Fn(&Term) -> bool,
+        map: impl Fn(&Term) -> Term,
+    ) -> Results {
         match self {
             Results::Solutions { variables, rows } => Results::Solutions {
                 variables: variables.clone(),
@@ -479,7 +483,7 @@ impl Results {
 }
 
 /// True when `actual` is `expected` up to blank node renaming (in order when `ordered`).
-pub fn isomorphic(expected: &Results, actual: &Results, ordered: bool) -> bool {
+pub(crate) fn isomorphic(expected: &Results, actual: &Results, ordered: bool) -> bool {
     if let (Some((ve, re)), Some((va, ra))) = (expected.solutions(), actual.solutions()) {
         return ve == va && rows_isomorphic(re, ra, ordered);
     }
@@ -515,7 +519,7 @@ fn list_differences(out: &mut String, expected: Vec<String>, actual: Vec<String>
 }
 
 /// A few lines saying how `actual` differs from `expected` (for the failure report).
-pub fn diff(expected: &Results, actual: &Results) -> String {
+pub(crate) fn diff(expected: &Results, actual: &Results) -> String {
     if let (Some((ve, re)), Some((va, ra))) = (expected.solutions(), actual.solutions()) {
         let mut out = String::new();
         if ve != va {

@@ -10,7 +10,7 @@ use sparesults::QueryResultsFormat;
 
 /// The groups the summary counts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum Category {
+pub(crate) enum Category {
     /// `mf:QueryEvaluationTest` outside the result-format folders.
     QueryEvaluation,
     /// `mf:UpdateEvaluationTest`.
@@ -27,7 +27,7 @@ pub enum Category {
 
 impl Category {
     /// The category of a test.
-    pub fn of(case: &Case) -> Category {
+    pub(crate) fn of(case: &Case) -> Category {
         let results_folder = matches!(case.folder.as_str(), "csv-tsv-res" | "json-res");
         match case.kind {
             Kind::QueryEvaluation if results_folder => Category::ResultFormats,
@@ -41,7 +41,7 @@ impl Category {
     }
 
     /// Its name in the summary.
-    pub fn label(self) -> &'static str {
+    pub(crate) fn label(self) -> &'static str {
         match self {
             Category::QueryEvaluation => "query evaluation",
             Category::UpdateEvaluation => "update evaluation",
@@ -55,7 +55,7 @@ impl Category {
 
 /// Why a test failed: a short cause shared by similar failures, and the particulars.
 #[derive(Debug, Clone)]
-pub struct Failure {
+pub(crate) struct Failure {
     /// The cause, grouped in the summary.
     pub cause: String,
     /// What exactly differed, or the error's text.
@@ -122,7 +122,7 @@ fn harness(e: String) -> Failure {
 }
 
 /// Runs one (not skipped) test.
-pub fn run(engine: &dyn Engine, suite: &Suite, case: &Case) -> Result<(), Failure> {
+pub(crate) fn run(engine: &dyn Engine, suite: &Suite, case: &Case) -> Result<(), Failure> {
     match (Category::of(case), case.kind) {
         (Category::QueryEvaluation, _) => query_evaluation(engine, suite, case),
         (Category::ResultFormats, _) => result_format(engine, suite, case),

@@ -4,7 +4,7 @@ use crate::manifest::Case;
 
 /// One entry: a folder (`entailment/`) or a test id (`basic-update/insert-data-spo-named1`).
 #[derive(Debug)]
-pub struct Entry {
+pub(crate) struct Entry {
     /// The folder (ending in `/`) or the test id.
     pub pattern: String,
     /// Why it is skipped.
@@ -21,13 +21,13 @@ impl Entry {
 }
 
 /// The skip list.
-pub struct SkipList {
+pub(crate) struct SkipList {
     entries: Vec<Entry>,
 }
 
 impl SkipList {
     /// The list of `skip.txt`; an error names an entry without a reason.
-    pub fn load() -> Result<SkipList, String> {
+    pub(crate) fn load() -> Result<SkipList, String> {
         Self::parse(include_str!("skip.txt"))
     }
 
@@ -55,7 +55,7 @@ impl SkipList {
     }
 
     /// Why `case` is skipped, or `None` when it runs.
-    pub fn reason(&self, case: &Case) -> Option<&str> {
+    pub(crate) fn reason(&self, case: &Case) -> Option<&str> {
         self.entries
             .iter()
             .find(|e| e.covers(case))
@@ -63,7 +63,7 @@ impl SkipList {
     }
 
     /// The entries that match none of `cases` (stale: the suite changed, or a typo).
-    pub fn unused(&self, cases: &[Case]) -> Vec<&Entry> {
+    pub(crate) fn unused(&self, cases: &[Case]) -> Vec<&Entry> {
         self.entries
             .iter()
             .filter(|e| !cases.iter().any(|c| e.covers(c)))

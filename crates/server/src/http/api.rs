@@ -104,7 +104,7 @@ pub(super) fn is_json(headers: &HeaderMap) -> bool {
 }
 
 /// `POST /api/{service}/{method}`.
-pub async fn call(
+pub(super) async fn call(
     State(core): State<Shared>,
     Path((service, method)): Path<(String, String)>,
     headers: HeaderMap,
@@ -170,7 +170,7 @@ pub async fn call(
 /// `GET /api/prefixes`: `{"known": {"rdf": IRI, …}, "declared": {"dul": IRI, …}}` — the
 /// prefixes every query knows, and those loaded documents declared (a query must declare
 /// these).
-pub async fn prefixes(State(core): State<Shared>) -> Response {
+pub(super) async fn prefixes(State(core): State<Shared>) -> Response {
     let known: serde_json::Map<String, serde_json::Value> = kbreg_core::vocab::PREFIXES
         .iter()
         .map(|(p, ns)| (p.to_string(), (*ns).into()))
@@ -222,7 +222,10 @@ fn agents_event(agents: &[(String, u64)]) -> Bytes {
 }
 
 /// `GET /api/events`: an `agents` event now and after every change; ends at shutdown.
-pub async fn events(State(core): State<Shared>, grant: Option<Extension<Arc<Grant>>>) -> Response {
+pub(super) async fn events(
+    State(core): State<Shared>,
+    grant: Option<Extension<Arc<Grant>>>,
+) -> Response {
     struct Watch {
         core: Shared,
         grant: Option<Arc<Grant>>,

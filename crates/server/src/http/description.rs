@@ -8,7 +8,11 @@ const SD: &str = "http://www.w3.org/ns/sparql-service-description#";
 
 /// The description, as Turtle, of the endpoint at `endpoint` (its absolute URL): one agent's
 /// (`agent`), or the dataset of `graphs` (every agent's graph name) at `/sparql`.
-pub fn service_description(endpoint: &str, agent: Option<&str>, graphs: &[String]) -> String {
+pub(super) fn service_description(
+    endpoint: &str,
+    agent: Option<&str>,
+    graphs: &[String],
+) -> String {
     let mut ttl = format!(
         "@prefix sd: <{SD}> .\n\
          @prefix fmt: <http://www.w3.org/ns/formats/> .\n\n\

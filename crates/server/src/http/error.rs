@@ -23,7 +23,7 @@ use kbreg_core::sparql::SparqlError;
 
 /// A request the endpoint cannot answer, and why.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Problem {
+pub(super) struct Problem {
     /// The status to answer with.
     pub status: StatusCode,
     /// What went wrong, for people.
@@ -34,7 +34,7 @@ pub struct Problem {
 
 impl Problem {
     /// A problem with a status; the message is cut to 2 KiB (it may quote the request).
-    pub fn new(status: StatusCode, message: impl Into<String>) -> Problem {
+    pub(super) fn new(status: StatusCode, message: impl Into<String>) -> Problem {
         const MAX: usize = 2048;
         let mut message = message.into();
         if message.len() > MAX {
@@ -53,12 +53,12 @@ impl Problem {
     }
 
     /// 400 Bad Request.
-    pub fn bad_request(message: impl Into<String>) -> Problem {
+    pub(super) fn bad_request(message: impl Into<String>) -> Problem {
         Problem::new(StatusCode::BAD_REQUEST, message)
     }
 
     /// 415 Unsupported Media Type.
-    pub fn media_type(message: impl Into<String>) -> Problem {
+    pub(super) fn media_type(message: impl Into<String>) -> Problem {
         Problem::new(StatusCode::UNSUPPORTED_MEDIA_TYPE, message)
     }
 }

@@ -73,7 +73,11 @@ fn is_loopback_name(name: &str) -> bool {
 }
 
 /// The middleware (see the module's documentation).
-pub async fn guard(State(policy): State<Arc<Policy>>, request: Request, next: Next) -> Response {
+pub(super) async fn guard(
+    State(policy): State<Arc<Policy>>,
+    request: Request,
+    next: Next,
+) -> Response {
     let headers = request.headers();
     let host = headers
         .get(header::HOST)

@@ -47,7 +47,7 @@ fn offers(outcome: &QueryOutcome) -> &'static [Offer] {
 }
 
 /// The media types on offer for an outcome (for a 406's message).
-pub fn on_offer(outcome: &QueryOutcome) -> String {
+pub(super) fn on_offer(outcome: &QueryOutcome) -> String {
     let names: Vec<&str> = offers(outcome).iter().map(|(_, t)| t[0]).collect();
     names.join(", ")
 }
@@ -95,7 +95,7 @@ fn matches(range: &Range, media_type: &str) -> Option<u8> {
 type Score = (f32, u8, i64, i64);
 
 /// The format and media type to answer with, or `None` when nothing on offer is acceptable.
-pub fn choose(
+pub(super) fn choose(
     accept: Option<&str>,
     outcome: &QueryOutcome,
 ) -> Option<(ResultFormat, &'static str)> {

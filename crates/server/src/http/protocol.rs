@@ -15,7 +15,7 @@ use percent_encoding::percent_decode_str;
 
 /// What a request asks for.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Operation {
+pub(super) enum Operation {
     /// A query, with the protocol's dataset (empty lists: the endpoint's own).
     Query {
         /// The query text.
@@ -39,7 +39,7 @@ const QUERY: &str = "application/sparql-query";
 const UPDATE: &str = "application/sparql-update";
 
 /// Decodes `application/x-www-form-urlencoded` text (a URL's query string or a form body).
-pub fn decode_form(text: &str, what: &str) -> Result<Vec<(String, String)>, Problem> {
+pub(super) fn decode_form(text: &str, what: &str) -> Result<Vec<(String, String)>, Problem> {
     let decode = |s: &str| {
         percent_decode_str(&s.replace('+', " "))
             .decode_utf8()
@@ -103,7 +103,7 @@ fn values(params: &[(String, String)], name: &str) -> Vec<String> {
 
 /// The operation a request asks for; `None` for a `GET` with no parameter at all, which asks
 /// for the endpoint's service description.
-pub fn operation(
+pub(super) fn operation(
     method: &Method,
     query_string: Option<&str>,
     headers: &HeaderMap,

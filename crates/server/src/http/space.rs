@@ -96,7 +96,7 @@ fn answer(name: &str, kb: &Snapshot, hypothetical: bool) -> Value {
 }
 
 /// `POST /api/space`.
-pub async fn space(
+pub(super) async fn space(
     State(core): State<Shared>,
     grant: Option<Extension<Arc<Grant>>>,
     headers: HeaderMap,

@@ -105,7 +105,7 @@ fn line(answer: Result<pb::ReferPlanResponse, Status>) -> Bytes {
 }
 
 /// `POST /api/kbreg.v1.Reg/ReferStream`.
-pub async fn refer_stream(
+pub(super) async fn refer_stream(
     State(core): State<Shared>,
     headers: HeaderMap,
     grant: Option<Extension<Arc<Grant>>>,

@@ -133,7 +133,7 @@ fn respond(asset: &Asset, headers: &HeaderMap) -> Response {
 }
 
 /// The middleware: answers the workbench's assets, passes every other request on.
-pub async fn assets(request: Request, next: Next) -> Response {
+pub(super) async fn assets(request: Request, next: Next) -> Response {
     match requested(request.method(), request.uri().path(), request.headers()) {
         Some(asset) => respond(asset, request.headers()),
         None => next.run(request).await,

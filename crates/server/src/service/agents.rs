@@ -12,7 +12,7 @@ use std::path::Path;
 use tonic::{Request, Response, Status};
 
 /// The Agents service.
-pub struct Service(pub Shared);
+pub(super) struct Service(pub Shared);
 
 /// Reads server-side paths (confined to the allowed directories) and inline documents into
 /// one batch of edits, in the dialect asked for, for an agent that has what `into` has.

@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 use tonic::Request;
 
 /// The least time a write leaves between its commit and its client's deadline.
-pub const COMMIT_MARGIN: Duration = Duration::from_millis(25);
+pub(super) const COMMIT_MARGIN: Duration = Duration::from_millis(25);
 
 /// When a call must be answered: its client's `grpc-timeout`, or the server's limit.
 #[derive(Debug, Clone, Copy)]
@@ -151,7 +151,7 @@ pub enum Stopped {
 ///   the flag is cancelled the same way;
 /// - at shutdown every call in flight is cancelled ([`Inflight::cancel_all`]);
 /// - a panic is caught and reported as [`Stopped::Crashed`].
-pub async fn run<T: Send + 'static>(
+pub(super) async fn run<T: Send + 'static>(
     inflight: &Inflight,
     admission: &Admission,
     call: Call,
@@ -203,7 +203,7 @@ pub async fn run<T: Send + 'static>(
 
 /// The flags of the calls running now.
 #[derive(Debug, Default)]
-pub struct Inflight {
+pub(super) struct Inflight {
     calls: Mutex<HashMap<u64, Cancel>>,
     next: AtomicU64,
     closed: AtomicBool,
@@ -211,7 +211,7 @@ pub struct Inflight {
 
 impl Inflight {
     /// Registers a call's flag until the returned guard drops; `None` once shut down.
-    pub fn register(&self, cancel: &Cancel) -> Option<Registered<'_>> {
+    pub(super) fn register(&self, cancel: &Cancel) -> Option<Registered<'_>> {
         let id = self.next.fetch_add(1, Ordering::Relaxed);
         let mut calls = kbreg_core::sync::lock(&self.calls);
         if self.closed.load(Ordering::Acquire) {
@@ -222,12 +222,12 @@ impl Inflight {
     }
 
     /// True once [`Inflight::cancel_all`] has run: no call may start.
-    pub fn is_closed(&self) -> bool {
+    pub(super) fn is_closed(&self) -> bool {
         self.closed.load(Ordering::Acquire)
     }
 
     /// Cancels every call in flight and refuses new ones.
-    pub fn cancel_all(&self) {
+    pub(super) fn cancel_all(&self) {
         let calls = {
             let mut calls = kbreg_core::sync::lock(&self.calls);
             self.closed.store(true, Ordering::Release);
@@ -240,7 +240,7 @@ impl Inflight {
 }
 
 /// A registered call; unregisters on drop.
-pub struct Registered<'a> {
+pub(super) struct Registered<'a> {
     inflight: &'a Inflight,
     id: u64,
 }
@@ -253,16 +253,16 @@ impl Drop for Registered<'_> {
 
 /// Cancels a call's flag when dropped before [`CancelOnDrop::disarm`]: a handler future is
 /// dropped when its client cancels or disconnects, and its blocking work must stop then.
-pub struct CancelOnDrop(Option<Cancel>);
+pub(super) struct CancelOnDrop(Option<Cancel>);
 
 impl CancelOnDrop {
     /// A guard over `cancel`.
-    pub fn new(cancel: Cancel) -> CancelOnDrop {
+    pub(super) fn new(cancel: Cancel) -> CancelOnDrop {
         CancelOnDrop(Some(cancel))
     }
 
     /// The call ended normally: nothing to cancel.
-    pub fn disarm(mut self) {
+    pub(super) fn disarm(mut self) {
         self.0 = None;
     }
 }

@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 use tonic::Status;
 
 /// An open search. `Search` is `Send` but not `Sync`: one Next at a time holds the lock.
-pub type OpenSearch = Arc<Mutex<Search>>;
+pub(super) type OpenSearch = Arc<Mutex<Search>>;
 
 struct Entry {
     search: OpenSearch,
@@ -19,7 +19,7 @@ struct Entry {
 }
 
 /// The table of open cursors.
-pub struct Cursors {
+pub(super) struct Cursors {
     ttl: Duration,
     max: usize,
     counter: AtomicU64,
@@ -29,7 +29,7 @@ pub struct Cursors {
 
 impl Cursors {
     /// An empty table.
-    pub fn new(ttl: Duration, max: usize) -> Cursors {
+    pub(super) fn new(ttl: Duration, max: usize) -> Cursors {
         Cursors {
             ttl,
             max,
@@ -40,13 +40,13 @@ impl Cursors {
     }
 
     /// How long a cursor lives after its last use.
-    pub fn ttl(&self) -> Duration {
+    pub(super) fn ttl(&self) -> Duration {
         self.ttl
     }
 
     /// Keeps a search computed on agent version `version`; returns its cursor id.
     /// `RESOURCE_EXHAUSTED` when the table is full of live cursors.
-    pub fn open(&self, search: Search, version: u64) -> Result<String, Status> {
+    pub(super) fn open(&self, search: Search, version: u64) -> Result<String, Status> {
         let now = Instant::now();
         let mut open = kbreg_core::sync::lock(&self.open);
         open.retain(|_, e| e.expires > now);
@@ -73,7 +73,7 @@ impl Cursors {
 
     /// The search of a live cursor and the version it runs on; its life starts again.
     /// `NOT_FOUND` when the cursor is unknown or has expired.
-    pub fn resume(&self, id: &str) -> Result<(OpenSearch, u64), Status> {
+    pub(super) fn resume(&self, id: &str) -> Result<(OpenSearch, u64), Status> {
         let now = Instant::now();
         let mut open = kbreg_core::sync::lock(&self.open);
         match open.get_mut(id) {

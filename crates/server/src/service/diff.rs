@@ -10,7 +10,7 @@ use prost::Message;
 use tonic::{Request, Response, Status};
 
 /// The BeliefDiff service.
-pub struct Service(pub Shared);
+pub(super) struct Service(pub Shared);
 
 fn triple(kb: &Snapshot, f: &Fact) -> pb::Triple {
     match *f {

@@ -18,7 +18,7 @@ use kbreg_core::sparql::SparqlError;
 use tonic::{Code, Status};
 
 /// A knowledge-base error.
-pub fn kb(e: KbError) -> Status {
+pub(super) fn kb(e: KbError) -> Status {
     let code = match &e {
         KbError::UnknownAgent(_) | KbError::UnknownEntity { .. } => Code::NotFound,
         KbError::AmbiguousName { .. } => Code::InvalidArgument,
@@ -38,7 +38,7 @@ pub fn kb(e: KbError) -> Status {
 
 /// A knowledge-base error from a batch of changes sent as `field` (`changes`,
 /// `overlay.changes`): the library's `change #3` becomes `changes[3]`.
-pub fn batch(e: KbError, field: &str) -> Status {
+pub(super) fn batch(e: KbError, field: &str) -> Status {
     match e {
         KbError::BadStatement { origin, message } => {
             let at = match origin {
@@ -52,7 +52,7 @@ pub fn batch(e: KbError, field: &str) -> Status {
 }
 
 /// A REG error.
-pub fn reg(e: RegError) -> Status {
+pub(super) fn reg(e: RegError) -> Status {
     match e {
         RegError::Kb(k) => kb(k),
         RegError::Invalid(m) => Status::invalid_argument(m),
@@ -60,7 +60,7 @@ pub fn reg(e: RegError) -> Status {
 }
 
 /// A SPARQL error.
-pub fn sparql(e: SparqlError) -> Status {
+pub(super) fn sparql(e: SparqlError) -> Status {
     match e {
         SparqlError::Kb(k) => kb(k),
         e @ (SparqlError::TooLarge { .. }
@@ -75,7 +75,7 @@ pub fn sparql(e: SparqlError) -> Status {
 
 /// A piece of a request quoted in an error, cut to 200 characters (a client may send a
 /// megabyte-long name; its error need not carry it back).
-pub fn clip(text: &str) -> std::borrow::Cow<'_, str> {
+pub(crate) fn clip(text: &str) -> std::borrow::Cow<'_, str> {
     const MAX: usize = 200;
     match text.char_indices().nth(MAX) {
         None => text.into(),
@@ -84,12 +84,12 @@ pub fn clip(text: &str) -> std::borrow::Cow<'_, str> {
 }
 
 /// An invalid field.
-pub fn invalid(field: &str, message: &str) -> Status {
+pub(super) fn invalid(field: &str, message: &str) -> Status {
     Status::invalid_argument(format!("{field}: {message}"))
 }
 
 /// The same status, its message prefixed by the field it concerns.
-pub fn at(field: &str, s: Status) -> Status {
+pub(super) fn at(field: &str, s: Status) -> Status {
     Status::new(s.code(), format!("{field}: {}", s.message()))
 }
 

@@ -9,7 +9,7 @@ use kbreg_core::kb::describe::{RelationLine, describe as describe_entity, why_re
 use tonic::{Request, Response, Status};
 
 /// The Facts service.
-pub struct Service(pub Shared);
+pub(super) struct Service(pub Shared);
 
 fn update(core: &Core, r: pb::UpdateRequest, call: &Call) -> Result<pb::UpdateResponse, Status> {
     let agent = core.world.agent(&r.agent).map_err(error::kb)?;

@@ -15,7 +15,7 @@ use std::sync::Arc;
 use tonic::{Request, Response, Status};
 
 /// The Interpret service.
-pub struct Service(pub Shared);
+pub(super) struct Service(pub Shared);
 
 /// The default number of candidates a question names.
 const MAX_ALTERNATIVES: usize = 4;

@@ -12,7 +12,7 @@ use tonic::Status;
 use tonic::codegen::http;
 
 /// The longest status message sent (percent-encoded), in bytes.
-pub const MAX_MESSAGE: usize = 2048;
+pub(super) const MAX_MESSAGE: usize = 2048;
 
 fn correct(mut res: http::Response<tonic::body::Body>) -> http::Response<tonic::body::Body> {
     let headers = res.headers_mut();
@@ -59,14 +59,14 @@ fn clip_encoded(message: &[u8]) -> Option<http::HeaderValue> {
 }
 
 /// The layer that corrects codes and clips messages (see the module's documentation).
-pub fn response_layer() -> tower::util::MapResponseLayer<
+pub(super) fn response_layer() -> tower::util::MapResponseLayer<
     fn(http::Response<tonic::body::Body>) -> http::Response<tonic::body::Body>,
 > {
     tower::util::MapResponseLayer::new(correct)
 }
 
 /// `RESOURCE_EXHAUSTED` when an answer would exceed the message limit.
-pub fn check_answer(encoded_len: usize, max: usize, hint: &str) -> Result<(), Status> {
+pub(super) fn check_answer(encoded_len: usize, max: usize, hint: &str) -> Result<(), Status> {
     if encoded_len > max {
         Err(Status::resource_exhausted(format!(
             "the answer is {encoded_len} bytes, over the server's limit of {max} bytes; {hint}"

@@ -17,7 +17,7 @@ use std::time::Instant;
 use tonic::{Request, Response, Status, Streaming};
 
 /// The answers of a `ReferStream`, one message per request message.
-pub type ResponseStream =
+pub(crate) type ResponseStream =
     Pin<Box<dyn futures_core::Stream<Item = Result<pb::ReferPlanResponse, Status>> + Send>>;
 
 /// States a thread takes on before another thread is worth starting (a thread costs some
@@ -25,7 +25,7 @@ pub type ResponseStream =
 const STATES_PER_THREAD: usize = 16;
 
 /// The answers to a plan request: one entry per state, in order.
-pub fn plan(
+pub(crate) fn plan(
     core: &Core,
     r: pb::ReferPlanRequest,
     call: &Call,
@@ -111,7 +111,7 @@ fn cores() -> usize {
 /// call limit bounds each message). As many messages as the machine has cores are worked on
 /// at once, their answers sent in order. The first error ends the stream, naming the message
 /// (`requests[4]: …`).
-pub fn stream(
+pub(crate) fn stream(
     core: &Shared,
     request: Request<Streaming<pb::ReferPlanRequest>>,
 ) -> Result<Response<ResponseStream>, Status> {
@@ -129,7 +129,7 @@ pub fn stream(
 /// listener's newline-delimited JSON): each message checked against `grant`, answered with
 /// what remains until `ends`, in order; the first error (a message that could not be read
 /// included) ends the stream, naming the message.
-pub fn answers(
+pub(crate) fn answers(
     core: &Shared,
     messages: impl futures_core::Stream<Item = Result<pb::ReferPlanRequest, Status>> + Send + 'static,
     grant: Option<Arc<crate::auth::Grant>>,

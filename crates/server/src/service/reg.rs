@@ -13,7 +13,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use tonic::{Request, Response, Status};
 
 /// The Reg service.
-pub struct Service(pub Shared);
+pub(super) struct Service(pub Shared);
 
 /// A request for `target` sent as `field`, with its options sent as `options_field`; the
 /// target must be known to the hearer.

@@ -11,7 +11,7 @@ use prost::Message;
 use tonic::{Request, Response, Status};
 
 /// The Sparql service.
-pub struct Service(pub Shared);
+pub(super) struct Service(pub Shared);
 
 fn term(t: &oxrdf::Term) -> pb::Term {
     use pb::term::Kind;

@@ -4,11 +4,11 @@
 use kbreg_server::pb;
 
 /// A fresh directory under the system's temporary one, removed on drop.
-pub struct TempDir(pub std::path::PathBuf);
+pub(crate) struct TempDir(pub std::path::PathBuf);
 
 impl TempDir {
     /// A new, not yet created, directory named after `what`.
-    pub fn new(what: &str) -> TempDir {
+    pub(crate) fn new(what: &str) -> TempDir {
         static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
         let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let p = std::env::temp_dir().join(format!("kbreg-{what}-{}-{n}", std::process::id()));
@@ -24,14 +24,14 @@ impl Drop for TempDir {
 }
 
 /// An entity as a gRPC value.
-pub fn ent(name: &str) -> Option<pb::Value> {
+pub(crate) fn ent(name: &str) -> Option<pb::Value> {
     Some(pb::Value {
         kind: Some(pb::value::Kind::Entity(name.into())),
     })
 }
 
 /// A gRPC triple between two entities.
-pub fn triple(s: &str, p: &str, o: &str) -> pb::Triple {
+pub(crate) fn triple(s: &str, p: &str, o: &str) -> pb::Triple {
     pb::Triple {
         subject: s.into(),
         predicate: p.into(),
@@ -40,7 +40,7 @@ pub fn triple(s: &str, p: &str, o: &str) -> pb::Triple {
 }
 
 /// Asserts a call failed with `code` and a message containing every one of `words`.
-pub fn assert_status<T: std::fmt::Debug>(
+pub(crate) fn assert_status<T: std::fmt::Debug>(
     r: Result<T, tonic::Status>,
     code: tonic::Code,
     words: &[&str],
@@ -58,7 +58,7 @@ pub fn assert_status<T: std::fmt::Debug>(
 
 /// A scene whose REG search for `X0` is very long: 40 cubes on 40 properties with two values,
 /// each cube but `X0` differing from it on one property only (as Turtle).
-pub fn hard_scene() -> String {
+pub(crate) fn hard_scene() -> String {
     let mut s = String::from(
         "@prefix : <http://kbreg.org/onto#> .\n@prefix owl: <http://www.w3.org/2002/07/owl#> .\n\
          @prefix rdfs: <http://www.w3.org/2000/01/rdf-schema#> .\n",

@@ -8,13 +8,13 @@ use std::net::TcpStream;
 use std::time::Duration;
 
 /// The HTTP listener's address of a server started with it.
-pub fn http_addr(s: &Server) -> &str {
+pub(crate) fn http_addr(s: &Server) -> &str {
     s.http.as_deref().expect("started with --http")
 }
 
 impl Server {
     /// One request to the HTTP listener.
-    pub fn request(
+    pub(crate) fn request(
         &self,
         method: &str,
         target: &str,
@@ -25,13 +25,13 @@ impl Server {
     }
 
     /// A GET, with an `Accept` when given.
-    pub fn get(&self, target: &str, accept: Option<&str>) -> Reply {
+    pub(crate) fn get(&self, target: &str, accept: Option<&str>) -> Reply {
         let headers: Vec<(&str, &str)> = accept.map(|a| ("Accept", a)).into_iter().collect();
         self.request("GET", target, &headers, b"")
     }
 
     /// A POST of `body` as `content_type`.
-    pub fn post(&self, target: &str, content_type: &str, body: &str) -> Reply {
+    pub(crate) fn post(&self, target: &str, content_type: &str, body: &str) -> Reply {
         self.request(
             "POST",
             target,
@@ -43,7 +43,7 @@ impl Server {
 
 /// An HTTP answer.
 #[derive(Debug)]
-pub struct Reply {
+pub(crate) struct Reply {
     /// The status code.
     pub status: u16,
     /// The headers, as received.
@@ -54,7 +54,7 @@ pub struct Reply {
 
 impl Reply {
     /// The first header named `name` (any case).
-    pub fn header(&self, name: &str) -> Option<&str> {
+    pub(crate) fn header(&self, name: &str) -> Option<&str> {
         self.headers
             .iter()
             .find(|(k, _)| k.eq_ignore_ascii_case(name))
@@ -62,7 +62,7 @@ impl Reply {
     }
 
     /// The media type of the body, without parameters.
-    pub fn content_type(&self) -> &str {
+    pub(crate) fn content_type(&self) -> &str {
         self.header("content-type")
             .unwrap_or("")
             .split(';')
@@ -71,7 +71,7 @@ impl Reply {
     }
 
     /// The boolean of a SPARQL JSON answer.
-    pub fn boolean(&self) -> bool {
+    pub(crate) fn boolean(&self) -> bool {
         assert_eq!(self.status, 200, "{self:?}");
         assert_eq!(self.content_type(), "application/sparql-results+json");
         match (
@@ -86,7 +86,7 @@ impl Reply {
 }
 
 /// One request on a connection of its own (`Connection: close`), read to the end.
-pub fn request(
+pub(crate) fn request(
     addr: &str,
     method: &str,
     target: &str,

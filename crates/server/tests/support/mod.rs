@@ -5,9 +5,9 @@
 #![allow(dead_code)]
 
 mod common;
-pub mod http;
+pub(crate) mod http;
 #[allow(unused_imports)] // each test crate uses part of it
-pub use common::*;
+pub(crate) use common::*;
 
 use kbreg_core::World;
 use kbreg_server::service::{AllowedDirs, Config, Core};
@@ -17,7 +17,7 @@ use tokio::sync::oneshot;
 use tonic::transport::Channel;
 
 /// The repository's root.
-pub fn repo() -> PathBuf {
+pub(crate) fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
@@ -29,7 +29,7 @@ const BUNDLED: [&str; 3] = [
 ];
 
 /// A world with the bundled scene as `robot` and `human_0`.
-pub fn bundled_world() -> World {
+pub(crate) fn bundled_world() -> World {
     let world = World::new();
     let files: Vec<PathBuf> = BUNDLED.iter().map(|f| repo().join(f)).collect();
     for agent in ["robot", "human_0"] {
@@ -41,7 +41,7 @@ pub fn bundled_world() -> World {
 }
 
 /// A running server, stopped on drop.
-pub struct Server {
+pub(crate) struct Server {
     /// The gRPC address.
     pub grpc: String,
     /// The SPARQL endpoint's address.
@@ -54,7 +54,7 @@ impl Server {
     /// The service on the bundled scene, configured by `flags` (`kbreg serve`'s: `--tokens`,
     /// `--allow-load`, `--cursor-ttl`, `--max-cursors`, `--max-message-mib`), or on the
     /// agents `--agent NAME=FILE` name instead.
-    pub fn start(flags: &[&str]) -> Server {
+    pub(crate) fn start(flags: &[&str]) -> Server {
         let (config, agents) = config(flags);
         let world = if agents.is_empty() {
             bundled_world()
@@ -71,12 +71,12 @@ impl Server {
     }
 
     /// The same, the SPARQL endpoint's address given too.
-    pub fn start_with_http(flags: &[&str]) -> Server {
+    pub(crate) fn start_with_http(flags: &[&str]) -> Server {
         Server::start(flags)
     }
 
     /// The service on `world` with `config`, gRPC and HTTP on loopback port 0.
-    pub fn on(world: World, config: Config) -> Server {
+    pub(crate) fn on(world: World, config: Config) -> Server {
         let (addresses, bound) = std::sync::mpsc::channel();
         let (stop, stopped) = oneshot::channel::<()>();
         let thread = std::thread::spawn(move || {
@@ -110,7 +110,7 @@ impl Server {
     }
 
     /// Stops the server; true if it stopped within `within`.
-    pub fn stop(&mut self, within: Duration) -> bool {
+    pub(crate) fn stop(&mut self, within: Duration) -> bool {
         if let Some(stop) = self.stop.take() {
             let _ = stop.send(());
         }
@@ -125,7 +125,7 @@ impl Server {
     }
 
     /// A gRPC channel to the server.
-    pub async fn channel(&self) -> Channel {
+    pub(crate) async fn channel(&self) -> Channel {
         Channel::from_shared(format!("http://{}", self.grpc))
             .unwrap()
             .connect()

@@ -8,10 +8,10 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// A fresh directory under the system's temporary one, removed on drop.
-pub struct TempDir(pub PathBuf);
+pub(crate) struct TempDir(pub PathBuf);
 
 impl TempDir {
-    pub fn new() -> TempDir {
+    pub(crate) fn new() -> TempDir {
         static N: AtomicUsize = AtomicUsize::new(0);
         let p = std::env::temp_dir().join(format!(
             "kbreg-store-test-{}-{}",
@@ -29,13 +29,13 @@ impl Drop for TempDir {
     }
 }
 
-pub const SCENE: [&str; 3] = [
+pub(crate) const SCENE: [&str; 3] = [
     "ontologies/common/tabletop.ttl",
     "ontologies/sorting/table.ttl",
     "ontologies/sorting/scene.ttl",
 ];
 
-pub fn repo(p: &str) -> PathBuf {
+pub(crate) fn repo(p: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(p)
 }
 
@@ -43,14 +43,14 @@ pub fn repo(p: &str) -> PathBuf {
 /// header line (version, language, statement count), its asserted statements as N-Quads, and
 /// how many facts it shows (inferences included).
 #[derive(Debug, PartialEq, Eq)]
-pub struct Held {
+pub(crate) struct Held {
     pub header: String,
     pub quads: Vec<String>,
     pub visible: usize,
 }
 
 /// Every agent of a world, by name.
-pub fn state(world: &World) -> BTreeMap<String, Held> {
+pub(crate) fn state(world: &World) -> BTreeMap<String, Held> {
     let mut out = Vec::new();
     dump::world(world, Format::NQuads, &mut out).unwrap();
     let text = String::from_utf8(out).unwrap();

@@ -167,7 +167,7 @@ fn count(map: &mut BTreeMap<String, usize>, kind: &str) {
 impl Axioms {
     /// Reads the axioms of `kb` (its asserted triples) for `profile`, with `schema` its
     /// schema's named classes and properties.
-    pub fn read(kb: &Snapshot, schema: &Schema, profile: Profile) -> Axioms {
+    pub(crate) fn read(kb: &Snapshot, schema: &Schema, profile: Profile) -> Axioms {
         let words = Words::of(&kb.terms);
         let rules = profile.rules();
         let mut ax = Axioms {
@@ -444,13 +444,13 @@ impl Axioms {
 
     /// The super-classes of a class in the type closure.
     #[inline]
-    pub fn parents(&self, c: TermId) -> &[TermId] {
+    pub(crate) fn parents(&self, c: TermId) -> &[TermId] {
         self.parents.get(&c).map(|v| &v[..]).unwrap_or(&[])
     }
 
     /// The expression a class stands for.
     #[inline]
-    pub fn expr(&self, c: TermId) -> Option<&Expr> {
+    pub(crate) fn expr(&self, c: TermId) -> Option<&Expr> {
         self.exprs.get(&c)
     }
 }

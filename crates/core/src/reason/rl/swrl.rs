@@ -301,7 +301,7 @@ impl Facts<'_> {
 
     /// Binds the arguments of atom `a` from a fact matching it: a type (`o` the class's
     /// instance) or a relation (`s p o`).
-    pub fn bind_fact(b: &mut Binding, a: &RuleAtom, s: TermId, o: TermId) -> bool {
+    pub(crate) fn bind_fact(b: &mut Binding, a: &RuleAtom, s: TermId, o: TermId) -> bool {
         match a {
             RuleAtom::Class(_, x) => Self::bind(b, *x, s),
             RuleAtom::Prop(_, x, y) | RuleAtom::Same(x, y) => {
@@ -313,7 +313,7 @@ impl Facts<'_> {
 
     /// Calls `found` with every binding extending `b` that satisfies the atoms of `body`
     /// not in `done`; stops early when `found` returns false (and then returns false).
-    pub fn solve(
+    pub(crate) fn solve(
         &self,
         body: &[RuleAtom],
         done: &mut [bool],

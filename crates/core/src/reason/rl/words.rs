@@ -4,9 +4,9 @@ use crate::vocab::{Interner, OWL, RDF, RDFS, TermData, TermId};
 use rustc_hash::FxHashMap;
 
 /// The SWRL namespace.
-pub const SWRL: &str = "http://www.w3.org/2003/11/swrl#";
+pub(crate) const SWRL: &str = "http://www.w3.org/2003/11/swrl#";
 /// The SWRL built-ins' namespace.
-pub const SWRLB: &str = "http://www.w3.org/2003/11/swrlb#";
+pub(crate) const SWRLB: &str = "http://www.w3.org/2003/11/swrlb#";
 
 /// A vocabulary term the rules read.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -188,7 +188,7 @@ pub(crate) struct Words {
 
 impl Words {
     /// The terms `terms` has interned (none is interned here).
-    pub fn of(terms: &Interner) -> Words {
+    pub(crate) fn of(terms: &Interner) -> Words {
         let mut words = Words::default();
         for (w, ns, name) in TERMS {
             let iri = TermData::Iri(format!("{ns}{name}").into());
@@ -202,13 +202,13 @@ impl Words {
 
     /// The vocabulary term of an id.
     #[inline]
-    pub fn word(&self, id: TermId) -> Option<W> {
+    pub(crate) fn word(&self, id: TermId) -> Option<W> {
         self.by_id.get(&id).copied()
     }
 
     /// The id of a vocabulary term, when interned.
     #[inline]
-    pub fn id(&self, w: W) -> Option<TermId> {
+    pub(crate) fn id(&self, w: W) -> Option<TermId> {
         self.ids.get(&w).copied()
     }
 }

@@ -65,7 +65,7 @@ pub(crate) struct Feature {
 
 impl Feature {
     /// True for a relation to a landmark.
-    pub fn is_relation(&self) -> bool {
+    pub(crate) fn is_relation(&self) -> bool {
         self.class.is_some()
     }
 }
