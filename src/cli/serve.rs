@@ -245,6 +245,8 @@ fn seed(world: &World, args: &ServeArgs, seed: Seed, record: &mut Seeds) -> anyh
             world.delete_agent(&a.name)?;
         }
         let agent = if a.bundled {
+            // the names read are pinned until the agent holding them is published
+            let stage = world.terms().stage();
             let mut edits = Vec::new();
             for (file, text) in BUNDLED {
                 let (more, _) = kbreg_core::load::read_text(world.terms(), text, "ttl", file)
@@ -256,6 +258,7 @@ fn seed(world: &World, args: &ServeArgs, seed: Seed, record: &mut Seeds) -> anyh
                 edits,
                 &kbreg_core::kb::WriteOptions::default(),
             )?;
+            stage.commit();
             tracing::info!(agent = %a.name, "agent loaded from the bundled cube-sorting scene");
             agent
         } else {

@@ -9,6 +9,7 @@ pub mod habits;
 pub mod journal;
 pub mod schema;
 pub mod snapshot;
+pub(crate) mod sweep;
 pub(crate) mod table;
 pub(crate) mod write;
 
@@ -19,12 +20,12 @@ use change::Change;
 use journal::{Delta, Entry, Journal, JournalError};
 use schema::Schema;
 use snapshot::{OverlayOrigin, Snapshot};
-use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, OnceLock, RwLock, RwLockReadGuard};
 
 pub use crate::vocab::{Interner, TermId};
+pub use sweep::SweepReport;
 pub use write::{Edit, Origin, Stmt, Strictness};
 
 /// What can go wrong in the knowledge base. Every message names the culprit.
@@ -123,6 +124,8 @@ pub struct WriteOptions {
 struct Durability {
     journal: OnceLock<Arc<dyn Journal>>,
     gate: RwLock<()>,
+    /// The world's agents, for the sweeps of its term table (see [`sweep`]).
+    agents: OnceLock<std::sync::Weak<sweep::Agents>>,
 }
 
 impl std::fmt::Debug for Durability {
@@ -385,7 +388,7 @@ impl Agent {
         {
             return Err(abandoned(cancel, &self.name));
         }
-        let _gate = self.durability.record(&base.terms, |journal, terms| {
+        let gate = self.durability.record(&base.terms, |journal, terms| {
             let delta = Delta::between(base, &next);
             let entry = Entry::Write {
                 agent: &self.name,
@@ -395,6 +398,8 @@ impl Agent {
             journal.commit(terms, &entry)
         })?;
         *crate::sync::write(&self.current) = Arc::new(next);
+        drop(gate);
+        self.durability.sweep_if_due(&base.terms);
         Ok(version)
     }
 }
@@ -435,10 +440,10 @@ impl Snapshot {
 
 /// Named agents sharing one term table, and the journal that makes their changes durable
 /// (see [`journal`]).
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct World {
     terms: Arc<Interner>,
-    agents: RwLock<BTreeMap<String, Arc<Agent>>>,
+    agents: Arc<sweep::Agents>,
     durability: Arc<Durability>,
     /// Serialises creations, forks and deletions: a name's check, its journal record and its
     /// publication happen together.
@@ -450,6 +455,20 @@ fn valid_name(name: &str) -> bool {
         && name
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+}
+
+impl Default for World {
+    fn default() -> World {
+        let agents = Arc::default();
+        let durability = Durability::default();
+        let _ = durability.agents.set(Arc::downgrade(&agents));
+        World {
+            terms: Arc::default(),
+            agents,
+            durability: Arc::new(durability),
+            admin: Mutex::default(),
+        }
+    }
 }
 
 impl World {

@@ -42,6 +42,31 @@ pub struct SchemaAxioms {
     pub chains: BTreeSet<(TermId, Vec<TermId>)>,
 }
 
+impl SchemaAxioms {
+    /// Every term the axioms name.
+    pub(crate) fn visit_terms(&self, f: &mut impl FnMut(TermId)) {
+        self.classes.iter().for_each(|c| f(*c));
+        self.properties.iter().for_each(|(p, _)| f(*p));
+        for (a, b) in self
+            .sub_classes
+            .iter()
+            .chain(&self.sub_properties)
+            .chain(&self.inverses)
+        {
+            f(*a);
+            f(*b);
+        }
+        self.symmetric
+            .iter()
+            .chain(&self.transitive)
+            .for_each(|p| f(*p));
+        for (p, chain) in &self.chains {
+            f(*p);
+            chain.iter().for_each(|q| f(*q));
+        }
+    }
+}
+
 /// What the schema knows of one class.
 #[derive(Debug, Clone, Default)]
 pub struct ClassInfo {
@@ -119,6 +144,43 @@ impl Schema {
         };
         schema.builtin = builtin;
         schema
+    }
+
+    /// Every term the schema names: its axioms, kbreg's own, their closures. The rules'
+    /// axioms beyond `core` are read from the agent's asserted triples and name nothing
+    /// else but the core's vocabulary, which is never reclaimed (see
+    /// `vocab::interner::reclaim`).
+    pub(crate) fn visit_terms(&self, f: &mut impl FnMut(TermId)) {
+        self.axioms.visit_terms(f);
+        if let Some(b) = &self.builtin {
+            b.visit_terms(f);
+        }
+        for (c, info) in &self.classes {
+            f(*c);
+            info.parents
+                .iter()
+                .chain(&info.children)
+                .chain(&info.ancestors)
+                .for_each(|x| f(*x));
+        }
+        for (p, info) in &self.properties {
+            f(*p);
+            info.parents
+                .iter()
+                .chain(&info.children)
+                .chain(&info.ancestors)
+                .chain(&info.descendants)
+                .chain(&info.inverses)
+                .chain(&info.effective_inverses)
+                .chain(&info.effective_inverse_of)
+                .chain(&info.inherited_inverse_of)
+                .chain(info.chains.iter().flatten())
+                .for_each(|x| f(*x));
+            for (q, chain) in &info.in_chains {
+                f(*q);
+                chain.iter().for_each(|x| f(*x));
+            }
+        }
     }
 
     /// The vocabulary kbreg declares in this agent, if any (see [`Schema::build_with`]).

@@ -172,6 +172,9 @@ pub struct Snapshot {
     pub(crate) tentative: Vec<Arc<Tentative>>,
     /// The geometry read from the facts and the viewpoint spatial facts are derived in.
     pub(crate) space: crate::space::Space,
+    /// The epoch of the term table it was built in (a write's successor keeps its base's):
+    /// the terms a later sweep retires stay while it lives (see `vocab::interner::reclaim`).
+    pub(crate) epoch: Arc<crate::vocab::Epoch>,
 }
 
 /// The changes to a crowded entity's incoming edges during one batch: inserting into (or
@@ -198,7 +201,6 @@ impl Snapshot {
     pub(crate) fn empty(agent: &str, terms: Arc<Interner>) -> Snapshot {
         Snapshot {
             agent: agent.into(),
-            terms,
             schema: Arc::new(Schema::default()),
             entities: Table::default(),
             version: 0,
@@ -212,6 +214,8 @@ impl Snapshot {
             pending_inc: FxHashMap::default(),
             tentative: Vec::new(),
             space: crate::space::Space::default(),
+            epoch: terms.epoch(),
+            terms,
         }
     }
 

@@ -140,6 +140,17 @@ pub(crate) struct Vocabs {
 }
 
 impl Vocabs {
+    /// Every id the vocabularies name (and the schema they were read with).
+    pub(crate) fn visit_terms(&self, f: &mut impl FnMut(TermId)) {
+        self.read.visit_terms(f);
+        self.parts
+            .down
+            .iter()
+            .chain(&self.parts.up)
+            .for_each(|x| f(*x));
+        self.schema.visit_terms(f);
+    }
+
     /// The vocabularies of `kb`'s schema: `cached` when it is of that schema.
     fn of(kb: &Snapshot, cached: Option<&Arc<Vocabs>>) -> Arc<Vocabs> {
         match cached {

@@ -173,6 +173,30 @@ impl std::fmt::Display for SpaceReport {
 }
 
 impl Space {
+    /// Every term the geometry names: the entities placed and the frames they are posed
+    /// in, the viewpoint's, the vocabularies it was read and derived with.
+    pub(crate) fn visit_terms(&self, f: &mut impl FnMut(TermId)) {
+        for (id, slot) in self.slots.iter() {
+            f(id);
+            if let Some((_, Some(frame))) = &slot.geometry.local {
+                f(*frame);
+            }
+        }
+        if let Some(Viewpoint {
+            source: ViewpointSource::Agent(id),
+            ..
+        }) = &self.viewpoint
+        {
+            f(*id);
+        }
+        if let Some(ids) = &self.ids {
+            ids.visit_terms(f);
+        }
+        if let Some(v) = &self.vocabs {
+            v.visit_terms(f);
+        }
+    }
+
     /// True when the agent holds no geometry.
     pub fn is_empty(&self) -> bool {
         self.poses + self.shapes + self.colours == 0 && self.ids.is_none()

@@ -204,6 +204,12 @@ pub enum Derived {
 }
 
 impl SpaceIds {
+    /// Every id of the vocabulary.
+    pub(crate) fn visit_terms(&self, f: &mut impl FnMut(TermId)) {
+        self.rels.iter().chain(&self.words).for_each(|x| f(*x));
+        self.by_id.keys().for_each(|x| f(*x));
+    }
+
     /// Interns the vocabulary (inside the write's stage: its terms become permanent with it).
     pub fn intern(terms: &Interner) -> SpaceIds {
         let rels = Rel::ALL.map(|r| terms.iri(&format!("{NS}{}", r.local_name())));
@@ -382,6 +388,12 @@ pub struct ReadVocab {
 }
 
 impl ReadVocab {
+    /// Every id it names.
+    pub(crate) fn visit_terms(&self, f: &mut impl FnMut(TermId)) {
+        self.roles.keys().for_each(|x| f(*x));
+        self.by_role.values().flatten().for_each(|x| f(*x));
+    }
+
     /// The ids the world has for the read vocabulary's names (none of them interned here).
     pub fn of(kb: &Snapshot) -> ReadVocab {
         let mut v = ReadVocab::default();

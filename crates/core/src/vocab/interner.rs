@@ -7,8 +7,12 @@
 //! drops without [`Stage::commit`], or when the last clone of the overlay that kept them
 //! ([`Stage::keep`], a [`Tentative`]) drops. Their ids are reused. So a planner sending
 //! thousands of overlays with fresh names, or a client whose writes are refused, does not
-//! grow the table for ever. Permanent terms are never reclaimed (a world's table is bounded
-//! by the distinct names its published writes ever used).
+//! grow the table for ever.
+//!
+//! Permanent terms no agent uses any more are reclaimed by a sweep ([`reclaim`]): a stage
+//! *pins* every term it looks up or interns until it ends, and a term the sweep retires is
+//! freed only once every snapshot older than the sweep is gone; looking a retired term up
+//! takes it back.
 
 use super::{KB_NS, Literal, TermData, TermId, Voc, display_name, is_absolute, local_name};
 use rustc_hash::FxHashMap;
@@ -16,9 +20,13 @@ use std::cell::RefCell;
 use std::fmt;
 use std::sync::{Arc, RwLock};
 
+pub(crate) mod reclaim;
+pub(crate) use reclaim::Epoch;
+
 /// The world's term table.
 pub struct Interner {
     inner: RwLock<InternerInner>,
+    reclaim: reclaim::Reclaim,
 }
 
 impl Default for Interner {
@@ -35,6 +43,7 @@ impl Default for Interner {
         }
         Interner {
             inner: RwLock::new(inner),
+            reclaim: reclaim::Reclaim::default(),
         }
     }
 }
@@ -68,6 +77,15 @@ impl InternerInner {
         if let Some(key) = local_key(data) {
             self.locals.entry(key).or_default().push(id);
         }
+    }
+
+    /// Gives a term's slot back: its name is no longer found, the slot is reused first.
+    fn free_slot(&mut self, id: TermId) {
+        let data = std::mem::replace(&mut self.terms[id.index()], TermData::Blank("".into()));
+        self.shown[id.index()] = "".into();
+        self.unindex_local(&data, id);
+        self.index.remove(&data);
+        self.free.push(id);
     }
 
     fn unindex_local(&mut self, data: &TermData, id: TermId) {
@@ -129,9 +147,19 @@ impl fmt::Debug for Interner {
     }
 }
 
+/// A stage open on a thread.
+struct Open {
+    /// The interner's address.
+    interner: usize,
+    /// The tentative terms it made (one hold on each).
+    made: Vec<TermId>,
+    /// Every term it looked up or interned, pinned (one pin on each) until it ends.
+    pinned: rustc_hash::FxHashSet<TermId>,
+}
+
 thread_local! {
-    /// The stages open on this thread, innermost last: (interner address, terms it made).
-    static STAGES: RefCell<Vec<(usize, Vec<TermId>)>> = const { RefCell::new(Vec::new()) };
+    /// The stages open on this thread, innermost last.
+    static STAGES: RefCell<Vec<Open>> = const { RefCell::new(Vec::new()) };
 }
 
 impl Interner {
@@ -164,19 +192,30 @@ impl Interner {
         std::ptr::from_ref(self) as usize
     }
 
+    /// True when a stage of this interner is the innermost open on the thread.
+    fn staged(&self) -> bool {
+        STAGES.with(|s| {
+            s.borrow()
+                .last()
+                .is_some_and(|o| o.interner == self.address())
+        })
+    }
+
     /// Interns a term, returning its id: tentatively while a [`Stage`] of this interner is
     /// open on the thread, permanently otherwise.
     pub fn intern(&self, data: TermData) -> TermId {
-        let staged = STAGES.with(|s| s.borrow().last().is_some_and(|(a, _)| *a == self.address()));
+        let staged = self.staged();
         if !staged {
             let r = self.read();
             if let Some(id) = r.index.get(&data)
                 && !r.tentative.contains_key(id)
             {
+                self.touch(*id);
                 return *id;
             }
         }
         let mut w = crate::sync::write(&self.inner);
+        self.free_gone(&mut w);
         let id = match w.index.get(&data) {
             Some(id) => *id,
             None => {
@@ -205,8 +244,8 @@ impl Interner {
             if let Some(holders) = w.tentative.get_mut(&id) {
                 *holders += 1;
                 STAGES.with(|s| {
-                    if let Some((_, made)) = s.borrow_mut().last_mut() {
-                        made.push(id);
+                    if let Some(open) = s.borrow_mut().last_mut() {
+                        open.made.push(id);
                     }
                 });
             }
@@ -214,6 +253,7 @@ impl Interner {
             // a permanent use makes a tentative term permanent
             w.tentative.remove(&id);
         }
+        self.touch(id);
         id
     }
 
@@ -237,6 +277,14 @@ impl Interner {
     /// local name) — which must be the local name of exactly one IRI term.
     pub fn resolve(&self, name: &str) -> Result<TermId, NameError> {
         let r = self.read();
+        let found = Self::resolve_in(&r, name);
+        if let Ok(id) = found {
+            self.touch(id);
+        }
+        found
+    }
+
+    fn resolve_in(r: &InternerInner, name: &str) -> Result<TermId, NameError> {
         let exact = |iri: &str| r.index.get(&TermData::Iri(iri.into())).copied();
         if let Some(label) = name.strip_prefix("_:") {
             return r
@@ -277,6 +325,14 @@ impl Interner {
     /// node label, else every IRI term with that local name (sorted by id).
     pub fn candidates(&self, name: &str) -> Vec<TermId> {
         let r = self.read();
+        let ids = Self::candidates_in(&r, name);
+        for id in &ids {
+            self.touch(*id);
+        }
+        ids
+    }
+
+    fn candidates_in(r: &InternerInner, name: &str) -> Vec<TermId> {
         let exact = |data: TermData| r.index.get(&data).copied().into_iter().collect::<Vec<_>>();
         if let Some(label) = name.strip_prefix("_:") {
             return exact(TermData::Blank(label.into()));
@@ -365,7 +421,12 @@ impl Interner {
 
     /// The id of a term, if interned.
     pub fn find(&self, data: &TermData) -> Option<TermId> {
-        self.read().index.get(data).copied()
+        let r = self.read();
+        let id = r.index.get(data).copied();
+        if let Some(id) = id {
+            self.touch(id);
+        }
+        id
     }
 
     /// What an id stands for.
@@ -392,7 +453,13 @@ impl Interner {
     /// module's documentation). Stages nest; each keeps what was interned while it was the
     /// innermost.
     pub fn stage(self: &Arc<Interner>) -> Stage {
-        STAGES.with(|s| s.borrow_mut().push((self.address(), Vec::new())));
+        STAGES.with(|s| {
+            s.borrow_mut().push(Open {
+                interner: self.address(),
+                made: Vec::new(),
+                pinned: rustc_hash::FxHashSet::default(),
+            });
+        });
         Stage {
             interner: Arc::clone(self),
             open: true,
@@ -423,10 +490,7 @@ impl Interner {
             *holders -= 1;
             if *holders == 0 {
                 w.tentative.remove(id);
-                let data = std::mem::replace(&mut w.terms[id.index()], TermData::Blank("".into()));
-                w.unindex_local(&data, *id);
-                w.index.remove(&data);
-                w.free.push(*id);
+                w.free_slot(*id);
             }
         }
     }
@@ -447,6 +511,22 @@ impl Stage {
         self.interner.make_permanent(&made);
     }
 
+    /// Ends the stage: what it pinned is unpinned; returns the tentative terms it made.
+    fn close(&mut self) -> Vec<TermId> {
+        self.open = false;
+        let address = self.interner.address();
+        let open = STAGES.with(|s| {
+            let mut stages = s.borrow_mut();
+            let at = stages.iter().rposition(|o| o.interner == address);
+            at.map(|i| stages.remove(i))
+        });
+        let Some(open) = open else {
+            return Vec::new();
+        };
+        self.interner.unpin(&open.pinned);
+        open.made
+    }
+
     /// Ends the stage; its terms stay tentative, held by the returned guard (an overlay keeps
     /// it for as long as it lives). `None` when the stage made no term.
     pub fn keep(mut self) -> Option<Arc<Tentative>> {
@@ -456,16 +536,6 @@ impl Stage {
                 interner: Arc::clone(&self.interner),
                 ids: made,
             })
-        })
-    }
-
-    fn close(&mut self) -> Vec<TermId> {
-        self.open = false;
-        let address = self.interner.address();
-        STAGES.with(|s| {
-            let mut stages = s.borrow_mut();
-            let at = stages.iter().rposition(|(a, _)| *a == address);
-            at.map(|i| stages.remove(i).1).unwrap_or_default()
         })
     }
 }

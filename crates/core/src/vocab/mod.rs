@@ -19,9 +19,10 @@
 //! `http://kbreg.org/onto#` is also the namespace of names minted by the API, and the `:`
 //! prefix of SPARQL.
 
-mod interner;
+pub(crate) mod interner;
 mod name;
 
+pub(crate) use interner::Epoch;
 pub use interner::{Interner, NameError, NameReader, Stage, Tentative};
 pub use name::Name;
 use std::fmt;
