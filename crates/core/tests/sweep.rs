@@ -264,3 +264,97 @@ fn readers_and_writers_racing_sweeps_keep_their_names() {
     world.sweep();
     assert!(world.terms().find_name("w0_10_0").is_none());
 }
+
+#[derive(Debug, Clone)]
+enum Op {
+    /// Add the objects of batch `n`.
+    Add(usize),
+    /// Take back those of batch `n`.
+    Remove(usize),
+    /// Hold the current snapshot.
+    Hold,
+    /// Hold an overlay on the current snapshot naming a new object after batch `n`.
+    Overlay(usize),
+    /// Drop the `n`-th held state (modulo how many are held).
+    Release(usize),
+    Sweep,
+}
+
+fn op() -> impl proptest::strategy::Strategy<Value = Op> {
+    use proptest::prelude::*;
+    prop_oneof![
+        (0..6usize).prop_map(Op::Add),
+        (0..6usize).prop_map(Op::Remove),
+        Just(Op::Hold),
+        (0..6usize).prop_map(Op::Overlay),
+        (0..8usize).prop_map(Op::Release),
+        Just(Op::Sweep),
+    ]
+}
+
+fn small(n: usize) -> Vec<String> {
+    (0..3).map(|i| format!("obj_{n}_{i}")).collect()
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+    /// Any sequence of writes, held snapshots and overlays, drops and sweeps: every state
+    /// held reads its triples and names as when it was taken, and once nothing is held and
+    /// two sweeps ran, the table holds only what the agent names (and the vocabulary).
+    #[test]
+    fn held_states_keep_their_names_whatever_the_sweeps(ops in proptest::collection::vec(op(), 1..40)) {
+        let world = World::new();
+        let agent = world.create_agent("robot").unwrap();
+        let declared = "@prefix : <http://kbreg.org/onto#> .\n\
+            @prefix owl: <http://www.w3.org/2002/07/owl#> .\n\
+            :hasText a owl:DatatypeProperty .\n :isOnTopOf a owl:ObjectProperty .\n\
+            :table_1 a owl:NamedIndividual .\n :Cube a owl:Class .\n";
+        agent.load_text(declared, "ttl", "declared.ttl").unwrap();
+        let empty = world.terms().live();
+        let mut held: Vec<(Snapshot, Vec<String>, Vec<(u32, String)>)> = Vec::new();
+        for op in ops {
+            match op {
+                Op::Add(n) => { let _ = agent.apply(&add(&small(n))); }
+                Op::Remove(n) => { let _ = agent.apply(&remove(&small(n))); }
+                Op::Hold => {
+                    let kb = (*agent.snapshot()).clone();
+                    let seen = (triples(&kb), names(&kb));
+                    held.push((kb, seen.0, seen.1));
+                }
+                Op::Overlay(n) => {
+                    let ghost = format!("ghost_{n}");
+                    let kb = agent
+                        .snapshot()
+                        .overlay(&add(std::slice::from_ref(&ghost)))
+                        .unwrap();
+                    let seen = (triples(&kb), names(&kb));
+                    held.push((kb, seen.0, seen.1));
+                }
+                Op::Release(i) => {
+                    if !held.is_empty() {
+                        let at = i % held.len();
+                        held.remove(at);
+                    }
+                }
+                Op::Sweep => { world.sweep(); }
+            }
+            for (kb, t, n) in &held {
+                proptest::prop_assert_eq!(&triples(kb), t);
+                proptest::prop_assert_eq!(&names(kb), n);
+            }
+        }
+        drop(held);
+        world.sweep();
+        world.sweep();
+        let kb = agent.snapshot();
+        let mut used = std::collections::BTreeSet::new();
+        for (id, e) in kb.entities() {
+            used.insert(id);
+            used.extend(e.out.iter().flat_map(|x| [x.p, x.o]));
+            used.extend(e.types.iter().copied());
+        }
+        let live = world.terms().live();
+        proptest::prop_assert!(live <= empty + used.len(), "{} live, {} empty, {} used", live, empty, used.len());
+        proptest::prop_assert_eq!(world.terms().retired(), 0);
+    }
+}

@@ -277,11 +277,28 @@ impl Interner {
     /// local name) — which must be the local name of exactly one IRI term.
     pub fn resolve(&self, name: &str) -> Result<TermId, NameError> {
         let r = self.read();
-        let found = Self::resolve_in(&r, name);
-        if let Ok(id) = found {
-            self.touch(id);
+        let found = Self::resolve_in(&r, name)?;
+        Ok(self.found(r, &[found])[0])
+    }
+
+    /// Terms a lookup found under `r`: pinned (see [`Interner::touch`]); while a stage is
+    /// open, a tentative one is interned again, so that the stage holds it too (another
+    /// overlay's term stays while this write or overlay uses it, and becomes permanent with
+    /// the write).
+    fn found(
+        &self,
+        r: std::sync::RwLockReadGuard<'_, InternerInner>,
+        ids: &[TermId],
+    ) -> Vec<TermId> {
+        if self.staged() && ids.iter().any(|id| r.tentative.contains_key(id)) {
+            let data: Vec<TermData> = ids.iter().map(|id| r.terms[id.index()].clone()).collect();
+            drop(r);
+            return data.into_iter().map(|d| self.intern(d)).collect();
         }
-        found
+        for id in ids {
+            self.touch(*id);
+        }
+        ids.to_vec()
     }
 
     fn resolve_in(r: &InternerInner, name: &str) -> Result<TermId, NameError> {
@@ -326,10 +343,7 @@ impl Interner {
     pub fn candidates(&self, name: &str) -> Vec<TermId> {
         let r = self.read();
         let ids = Self::candidates_in(&r, name);
-        for id in &ids {
-            self.touch(*id);
-        }
-        ids
+        self.found(r, &ids)
     }
 
     fn candidates_in(r: &InternerInner, name: &str) -> Vec<TermId> {
@@ -422,11 +436,8 @@ impl Interner {
     /// The id of a term, if interned.
     pub fn find(&self, data: &TermData) -> Option<TermId> {
         let r = self.read();
-        let id = r.index.get(data).copied();
-        if let Some(id) = id {
-            self.touch(id);
-        }
-        id
+        let id = r.index.get(data).copied()?;
+        Some(self.found(r, &[id])[0])
     }
 
     /// What an id stands for.
@@ -652,6 +663,30 @@ mod tests {
         drop(kept);
         assert_eq!(i.find_name("b"), None);
         assert_eq!(i.find_name("a"), Some(a));
+    }
+
+    #[test]
+    fn a_stage_that_finds_a_tentative_term_holds_it() {
+        let i = Arc::new(Interner::new());
+        let s1 = i.stage();
+        let x = i.iri_named("x");
+        let k1 = s1.keep().unwrap();
+        let s2 = i.stage();
+        assert_eq!(i.resolve("x"), Ok(x));
+        let k2 = s2.keep().expect("holds what it found");
+        drop(k1);
+        assert_eq!(i.find_name("x"), Some(x), "the second overlay still reads it");
+        drop(k2);
+        assert_eq!(i.find_name("x"), None);
+        // a write that found an overlay's term and committed made it permanent
+        let s1 = i.stage();
+        let y = i.iri_named("y");
+        let kept = s1.keep().unwrap();
+        let write = i.stage();
+        assert_eq!(i.candidates("y"), vec![y]);
+        write.commit();
+        drop(kept);
+        assert_eq!(i.find_name("y"), Some(y));
     }
 
     #[test]
