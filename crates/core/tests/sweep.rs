@@ -292,6 +292,10 @@ fn op() -> impl proptest::strategy::Strategy<Value = Op> {
     ]
 }
 
+/// A held state's triples and names, as read when it was taken.
+type Seen = Vec<String>;
+type Names = Vec<(u32, String)>;
+
 fn small(n: usize) -> Vec<String> {
     (0..3).map(|i| format!("obj_{n}_{i}")).collect()
 }
@@ -311,7 +315,7 @@ proptest::proptest! {
             :table_1 a owl:NamedIndividual .\n :Cube a owl:Class .\n";
         agent.load_text(declared, "ttl", "declared.ttl").unwrap();
         let empty = world.terms().live();
-        let mut held: Vec<(Snapshot, Vec<String>, Vec<(u32, String)>)> = Vec::new();
+        let mut held: Vec<(Snapshot, Seen, Names)> = Vec::new();
         for op in ops {
             match op {
                 Op::Add(n) => { let _ = agent.apply(&add(&small(n))); }
