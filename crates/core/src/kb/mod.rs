@@ -504,7 +504,9 @@ impl World {
 
     /// Adds an agent rebuilt from its asserted state, at its version, every inference
     /// re-materialised (a store's restart, a restore). Journaled as a creation when the
-    /// world has a journal.
+    /// world has a journal. The ids of `asserted` are held by no snapshot until it is
+    /// published: restores take no part in sweeps, which only a write's commit or
+    /// [`World::sweep`] runs, so a recovery restoring agent after agent loses none.
     pub fn restore(&self, asserted: &Asserted) -> Result<Arc<Agent>, KbError> {
         self.insert(asserted.build(self.terms.clone()), &WriteOptions::default())
     }

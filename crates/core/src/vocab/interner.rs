@@ -675,7 +675,11 @@ mod tests {
         assert_eq!(i.resolve("x"), Ok(x));
         let k2 = s2.keep().expect("holds what it found");
         drop(k1);
-        assert_eq!(i.find_name("x"), Some(x), "the second overlay still reads it");
+        assert_eq!(
+            i.find_name("x"),
+            Some(x),
+            "the second overlay still reads it"
+        );
         drop(k2);
         assert_eq!(i.find_name("x"), None);
         // a write that found an overlay's term and committed made it permanent
