@@ -54,7 +54,7 @@ struct State {
     retired: FxHashMap<TermId, u64>,
     /// Sweeps so far.
     sweeps: u64,
-    /// Terms in use after the last sweep.
+    /// Terms the last sweep kept (in use, not retired).
     swept_at: usize,
 }
 
@@ -207,12 +207,14 @@ impl Interner {
         self.free_gone(&mut w);
     }
 
-    /// True when the table grew by a quarter (and at least 1,024 terms) since the last sweep.
+    /// True when the terms in use and not retired grew by a quarter (and at least 1,024)
+    /// since the last sweep kept its own: retired terms an older snapshot still holds do
+    /// not count, so they call for no new sweep.
     pub(crate) fn sweep_due(&self) -> bool {
         let r = self.read();
-        let live = r.terms.len() - r.free.len();
-        let at = crate::sync::lock(&self.reclaim.state).swept_at;
-        live >= at + (at / 4).max(MIN_GROWTH)
+        let state = crate::sync::lock(&self.reclaim.state);
+        let kept = r.terms.len() - r.free.len() - state.retired.len();
+        kept >= state.swept_at + (state.swept_at / 4).max(MIN_GROWTH)
     }
 
     /// Retires every term that is not `live` (by index; ids beyond it count as live), nor
@@ -252,7 +254,7 @@ impl Interner {
         self.reclaim
             .retired
             .store(state.retired.len(), Ordering::Release);
-        state.swept_at = w.terms.len() - w.free.len();
+        state.swept_at = w.terms.len() - w.free.len() - state.retired.len();
         let gone = &self.reclaim.gone;
         let begun = Arc::new(Epoch::new(sweep + 1, gone.clone()));
         let ended = crate::sync::lock(&self.reclaim.current)
@@ -341,6 +343,31 @@ mod tests {
         i.free_retired();
         assert_eq!(i.live(), Voc::ALL.len());
         assert!(fresh.index() >= Voc::ALL.len());
+    }
+
+    #[test]
+    fn a_sweep_is_due_when_the_kept_terms_grew_by_a_quarter() {
+        let i = Arc::new(Interner::new());
+        for n in 0..4_000 {
+            named(&i, &format!("kept_{n}"));
+        }
+        assert!(i.sweep_due(), "never swept");
+        let mut live = vec![false; i.len()];
+        live.iter_mut()
+            .take(Voc::ALL.len() + 3_000)
+            .for_each(|l| *l = true);
+        let held = i.epoch();
+        let _ = i.sweep(&live);
+        assert_eq!(i.retired(), 1_000);
+        // the 1,000 retired terms an old snapshot holds are no growth
+        assert!(!i.sweep_due());
+        for n in 0..1_023 {
+            named(&i, &format!("new_{n}"));
+        }
+        assert!(!i.sweep_due(), "3,000 kept + 1,023: not yet");
+        named(&i, "one_more");
+        assert!(i.sweep_due());
+        drop(held);
     }
 
     #[test]
