@@ -2,31 +2,18 @@
 //! repository's bundled scene, driven by the generated gRPC clients and a raw HTTP/1.1 request,
 //! and stopped by its signal.
 
+mod support;
 use kbreg_core::World;
 use kbreg_server::pb;
 use kbreg_server::service::{Config, Core};
 use kbreg_server::{Server, server::ServeError};
 use std::net::SocketAddr;
-use std::path::PathBuf;
 use std::time::Duration;
+use support::pens_and_cups;
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::sync::oneshot;
 use tokio::task::JoinHandle;
 use tonic::Code;
-
-/// The pens and cups of the thesis' worked example, as the `robot` agent.
-fn pens_and_cups() -> World {
-    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let world = World::new();
-    world
-        .create_agent_from(
-            "robot",
-            &[repo.join("ontologies/common/tabletop.ttl")],
-            &[repo.join("ontologies/examples/pens_and_cups.ttl")],
-        )
-        .expect("the bundled scene loads");
-    world
-}
 
 /// A running server: its addresses, the sender that stops it, the task that serves.
 struct Running {

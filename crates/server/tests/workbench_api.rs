@@ -2,13 +2,14 @@
 //! the geometry an agent holds as kbreg reads it (`POST /api/space`), and `ReferStream` as
 //! newline-delimited JSON (`POST /api/kbreg.v1.Reg/ReferStream`).
 
+mod support;
 use kbreg_core::World;
 use kbreg_server::Server;
 use kbreg_server::service::{Config, Core};
 use serde_json::{Value, json};
 use std::io::{Read, Write};
 use std::net::{SocketAddr, TcpStream};
-use std::path::PathBuf;
+use support::pens_and_cups;
 use tokio::sync::oneshot;
 
 /// A server on loopback port 0 over `world`, on a runtime of its own; stopped when dropped.
@@ -268,20 +269,6 @@ fn space_refuses_bad_requests_by_name() {
     );
     let (status, _) = s.post("/api/space", "text/plain", "{\"agent\": \"robot\"}");
     assert_eq!(status, 415);
-}
-
-/// The repository's pens and cups, as the `robot` agent.
-fn pens_and_cups() -> World {
-    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let world = World::new();
-    world
-        .create_agent_from(
-            "robot",
-            &[repo.join("ontologies/common/tabletop.ttl")],
-            &[repo.join("ontologies/examples/pens_and_cups.ttl")],
-        )
-        .expect("the bundled scene loads");
-    world
 }
 
 /// A plan request: `pen_a` in the agent as it is, then with cup_d repainted red.

@@ -40,6 +40,19 @@ pub(crate) fn bundled_world() -> World {
     world
 }
 
+/// The pens and cups of the thesis' worked example, as the `robot` agent.
+pub(crate) fn pens_and_cups() -> World {
+    let world = World::new();
+    world
+        .create_agent_from(
+            "robot",
+            &[repo().join("ontologies/common/tabletop.ttl")],
+            &[repo().join("ontologies/examples/pens_and_cups.ttl")],
+        )
+        .expect("the bundled scene loads");
+    world
+}
+
 /// A running server, stopped on drop.
 pub(crate) struct Server {
     /// The gRPC address.
