@@ -417,6 +417,7 @@ pub(crate) fn apply(
     kb.schema = schema;
     let mut changed = net.schema_changed || !update.removed.is_empty() || !update.added.is_empty();
     changed |= edit_records(&mut kb, &net, &mut update, &mut named);
+    unname_individuals(&mut kb, &named, &update.removed);
     for &(s, p, o) in &update.added {
         mark_individuals(&mut kb, s, p, o);
     }
@@ -569,6 +570,31 @@ fn edit_records(
         }
     }
     changed
+}
+
+/// Makes the terms of `named` that nothing asserted names any more (no declaration, asserted
+/// type or asserted fact from or to them once `removed` is taken back) no longer individuals,
+/// as a reload of the asserted statements would find them; the reasoner then takes back what
+/// only an individual has (its closed-world classes).
+fn unname_individuals(kb: &mut Snapshot, named: &[TermId], removed: &[(TermId, TermId, TermId)]) {
+    let taken_back = |t: &(TermId, TermId, TermId)| removed.binary_search(t).is_ok();
+    for &id in named {
+        let e = kb.entity(id);
+        if !e.individual || e.declared || !e.asserted_types.is_empty() {
+            continue;
+        }
+        let out = e
+            .out
+            .iter()
+            .any(|edge| edge.asserted() && !taken_back(&(id, edge.p, edge.o)));
+        let inc = e
+            .inc
+            .iter()
+            .any(|&(p, s)| kb.fact_flags(s, p, id) & ASSERTED != 0 && !taken_back(&(s, p, id)));
+        if !out && !inc {
+            kb.entities.get_mut(id).individual = false;
+        }
+    }
 }
 
 /// Inserts `v` into (or removes it from) the sorted `list`; true if the list changed.

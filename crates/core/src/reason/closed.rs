@@ -79,14 +79,18 @@ impl Dirty {
         }
     }
 
-    /// The individuals to re-evaluate: the own ones, and those that reach a changed value
-    /// through at most `hops` facts.
+    /// The terms to re-evaluate: the own ones, and those that reach a changed value through at
+    /// most `hops` facts; individuals, and terms that hold closed-world classes from when they
+    /// were (those are taken back).
     fn individuals(self, kb: &Snapshot, hops: usize) -> Vec<TermId> {
         let mut all = reach(kb, self.values, hops);
         all.extend(self.own);
         let mut ids: Vec<TermId> = all
             .into_iter()
-            .filter(|x| kb.entity(*x).individual && !kb.terms.is_literal(*x))
+            .filter(|x| {
+                let e = kb.entity(*x);
+                (e.individual || !e.closed_types.is_empty()) && !kb.terms.is_literal(*x)
+            })
             .collect();
         ids.sort_unstable();
         ids
@@ -154,7 +158,7 @@ pub(crate) fn settle(kb: &mut Snapshot, ax: &Axioms, reads: &Reads, mut dirty: D
         retract(kb, taken);
         for stratum in &strata {
             let mut added = Vec::new();
-            for x in &ids {
+            for x in ids.iter().filter(|x| kb.entity(**x).individual) {
                 for (c, def) in stratum {
                     if holds(kb, ax, *x, *def, 0) {
                         added.push((*x, *c));
