@@ -31,7 +31,10 @@ const PROBABILITY: &str = "ontologenius#probability";
 pub(crate) fn parse(text: &str) -> Result<Parsed, ParseError> {
     let prepared = dialect::prepare(text)?;
     let mut parser = RdfXmlParser::new().lenient().for_slice(&prepared.text);
-    let mut terms = Terms::default();
+    let mut terms = Terms {
+        lifted: !prepared.probabilities.is_empty(),
+        ..Terms::default()
+    };
     let mut triples = Vec::new();
     while let Some(next) = parser.next() {
         let position = usize::try_from(parser.buffer_position()).unwrap_or(usize::MAX);
@@ -81,6 +84,8 @@ struct Terms {
     anonymous: FxHashMap<u128, String>,
     /// The reifications the pre-pass named ([`PROBABILITY_ID`]) → their blank labels.
     made: FxHashMap<String, String>,
+    /// The pre-pass lifted a probability: names may be its reifications.
+    lifted: bool,
 }
 
 impl Terms {
@@ -117,10 +122,10 @@ impl Terms {
 
     /// A named node; a reification the pre-pass named is a blank node of its own.
     fn named(&mut self, n: NamedNode) -> RawTerm {
-        let made = n
-            .as_str()
-            .rsplit_once('#')
-            .is_some_and(|(_, id)| id.starts_with(PROBABILITY_ID));
+        let made = self.lifted
+            && n.as_str()
+                .rsplit_once('#')
+                .is_some_and(|(_, id)| id.starts_with(PROBABILITY_ID));
         if !made {
             return RawTerm::Iri(name(n));
         }

@@ -2,6 +2,16 @@
 //! `kbreg serve` process (the root package's tests, which include this file).
 
 use kbreg_server::pb;
+use tonic::transport::Channel;
+
+/// A gRPC channel to a server listening at `grpc`.
+pub(crate) async fn connect(grpc: &str) -> Channel {
+    Channel::from_shared(format!("http://{grpc}"))
+        .unwrap()
+        .connect()
+        .await
+        .expect("connects")
+}
 
 /// A fresh directory under the system's temporary one, removed on drop.
 pub(crate) struct TempDir(pub std::path::PathBuf);

@@ -139,11 +139,7 @@ impl Server {
 
     /// A gRPC channel to the server.
     pub(crate) async fn channel(&self) -> Channel {
-        Channel::from_shared(format!("http://{}", self.grpc))
-            .unwrap()
-            .connect()
-            .await
-            .expect("connects")
+        connect(&self.grpc).await
     }
 }
 
