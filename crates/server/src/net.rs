@@ -405,6 +405,12 @@ impl tonic::transport::server::Connected for Guarded<TcpStream> {
     }
 }
 
+/// When a request reached the server (put in its extensions by [`TrackLayer`]): its client's
+/// timeout counts from here, as tonic's own `grpc-timeout` timer does, not from when its
+/// handler starts, which on a busy server may be much later.
+#[derive(Debug, Clone, Copy)]
+pub struct Arrival(pub Instant);
+
 /// The layer that counts each request on its connection's [`Activity`] (found in the
 /// request's extensions as a [`PeerInfo`]), from its start until its response's body ends:
 /// a stream keeps its connection busy while it runs.
@@ -438,11 +444,12 @@ where
         self.0.poll_ready(cx)
     }
 
-    fn call(&mut self, request: http::Request<B>) -> Self::Future {
+    fn call(&mut self, mut request: http::Request<B>) -> Self::Future {
         let guard = request
             .extensions()
             .get::<PeerInfo>()
             .map(|p| p.activity.begin());
+        request.extensions_mut().insert(Arrival(Instant::now()));
         let response = self.0.call(request);
         Box::pin(async move {
             let response = response.await?;

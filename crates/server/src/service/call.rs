@@ -2,6 +2,7 @@
 //! hop, and the calls in flight (so that shutdown can stop them).
 
 use super::admission::{Admission, Lane, LaneLimits, Refused};
+use crate::net::Arrival;
 use kbreg_core::reg::Budget;
 use kbreg_core::{Cancel, WriteOptions};
 use std::collections::HashMap;
@@ -42,10 +43,17 @@ impl Deadline {
         }
     }
 
-    /// The timeout a gRPC client set, if any.
+    /// What remains of the timeout a gRPC client set, if any: counted from the request's
+    /// [`Arrival`], so that the call's reply point comes before tonic answers the client
+    /// CANCELLED ("Timeout expired") on its own timer.
     pub fn requested<T>(req: &Request<T>) -> Option<Duration> {
         let text = req.metadata().get("grpc-timeout")?.to_str().ok()?;
-        parse_timeout(text)
+        let timeout = parse_timeout(text)?;
+        let waited = req
+            .extensions()
+            .get::<Arrival>()
+            .map_or(Duration::ZERO, |a| a.0.elapsed());
+        Some(timeout.saturating_sub(waited))
     }
 }
 

@@ -443,4 +443,25 @@ mod tests {
         assert_eq!(parse_timeout("m"), None);
         assert_eq!(parse_timeout("5x"), None);
     }
+
+    /// A request that waited before its handler ran has only the rest of its timeout left.
+    #[test]
+    fn a_timeout_counts_from_the_arrival() {
+        use super::call::Deadline;
+        use std::time::Instant;
+        let mut req = tonic::Request::new(());
+        req.metadata_mut()
+            .insert("grpc-timeout", "300m".parse().unwrap());
+        assert!(Deadline::requested(&req).unwrap() > Duration::from_millis(290));
+        let arrived = Instant::now()
+            .checked_sub(Duration::from_millis(200))
+            .unwrap();
+        req.extensions_mut().insert(crate::net::Arrival(arrived));
+        let left = Deadline::requested(&req).unwrap();
+        assert!(left <= Duration::from_millis(100), "{left:?}");
+        req.extensions_mut().insert(crate::net::Arrival(
+            Instant::now().checked_sub(Duration::from_secs(1)).unwrap(),
+        ));
+        assert_eq!(Deadline::requested(&req), Some(Duration::ZERO));
+    }
 }
