@@ -344,6 +344,37 @@ fn superlatives_and_sides_are_read_on_the_geometry() {
     assert_eq!(i.outcome, Outcome::Ambiguous, "{}", i.message);
 }
 
+/// Forms that stand for another word are read as it: a superlative in two words, "left
+/// hand side", a reflexive pronoun.
+#[test]
+fn split_superlatives_hand_sides_and_reflexives_are_read() {
+    let kb = posed_table();
+    let resolves_alone = |text: &str, to: &str| {
+        let i = hear(&kb, text, None).unwrap();
+        assert_eq!(i.outcome, Outcome::Resolved, "{text}: {}", i.message);
+        assert_eq!(i.candidates[0].entity, to, "{text}");
+        assert!(
+            i.unread.iter().all(|u| u.word != "most"),
+            "{text}: {:?}",
+            i.unread
+        );
+    };
+    resolves_alone("the left most green cube", "c1");
+    resolves_alone("the right most green cube", "c2");
+    resolves_alone("the green cube on the right hand side", "c2");
+    resolves_alone("the left-hand green cube", "c1");
+    resolves_for(&kb, "the cube closest to yourself", "partner", "c4");
+    resolves_for(&kb, "the cube furthest from yourself", "partner", "c3");
+    resolves_for(&kb, "the cube closest to myself", "partner", "c3");
+    resolves_for(&kb, "pick the closest cube to you", "partner", "c4");
+    resolves_for(
+        &kb,
+        "the farthest green cube from yourself",
+        "partner",
+        "c2",
+    );
+}
+
 #[test]
 fn a_superlative_picks_among_what_the_side_words_leave() {
     let kb = posed_table();

@@ -231,12 +231,10 @@ pub(crate) enum From {
 /// candidates ("the leftmost cube", "the block closest to you"): (words, direction, from).
 pub(crate) const SPATIAL_SUPERLATIVES: &[(&str, Toward, From)] = &[
     ("leftmost", Toward::Left, From::Viewpoint),
-    ("left most", Toward::Left, From::Viewpoint),
     ("furthest left", Toward::Left, From::Viewpoint),
     ("farthest left", Toward::Left, From::Viewpoint),
     ("far left", Toward::Left, From::Viewpoint),
     ("rightmost", Toward::Right, From::Viewpoint),
-    ("right most", Toward::Right, From::Viewpoint),
     ("furthest right", Toward::Right, From::Viewpoint),
     ("farthest right", Toward::Right, From::Viewpoint),
     ("far right", Toward::Right, From::Viewpoint),
@@ -301,6 +299,9 @@ pub(crate) const SPATIAL_SUPERLATIVES: &[(&str, Toward, From)] = &[
     ("from my right", Toward::Right, From::Speaker),
     ("from you", Toward::Near, From::Hearer),
     ("from me", Toward::Near, From::Speaker),
+    ("centermost", Toward::Middle, From::Viewpoint),
+    ("centremost", Toward::Middle, From::Viewpoint),
+    ("middlemost", Toward::Middle, From::Viewpoint),
     ("middle", Toward::Middle, From::Viewpoint),
     ("center", Toward::Middle, From::Viewpoint),
     ("centre", Toward::Middle, From::Viewpoint),

@@ -198,6 +198,11 @@ impl Lexicon {
         })
     }
 
+    /// True when the word alone is a noun of the vocabulary (a class's word).
+    pub(super) fn is_noun(&self, word: &str) -> bool {
+        self.alone(word, |m| matches!(m, Meaning::Noun(_)))
+    }
+
     /// True when an entry of the word alone has a meaning `is` accepts.
     fn alone(&self, word: &str, is: impl Fn(&Meaning) -> bool) -> bool {
         self.entries

@@ -2,8 +2,12 @@
 //! word is not one already: a comparative or superlative of an adjective it has ("smaller",
 //! "biggest"), two of its words run together ("ontop", "infront"), or a misspelling of one of
 //! its words ("sqaure") — one edit away (a letter added, dropped, changed, or two swapped), the
-//! only such word, and the typed string no English word itself. The word keeps what was
-//! typed (`text`); only what it is matched as (`norm`) changes.
+//! only such word, and the typed string no English word itself. Some forms are read as the
+//! word they stand for: a superlative split in two ("left most", "upper most"), "left hand
+//! side" (and "left hand" where no hand is a thing) for "left", a reflexive pronoun for its person
+//! ("yourself" is "you"); and "the closest cube to you" is read as "the cube closest to you".
+//! The word keeps what was typed (`text`); only what it is matched as
+//! (`norm`) changes.
 
 use super::lexicon::Lexicon;
 use super::tokens::Token;
@@ -15,7 +19,7 @@ const MIN_MISSPELT: usize = 4;
 /// The words with each unknown one respelt where it can be.
 pub(crate) fn respell(lex: &Lexicon, tokens: Vec<Token>) -> Vec<Token> {
     let mut out = Vec::with_capacity(tokens.len());
-    for t in tokens {
+    for t in variants(lex, tokens) {
         if lex.knows(&t.norm) || !t.norm.chars().all(|c| c.is_ascii_alphabetic()) {
             out.push(t);
         } else if let Some(base) = inflected(lex, &t.norm) {
@@ -37,6 +41,66 @@ pub(crate) fn respell(lex: &Lexicon, tokens: Vec<Token>) -> Vec<Token> {
         } else {
             out.push(t);
         }
+    }
+    superlatives_before_their_noun(lex, &mut out);
+    out
+}
+
+/// "the closest green cube to you" read as "the green cube closest to you": a superlative of
+/// nearness before its noun, with its "to you" (or "from me") after it, moves next to them.
+fn superlatives_before_their_noun(lex: &Lexicon, tokens: &mut Vec<Token>) {
+    let nearness = |w: &str| matches!(w, "closest" | "nearest" | "farthest" | "furthest");
+    let person = |w: &str| matches!(w, "you" | "me");
+    let Some(at) = tokens.iter().position(|t| nearness(&t.norm)) else {
+        return;
+    };
+    let words = tokens[at + 1..]
+        .iter()
+        .take_while(|t| lex.is_content(&t.norm) && !nearness(&t.norm))
+        .count();
+    let to = at + 1 + words;
+    let says_whom = match tokens.get(to).map(|t| t.norm.as_str()) {
+        Some("to" | "from") => tokens.get(to + 1).is_some_and(|t| person(&t.norm)),
+        _ => false,
+    };
+    if words > 0 && says_whom {
+        let superlative = tokens.remove(at);
+        tokens.insert(to - 1, superlative);
+    }
+}
+
+/// The words with the forms that stand for another word read as it (see the module's doc),
+/// unless the vocabulary has the words as they are ("left hand" a value's label).
+fn variants(lex: &Lexicon, tokens: Vec<Token>) -> Vec<Token> {
+    let mut out: Vec<Token> = Vec::with_capacity(tokens.len());
+    let mut i = 0;
+    while i < tokens.len() {
+        let mut t = tokens[i].clone();
+        let next = tokens.get(i + 1).map(|n| n.norm.as_str());
+        let at = i;
+        let said_so = || lex.matches(&tokens, at).iter().any(|(n, _)| *n > 1);
+        i += 1;
+        if next == Some("most") && lex.knows(&format!("{}most", t.norm)) && !said_so() {
+            t.norm = format!("{}most", t.norm);
+            t.text = format!("{} {}", t.text, tokens[i].text);
+            i += 1;
+        } else if matches!(t.norm.as_str(), "left" | "right") && next == Some("hand") && !said_so()
+        {
+            // "the left hand side", or "the left hand cube" where no hand is a thing of the
+            // scene: a side, not a hand
+            if tokens.get(i + 1).is_some_and(|n| n.norm == "side") {
+                i += 2;
+            } else if !lex.is_noun("hand") {
+                i += 1;
+            }
+        } else if let Some(person) = match t.norm.as_str() {
+            "yourself" | "yourselves" => Some("you"),
+            "myself" => Some("me"),
+            _ => None,
+        } {
+            t.norm = person.to_string();
+        }
+        out.push(t);
     }
     out
 }
