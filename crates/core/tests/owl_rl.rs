@@ -302,16 +302,26 @@ const RELATIONS: [&str; 11] = [
 const CLASSES: [&str; 6] = ["Cup", "Box", "Tidy", "Single", "Place", "RedThing"];
 
 fn arb_change() -> impl Strategy<Value = Change> {
-    let relation = (any::<bool>(), 0..6usize, 0..11usize, 0..6usize).prop_map(|(add, s, p, o)| {
-        let t = Triple::new(INDIVIDUALS[s], RELATIONS[p], INDIVIDUALS[o]);
+    arb_change_of(&INDIVIDUALS, &RELATIONS, &CLASSES)
+}
+
+/// A fact or a type added or removed, over the given names.
+fn arb_change_of(
+    individuals: &'static [&'static str],
+    relations: &'static [&'static str],
+    classes: &'static [&'static str],
+) -> impl Strategy<Value = Change> {
+    let (ni, nr, nc) = (individuals.len(), relations.len(), classes.len());
+    let relation = (any::<bool>(), 0..ni, 0..nr, 0..ni).prop_map(move |(add, s, p, o)| {
+        let t = Triple::new(individuals[s], relations[p], individuals[o]);
         if add {
             Change::Add(t)
         } else {
             Change::Remove(t)
         }
     });
-    let typing = (any::<bool>(), 0..6usize, 0..6usize).prop_map(|(add, s, c)| {
-        let t = Triple::new(INDIVIDUALS[s], "isA", CLASSES[c]);
+    let typing = (any::<bool>(), 0..ni, 0..nc).prop_map(move |(add, s, c)| {
+        let t = Triple::new(individuals[s], "isA", classes[c]);
         if add {
             Change::Add(t)
         } else {
@@ -319,6 +329,88 @@ fn arb_change() -> impl Strategy<Value = Change> {
         }
     });
     prop_oneof![3 => relation, 1 => typing]
+}
+
+/// Classes defined by an equivalence, as the `ontologenius` profile recognises them
+/// closed-world: a restriction read of the individual's values (`Keeper`), `only` and `not`
+/// (`Bare`, `Lonely`), a count (`Pair`), an intersection of defined classes (`RedHolder`), and
+/// a defined class whose consequence is a fact another definition reads (`RedThing`).
+const CLOSED_SCHEMA: &str = r#"
+@prefix : <http://example.org/t#> .
+@prefix owl: <http://www.w3.org/2002/07/owl#> .
+@prefix rdfs: <http://www.w3.org/2000/01/rdf-schema#> .
+@prefix xsd: <http://www.w3.org/2001/XMLSchema#> .
+:Object a owl:Class . :Cup rdfs:subClassOf :Object . :Box rdfs:subClassOf :Object .
+:Agent a owl:Class .
+:holds a owl:ObjectProperty . :hasPart a owl:ObjectProperty . :hasColor a owl:ObjectProperty .
+:near a owl:ObjectProperty , owl:SymmetricProperty .
+:Holder owl:equivalentClass [ a owl:Restriction ; owl:onProperty :holds ; owl:someValuesFrom :Cup ] .
+:Holder rdfs:subClassOf :Agent .
+:Keeper owl:equivalentClass [ a owl:Restriction ; owl:onProperty :hasPart ; owl:someValuesFrom
+    [ a owl:Restriction ; owl:onProperty :holds ; owl:someValuesFrom :Cup ] ] .
+:Bare owl:equivalentClass [ a owl:Restriction ; owl:onProperty :hasPart ; owl:allValuesFrom
+    [ owl:complementOf :Holder ] ] .
+:Pair owl:equivalentClass [ a owl:Restriction ; owl:onProperty :near ;
+    owl:minCardinality "2"^^xsd:nonNegativeInteger ] .
+:Lonely owl:equivalentClass [ owl:complementOf :Pair ] .
+:RedThing owl:equivalentClass [ a owl:Restriction ; owl:onProperty :hasColor ; owl:hasValue :red ] .
+:RedThing rdfs:subClassOf [ a owl:Restriction ; owl:onProperty :holds ; owl:hasValue :cup ] .
+:RedHolder owl:equivalentClass [ owl:intersectionOf ( :Holder :RedThing ) ] .
+"#;
+
+/// A closed-world class whose consequence gives back what its definition reads (`RedThing`
+/// has the value it is defined by) goes when the fact it rests on does.
+#[test]
+fn a_closed_world_class_does_not_hold_by_its_own_consequences() {
+    let w = World::new();
+    let a = w
+        .create_agent_as("r", Profile::Ontologenius, vec![], &Default::default())
+        .unwrap();
+    a.load_text(CLOSED_SCHEMA, "ttl", "schema.ttl").unwrap();
+    a.apply(&[add("a", "hasColor", "red"), add("a", "holds", "a")])
+        .unwrap();
+    let kb = a.snapshot();
+    assert!(is_a(&kb, "a", "RedThing"));
+    assert!(holds(&kb, "a", "holds", "cup"));
+    a.apply(&[rm("a", "hasColor", "red")]).unwrap();
+    let kb = a.snapshot();
+    assert!(!is_a(&kb, "a", "RedThing"));
+    assert!(!holds(&kb, "a", "hasColor", "red"));
+    assert!(!holds(&kb, "a", "holds", "cup"));
+}
+
+const CLOSED_INDIVIDUALS: [&str; 6] = ["a", "b", "c", "d", "red", "cup"];
+const CLOSED_RELATIONS: [&str; 5] = ["holds", "hasPart", "hasColor", "near", "owl:sameAs"];
+const CLOSED_CLASSES: [&str; 4] = ["Cup", "Box", "Holder", "Pair"];
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+    /// The closed-world recognition of defined classes, kept up under additions and removals
+    /// (in batches), equals its recomputation from the asserted statements alone.
+    #[test]
+    fn closed_world_incremental_equals_from_scratch(
+        batches in proptest::collection::vec(
+            proptest::collection::vec(
+                arb_change_of(&CLOSED_INDIVIDUALS, &CLOSED_RELATIONS, &CLOSED_CLASSES),
+                1..6,
+            ),
+            1..12,
+        )
+    ) {
+        let w = World::new();
+        let a = w
+            .create_agent_as("r", Profile::Ontologenius, vec![], &Default::default())
+            .unwrap();
+        a.load_text(CLOSED_SCHEMA, "ttl", "schema.ttl").unwrap();
+        for batch in &batches {
+            let _ = a.apply(batch);
+        }
+        let kb = a.snapshot();
+        let mut asserted = Asserted::of(&kb);
+        asserted.agent = "fresh".into();
+        let fresh = w.restore(&asserted).unwrap();
+        prop_assert_eq!(state(&kb), state(&fresh.snapshot()));
+    }
 }
 
 proptest! {

@@ -13,8 +13,8 @@
 
 use super::rl::axioms::{Axioms, Expr};
 use super::rl::{equals, literal_in};
-use super::{Atom, insert_atoms, retract};
-use crate::kb::snapshot::{Entity, Snapshot};
+use super::{Atom, dependents, insert_atoms, retract};
+use crate::kb::snapshot::{DIRECT, Entity, PREMISES, Snapshot, VISIBLE};
 use crate::kb::table::{Journal, Table};
 use crate::vocab::TermId;
 use rustc_hash::FxHashSet;
@@ -50,11 +50,15 @@ impl Dirty {
         let mut dirty = Dirty::default();
         for (id, before, after) in now.changed_since(journal) {
             match (before, after) {
-                (Some(b), Some(a)) if b.individual == a.individual => {
-                    if reads.differ(b, a) {
+                (Some(b), Some(a)) if b.individual == a.individual => match reads.differ(b, a) {
+                    Some(true) => {
                         dirty.values.insert(id);
                     }
-                }
+                    Some(false) => {
+                        dirty.own.insert(id);
+                    }
+                    None => {}
+                },
                 _ => {
                     dirty.own.insert(id);
                 }
@@ -68,14 +72,11 @@ impl Dirty {
     /// a closed-world class's own consequences).
     pub(crate) fn add_atoms(&mut self, reads: &Reads, atoms: &[Atom]) {
         for a in atoms {
-            let read = if a.is_type() {
-                reads.classes.binary_search(&a.o).is_ok()
-            } else {
-                reads.props.contains(&a.p)
+            match reads.concerns(a) {
+                Some(true) => self.values.insert(a.s),
+                Some(false) => self.own.insert(a.s),
+                None => false,
             };
-            if read {
-                self.values.insert(a.s);
-            }
         }
     }
 
@@ -98,34 +99,85 @@ impl Dirty {
 }
 
 /// What the definitions read of a record: the facts with the properties they restrict (and
-/// `owl:sameAs`, for equal values counted once) and membership of the named classes they name.
+/// `owl:sameAs`, for equal values counted once) and membership of the named classes they name,
+/// of the individual evaluated itself (`props`, `classes`, with the defined classes) or of the
+/// individuals its facts lead to (`far_props`, `far_classes`).
 pub(crate) struct Reads {
     props: FxHashSet<TermId>,
     classes: Vec<TermId>,
+    far_props: FxHashSet<TermId>,
+    far_classes: Vec<TermId>,
+    /// The classes named inside the definitions (a defined class's own membership aside),
+    /// sorted.
+    named: Vec<TermId>,
 }
 
 impl Reads {
     pub(crate) fn of(ax: &Axioms) -> Reads {
-        let mut props = FxHashSet::default();
-        let mut classes = Vec::new();
-        for (c, def) in &ax.definitions {
-            classes.push(*c);
-            named_in(ax, *def, &mut classes, 0);
-            properties_in(ax, *def, &mut props, 0);
+        let mut walk = Walk::default();
+        for (_, def) in &ax.definitions {
+            walk.expr(ax, *def, 0, 0);
         }
+        let sorted = |mut v: Vec<TermId>| {
+            v.sort_unstable();
+            v.dedup();
+            v
+        };
+        let far = |reads: &[(TermId, usize)]| -> Vec<TermId> {
+            reads.iter().filter(|r| r.1 > 0).map(|r| r.0).collect()
+        };
+        let named = sorted(walk.classes.iter().map(|r| r.0).collect());
+        let mut classes = named.clone();
+        classes.extend(ax.definitions.iter().map(|(c, _)| *c));
+        let mut props: FxHashSet<TermId> = walk.props.iter().map(|r| r.0).collect();
+        let mut far_props: FxHashSet<TermId> = far(&walk.props).into_iter().collect();
         props.extend(ax.same_as);
-        classes.sort_unstable();
-        classes.dedup();
-        Reads { props, classes }
+        far_props.extend(ax.same_as);
+        Reads {
+            props,
+            classes: sorted(classes),
+            far_props,
+            far_classes: sorted(far(&walk.classes)),
+            named,
+        }
     }
 
-    /// True when two records of one term differ in what the definitions read.
-    fn differ(&self, a: &Entity, b: &Entity) -> bool {
-        self.props.iter().any(|p| a.out_with(*p) != b.out_with(*p))
-            || self.classes.iter().any(|c| {
+    /// True when a definition reads the atom: a fact with a property it restricts, or a
+    /// membership of a class it names.
+    fn atom(&self, a: &Atom) -> bool {
+        if a.is_type() {
+            self.named.binary_search(&a.o).is_ok()
+        } else {
+            self.props.contains(&a.p)
+        }
+    }
+
+    /// Whom a change of the atom may concern: `Some(false)` the individual alone, `Some(true)`
+    /// also those its facts lead from, `None` no one.
+    fn concerns(&self, a: &Atom) -> Option<bool> {
+        let (near, far) = if a.is_type() {
+            let has = |v: &[TermId]| v.binary_search(&a.o).is_ok();
+            (has(&self.classes), has(&self.far_classes))
+        } else {
+            (self.props.contains(&a.p), self.far_props.contains(&a.p))
+        };
+        (near || far).then_some(far)
+    }
+
+    /// Whom a change of a term's record from `a` to `b` may concern (as [`Reads::concerns`]).
+    fn differ(&self, a: &Entity, b: &Entity) -> Option<bool> {
+        let props = |ps: &FxHashSet<TermId>| ps.iter().any(|p| a.out_with(*p) != b.out_with(*p));
+        let classes = |cs: &[TermId]| {
+            cs.iter().any(|c| {
                 a.types.binary_search(c).is_ok() != b.types.binary_search(c).is_ok()
                     || a.closed_types.contains(c) != b.closed_types.contains(c)
             })
+        };
+        if props(&self.far_props) || classes(&self.far_classes) {
+            Some(true)
+        } else {
+            (props(&self.props) || classes(&self.classes)).then_some(false)
+        }
     }
 }
 
@@ -143,12 +195,13 @@ pub(crate) fn settle(kb: &mut Snapshot, ax: &Axioms, reads: &Reads, mut dirty: D
         .map(|(_, d)| depth(ax, *d, 0))
         .max()
         .unwrap_or(0);
-    let strata = strata(ax);
+    let mut strata = None;
     for _ in 0..MAX_ROUNDS {
         let ids = std::mem::take(&mut dirty).individuals(kb, hops);
-        if ids.is_empty() {
+        if ids.is_empty() || unchanged(kb, ax, reads, &ids) {
             return;
         }
+        let strata = strata.get_or_insert_with(|| self::strata(ax));
         kb.entities.open_journal();
         let mut taken = Vec::new();
         for x in &ids {
@@ -156,7 +209,7 @@ pub(crate) fn settle(kb: &mut Snapshot, ax: &Axioms, reads: &Reads, mut dirty: D
             taken.extend(closed.into_iter().map(|c| Atom::td(*x, c)));
         }
         retract(kb, taken);
-        for stratum in &strata {
+        for stratum in strata.iter() {
             let mut added = Vec::new();
             for x in ids.iter().filter(|x| kb.entity(**x).individual) {
                 for (c, def) in stratum {
@@ -180,6 +233,56 @@ pub(crate) fn settle(kb: &mut Snapshot, ax: &Axioms, reads: &Reads, mut dirty: D
     }
 }
 
+/// True when re-evaluating `ids` would give back exactly the closed-world classes they hold,
+/// so that the round may be skipped: evaluated on the current state, each individual is found
+/// in the classes it holds (a term no longer an individual in none), and no atom resting on
+/// those classes is one a definition reads, but those an input holds anyway (see
+/// [`anchored`]).
+///
+/// Why that is the round's result: taking the classes back removes only atoms that rest on
+/// them (DRed's over-deletion), and every read one among those comes back, so every state the round passes
+/// through (from the one without them up to the current one, the materialisation being
+/// monotone in its inputs) agrees with the current state on what the definitions read;
+/// stratum after stratum, each finds the classes found here, which are those held.
+fn unchanged(kb: &Snapshot, ax: &Axioms, reads: &Reads, ids: &[TermId]) -> bool {
+    let mut held = Vec::new();
+    for x in ids {
+        let e = kb.entity(*x);
+        let mut found: Vec<TermId> = Vec::new();
+        if e.individual {
+            let defs = ax.definitions.iter();
+            found.extend(
+                defs.filter(|(_, d)| holds(kb, ax, *x, *d, 0))
+                    .map(|(c, _)| *c),
+            );
+            found.sort_unstable();
+            found.dedup();
+        }
+        if found != e.closed_types {
+            return false;
+        }
+        held.extend(e.closed_types.iter().map(|c| Atom::td(*x, *c)));
+    }
+    // an anchored atom stays, so what uses it loses no support through it: the atoms that may
+    // go are found without looking past one
+    let stays = |a: &Atom| anchored(kb, a);
+    held.is_empty()
+        || !dependents(kb, held, |a| !stays(a))
+            .iter()
+            .any(|a| reads.atom(a) && !stays(a))
+}
+
+/// True when an atom holds by an input that taking closed-world classes back leaves in place,
+/// so that DRed gives it back: a fact asserted or derived from geometry (its direct layer, and
+/// its visible one when the property is known), or an asserted type.
+fn anchored(kb: &Snapshot, a: &Atom) -> bool {
+    if a.is_type() {
+        return kb.entity(a.s).asserted_types.binary_search(&a.o).is_ok();
+    }
+    let premised = kb.fact_flags(a.s, a.p, a.o) & PREMISES != 0;
+    premised && (a.layer == DIRECT || a.layer == VISIBLE && kb.schema.property(a.p).is_some())
+}
+
 /// The definitions in the order they can be recognised: a class after those its definition
 /// names (a cycle of definitions stays in one stratum).
 fn strata(ax: &Axioms) -> Vec<Vec<(TermId, TermId)>> {
@@ -188,10 +291,12 @@ fn strata(ax: &Axioms) -> Vec<Vec<(TermId, TermId)>> {
     for _ in 0..defined.len() {
         let mut moved = false;
         for (c, def) in &ax.definitions {
-            let mut names = Vec::new();
-            named_in(ax, *def, &mut names, 0);
-            let need = names
+            let mut walk = Walk::default();
+            walk.expr(ax, *def, 0, 0);
+            let need = walk
+                .classes
                 .iter()
+                .map(|r| &r.0)
                 .filter(|n| defined.contains(n) && *n != c)
                 .map(|n| level[n] + 1)
                 .max()
@@ -213,47 +318,46 @@ fn strata(ax: &Axioms) -> Vec<Vec<(TermId, TermId)>> {
     out
 }
 
-/// The named classes an expression mentions.
-fn named_in(ax: &Axioms, e: TermId, out: &mut Vec<TermId>, level: usize) {
-    if level > 8 {
-        return;
-    }
-    let Some(expr) = ax.expr(e) else {
-        out.push(e);
-        return;
-    };
-    let mut go = |c: &TermId| named_in(ax, *c, out, level + 1);
-    match expr {
-        Expr::Inter(ms) | Expr::Union(ms) => ms.iter().for_each(go),
-        Expr::Complement(c) | Expr::DatatypeComplement(c) => go(c),
-        Expr::Some { filler, .. } | Expr::All { filler, .. } => go(filler),
-        Expr::Min { filler, .. } | Expr::Max { filler, .. } | Expr::Exact { filler, .. } => {
-            filler.iter().for_each(go)
-        }
-        Expr::OneOf(_) | Expr::Value { .. } => {}
-    }
+/// What expressions read, with how many facts away from the individual they are evaluated
+/// on (0: the individual itself): each property they restrict and each named class they name.
+#[derive(Default)]
+struct Walk {
+    props: Vec<(TermId, usize)>,
+    classes: Vec<(TermId, usize)>,
 }
 
-/// The properties an expression restricts.
-fn properties_in(ax: &Axioms, e: TermId, out: &mut FxHashSet<TermId>, level: usize) {
-    if level > 8 {
-        return;
-    }
-    let (p, below): (Option<TermId>, Vec<TermId>) = match ax.expr(e) {
-        Some(Expr::Inter(ms) | Expr::Union(ms)) => (None, ms.clone()),
-        Some(Expr::Complement(c)) => (None, vec![*c]),
-        Some(Expr::Some { p, filler } | Expr::All { p, filler }) => (Some(*p), vec![*filler]),
-        Some(
+impl Walk {
+    fn expr(&mut self, ax: &Axioms, e: TermId, away: usize, level: usize) {
+        if level > 8 {
+            return;
+        }
+        let Some(expr) = ax.expr(e) else {
+            self.classes.push((e, away));
+            return;
+        };
+        let next = level + 1;
+        match expr {
+            Expr::Inter(ms) | Expr::Union(ms) => {
+                for m in ms {
+                    self.expr(ax, *m, away, next);
+                }
+            }
+            Expr::Complement(c) | Expr::DatatypeComplement(c) => self.expr(ax, *c, away, next),
+            Expr::Some { p, filler } | Expr::All { p, filler } => {
+                self.props.push((*p, away));
+                self.expr(ax, *filler, away + 1, next);
+            }
             Expr::Min { p, filler, .. }
             | Expr::Max { p, filler, .. }
-            | Expr::Exact { p, filler, .. },
-        ) => (Some(*p), filler.iter().copied().collect()),
-        Some(Expr::Value { p, .. }) => (Some(*p), Vec::new()),
-        Some(Expr::OneOf(_) | Expr::DatatypeComplement(_)) | None => (None, Vec::new()),
-    };
-    out.extend(p);
-    for c in below {
-        properties_in(ax, c, out, level + 1);
+            | Expr::Exact { p, filler, .. } => {
+                self.props.push((*p, away));
+                if let Some(f) = filler {
+                    self.expr(ax, *f, away + 1, next);
+                }
+            }
+            Expr::Value { p, .. } => self.props.push((*p, away)),
+            Expr::OneOf(_) => {}
+        }
     }
 }
 

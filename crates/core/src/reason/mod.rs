@@ -712,10 +712,10 @@ pub(crate) fn remove_premises(kb: &mut Snapshot, facts: &[(TermId, TermId, TermI
     retract(kb, seeds);
 }
 
-/// DRed from atoms that lost a premise: over-deletes everything that used them as a
-/// premise, then re-derives what still follows from what is left. Returns the atoms
-/// over-deleted, sorted (those re-derived among them look unchanged, yet lost a support).
-fn retract(kb: &mut Snapshot, seeds: Vec<Atom>) -> Vec<Atom> {
+/// The held atoms among `seeds` and every held atom that uses one of them as a premise,
+/// directly or not, looking past the atoms `follow` accepts: with every atom followed, what
+/// DRed over-deletes when the seeds lose a premise (a superset of what rests on them alone).
+fn dependents(kb: &Snapshot, seeds: Vec<Atom>, follow: impl Fn(&Atom) -> bool) -> FxHashSet<Atom> {
     let mut marked: FxHashSet<Atom> = FxHashSet::default();
     let mut work = Vec::new();
     for a in seeds {
@@ -725,6 +725,9 @@ fn retract(kb: &mut Snapshot, seeds: Vec<Atom>) -> Vec<Atom> {
     }
     let mut buf = Vec::new();
     while let Some(a) = work.pop() {
+        if !follow(&a) {
+            continue;
+        }
         buf.clear();
         consequences(kb, a, Want::Present, &mut buf);
         for c in &buf {
@@ -733,7 +736,14 @@ fn retract(kb: &mut Snapshot, seeds: Vec<Atom>) -> Vec<Atom> {
             }
         }
     }
-    let mut marked: Vec<Atom> = marked.into_iter().collect();
+    marked
+}
+
+/// DRed from atoms that lost a premise: over-deletes everything that used them as a
+/// premise, then re-derives what still follows from what is left. Returns the atoms
+/// over-deleted, sorted (those re-derived among them look unchanged, yet lost a support).
+fn retract(kb: &mut Snapshot, seeds: Vec<Atom>) -> Vec<Atom> {
+    let mut marked: Vec<Atom> = dependents(kb, seeds, |_| true).into_iter().collect();
     marked.sort_unstable();
     kb.clear_atoms(&marked);
     let rederived: Vec<Atom> = marked
