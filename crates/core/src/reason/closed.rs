@@ -7,7 +7,9 @@
 //! Such a recognition is not monotone (one more value breaks an `only`), so it stays out of
 //! DRed: the classes recognised are kept in `Entity::closed_types`, an input of the other
 //! rules like an assertion, and re-evaluated after every write for the individuals it wrote
-//! and those that reach them, until nothing changes. When the definitions are stratified (no
+//! and those that reach them, until nothing changes (a round that would find again exactly
+//! the classes held, on facts none of them supports, is skipped). When the definitions are
+//! stratified (no
 //! class depends on its own negation through another individual), this is the one
 //! closed-world model, the one a recomputation from scratch finds.
 
@@ -24,8 +26,9 @@ use rustc_hash::FxHashSet;
 const MAX_ROUNDS: usize = 32;
 
 /// The individuals whose closed-world recognition a write may have changed: `own` for a change
-/// in their own record, `values` for a change that also matters to the individuals whose values
-/// they are (re-evaluated as far back as the definitions look).
+/// that matters to them alone (a new record, a fact or class read of the individual evaluated),
+/// `values` for one that also matters to the individuals whose values they are (re-evaluated as
+/// far back as the definitions look).
 #[derive(Debug, Default)]
 pub(crate) struct Dirty {
     pub(crate) own: FxHashSet<TermId>,
@@ -99,9 +102,10 @@ impl Dirty {
 }
 
 /// What the definitions read of a record: the facts with the properties they restrict (and
-/// `owl:sameAs`, for equal values counted once) and membership of the named classes they name,
-/// of the individual evaluated itself (`props`, `classes`, with the defined classes) or of the
-/// individuals its facts lead to (`far_props`, `far_classes`).
+/// `owl:sameAs`, for equal values counted once) and membership of the named classes they name:
+/// `props` and `classes` (with the defined classes) of any individual, `far_props` and
+/// `far_classes` of the individuals an evaluated one's facts lead to (a change there concerns
+/// those it is a value of too).
 pub(crate) struct Reads {
     props: FxHashSet<TermId>,
     classes: Vec<TermId>,
