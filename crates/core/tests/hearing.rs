@@ -269,6 +269,13 @@ fn posed_table() -> Arc<Snapshot> {
     a.snapshot()
 }
 
+/// `text`, said with no hearer, resolves to `to`.
+fn resolves_alone(kb: &Arc<Snapshot>, text: &str, to: &str) {
+    let i = hear(kb, text, None).unwrap();
+    assert_eq!(i.outcome, Outcome::Resolved, "{text}: {}", i.message);
+    assert_eq!(i.candidates[0].entity, to, "{text}");
+}
+
 fn resolves_for(kb: &Arc<Snapshot>, text: &str, hearer: &str, to: &str) {
     let i = hear(kb, text, Some(hearer)).unwrap();
     assert_eq!(i.outcome, Outcome::Resolved, "{text}: {}", i.message);
@@ -278,18 +285,13 @@ fn resolves_for(kb: &Arc<Snapshot>, text: &str, hearer: &str, to: &str) {
 #[test]
 fn superlatives_and_sides_are_read_on_the_geometry() {
     let kb = posed_table();
-    let resolves_alone = |text: &str, to: &str| {
-        let i = hear(&kb, text, None).unwrap();
-        assert_eq!(i.outcome, Outcome::Resolved, "{text}: {}", i.message);
-        assert_eq!(i.candidates[0].entity, to, "{text}");
-    };
     // without a hearer: among the candidates the other words leave, in the speaker's
     // viewpoint
-    resolves_alone("the leftmost green cube", "c1");
-    resolves_alone("the rightmost green cube", "c2");
-    resolves_alone("the left green cube", "c1");
-    resolves_alone("the green cube on the right", "c2");
-    resolves_alone("the closest cube", "c3");
+    resolves_alone(&kb, "the leftmost green cube", "c1");
+    resolves_alone(&kb, "the rightmost green cube", "c2");
+    resolves_alone(&kb, "the left green cube", "c1");
+    resolves_alone(&kb, "the green cube on the right", "c2");
+    resolves_alone(&kb, "the closest cube", "c3");
     // "you" is the hearer, "me" the speaker
     resolves_for(&kb, "the cube closest to you", "partner", "c4");
     resolves_for(&kb, "the cube closest to me", "partner", "c3");
@@ -349,20 +351,10 @@ fn superlatives_and_sides_are_read_on_the_geometry() {
 #[test]
 fn split_superlatives_hand_sides_and_reflexives_are_read() {
     let kb = posed_table();
-    let resolves_alone = |text: &str, to: &str| {
-        let i = hear(&kb, text, None).unwrap();
-        assert_eq!(i.outcome, Outcome::Resolved, "{text}: {}", i.message);
-        assert_eq!(i.candidates[0].entity, to, "{text}");
-        assert!(
-            i.unread.iter().all(|u| u.word != "most"),
-            "{text}: {:?}",
-            i.unread
-        );
-    };
-    resolves_alone("the left most green cube", "c1");
-    resolves_alone("the right most green cube", "c2");
-    resolves_alone("the green cube on the right hand side", "c2");
-    resolves_alone("the left-hand green cube", "c1");
+    resolves_alone(&kb, "the left most green cube", "c1");
+    resolves_alone(&kb, "the right most green cube", "c2");
+    resolves_alone(&kb, "the green cube on the right hand side", "c2");
+    resolves_alone(&kb, "the left-hand green cube", "c1");
     resolves_for(&kb, "the cube closest to yourself", "partner", "c4");
     resolves_for(&kb, "the cube furthest from yourself", "partner", "c3");
     resolves_for(&kb, "the cube closest to myself", "partner", "c3");

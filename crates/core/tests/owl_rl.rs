@@ -383,6 +383,23 @@ const CLOSED_INDIVIDUALS: [&str; 6] = ["a", "b", "c", "d", "red", "cup"];
 const CLOSED_RELATIONS: [&str; 5] = ["holds", "hasPart", "hasColor", "near", "owl:sameAs"];
 const CLOSED_CLASSES: [&str; 4] = ["Cup", "Box", "Holder", "Pair"];
 
+/// The agent's beliefs after applying `batches` (a batch refused is skipped), and the same
+/// asserted statements restored into a fresh agent, its inferences recomputed from scratch.
+fn applied_and_recomputed(
+    w: &World,
+    a: &Agent,
+    batches: &[Vec<Change>],
+) -> (Arc<Snapshot>, Arc<Snapshot>) {
+    for batch in batches {
+        let _ = a.apply(batch);
+    }
+    let kb = a.snapshot();
+    let mut asserted = Asserted::of(&kb);
+    asserted.agent = "fresh".into();
+    let fresh = w.restore(&asserted).unwrap().snapshot();
+    (kb, fresh)
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
     /// The closed-world recognition of defined classes, kept up under additions and removals
@@ -402,14 +419,8 @@ proptest! {
             .create_agent_as("r", Profile::Ontologenius, vec![], &Default::default())
             .unwrap();
         a.load_text(CLOSED_SCHEMA, "ttl", "schema.ttl").unwrap();
-        for batch in &batches {
-            let _ = a.apply(batch);
-        }
-        let kb = a.snapshot();
-        let mut asserted = Asserted::of(&kb);
-        asserted.agent = "fresh".into();
-        let fresh = w.restore(&asserted).unwrap();
-        prop_assert_eq!(state(&kb), state(&fresh.snapshot()));
+        let (kb, fresh) = applied_and_recomputed(&w, &a, &batches);
+        prop_assert_eq!(state(&kb), state(&fresh));
     }
 }
 
@@ -424,14 +435,8 @@ proptest! {
     ) {
         let w = World::new();
         let a = agent_as(&w, "r", Profile::ALL[profile]);
-        for batch in &batches {
-            let _ = a.apply(batch);
-        }
-        let kb = a.snapshot();
-        let mut asserted = Asserted::of(&kb);
-        asserted.agent = "fresh".into();
-        let fresh = w.restore(&asserted).unwrap();
-        prop_assert_eq!(state(&kb), state(&fresh.snapshot()));
-        prop_assert_eq!(kb.visible_count(), fresh.snapshot().visible_count());
+        let (kb, fresh) = applied_and_recomputed(&w, &a, &batches);
+        prop_assert_eq!(state(&kb), state(&fresh));
+        prop_assert_eq!(kb.visible_count(), fresh.visible_count());
     }
 }
