@@ -574,3 +574,80 @@ fn the_human_styles_say_what_people_say_at_the_hearers_cost() {
         Err(RegError::Invalid(_))
     ));
 }
+
+#[test]
+fn an_agent_learns_its_habits_and_keeps_them_through_forks_and_restores() {
+    use kbreg_core::WriteOptions;
+    use kbreg_core::kb::asserted::Asserted;
+    use kbreg_core::kb::journal::Delta;
+    use kbreg_core::reg::style::{self, Habits, Said, Style};
+    use std::collections::BTreeMap;
+    let w = World::new();
+    let scene = root().join("ontologies/gre3d3/scene_07.ttl");
+    let agent = w.create_agent_from("participant", &[], &[scene]).unwrap();
+    let mut req = RegRequest::new("b1");
+    req.style = Style::Adapted;
+    // nothing learned yet: the agent says what people say
+    let before = agent.snapshot();
+    assert!(before.habits().is_empty());
+    assert_eq!(
+        patterns(&refer(&before, req.clone())),
+        ["?0 isA Ball", "?0 hasColor yellow"]
+    );
+    // this speaker says "the ball", ten times
+    let said = Said::from_triples(
+        &before,
+        "b1",
+        &[Triple::new("?0", "isA", "Ball")],
+        &BTreeMap::new(),
+    )
+    .unwrap();
+    let heard = style::learned(&RegEngine::new(), &before, &vec![said; 10]);
+    assert_eq!(heard.descriptions, 10);
+    let version = agent.learn(&heard, &WriteOptions::default()).unwrap();
+    assert_eq!(version, before.version() + 1);
+    let now = agent.snapshot();
+    assert_eq!(now.stamp(), before.stamp(), "the beliefs did not change");
+    assert_eq!(**now.habits(), heard);
+    assert_eq!(patterns(&refer(&now, req.clone())), ["?0 isA Ball"]);
+    // people's style is not the agent's
+    let mut human = req.clone();
+    human.style = Style::human();
+    assert_eq!(patterns(&refer(&now, human)).len(), 2);
+    // a description naming what the beliefs do not know teaches nothing
+    assert!(
+        Said::from_triples(
+            &now,
+            "b1",
+            &[Triple::new("?0", "hasFlavour", "b2")],
+            &BTreeMap::new()
+        )
+        .is_err()
+    );
+    // the habits travel with a fork, and leave the source when the fork forgets them
+    let fork = w.fork("participant", "copy").unwrap();
+    assert_eq!(
+        patterns(&refer(&fork.snapshot(), req.clone())),
+        ["?0 isA Ball"]
+    );
+    fork.set_habits(Habits::default(), &WriteOptions::default())
+        .unwrap();
+    assert_eq!(patterns(&refer(&fork.snapshot(), req.clone())).len(), 2);
+    assert_eq!(patterns(&refer(&agent.snapshot(), req.clone())).len(), 1);
+    // the write's journal delta carries the habits, and a restore brings them back
+    let delta = Delta::between(&before, &now);
+    assert!(delta.added.is_empty() && delta.removed.is_empty());
+    let mut asserted = Asserted::of(&before);
+    asserted.apply(version, &delta).unwrap();
+    assert_eq!(asserted, Asserted::of(&now));
+    w.delete_agent("participant").unwrap();
+    let back = w.restore(&asserted).unwrap();
+    assert_eq!(back.snapshot().habits(), now.habits());
+    assert_eq!(patterns(&refer(&back.snapshot(), req)), ["?0 isA Ball"]);
+    // an expected version is checked like any write's
+    let stale = WriteOptions {
+        expected_version: Some(version - 1),
+        cancel: None,
+    };
+    assert!(back.learn(&heard, &stale).is_err());
+}

@@ -1,5 +1,6 @@
 //! What the log and the checkpoints hold, record by record: agent creations (with every
-//! asserted statement), forks, writes (as deltas of asserted statements), deletions, a
+//! asserted statement and the agent's habits), forks, writes (as deltas of asserted
+//! statements, with the habits' tallies they changed), deletions, a
 //! checkpoint's term table and its end. Terms are written as store ids ([`crate::terms`]):
 //! every record starts with the definitions of the ids it is the first to use (`first`, a
 //! count, the terms' texts) and the namespace prefixes documents declared since the last
@@ -9,6 +10,7 @@ use crate::codec::{Dec, DecodeError, Enc};
 use crate::terms::{Scope, term_from_text, term_to_text};
 use kbreg_core::kb::Stmt;
 use kbreg_core::kb::asserted::Asserted;
+use kbreg_core::kb::habits::Habits;
 use kbreg_core::kb::journal::{self, Delta, Entry};
 use kbreg_core::kb::schema::PropertyKind;
 use kbreg_core::kb::snapshot::{Label, Snapshot};
@@ -24,9 +26,14 @@ const END: u8 = 6;
 /// A creation of an agent whose reasoning profile is not `core` (the profile follows the
 /// language).
 const CREATE_PROFILED: u8 = 7;
-/// Flags of a write: a new language follows, a new profile follows.
+/// A creation of an agent that keeps habits: its profile always follows the language, and
+/// its habits (as `Habits::to_text`) the profile.
+const CREATE_WITH_HABITS: u8 = 8;
+/// Flags of a write: a new language follows, a new profile follows, the habits' changes
+/// follow (as `Habits::to_text`).
 const NEW_LANGUAGE: u8 = 1;
 const NEW_PROFILE: u8 = 2;
+const NEW_HABITS: u8 = 4;
 
 /// A decoded record, its terms as ids of the interner being rebuilt (its definitions are in
 /// the [`Scope`] it was decoded in).
@@ -84,16 +91,21 @@ pub(crate) fn terms() -> Vec<u8> {
 pub(crate) fn agent(kb: &Snapshot, ids: &mut impl FnMut(TermId) -> u64) -> Vec<u8> {
     let mut e = Enc::default();
     let profile = kb.schema().profile();
-    e.u8(if profile == Profile::Core {
-        CREATE
-    } else {
-        CREATE_PROFILED
-    });
+    let habits = kb.habits();
+    let kind = match (habits.is_empty(), profile) {
+        (false, _) => CREATE_WITH_HABITS,
+        (true, Profile::Core) => CREATE,
+        (true, _) => CREATE_PROFILED,
+    };
+    e.u8(kind);
     e.str(kb.agent());
     e.uint(kb.version());
     e.str(kb.language());
-    if profile != Profile::Core {
+    if kind != CREATE {
         e.str(profile.name());
+    }
+    if kind == CREATE_WITH_HABITS {
+        e.str(&habits.to_text());
     }
     for s in journal::statements(kb) {
         stmt(&mut e, &s, ids);
@@ -142,21 +154,18 @@ pub(crate) fn entry(entry: &Entry<'_>, ids: &mut impl FnMut(TermId) -> u64) -> V
             e.u8(WRITE);
             e.str(agent);
             e.uint(*version);
-            let flags = if delta.language.is_some() {
-                NEW_LANGUAGE
-            } else {
-                0
-            } | if delta.profile.is_some() {
-                NEW_PROFILE
-            } else {
-                0
-            };
-            e.u8(flags);
+            let flag = |set: bool, flag: u8| if set { flag } else { 0 };
+            e.u8(flag(delta.language.is_some(), NEW_LANGUAGE)
+                | flag(delta.profile.is_some(), NEW_PROFILE)
+                | flag(delta.habits.is_some(), NEW_HABITS));
             if let Some(l) = &delta.language {
                 e.str(l);
             }
             if let Some(p) = delta.profile {
                 e.str(p.name());
+            }
+            if let Some(h) = &delta.habits {
+                e.str(&h.to_text());
             }
             e.len(delta.removed.len());
             for s in &delta.removed {
@@ -284,12 +293,15 @@ pub(crate) fn decode(payload: &[u8], scope: &mut Scope<'_>) -> Result<Record, De
     }
     let record = match dec.u8("a record")? {
         TERMS => Record::Terms,
-        kind @ (CREATE | CREATE_PROFILED) => {
+        kind @ (CREATE | CREATE_PROFILED | CREATE_WITH_HABITS) => {
             let mut a = Asserted::empty(dec.str("an agent's name")?);
             a.version = dec.uint("a version")?;
             a.language = dec.str("a language")?.into();
-            if kind == CREATE_PROFILED {
+            if kind != CREATE {
                 a.profile = profile(&mut dec)?;
+            }
+            if kind == CREATE_WITH_HABITS {
+                a.habits = habits(&mut dec)?;
             }
             let mut ids = Ids {
                 dec: &mut dec,
@@ -317,6 +329,10 @@ pub(crate) fn decode(payload: &[u8], scope: &mut Scope<'_>) -> Result<Record, De
                 0 => None,
                 _ => Some(profile(&mut dec)?),
             };
+            let habits = match flags & NEW_HABITS {
+                0 => None,
+                _ => Some(habits(&mut dec)?),
+            };
             let removed = dec.len("a number of removals")?;
             let mut ids = Ids {
                 dec: &mut dec,
@@ -335,6 +351,7 @@ pub(crate) fn decode(payload: &[u8], scope: &mut Scope<'_>) -> Result<Record, De
                     removed,
                     language,
                     profile,
+                    habits,
                 },
             }
         }
@@ -356,6 +373,11 @@ pub(crate) fn decode(payload: &[u8], scope: &mut Scope<'_>) -> Result<Record, De
 /// A reasoning profile by name.
 fn profile(dec: &mut Dec<'_>) -> Result<Profile, DecodeError> {
     dec.str("a reasoning profile")?.parse()
+}
+
+/// Habits (or their changes) as text.
+fn habits(dec: &mut Dec<'_>) -> Result<Habits, DecodeError> {
+    Habits::from_text(dec.str("habits")?)
 }
 
 #[cfg(test)]
@@ -459,6 +481,59 @@ mod tests {
         assert_eq!(d.added.len(), delta.added.len());
         // "z" was defined by the write, in front of it: the one new term
         assert_eq!(scope.len() as u64, numbering.len());
+    }
+
+    #[test]
+    fn habits_travel_in_writes_and_creations() {
+        use kbreg_core::WriteOptions;
+        use kbreg_core::kb::habits::Tally;
+        let w = World::new();
+        let a = w.create_agent("human").unwrap();
+        a.load_text("<x> <p> <y> .", "nt", "t.nt").unwrap();
+        let base = a.snapshot();
+        let mut heard = Habits {
+            descriptions: 2,
+            ..Habits::default()
+        };
+        heard.tallies.insert(
+            "target/colour/useful".into(),
+            Tally {
+                used: 1.0,
+                seen: 2.0,
+            },
+        );
+        let version = a.learn(&heard, &WriteOptions::default()).unwrap();
+        let now = a.snapshot();
+        let delta = Delta::between(&base, &now);
+        let mut numbering = Numbering::default();
+        let create = logged(&mut numbering, w.terms(), |ids| {
+            agent(&now, &mut |t| ids(t))
+        });
+        let write = logged(&mut numbering, w.terms(), |ids| {
+            entry(
+                &Entry::Write {
+                    agent: "human",
+                    version,
+                    delta: &delta,
+                },
+                &mut |t| ids(t),
+            )
+        });
+        let back = Interner::new();
+        let mut scope = Scope::new(&back);
+        let Record::Create(got) = decode(&create, &mut scope).unwrap() else {
+            panic!("not a creation")
+        };
+        assert_eq!(got.habits, heard);
+        assert_eq!(got.stmts.len(), Asserted::of(&now).stmts.len());
+        let Record::Write { delta: d, .. } = decode(&write, &mut scope).unwrap() else {
+            panic!("not a write")
+        };
+        let mut replayed = Asserted::of(&base);
+        replayed.apply(version, &d).unwrap();
+        assert_eq!(replayed.habits, heard);
+        // an agent without habits is written as before
+        assert_eq!(agent(&base, &mut |t| u64::from(t.0))[0], CREATE);
     }
 
     #[test]

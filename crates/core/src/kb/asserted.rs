@@ -1,8 +1,9 @@
 //! An agent's asserted beliefs as plain data: the statements it was given (nothing
-//! inferred), its version, its working language and its reasoning profile. What a store folds its journal into at
+//! inferred), its version, its working language, its reasoning profile and its habits. What a store folds its journal into at
 //! startup, and what an agent is rebuilt from: [`World::restore`](super::World::restore)
 //! builds the snapshot and re-materialises every inference, as a schema-changing write does.
 
+use super::habits::Habits;
 use super::journal::Delta;
 use super::schema::{Schema, SchemaAxioms};
 use super::snapshot::{ASSERTED, Snapshot};
@@ -14,7 +15,7 @@ use rustc_hash::FxHashSet;
 use std::sync::Arc;
 
 /// An agent's asserted state at one version.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Asserted {
     /// The agent's name.
     pub agent: String,
@@ -26,6 +27,8 @@ pub struct Asserted {
     pub profile: Profile,
     /// Its asserted statements.
     pub stmts: FxHashSet<Stmt>,
+    /// What it was heard to say.
+    pub habits: Habits,
 }
 
 impl Asserted {
@@ -37,6 +40,7 @@ impl Asserted {
             language: "en".into(),
             profile: Profile::Core,
             stmts: FxHashSet::default(),
+            habits: Habits::default(),
         }
     }
 
@@ -48,6 +52,7 @@ impl Asserted {
             language: kb.language.clone(),
             profile: kb.schema.profile(),
             stmts: super::journal::statements(kb).collect(),
+            habits: (*kb.habits).clone(),
         }
     }
 
@@ -69,6 +74,9 @@ impl Asserted {
         }
         if let Some(p) = delta.profile {
             self.profile = p;
+        }
+        if let Some(h) = &delta.habits {
+            self.habits.apply_changes(h);
         }
         self.version = version;
         Ok(())
@@ -154,6 +162,7 @@ impl Asserted {
         kb.merge_pending_incoming();
         kb.version = self.version;
         kb.language = self.language.clone();
+        kb.habits = Arc::new(self.habits.clone());
         kb
     }
 }

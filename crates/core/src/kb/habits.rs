@@ -1,7 +1,8 @@
 //! What an agent was heard to say, kept beside its beliefs: weighted tallies of how often it
 //! mentioned a kind of attribute when it could have, by situation. REG's adapted style reads
-//! them (`reg::style`). This module is their record and its text form; no agent keeps one yet,
-//! so the adapted style is refused by the service (see `service::convert`).
+//! them (`reg::style`). Every snapshot holds its agent's habits; a write that learns from a
+//! description ([`crate::Agent::learn`]) is journaled like a write of beliefs, as the tallies
+//! it changed ([`Habits::changes_from`]), so they survive restarts and travel with forks.
 
 use std::collections::BTreeMap;
 
@@ -35,6 +36,40 @@ impl Habits {
             mine.seen += t.seen;
         }
         self.descriptions += other.descriptions;
+    }
+
+    /// What turns `base` into these habits: every tally that differs, at its value here (a
+    /// tally `base` has and these lack at 0 of 0, which [`Habits::apply_changes`] drops), and
+    /// this count of descriptions. Small when these are `base` plus one description.
+    pub fn changes_from(&self, base: &Habits) -> Habits {
+        let mut tallies: BTreeMap<String, Tally> = self
+            .tallies
+            .iter()
+            .filter(|(k, t)| base.tallies.get(*k) != Some(t))
+            .map(|(k, t)| (k.clone(), *t))
+            .collect();
+        for k in base.tallies.keys() {
+            if !self.tallies.contains_key(k) {
+                tallies.insert(k.clone(), Tally::default());
+            }
+        }
+        Habits {
+            tallies,
+            descriptions: self.descriptions,
+        }
+    }
+
+    /// Applies [`Habits::changes_from`]'s result: each tally set to its value there (one of
+    /// 0 of 0 removed: it tells nothing), the count of descriptions replaced.
+    pub fn apply_changes(&mut self, changes: &Habits) {
+        for (k, t) in &changes.tallies {
+            if t.seen == 0.0 && t.used == 0.0 {
+                self.tallies.remove(k);
+            } else {
+                self.tallies.insert(k.clone(), *t);
+            }
+        }
+        self.descriptions = changes.descriptions;
     }
 
     /// True when nothing was learned.
@@ -113,7 +148,27 @@ mod tests {
                 seen: 1.0,
             },
         );
-        assert_eq!(Habits::from_text(&h.to_text()), Ok(h));
+        assert_eq!(Habits::from_text(&h.to_text()), Ok(h.clone()));
+        // what changed from one state to the next is enough to get there
+        let mut next = h.clone();
+        next.add(&Habits {
+            descriptions: 1,
+            tallies: [(
+                "target/size/useful".to_string(),
+                Tally {
+                    used: 1.0,
+                    seen: 1.0,
+                },
+            )]
+            .into(),
+        });
+        next.tallies.remove("relation/vertical/useful/isOnTopOf");
+        let changes = next.changes_from(&h);
+        assert_eq!(changes.tallies.len(), 2, "{changes:?}");
+        let mut replayed = h.clone();
+        replayed.apply_changes(&Habits::from_text(&changes.to_text()).unwrap());
+        assert_eq!(replayed, next);
+        assert!(h.changes_from(&h).tallies.is_empty());
         assert_eq!(Habits::from_text("descriptions 0\n"), Ok(Habits::default()));
         for bad in [
             "",

@@ -6,11 +6,13 @@
 //!
 //! A write is journaled as a [`Delta`]: the asserted statements it added and removed,
 //! computed from the two snapshots (only the records the write copied are compared, so the
-//! cost follows the write, not the agent). Inferences are not journaled: they follow from
-//! the asserted statements and are rebuilt on restart ([`super::asserted`]).
+//! cost follows the write, not the agent), with the habits' tallies it changed. Inferences
+//! are not journaled: they follow from the asserted statements and are rebuilt on restart
+//! ([`super::asserted`]).
 //!
 //! [`KbError::Journal`]: super::KbError::Journal
 
+use super::habits::Habits;
 use super::snapshot::{Entity, Snapshot};
 use super::write::Stmt;
 use crate::reason::profile::Profile;
@@ -101,9 +103,9 @@ pub enum Entry<'a> {
     },
 }
 
-/// The asserted statements a write added and removed (inferences excluded), and the new
-/// working language when it changed.
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
+/// The asserted statements a write added and removed (inferences excluded), the new
+/// working language and profile when they changed, and the habits' changes.
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Delta {
     /// Statements asserted by the write, sorted.
     pub added: Vec<Stmt>,
@@ -113,6 +115,9 @@ pub struct Delta {
     pub language: Option<Arc<str>>,
     /// The new reasoning profile, when the write changed it.
     pub profile: Option<Profile>,
+    /// The habits' tallies the write changed, at their new values, and the new count of
+    /// descriptions ([`Habits::changes_from`]), when it changed the habits.
+    pub habits: Option<Habits>,
 }
 
 impl Delta {
@@ -146,6 +151,9 @@ impl Delta {
         if base.schema.profile() != next.schema.profile() {
             delta.profile = Some(next.schema.profile());
         }
+        if !Arc::ptr_eq(&base.habits, &next.habits) && base.habits != next.habits {
+            delta.habits = Some(next.habits.changes_from(&base.habits));
+        }
         delta
     }
 
@@ -155,6 +163,7 @@ impl Delta {
             && self.removed.is_empty()
             && self.language.is_none()
             && self.profile.is_none()
+            && self.habits.is_none()
     }
 }
 

@@ -337,6 +337,50 @@ impl Agent {
         Ok(version)
     }
 
+    /// Adds what the agent was heard to say (tallies of one or more descriptions, see
+    /// [`crate::reg::style::learn`]) to its habits, as a write under `options`: a new version,
+    /// journaled, with the same beliefs (and content stamp). Returns the new version (the
+    /// current one when `heard` is empty).
+    pub fn learn(&self, heard: &habits::Habits, options: &WriteOptions) -> Result<u64, KbError> {
+        if heard.is_empty() {
+            self.check_expected(&self.snapshot(), options)?;
+            return Ok(self.version());
+        }
+        self.write_habits(options, |h| {
+            let mut next = h.clone();
+            next.add(heard);
+            next
+        })
+    }
+
+    /// Replaces the agent's habits (with `Habits::default()`: forgets them), as a write under
+    /// `options`. Returns the new version (the current one when they are already these).
+    pub fn set_habits(
+        &self,
+        habits: habits::Habits,
+        options: &WriteOptions,
+    ) -> Result<u64, KbError> {
+        self.write_habits(options, |_| habits)
+    }
+
+    fn write_habits(
+        &self,
+        options: &WriteOptions,
+        update: impl FnOnce(&habits::Habits) -> habits::Habits,
+    ) -> Result<u64, KbError> {
+        let _w = crate::sync::lock(&self.writer);
+        let base = self.snapshot();
+        self.check_expected(&base, options)?;
+        let habits = update(&base.habits);
+        if habits == *base.habits {
+            return Ok(base.version);
+        }
+        let mut next = (*base).clone();
+        next.habits = Arc::new(habits);
+        next.version += 1;
+        self.commit(&base, next, options)
+    }
+
     fn write(
         &self,
         options: &WriteOptions,

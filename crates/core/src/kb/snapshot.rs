@@ -175,6 +175,9 @@ pub struct Snapshot {
     /// The epoch of the term table it was built in (a write's successor keeps its base's):
     /// the terms a later sweep retires stay while it lives (see `vocab::interner::reclaim`).
     pub(crate) epoch: Arc<crate::vocab::Epoch>,
+    /// What the agent was heard to say (see [`super::habits`]): durable like its beliefs,
+    /// copied by forks, but no part of its content stamp (REG's indexes do not read it).
+    pub(crate) habits: Arc<super::habits::Habits>,
 }
 
 /// The changes to a crowded entity's incoming edges during one batch: inserting into (or
@@ -216,6 +219,7 @@ impl Snapshot {
             space: crate::space::Space::default(),
             epoch: terms.epoch(),
             terms,
+            habits: Arc::default(),
         }
     }
 
@@ -223,6 +227,12 @@ impl Snapshot {
     /// keeps its source's stamp until it changes). Caches key on it.
     pub fn stamp(&self) -> u64 {
         self.stamp
+    }
+
+    /// The agent's habits: what it was heard to say, which REG's adapted style continues
+    /// the model of people with.
+    pub fn habits(&self) -> &Arc<super::habits::Habits> {
+        &self.habits
     }
 
     /// The agent whose beliefs these are.

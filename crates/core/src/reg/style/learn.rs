@@ -5,10 +5,11 @@
 
 use super::features::{Feature, features};
 use super::model::{Observation, Role, keys};
+use crate::kb::change::{Triple, Value};
 use crate::kb::snapshot::Snapshot;
 use crate::reg::RegError;
 use crate::reg::index::RegIndex;
-use crate::vocab::TermId;
+use crate::vocab::{TermData, TermId};
 use std::collections::BTreeMap;
 
 /// A description as facts of the speaker's beliefs: the target, and every `(s p o)` said of it
@@ -22,13 +23,15 @@ pub struct Said {
 }
 
 impl Said {
-    /// A description given by names: triples with variables (`?0` is the target) or constants,
-    /// and the entity of each variable (`?0` may be left out). The typing triples are read
-    /// for nothing; a property or entity the beliefs do not know is an error.
-    pub fn from_names(
+    /// A description given by names, as REG answers and the interpreter reads them: triples
+    /// with variables (`?0` is the target) or constants, and the entity of each variable
+    /// (`?0` may be left out). The typing triples are read for nothing, and so is a literal
+    /// no belief holds (it is no feature of anything); a property or entity the beliefs do
+    /// not know is an error.
+    pub fn from_triples(
         kb: &Snapshot,
         target: &str,
-        triples: &[[String; 3]],
+        triples: &[Triple],
         bindings: &BTreeMap<String, String>,
     ) -> Result<Said, RegError> {
         let target_id = kb.require(target)?;
@@ -45,7 +48,8 @@ impl Said {
             Ok(kb.require(name)?)
         };
         let mut facts = Vec::new();
-        for [s, p, o] in triples {
+        for t in triples {
+            let p = t.predicate.as_str();
             if p == "isA" || p == "a" || p == "rdf:type" {
                 continue;
             }
@@ -53,7 +57,14 @@ impl Said {
                 .find(p)
                 .filter(|q| kb.schema().is_property(*q))
                 .ok_or_else(|| RegError::Invalid(format!("unknown property `{p}`")))?;
-            facts.push([entity(s)?, pid, entity(o)?]);
+            let o = match &t.object {
+                Value::Entity(o) => entity(o)?,
+                Value::Literal(l) => match kb.terms().find(&TermData::Literal(l.clone())) {
+                    Some(o) => o,
+                    None => continue,
+                },
+            };
+            facts.push([entity(&t.subject)?, pid, o]);
         }
         Ok(Said {
             target: target_id,

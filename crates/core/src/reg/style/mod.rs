@@ -1,6 +1,7 @@
 //! How a referring expression is chosen: the cheapest one (the *optimal* style, the search of
 //! [`crate::reg`] as it is), what people would say (*human*), or what this person would say
-//! (*adapted*: the human model continued by the agent's own [`Habits`]).
+//! (*adapted*: the human model continued by the agent's own [`Habits`], which agents keep and
+//! learn from the descriptions they are heard to give: [`learned`], [`crate::Agent::learn`]).
 //!
 //! The human styles keep the search and change what it weighs, then add what people add:
 //!
@@ -55,6 +56,10 @@ pub enum Style {
         /// The agent's habits.
         habits: Option<Arc<Habits>>,
     },
+    /// What the agent whose beliefs the request reads would say: the shipped model of people
+    /// continued by the habits that agent keeps ([`Snapshot::habits`]; with none yet, what
+    /// people would say). What a server serves as `adapted`.
+    Adapted,
 }
 
 impl Style {
@@ -66,7 +71,8 @@ impl Style {
         }
     }
 
-    /// What an agent of these habits would say.
+    /// What an agent of these habits would say (see [`Style::Adapted`] for the habits the
+    /// agent keeps).
     pub fn adapted(habits: Arc<Habits>) -> Style {
         Style::Human {
             model: None,
@@ -81,7 +87,8 @@ impl Style {
             Style::Human { habits: None, .. } => "human",
             Style::Human {
                 habits: Some(_), ..
-            } => "adapted",
+            }
+            | Style::Adapted => "adapted",
         }
     }
 }
@@ -91,6 +98,17 @@ impl Style {
 pub fn observations(engine: &RegEngine, kb: &Snapshot, said: &Said) -> Vec<Observation> {
     let index = engine.index(kb, kb.language());
     learn::observe(kb, &index, &index.default_costs(kb), said)
+}
+
+/// What descriptions teach of their speaker, on the speaker's beliefs: the tallies of their
+/// [`observations`], one description each, to add to the speaker's habits
+/// ([`crate::Agent::learn`]).
+pub fn learned(engine: &RegEngine, kb: &Snapshot, said: &[Said]) -> Habits {
+    let mut habits = Habits::default();
+    for s in said {
+        tally(&mut habits, &observations(engine, kb, s));
+    }
+    habits
 }
 
 /// What a description tells of its speaker, on the properties `req` makes usable (and in its

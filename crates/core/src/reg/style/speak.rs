@@ -100,12 +100,15 @@ pub(crate) fn refer(
     req: &RegRequest,
 ) -> Result<RegAnswer, RegError> {
     let hearer = Problem::compile(kb, &index, req)?;
-    let super::Style::Human { model, habits } = &req.style else {
-        unreachable!("the optimal style is the search's own")
+    let (model, habits) = match &req.style {
+        super::Style::Human { model, habits } => (model.as_deref(), habits.as_deref()),
+        // the habits the agent keeps; none yet: what people say
+        super::Style::Adapted => (None, Some(&**kb.habits()).filter(|h| !h.is_empty())),
+        super::Style::Optimal => unreachable!("the optimal style is the search's own"),
     };
     let speaker = Speaker {
-        model: model.as_deref().unwrap_or_else(|| HumanModel::shipped()),
-        habits: habits.as_deref(),
+        model: model.unwrap_or_else(|| HumanModel::shipped()),
+        habits,
     };
     let costs = if model.is_none() && habits.is_none() {
         shipped_costs(kb, &speaker, &hearer.property_cost)
