@@ -261,6 +261,30 @@ pub struct Interpretation {
     pub message: String,
 }
 
+impl Interpretation {
+    /// The description as what its speaker said of `entity`, one of the candidates (with its
+    /// bindings), for the speaker's habits ([`crate::reg::style::learned`]); `None` when the
+    /// description cannot designate `entity`.
+    pub fn said_of(
+        &self,
+        kb: &Snapshot,
+        entity: &str,
+    ) -> Option<Result<crate::reg::style::Said, RegError>> {
+        let c = self.candidates.iter().find(|c| &*c.entity == entity)?;
+        let bindings = c
+            .bindings
+            .iter()
+            .map(|(v, e)| (v.clone(), e.to_string()))
+            .collect();
+        Some(crate::reg::style::Said::from_triples(
+            kb,
+            entity,
+            &self.understood,
+            &bindings,
+        ))
+    }
+}
+
 /// Interprets descriptions; caches each snapshot's vocabulary by content stamp and language
 /// (overlays' are built afresh), like [`RegEngine`] caches REG indexes.
 #[derive(Debug, Default)]

@@ -34,7 +34,8 @@ pub(crate) fn needs(path: &str) -> Option<Role> {
         | "Reg/Next"
         | "Interpret/Interpret"
         | "Interpret/Reply" => Role::Read,
-        "Facts/Update" | "Sparql/Update" | "Agents/Load" | "Agents/SetProfile" => Role::Write,
+        "Facts/Update" | "Sparql/Update" | "Agents/Load" | "Agents/SetProfile"
+        | "Interpret/Learn" => Role::Write,
         // creations, forks, deletions, and any method this table does not know
         _ => Role::Admin,
     })
@@ -158,6 +159,7 @@ scoped! {
     pb::RankRequest => |r| vec![r.agent.as_str()];
     pb::InterpretRequest => |r| vec![r.agent.as_str()];
     pb::ReplyRequest => |r| vec![r.agent.as_str()];
+    pb::LearnRequest => |r| vec![r.agent.as_str()];
     // the listing shows the token's agents only (see `visible`)
     pb::ListAgentsRequest => |_r| Vec::new();
     // a cursor is handed out by a REG call on an agent the token may read, and its id cannot
@@ -168,6 +170,21 @@ scoped! {
 /// The grant a call was admitted with (`None` when access is open).
 pub fn grant<Q>(request: &tonic::Request<Q>) -> Option<Arc<Grant>> {
     request.extensions().get::<Arc<Grant>>().cloned()
+}
+
+/// Checks that the call's token (if any) has `role`, for a call whose request asks for more
+/// than its method needs (an interpretation that learns writes the agent).
+pub fn require_role<Q>(request: &tonic::Request<Q>, role: Role) -> Result<(), Status> {
+    match request.extensions().get::<Arc<Grant>>() {
+        Some(grant) => match grant.role_refusal(role) {
+            Some(why) => {
+                tracing::info!(token = %grant.name, "call refused: {why}");
+                Err(Status::permission_denied(why))
+            }
+            None => Ok(()),
+        },
+        None => Ok(()),
+    }
 }
 
 /// Checks the agents a decoded request names against the grant it was admitted with.
@@ -214,6 +231,7 @@ mod tests {
         assert_eq!(needs("/kbreg.v1.Sparql/Update"), Some(Role::Write));
         assert_eq!(needs("/kbreg.v1.Agents/Load"), Some(Role::Write));
         assert_eq!(needs("/kbreg.v1.Agents/SetProfile"), Some(Role::Write));
+        assert_eq!(needs("/kbreg.v1.Interpret/Learn"), Some(Role::Write));
         assert_eq!(needs("/kbreg.v1.Agents/CreateAgent"), Some(Role::Admin));
         assert_eq!(needs("/kbreg.v1.Agents/Unknown"), Some(Role::Admin));
         assert_eq!(needs("/other.Service/Call"), Some(Role::Read));

@@ -194,11 +194,7 @@ pub fn reg_request(
     req.style = match pb::RegStyle::try_from(o.style) {
         Ok(pb::RegStyle::Optimal) => Style::Optimal,
         Ok(pb::RegStyle::Human) => Style::human(),
-        Ok(pb::RegStyle::Adapted) => {
-            return Err(Status::invalid_argument(format!(
-                "{field}.style: the adapted style is not served yet (no habits are kept per agent)"
-            )));
-        }
+        Ok(pb::RegStyle::Adapted) => Style::Adapted,
         Err(_) => {
             return Err(Status::invalid_argument(format!(
                 "{field}.style: unknown style {}",
@@ -285,6 +281,7 @@ pub fn agent_info(agent: &Agent) -> pb::AgentInfo {
         visible_facts: snap.visible_count() as u64,
         language: snap.language().to_string(),
         profile: snap.profile().name().to_string(),
+        habit_descriptions: snap.habits().descriptions,
     }
 }
 
@@ -366,7 +363,7 @@ mod tests {
     }
 
     #[test]
-    fn the_style_is_read_and_an_unserved_or_unknown_one_refused() {
+    fn the_style_is_read_and_an_unknown_one_refused() {
         let with = |style: i32| pb::RegOptions {
             style,
             ..Default::default()
@@ -374,7 +371,8 @@ mod tests {
         let req = |style| reg_request("x", Some(&with(style)), "options", Budget::default());
         assert_eq!(req(0).unwrap().style, Style::Optimal);
         assert_eq!(req(1).unwrap().style, Style::human());
-        for bad in [2, 7] {
+        assert_eq!(req(2).unwrap().style, Style::Adapted);
+        for bad in [3, 7] {
             let e = req(bad).unwrap_err();
             assert_eq!(e.code(), tonic::Code::InvalidArgument);
             assert!(

@@ -1,11 +1,12 @@
 //! `kbreg.v1.Interpret`: a description interpreted in the speaker's beliefs (or an overlay of
 //! them), and the replies of a clarification dialogue, whose context travels in the request
-//! and the answer (the server keeps nothing).
+//! and the answer (the server keeps nothing). With `learn`, and through `Learn`, the speaker's
+//! habits learn from what it said (see `learn`).
 
 use super::convert::{answer_pb, reg_request, triple_pb, triples};
 use super::error::{self, invalid};
 use super::pb::{self, interpret_server::Interpret};
-use super::{Call, Core, Shared, handle, view};
+use super::{Call, Core, Shared, handle, handle_write, view};
 use kbreg_core::Snapshot;
 use kbreg_core::understand::{
     Answer, Description, Dialogue, InterpretRequest, Interpretation, Options, Outcome, Reply,
@@ -132,6 +133,13 @@ fn interpret(
         Some(D::Text(t)) => Description::Text(t.clone()),
         Some(D::Triples(ts)) => Description::Triples(triples(&ts.triples, "triples")?),
     };
+    if r.learn && r.overlay.as_ref().is_some_and(|o| !o.changes.is_empty()) {
+        return Err(invalid(
+            "learn",
+            "cannot go with an overlay: habits are learned from what the speaker said of its \
+             own beliefs, not of a hypothetical state",
+        ));
+    }
     let (kb, options) = prepare(core, &r, call)?;
     let req = InterpretRequest {
         description,
@@ -141,7 +149,12 @@ fn interpret(
         .interpreter
         .interpret(&core.engine, &kb, &req)
         .map_err(understand)?;
-    Ok(response(&heard))
+    let mut answer = response(&heard);
+    if r.learn {
+        answer.learned_version =
+            super::learn::from_interpretation(core, &r.agent, &kb, &heard, call)?;
+    }
+    Ok(answer)
 }
 
 fn reply(core: &Core, r: pb::ReplyRequest, call: &Call) -> Result<pb::InterpretResponse, Status> {
@@ -220,6 +233,7 @@ fn response(i: &Interpretation) -> pb::InterpretResponse {
             turn: i.context.turn,
         }),
         message: i.message.clone(),
+        learned_version: None,
     }
 }
 
@@ -229,7 +243,19 @@ impl Interpret for Service {
         &self,
         request: Request<pb::InterpretRequest>,
     ) -> Result<Response<pb::InterpretResponse>, Status> {
+        if request.get_ref().learn {
+            // learning writes the speaker's habits
+            crate::auth::grpc::require_role(&request, crate::auth::Role::Write)?;
+            return handle_write(&self.0, request, interpret).await;
+        }
         handle(&self.0, request, interpret).await
+    }
+
+    async fn learn(
+        &self,
+        request: Request<pb::LearnRequest>,
+    ) -> Result<Response<pb::LearnResponse>, Status> {
+        handle_write(&self.0, request, super::learn::learn).await
     }
 
     async fn reply(

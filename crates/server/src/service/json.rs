@@ -95,4 +95,5 @@ methods! {
     "Reg/Next" => reg_server::Reg::next on reg::Service;
     "Interpret/Interpret" => interpret_server::Interpret::interpret on interpret::Service;
     "Interpret/Reply" => interpret_server::Interpret::reply on interpret::Service;
+    "Interpret/Learn" => interpret_server::Interpret::learn on interpret::Service;
 }

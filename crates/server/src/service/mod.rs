@@ -17,6 +17,7 @@ mod facts;
 mod files;
 mod interpret;
 pub mod json;
+mod learn;
 mod limits;
 pub(crate) mod plan;
 mod reg;
