@@ -432,3 +432,122 @@ async fn a_damaged_store_is_refused_then_repaired_and_a_cut_dump_is_not_restored
         "{err}"
     );
 }
+
+/// The predicates of the adapted style's expression for `b1` on `agent`.
+async fn adapted(ch: &Channel, agent: &str) -> Vec<String> {
+    let answer = pb::reg_client::RegClient::new(ch.clone())
+        .refer(pb::ReferRequest {
+            agent: agent.into(),
+            target: "b1".into(),
+            options: Some(pb::RegOptions {
+                style: pb::RegStyle::Adapted.into(),
+                ..Default::default()
+            }),
+            ..Default::default()
+        })
+        .await
+        .unwrap()
+        .into_inner()
+        .answer
+        .unwrap();
+    answer.triples.iter().map(|t| t.predicate.clone()).collect()
+}
+
+/// Each agent's version and the descriptions its habits were learned from.
+async fn habits(ch: &Channel, agents: &[&str]) -> Vec<(u64, u64)> {
+    let mut out = Vec::new();
+    for a in agents {
+        let info = AgentsClient::new(ch.clone())
+            .get_agent(pb::GetAgentRequest { name: (*a).into() })
+            .await
+            .unwrap()
+            .into_inner();
+        out.push((info.version, info.habit_descriptions));
+    }
+    out
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn learned_habits_survive_kill_9_and_checkpoints_and_travel_with_forks() {
+    use pb::interpret_client::InterpretClient;
+    let dir = TempDir::new("habits");
+    let server = Server::start_on(&dir.0, &[]);
+    let ch = server.channel().await;
+    let scene = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("ontologies/gre3d3/scene_07.ttl"),
+    )
+    .unwrap();
+    AgentsClient::new(ch.clone())
+        .create_agent(pb::CreateAgentRequest {
+            name: "participant".into(),
+            documents: vec![pb::Document {
+                name: "scene_07.ttl".into(),
+                content: scene,
+                ..Default::default()
+            }],
+            ..Default::default()
+        })
+        .await
+        .unwrap();
+    // people name the colour; this speaker does not
+    assert_eq!(adapted(&ch, "participant").await, ["isA", "hasColor"]);
+    let the_ball = pb::HeardDescription {
+        target: "b1".into(),
+        description: Some(pb::heard_description::Description::Text("the ball".into())),
+        ..Default::default()
+    };
+    let mut heard = InterpretClient::new(ch.clone());
+    heard
+        .learn(pb::LearnRequest {
+            agent: "participant".into(),
+            descriptions: vec![the_ball; 4],
+            ..Default::default()
+        })
+        .await
+        .unwrap();
+    AgentsClient::new(ch.clone())
+        .create_agent(pb::CreateAgentRequest {
+            name: "copy".into(),
+            fork_of: "participant".into(),
+            ..Default::default()
+        })
+        .await
+        .unwrap();
+    // one more, learned from an interpretation, after the fork
+    let r = heard
+        .interpret(pb::InterpretRequest {
+            agent: "participant".into(),
+            description: Some(pb::interpret_request::Description::Text("the ball".into())),
+            learn: true,
+            ..Default::default()
+        })
+        .await
+        .unwrap()
+        .into_inner();
+    assert!(r.learned_version.is_some(), "{}", r.message);
+    let agents = ["participant", "copy"];
+    let before = habits(&ch, &agents).await;
+    assert_eq!(before.iter().map(|h| h.1).collect::<Vec<_>>(), [5, 4]);
+    assert_eq!(adapted(&ch, "participant").await, ["isA"]);
+    // from the log, then from the checkpoint a clean stop writes
+    server.kill();
+    let mut server = Server::start_on(&dir.0, &[]);
+    let ch = server.channel().await;
+    assert_eq!(habits(&ch, &agents).await, before, "after kill -9");
+    for agent in agents {
+        assert_eq!(adapted(&ch, agent).await, ["isA"], "{agent}");
+    }
+    assert!(server.terminate(Duration::from_secs(20)).is_some());
+    let checkpoints = std::fs::read_dir(&dir.0)
+        .unwrap()
+        .filter(|e| {
+            let name = e.as_ref().unwrap().file_name();
+            name.to_string_lossy().starts_with("checkpoint-")
+        })
+        .count();
+    assert!(checkpoints > 0, "a clean stop writes a checkpoint");
+    let server = Server::start_on(&dir.0, &[]);
+    let ch = server.channel().await;
+    assert_eq!(habits(&ch, &agents).await, before, "after a checkpoint");
+    assert_eq!(adapted(&ch, "copy").await, ["isA"]);
+}
