@@ -33,11 +33,20 @@ fn dumped(dir: &Path, format: Format, scene: bool) -> String {
     let human = world.fork("robot", "human").unwrap();
     kbreg_core::sparql::update(&human, "INSERT DATA { :C1 rdfs:label \"le cube\"@fr }").unwrap();
     human.set_language("fr CA").unwrap();
+    human.learn(&habits(), &Default::default()).unwrap();
     world.create_agent("empty").unwrap();
     drop((world, _store));
     let mut out = Vec::new();
     dump::dump(dir, format, &mut out).unwrap();
     String::from_utf8(out).unwrap()
+}
+
+/// What the fork `human` was heard to say.
+fn habits() -> kbreg_core::kb::habits::Habits {
+    kbreg_core::kb::habits::Habits::from_text(
+        "descriptions 3\ntarget/colour/useful 2 3\ntarget/colour/useful/hasColor 2 3\n",
+    )
+    .unwrap()
 }
 
 fn restored_state(dir: &Path) -> std::collections::BTreeMap<String, common::Held> {
@@ -70,6 +79,11 @@ fn a_dump_restores_whole_from_trig_and_nquads() {
         );
         let (world, _s, _) = Store::open(&copy.0).unwrap();
         assert_eq!(world.agent("human").unwrap().snapshot().language(), "fr CA");
+        assert_eq!(
+            **world.agent("human").unwrap().snapshot().habits(),
+            habits()
+        );
+        assert!(world.agent("robot").unwrap().snapshot().habits().is_empty());
     }
     // into an empty directory that exists
     let dir = TempDir::new();
@@ -140,11 +154,12 @@ fn a_header_that_does_not_match_is_refused() {
     // an agent missing from the header: its graph is refused, and the count is off
     let e = refused(&text.replace(&format!("{}\n", line("human")), ""));
     assert!(matches!(e, RestoreError::Header { line: 1, .. }), "{e}");
-    let e = refused(
-        &text
-            .replace(&format!("{}\n", line("human")), "")
-            .replace(": 3 agents", ": 2 agents"),
-    );
+    let without_human: String = text
+        .lines()
+        .filter(|l| *l != line("human") && !l.starts_with("# habits human "))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let e = refused(&without_human.replace(": 3 agents", ": 2 agents"));
     assert!(
         matches!(e, RestoreError::Graph { ref why, .. } if why.contains("`human`, which the header does not list")),
         "{e}"
@@ -155,6 +170,14 @@ fn a_header_that_does_not_match_is_refused() {
         matches!(e, RestoreError::Count { ref agent, .. } if agent == "robot"),
         "{e}"
     );
+    // habits of an agent the header does not list, or that do not read
+    let e = refused(&text.replace("# habits human ", "# habits nobody "));
+    assert!(
+        e.to_string().contains("`nobody`, which is not listed"),
+        "{e}"
+    );
+    let e = refused(&text.replace("colour/useful 2 3", "colour/useful 4 3"));
+    assert!(e.to_string().contains("is not `key used seen`"), "{e}");
     // not a dump
     let e = refused("<http://a> <http://b> <http://c> <http://kbreg.org/agent/x> .\n");
     assert!(e.to_string().contains("not a kbreg dump"), "{e}");

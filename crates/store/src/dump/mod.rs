@@ -6,7 +6,12 @@
 //! # kbreg dump of /var/lib/kbreg: 2 agents
 //! # agent human_0 version 3 language en statements 412
 //! # agent robot version 12 language en statements 415
+//! # habits human_0 descriptions 2
+//! # habits human_0 target/colour/useful 1 2
 //! ```
+//!
+//! (the `# habits` lines: what an agent was heard to say, for REG's adapted style, as
+//! `kbreg_core::kb::habits::Habits::to_text` writes it)
 //!
 //! A dump reads the files without opening the store for writing, so it can run beside the
 //! server: it shows the state at one cut of the log (every write before it, none after).
@@ -188,6 +193,12 @@ fn write(
             a.stmts.len()
         )
         .map_err(io)?;
+    }
+    // the habits, in their own text form, a line each, after every agent is listed
+    for a in agents.iter().filter(|a| !a.habits.is_empty()) {
+        for line in a.habits.to_text().lines() {
+            writeln!(out, "# habits {} {line}", a.agent).map_err(io)?;
+        }
     }
     let mut sink = match format {
         Format::TriG => {

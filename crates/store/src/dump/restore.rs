@@ -11,6 +11,7 @@ use crate::{StoreError, read_consistent};
 use kbreg_core::KbError;
 use kbreg_core::World;
 use kbreg_core::kb::asserted::Asserted;
+use kbreg_core::kb::habits::Habits;
 use kbreg_core::load;
 use kbreg_core::reason::profile::Profile;
 use kbreg_core::sparql::AGENT_NS;
@@ -155,6 +156,8 @@ struct Listed {
     /// The reasoning profile (`core` when the line names none).
     profile: Profile,
     statements: usize,
+    /// Its habits (`# habits` lines; none: nothing learned).
+    habits: Habits,
 }
 
 /// The header: the agents it lists.
@@ -178,7 +181,18 @@ fn header(text: &str, source_name: &str) -> Result<BTreeMap<String, Listed>, Res
             )
         })?;
     let mut agents = BTreeMap::new();
+    let mut habits: BTreeMap<String, (usize, String)> = BTreeMap::new();
     for (n, line) in lines.take_while(|(_, l)| l.starts_with('#')) {
+        if let Some(rest) = line.strip_prefix("# habits ") {
+            let (name, tally) = rest.split_once(' ').unwrap_or((rest, ""));
+            let text = &mut habits
+                .entry(name.to_string())
+                .or_insert((n, String::new()))
+                .1;
+            text.push_str(tally);
+            text.push('\n');
+            continue;
+        }
         let Some(rest) = line.strip_prefix("# agent ") else {
             continue;
         };
@@ -227,6 +241,7 @@ fn header(text: &str, source_name: &str) -> Result<BTreeMap<String, Listed>, Res
             language,
             profile,
             statements,
+            habits: Habits::default(),
         };
         if agents.insert(name.clone(), listed).is_some() {
             return Err(bad(n, format!("agent `{name}` is listed twice")));
@@ -241,6 +256,13 @@ fn header(text: &str, source_name: &str) -> Result<BTreeMap<String, Listed>, Res
                 agents.len()
             ),
         ));
+    }
+    for (name, (n, text)) in habits {
+        let listed = agents
+            .get_mut(&name)
+            .ok_or_else(|| bad(n, format!("habits of agent `{name}`, which is not listed")))?;
+        listed.habits =
+            Habits::from_text(&text).map_err(|why| bad(n, format!("agent `{name}`: {why}")))?;
     }
     Ok(agents)
 }
@@ -383,6 +405,7 @@ fn build(
         asserted.version = line.version;
         asserted.language = line.language.as_str().into();
         asserted.profile = line.profile;
+        asserted.habits = line.habits.clone();
         report.statements += asserted.stmts.len();
         world.delete_agent(name).map_err(agent_error)?;
         world.restore(&asserted).map_err(agent_error)?;
@@ -395,17 +418,29 @@ fn build(
 /// agent the header lists, at its version, with its statements.
 fn check_back(tmp: &Path, listed: &BTreeMap<String, Listed>) -> Result<(), StoreError> {
     let (r, _) = read_consistent(&Disk::new(tmp))?;
-    let summary = |agents: Vec<(&str, u64, Profile, usize)>| format!("{agents:?}");
+    let summary = |agents: Vec<(&str, u64, Profile, usize, u64)>| format!("{agents:?}");
     let expected = summary(
         listed
             .iter()
-            .map(|(n, l)| (n.as_str(), l.version, l.profile, l.statements))
+            .map(|(n, l)| {
+                let learned = l.habits.descriptions;
+                (n.as_str(), l.version, l.profile, l.statements, learned)
+            })
             .collect(),
     );
     let found = summary(
         r.agents
             .values()
-            .map(|a| (a.agent.as_str(), a.version, a.profile, a.stmts.len()))
+            .map(|a| {
+                let learned = a.habits.descriptions;
+                (
+                    a.agent.as_str(),
+                    a.version,
+                    a.profile,
+                    a.stmts.len(),
+                    learned,
+                )
+            })
             .collect(),
     );
     if expected != found {
