@@ -363,3 +363,30 @@ fn interpret_takes_its_text_right_after_the_load_files() {
     assert!(ok, "{err}");
     assert!(out.starts_with("resolved: C4"), "{out}");
 }
+
+#[test]
+fn reg_speaks_like_a_speaker_it_heard() {
+    let scene = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("ontologies/gre3d3/scene_07.ttl");
+    let scene = scene.to_str().unwrap();
+    let reg = |extra: &[&str]| {
+        let mut args = vec!["reg", "--load", scene, "--target", "b1"];
+        args.extend_from_slice(extra);
+        kbreg(&args)
+    };
+    let text = |out: &str| out.split('"').nth(1).unwrap_or_default().to_string();
+    let (ok, out, err) = reg(&["--style", "human"]);
+    assert!(ok, "{err}");
+    assert_eq!(text(&out), "the yellow ball");
+    let (ok, out, err) = reg(&["--style", "adapted", "--heard", "b1=the ball"]);
+    assert!(ok, "{err}");
+    assert_eq!(text(&out), "the ball");
+    let (ok, _, err) = reg(&["--style", "adapted", "--heard", "b1=the red cube"]);
+    assert!(!ok && err.contains("cannot designate `b1`"), "{err}");
+    let (ok, _, err) = reg(&["--style", "adapted"]);
+    assert!(
+        !ok && err.contains("needs --habits FILE or --heard"),
+        "{err}"
+    );
+    let (ok, _, err) = reg(&["--heard", "b1=the ball"]);
+    assert!(!ok && err.contains("go with --style adapted"), "{err}");
+}

@@ -84,9 +84,15 @@ struct Server {
 
 impl Server {
     fn start() -> Server {
+        Server::with(&[])
+    }
+
+    /// `kbreg serve` in memory, with `extra` arguments.
+    fn with(extra: &[&str]) -> Server {
         use std::io::BufRead;
         let mut child = Command::new(env!("CARGO_BIN_EXE_kbreg"))
             .args(["serve", "--addr", "127.0.0.1:0", "--in-memory"])
+            .args(extra)
             .env("RUST_LOG", "warn")
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
@@ -282,4 +288,44 @@ fn the_hearer_is_who_you_names() {
         out.contains("\"you\" is now `partner`") && out.contains("no hearer"),
         "{out}"
     );
+}
+
+#[test]
+fn the_console_speaks_in_a_style_and_learns_the_agents_habits_in_both_modes() {
+    let scene = format!(
+        "{}/ontologies/gre3d3/scene_07.ttl",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let script = "reg b1\nstyle human\nreg b1\nstyle adapted\nreg b1\nlearn b1 the ball\nreg b1\n\
+                  learn b1 the red cube\nstyle best\n";
+    let server = Server::with(&["--agent", &format!("participant={scene}")]);
+    let remote = run_console(
+        &["--connect", &server.addr, "--agent", "participant"],
+        script,
+    );
+    let embedded = run_console(&["--load", &scene, "--agent", "participant"], script);
+    for (ok, out, err) in [&remote, &embedded] {
+        assert!(!ok, "two commands fail");
+        let said: Vec<&str> = out.lines().filter(|l| l.starts_with('"')).collect();
+        // optimal, human, adapted before and after the agent was heard to leave colour out
+        assert_eq!(
+            said.iter()
+                .map(|l| l.split("  ").next().unwrap())
+                .collect::<Vec<_>>(),
+            [
+                "\"the ball\"",
+                "\"the yellow ball\"",
+                "\"the yellow ball\"",
+                "\"the ball\""
+            ],
+            "{out}"
+        );
+        assert!(out.contains("habits from 1 descriptions"), "{out}");
+        assert!(
+            err.contains("`the red cube` cannot designate `b1`"),
+            "{err}"
+        );
+        assert!(err.contains("style optimal|human|adapted"), "{err}");
+    }
+    assert_eq!(normalised(&remote.1), normalised(&embedded.1));
 }

@@ -1,7 +1,7 @@
 //! `kbreg reg`: referring expressions from the command line, as text or JSON lines.
 
 use super::LoadArgs;
-use kbreg_core::reg::style::{Habits, Style};
+use kbreg_core::reg::style::{self, Habits, Style};
 use kbreg_core::reg::{Budget, RegAnswer, RegEngine, RegRequest};
 use kbreg_core::{Snapshot, Triple};
 use std::process::ExitCode;
@@ -58,13 +58,19 @@ pub(super) struct RegArgs {
     #[arg(long)]
     lifted: bool,
     /// Which expression: the cheapest (`optimal`), what people would say (`human`), what the
-    /// speaker of `--habits` would say (`adapted`). The cost shown is the hearer's either way.
+    /// speaker would say (`adapted`: by the habits of `--habits` and `--heard`). The cost
+    /// shown is the hearer's either way.
     #[arg(long, value_enum, default_value_t = StyleArg::Optimal)]
     style: StyleArg,
     /// `--style adapted`: the speaker's habits (the text of `Habits::to_text`: a line
     /// `descriptions N`, then `key used seen` per tally).
     #[arg(long, value_name = "FILE")]
     habits: Option<std::path::PathBuf>,
+    /// `--style adapted`: a description the speaker gave, `TARGET=WORDS` (`b1=the ball`),
+    /// learned before answering (added to `--habits`), as a server's `Interpret/Learn`
+    /// learns it.
+    #[arg(long, value_name = "TARGET=WORDS")]
+    heard: Vec<String>,
     /// One JSON object per target per line.
     #[arg(long)]
     json: bool,
@@ -77,7 +83,7 @@ pub(super) enum StyleArg {
     Optimal,
     /// What people would say (kbreg's model of people).
     Human,
-    /// What one speaker would say (`--habits`).
+    /// What one speaker would say (`--habits`, `--heard`).
     Adapted,
 }
 
@@ -89,19 +95,40 @@ fn split_pair<'a>(s: &'a str, what: &str) -> anyhow::Result<(&'a str, &'a str)> 
 
 impl RegArgs {
     fn style(&self) -> anyhow::Result<Style> {
-        Ok(match (self.style, &self.habits) {
-            (StyleArg::Optimal, None) => Style::Optimal,
-            (StyleArg::Human, None) => Style::human(),
-            (StyleArg::Adapted, Some(path)) => {
-                let text = std::fs::read_to_string(path)
-                    .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-                let habits = Habits::from_text(&text)
-                    .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-                Style::adapted(Arc::new(habits))
+        let learns = self.habits.is_some() || !self.heard.is_empty();
+        Ok(match (self.style, learns) {
+            (StyleArg::Optimal, false) => Style::Optimal,
+            (StyleArg::Human, false) => Style::human(),
+            (StyleArg::Adapted, true) => Style::Adapted,
+            (StyleArg::Adapted, false) => {
+                anyhow::bail!("--style adapted needs --habits FILE or --heard TARGET=WORDS")
             }
-            (StyleArg::Adapted, None) => anyhow::bail!("--style adapted needs --habits FILE"),
-            (_, Some(_)) => anyhow::bail!("--habits goes with --style adapted"),
+            (_, true) => anyhow::bail!("--habits and --heard go with --style adapted"),
         })
+    }
+
+    /// The speaker's habits: `--habits`, then what `--heard` teaches, written to the agent.
+    fn learn(&self, agent: &kbreg_core::Agent, engine: &RegEngine) -> anyhow::Result<()> {
+        if let Some(path) = &self.habits {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+            let habits =
+                Habits::from_text(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+            agent.set_habits(habits, &Default::default())?;
+        }
+        let kb = agent.snapshot();
+        let interpreter = kbreg_core::understand::Interpreter::new();
+        let mut said = Vec::new();
+        for h in &self.heard {
+            let (target, words) = split_pair(h, "--heard")?;
+            said.push(
+                interpreter
+                    .heard(engine, &kb, target, words, None)
+                    .map_err(|e| anyhow::anyhow!("--heard `{h}`: {e}"))?,
+            );
+        }
+        agent.learn(&style::learned(engine, &kb, &said), &Default::default())?;
+        Ok(())
     }
 
     fn request(&self, target: &str) -> anyhow::Result<RegRequest> {
@@ -239,8 +266,11 @@ fn json_line(a: &RegAnswer, micros: f64) -> serde_json::Value {
 /// Runs `kbreg reg`.
 pub(super) fn run(args: RegArgs) -> anyhow::Result<ExitCode> {
     let (_world, agent) = args.load.world()?;
-    let kb: Arc<Snapshot> = agent.snapshot();
     let engine = RegEngine::new();
+    if args.style()? == Style::Adapted {
+        args.learn(&agent, &engine)?;
+    }
+    let kb: Arc<Snapshot> = agent.snapshot();
     let mut failures = 0;
     let language = args.lang.as_deref().unwrap_or(kb.language());
     if !kbreg_core::reg::writes_sentences_in(language) {

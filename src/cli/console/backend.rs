@@ -36,6 +36,9 @@ pub(crate) trait Backend {
         context: &Dialogue,
         answer: &Answer,
     ) -> Result<Interpretation>;
+    /// Teaches the agent's habits a description it gave of `target` in words (what the
+    /// adapted style speaks like); returns its version and the descriptions learned so far.
+    fn learn(&self, agent: &str, target: &str, text: &str) -> Result<(u64, u64)>;
     /// A SPARQL query, written in a format.
     fn query(&self, agent: &str, text: &str, format: ResultFormat) -> Result<String>;
     /// A SPARQL update; returns the new version.
@@ -231,6 +234,17 @@ impl Backend for Embedded {
         req.options.hearer = hearer.map(str::to_string);
         let kb = self.snapshot(agent)?;
         Ok(self.interpreter.reply(&self.engine, &kb, &req)?)
+    }
+
+    fn learn(&self, agent: &str, target: &str, text: &str) -> Result<(u64, u64)> {
+        let kb = self.snapshot(agent)?;
+        let said = self
+            .interpreter
+            .heard(&self.engine, &kb, target, text, None)?;
+        let heard = kbreg_core::reg::style::learned(&self.engine, &kb, &[said]);
+        let agent = self.world.agent(agent)?;
+        let version = agent.learn(&heard, &Default::default())?;
+        Ok((version, agent.snapshot().habits().descriptions))
     }
 
     fn query(&self, agent: &str, text: &str, format: ResultFormat) -> Result<String> {

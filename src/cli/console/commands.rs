@@ -2,7 +2,7 @@
 
 use super::backend::Backend;
 use anyhow::{Context, Result, anyhow, bail};
-use kbreg_core::reg::RegRequest;
+use kbreg_core::reg::{RegRequest, Style};
 use kbreg_core::sparql::ResultFormat;
 use kbreg_core::understand::{Answer, Dialogue, Outcome as Heard};
 use kbreg_core::{Change, Triple};
@@ -40,6 +40,14 @@ pub(super) const COMMANDS: &[(&str, &str)] = &[
         "reg TARGET [context S P O[, S P O]…] [symbols ?1=ID[, ?2=ID]…] — a referring expression",
     ),
     (
+        "style",
+        "style optimal|human|adapted — how reg speaks: cheapest, as people, as this agent",
+    ),
+    (
+        "learn",
+        "learn TARGET TEXT — the current agent said TEXT of TARGET: its habits learn it",
+    ),
+    (
         "interpret",
         "interpret TEXT — what the current agent, as speaker, means by TEXT",
     ),
@@ -66,6 +74,8 @@ pub(super) struct Console {
     dialogue: Option<(String, Dialogue)>,
     /// Whom the current agent talks to: what "you" names in `interpret` and `reply`.
     hearer: Option<String>,
+    /// How `reg` chooses its expression.
+    style: Style,
 }
 
 /// What a line asked for.
@@ -114,6 +124,7 @@ impl Console {
             last: Duration::ZERO,
             dialogue: None,
             hearer: None,
+            style: Style::Optimal,
         }
     }
 
@@ -204,6 +215,25 @@ impl Console {
                     .map(Outcome::Print)
             }
             "reg" => self.reg(rest).map(Outcome::Print),
+            "style" => {
+                self.style = match rest {
+                    "optimal" => Style::Optimal,
+                    "human" => Style::human(),
+                    "adapted" => Style::Adapted,
+                    _ => bail!("style optimal|human|adapted"),
+                };
+                print(format!("reg speaks in the {rest} style"))
+            }
+            "learn" => {
+                let (target, text) = rest
+                    .split_once(char::is_whitespace)
+                    .ok_or_else(|| anyhow!("learn TARGET TEXT"))?;
+                let (v, n) = self.backend.learn(&self.agent, target, text.trim())?;
+                print(format!(
+                    "`{}` now at version {v}: habits from {n} descriptions",
+                    self.agent
+                ))
+            }
             "interpret" | "reply" => self.interpret(word, rest).map(Outcome::Print),
             "format" => {
                 self.format = rest.parse().map_err(|e| anyhow!("format: {e}"))?;
@@ -243,6 +273,7 @@ impl Console {
             bail!("reg TARGET [context S P O, …] [symbols ?1=ID, …]");
         }
         let mut req = RegRequest::new(target);
+        req.style = self.style.clone();
         for t in context.into_iter().flat_map(|c| c.split(',')) {
             req.context
                 .push(Triple::parse(t).map_err(anyhow::Error::msg)?);

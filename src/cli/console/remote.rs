@@ -200,6 +200,21 @@ impl Backend for Remote {
         interpretation(self.call(client.interpret(req))?)
     }
 
+    fn learn(&self, agent: &str, target: &str, text: &str) -> Result<(u64, u64)> {
+        let req = pb::LearnRequest {
+            agent: agent.into(),
+            descriptions: vec![pb::HeardDescription {
+                target: target.into(),
+                description: Some(pb::heard_description::Description::Text(text.into())),
+                ..Default::default()
+            }],
+            ..Default::default()
+        };
+        let mut client = InterpretClient::new(self.channel.clone());
+        let r = self.call(client.learn(req))?;
+        Ok((r.version, r.descriptions))
+    }
+
     fn reply(
         &self,
         agent: &str,

@@ -370,6 +370,31 @@ impl Interpreter {
         })
     }
 
+    /// A description in words the speaker gave of `target`, read in its beliefs as
+    /// [`Interpreter::interpret`] reads it, as what it said of `target` (for its habits,
+    /// [`crate::Agent::learn`]). An error when the words cannot designate `target`.
+    pub fn heard(
+        &self,
+        engine: &RegEngine,
+        kb: &Arc<Snapshot>,
+        target: &str,
+        text: &str,
+        language: Option<String>,
+    ) -> Result<crate::reg::style::Said, UnderstandError> {
+        let mut req = InterpretRequest::text(text);
+        req.options.language = language;
+        // the candidates are enough: no question is asked
+        req.options.max_alternatives = 0;
+        let reading = self.interpret(engine, kb, &req)?;
+        match reading.said_of(kb, target) {
+            Some(said) => Ok(said?),
+            None => Err(UnderstandError::Invalid(format!(
+                "`{text}` cannot designate `{target}`: {}",
+                reading.message
+            ))),
+        }
+    }
+
     /// Interprets a reply to a clarification question, with the dialogue it answers.
     pub fn reply(
         &self,

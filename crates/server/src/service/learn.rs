@@ -8,7 +8,7 @@ use super::pb;
 use super::{Call, Core};
 use kbreg_core::Snapshot;
 use kbreg_core::reg::style::{self, Said};
-use kbreg_core::understand::{Description, InterpretRequest, Interpretation, Options, Outcome};
+use kbreg_core::understand::{Interpretation, Outcome};
 use std::sync::Arc;
 use tonic::Status;
 
@@ -74,29 +74,10 @@ fn heard(
             Err(invalid(&format!("{field}.text"), "is empty"))
         }
         Some(D::Text(t)) => {
-            let field = format!("{field}.text");
-            let req = InterpretRequest {
-                description: Description::Text(t.clone()),
-                options: Options {
-                    language: Some(language.trim().to_string()).filter(|l| !l.is_empty()),
-                    // the candidates are enough: no question is asked
-                    max_alternatives: 0,
-                    ..Options::default()
-                },
-            };
-            let reading = core
-                .interpreter
-                .interpret(&core.engine, kb, &req)
-                .map_err(|e| invalid(&field, &e.to_string()))?;
-            reading.said_of(kb, target).map_or_else(
-                || {
-                    Err(invalid(
-                        &field,
-                        &format!("`{t}` cannot designate `{target}`: {}", reading.message),
-                    ))
-                },
-                |said| said.map_err(|e| error::at(&field, error::reg(e))),
-            )
+            let language = Some(language.trim().to_string()).filter(|l| !l.is_empty());
+            core.interpreter
+                .heard(&core.engine, kb, target, t, language)
+                .map_err(|e| invalid(&format!("{field}.text"), &e.to_string()))
         }
         Some(D::Triples(ts)) => {
             let field = format!("{field}.triples");
