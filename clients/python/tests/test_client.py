@@ -259,10 +259,38 @@ def test_styles_report_the_hearers_cost(kb):
     human = kb.refer("human_0", "C4", style="human")
     assert human.success and human.cost >= optimal.cost
     assert str(human.triples[0]) == "?0 isA Cube"
-    with pytest.raises(InvalidArgument):
-        kb.refer("human_0", "C4", style="adapted")
+    # nothing learned yet: the agent speaks as people do
+    assert kb.refer("human_0", "C4", style="adapted").triples == human.triples
     with pytest.raises(ValueError):
         kb.refer("human_0", "C4", style="loud")
+
+
+SCENE_07 = pathlib.Path(__file__).resolve().parents[3] / "ontologies" / "gre3d3" / "scene_07.ttl"
+
+
+def test_the_adapted_style_speaks_as_the_agent_was_heard(kb):
+    kb.create_agent("participant", texts={"scene_07.ttl": SCENE_07.read_text()})
+    try:
+        def said(style):
+            return kb.refer("participant", "b1", style=style).text
+
+        assert said("adapted") == "the yellow ball"
+        heard = kb.interpret("participant", "the ball", learn=True)
+        assert heard.entity == "b1" and heard.learned_version == heard.version + 1
+        version, n = kb.learn(
+            "participant", [("b1", "the ball"), ("b1", [("?0", "isA", "Ball")], {})]
+        )
+        assert (version, n) == (heard.learned_version + 1, 3)
+        assert kb.agent("participant").habit_descriptions == 3
+        assert said("adapted") == "the ball"
+        assert said("human") == "the yellow ball"
+        with pytest.raises(InvalidArgument) as e:
+            kb.learn("participant", [("b1", "the red cube")])
+        assert "descriptions[0].text" in str(e.value)
+        assert kb.learn("participant", forget=True)[1] == 0
+        assert said("adapted") == "the yellow ball"
+    finally:
+        kb.delete_agent("participant")
 
 
 TWO_AGENTS = """@prefix : <http://example.org/lab#> .

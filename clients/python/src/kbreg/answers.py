@@ -100,10 +100,14 @@ class AgentInfo:
     asserted_facts: int
     visible_facts: int
     language: str
+    # the descriptions its habits (the adapted style's) were learned from
+    habit_descriptions: int = 0
 
 
 def _agent(a: agents_pb2.AgentInfo) -> AgentInfo:
-    return AgentInfo(a.name, a.version, a.asserted_facts, a.visible_facts, a.language)
+    return AgentInfo(
+        a.name, a.version, a.asserted_facts, a.visible_facts, a.language, a.habit_descriptions
+    )
 
 
 @dataclass(frozen=True)

@@ -92,8 +92,9 @@ def reg_options(
     """REG options: context triples (`("?0", "isOnTopOf", "table_1")`), symbols
     (`{"?1": "cube_3"}`), usable and unusable property roots, property costs, the typing and
     soft-difference costs, completeness, the label language, a node budget, lifted properties,
-    and the style (`"optimal"`, the cheapest; `"human"`, what people would say; the answer's
-    cost is the hearer's either way)."""
+    and the style (`"optimal"`, the cheapest; `"human"`, what people would say; `"adapted"`,
+    what the agent would say, by the habits it learned: see `Client.learn`; the answer's cost
+    is the hearer's either way)."""
     if style not in _STYLES:
         raise ValueError(f"unknown style {style!r}: use one of {sorted(_STYLES)}")
     o = reg_pb2.RegOptions(
@@ -489,6 +490,45 @@ class Client:
         from kbreg.receiver import reply
 
         return reply(self, agent, context, answer, **kwargs)
+
+    def learn(
+        self,
+        agent: str,
+        descriptions: Iterable = (),
+        *,
+        forget: bool = False,
+        expected_version: Optional[int] = None,
+        language: str = "",
+        timeout: Optional[float] = None,
+    ) -> tuple:
+        """Teaches the speaker `agent`'s habits descriptions it gave, in one write: each a
+        `(target, text)` pair (`("b1", "the ball")`) or `(target, triples, bindings)` with
+        triples as REG returns them (`[("?0", "isA", "Ball")]`). `forget=True` forgets what was
+        learned before. The adapted style (`style="adapted"`) then speaks like the agent.
+        Returns (the agent's version, the descriptions learned so far)."""
+        from kbreg.v1 import interpret_pb2, interpret_pb2_grpc
+
+        heard = []
+        for d in descriptions:
+            if len(d) == 2 and isinstance(d[1], str):
+                heard.append(interpret_pb2.HeardDescription(target=d[0], text=d[1]))
+            else:
+                target, triples, bindings = d
+                heard.append(
+                    interpret_pb2.HeardDescription(
+                        target=target,
+                        triples=interpret_pb2.DescriptionTriples(triples=[_triple(t) for t in triples]),
+                        bindings=dict(bindings or {}),
+                    )
+                )
+        req = interpret_pb2.LearnRequest(
+            agent=agent, descriptions=heard, forget=forget, language=language
+        )
+        if expected_version is not None:
+            req.expected_version = expected_version
+        stub = interpret_pb2_grpc.InterpretStub(self._channel)
+        r = self._call(stub.Learn, req, timeout)
+        return r.version, r.descriptions
 
     @staticmethod
     def _options(context, symbols, options: Mapping[str, Any]) -> reg_pb2.RegOptions:

@@ -78,6 +78,9 @@ class Interpretation:
     message: str
     version: int
     context: Any = field(repr=False)  # the DialogueContext message, sent back with the reply
+    # with `learn=True`: the speaker's version once its habits learned the description (None
+    # when nothing was learned)
+    learned_version: Optional[int] = None
 
     @property
     def resolved(self) -> bool:
@@ -122,6 +125,7 @@ def _interpretation(r: interpret_pb2.InterpretResponse) -> Interpretation:
         message=r.message,
         version=r.version,
         context=r.context,
+        learned_version=r.learned_version if r.HasField("learned_version") else None,
     )
 
 
@@ -144,13 +148,16 @@ def interpret(
     language: str = "",
     hearer: str = "",
     max_alternatives: Optional[int] = None,
+    learn: bool = False,
     timeout: Optional[float] = None,
     **options,
 ) -> Interpretation:
     """Interprets `text` (or `triples` with variables, as REG returns them) in the beliefs of
     the speaker `agent`; "you" is the `hearer` individual (and "left" is read from where it
     stands when the words name no perspective). Options: REG options for the clarification
-    expressions (costs...)."""
+    expressions (costs...). With `learn=True`, a description that resolves to one entity
+    teaches the speaker's habits (the adapted style speaks like them): a write of the agent
+    (`learned_version`), which needs a token of the write role."""
     if (text is None) == (triples is None):
         raise TypeError("give the description as `text` or as `triples`, not both")
     req = interpret_pb2.InterpretRequest(
@@ -159,6 +166,7 @@ def interpret(
         hearer=hearer,
         clarify=_clarify(max_alternatives, options),
         overlay=_overlay(overlay),
+        learn=learn,
     )
     if text is not None:
         req.text = text

@@ -17,20 +17,22 @@ class Document(_message.Message):
     def __init__(self, name: _Optional[str] = ..., format: _Optional[str] = ..., content: _Optional[str] = ...) -> None: ...
 
 class AgentInfo(_message.Message):
-    __slots__ = ("name", "version", "asserted_facts", "visible_facts", "language", "profile")
+    __slots__ = ("name", "version", "asserted_facts", "visible_facts", "language", "profile", "habit_descriptions")
     NAME_FIELD_NUMBER: _ClassVar[int]
     VERSION_FIELD_NUMBER: _ClassVar[int]
     ASSERTED_FACTS_FIELD_NUMBER: _ClassVar[int]
     VISIBLE_FACTS_FIELD_NUMBER: _ClassVar[int]
     LANGUAGE_FIELD_NUMBER: _ClassVar[int]
     PROFILE_FIELD_NUMBER: _ClassVar[int]
+    HABIT_DESCRIPTIONS_FIELD_NUMBER: _ClassVar[int]
     name: str
     version: int
     asserted_facts: int
     visible_facts: int
     language: str
     profile: str
-    def __init__(self, name: _Optional[str] = ..., version: _Optional[int] = ..., asserted_facts: _Optional[int] = ..., visible_facts: _Optional[int] = ..., language: _Optional[str] = ..., profile: _Optional[str] = ...) -> None: ...
+    habit_descriptions: int
+    def __init__(self, name: _Optional[str] = ..., version: _Optional[int] = ..., asserted_facts: _Optional[int] = ..., visible_facts: _Optional[int] = ..., language: _Optional[str] = ..., profile: _Optional[str] = ..., habit_descriptions: _Optional[int] = ...) -> None: ...
 
 class Reasoning(_message.Message):
     __slots__ = ("profile", "used", "left_out", "inconsistencies")

@@ -26,7 +26,7 @@ from kbreg.v1 import reg_pb2 as kbreg_dot_v1_dot_reg__pb2
 from kbreg.v1 import types_pb2 as kbreg_dot_v1_dot_types__pb2
 
 
-DESCRIPTOR = _descriptor_pool.Default().AddSerializedFile(b'\n\x18kbreg/v1/interpret.proto\x12\x08kbreg.v1\x1a\x12kbreg/v1/reg.proto\x1a\x14kbreg/v1/types.proto\"7\n\x12\x44\x65scriptionTriples\x12!\n\x07triples\x18\x01 \x03(\x0b\x32\x10.kbreg.v1.Triple\"g\n\x0e\x43larifyOptions\x12!\n\x03reg\x18\x01 \x01(\x0b\x32\x14.kbreg.v1.RegOptions\x12\x1d\n\x10max_alternatives\x18\x02 \x01(\rH\x00\x88\x01\x01\x42\x13\n\x11_max_alternatives\"\x96\x02\n\x10InterpretRequest\x12\r\n\x05\x61gent\x18\x01 \x01(\t\x12\x0e\n\x04text\x18\x02 \x01(\tH\x00\x12/\n\x07triples\x18\x03 \x01(\x0b\x32\x1c.kbreg.v1.DescriptionTriplesH\x00\x12\x10\n\x08language\x18\x04 \x01(\t\x12)\n\x07\x63larify\x18\x05 \x01(\x0b\x32\x18.kbreg.v1.ClarifyOptions\x12\"\n\x07overlay\x18\x06 \x01(\x0b\x32\x11.kbreg.v1.Overlay\x12\x1d\n\x10\x65xpected_version\x18\x07 \x01(\x04H\x01\x88\x01\x01\x12\x0e\n\x06hearer\x18\x08 \x01(\tB\r\n\x0b\x64\x65scriptionB\x13\n\x11_expected_version\"V\n\x0f\x44ialogueContext\x12!\n\x07triples\x18\x01 \x03(\x0b\x32\x10.kbreg.v1.Triple\x12\x12\n\ncandidates\x18\x02 \x03(\t\x12\x0c\n\x04turn\x18\x03 \x01(\r\"\x9a\x02\n\x0cReplyRequest\x12\r\n\x05\x61gent\x18\x01 \x01(\t\x12*\n\x07\x63ontext\x18\x02 \x01(\x0b\x32\x19.kbreg.v1.DialogueContext\x12\x0e\n\x04text\x18\x03 \x01(\tH\x00\x12\x10\n\x06\x65ntity\x18\x04 \x01(\tH\x00\x12\x10\n\x08language\x18\x05 \x01(\t\x12)\n\x07\x63larify\x18\x06 \x01(\x0b\x32\x18.kbreg.v1.ClarifyOptions\x12\"\n\x07overlay\x18\x07 \x01(\x0b\x32\x11.kbreg.v1.Overlay\x12\x1d\n\x10\x65xpected_version\x18\x08 \x01(\x04H\x01\x88\x01\x01\x12\x0e\n\x06hearer\x18\t \x01(\tB\x08\n\x06\x61nswerB\x13\n\x11_expected_version\"\xaa\x01\n\tCandidate\x12\x0e\n\x06\x65ntity\x18\x01 \x01(\t\x12\x33\n\x08\x62indings\x18\x02 \x03(\x0b\x32!.kbreg.v1.Candidate.BindingsEntry\x12\'\n\nexpression\x18\x03 \x01(\x0b\x32\x13.kbreg.v1.RegAnswer\x1a/\n\rBindingsEntry\x12\x0b\n\x03key\x18\x01 \x01(\t\x12\r\n\x05value\x18\x02 \x01(\t:\x02\x38\x01\";\n\nUnreadWord\x12\x0c\n\x04word\x18\x01 \x01(\t\x12\x0e\n\x06offset\x18\x02 \x01(\r\x12\x0f\n\x07unknown\x18\x03 \x01(\x08\"\xc4\x02\n\x11InterpretResponse\x12\x0f\n\x07version\x18\x01 \x01(\x04\x12\"\n\x07outcome\x18\x02 \x01(\x0e\x32\x11.kbreg.v1.Outcome\x12\'\n\ncandidates\x18\x03 \x03(\x0b\x32\x13.kbreg.v1.Candidate\x12\x10\n\x08question\x18\x04 \x01(\t\x12$\n\nunderstood\x18\x05 \x03(\x0b\x32\x10.kbreg.v1.Triple\x12\x12\n\nindefinite\x18\x06 \x01(\x08\x12$\n\x06unread\x18\x07 \x03(\x0b\x32\x14.kbreg.v1.UnreadWord\x12\x11\n\tunmatched\x18\x08 \x03(\t\x12\x0f\n\x07\x63losest\x18\t \x03(\t\x12*\n\x07\x63ontext\x18\n \x01(\x0b\x32\x19.kbreg.v1.DialogueContext\x12\x0f\n\x07message\x18\x0b \x01(\t*d\n\x07Outcome\x12\x17\n\x13OUTCOME_UNSPECIFIED\x10\x00\x12\x14\n\x10OUTCOME_RESOLVED\x10\x01\x12\x15\n\x11OUTCOME_AMBIGUOUS\x10\x02\x12\x13\n\x0fOUTCOME_NOTHING\x10\x03\x32\x8f\x01\n\tInterpret\x12\x44\n\tInterpret\x12\x1a.kbreg.v1.InterpretRequest\x1a\x1b.kbreg.v1.InterpretResponse\x12<\n\x05Reply\x12\x16.kbreg.v1.ReplyRequest\x1a\x1b.kbreg.v1.InterpretResponseb\x06proto3')
+DESCRIPTOR = _descriptor_pool.Default().AddSerializedFile(b'\n\x18kbreg/v1/interpret.proto\x12\x08kbreg.v1\x1a\x12kbreg/v1/reg.proto\x1a\x14kbreg/v1/types.proto\"7\n\x12\x44\x65scriptionTriples\x12!\n\x07triples\x18\x01 \x03(\x0b\x32\x10.kbreg.v1.Triple\"g\n\x0e\x43larifyOptions\x12!\n\x03reg\x18\x01 \x01(\x0b\x32\x14.kbreg.v1.RegOptions\x12\x1d\n\x10max_alternatives\x18\x02 \x01(\rH\x00\x88\x01\x01\x42\x13\n\x11_max_alternatives\"\xa5\x02\n\x10InterpretRequest\x12\r\n\x05\x61gent\x18\x01 \x01(\t\x12\x0e\n\x04text\x18\x02 \x01(\tH\x00\x12/\n\x07triples\x18\x03 \x01(\x0b\x32\x1c.kbreg.v1.DescriptionTriplesH\x00\x12\x10\n\x08language\x18\x04 \x01(\t\x12)\n\x07\x63larify\x18\x05 \x01(\x0b\x32\x18.kbreg.v1.ClarifyOptions\x12\"\n\x07overlay\x18\x06 \x01(\x0b\x32\x11.kbreg.v1.Overlay\x12\x1d\n\x10\x65xpected_version\x18\x07 \x01(\x04H\x01\x88\x01\x01\x12\x0e\n\x06hearer\x18\x08 \x01(\t\x12\r\n\x05learn\x18\t \x01(\x08\x42\r\n\x0b\x64\x65scriptionB\x13\n\x11_expected_version\"V\n\x0f\x44ialogueContext\x12!\n\x07triples\x18\x01 \x03(\x0b\x32\x10.kbreg.v1.Triple\x12\x12\n\ncandidates\x18\x02 \x03(\t\x12\x0c\n\x04turn\x18\x03 \x01(\r\"\x9a\x02\n\x0cReplyRequest\x12\r\n\x05\x61gent\x18\x01 \x01(\t\x12*\n\x07\x63ontext\x18\x02 \x01(\x0b\x32\x19.kbreg.v1.DialogueContext\x12\x0e\n\x04text\x18\x03 \x01(\tH\x00\x12\x10\n\x06\x65ntity\x18\x04 \x01(\tH\x00\x12\x10\n\x08language\x18\x05 \x01(\t\x12)\n\x07\x63larify\x18\x06 \x01(\x0b\x32\x18.kbreg.v1.ClarifyOptions\x12\"\n\x07overlay\x18\x07 \x01(\x0b\x32\x11.kbreg.v1.Overlay\x12\x1d\n\x10\x65xpected_version\x18\x08 \x01(\x04H\x01\x88\x01\x01\x12\x0e\n\x06hearer\x18\t \x01(\tB\x08\n\x06\x61nswerB\x13\n\x11_expected_version\"\xaa\x01\n\tCandidate\x12\x0e\n\x06\x65ntity\x18\x01 \x01(\t\x12\x33\n\x08\x62indings\x18\x02 \x03(\x0b\x32!.kbreg.v1.Candidate.BindingsEntry\x12\'\n\nexpression\x18\x03 \x01(\x0b\x32\x13.kbreg.v1.RegAnswer\x1a/\n\rBindingsEntry\x12\x0b\n\x03key\x18\x01 \x01(\t\x12\r\n\x05value\x18\x02 \x01(\t:\x02\x38\x01\";\n\nUnreadWord\x12\x0c\n\x04word\x18\x01 \x01(\t\x12\x0e\n\x06offset\x18\x02 \x01(\r\x12\x0f\n\x07unknown\x18\x03 \x01(\x08\"\xf6\x02\n\x11InterpretResponse\x12\x0f\n\x07version\x18\x01 \x01(\x04\x12\"\n\x07outcome\x18\x02 \x01(\x0e\x32\x11.kbreg.v1.Outcome\x12\'\n\ncandidates\x18\x03 \x03(\x0b\x32\x13.kbreg.v1.Candidate\x12\x10\n\x08question\x18\x04 \x01(\t\x12$\n\nunderstood\x18\x05 \x03(\x0b\x32\x10.kbreg.v1.Triple\x12\x12\n\nindefinite\x18\x06 \x01(\x08\x12$\n\x06unread\x18\x07 \x03(\x0b\x32\x14.kbreg.v1.UnreadWord\x12\x11\n\tunmatched\x18\x08 \x03(\t\x12\x0f\n\x07\x63losest\x18\t \x03(\t\x12*\n\x07\x63ontext\x18\n \x01(\x0b\x32\x19.kbreg.v1.DialogueContext\x12\x0f\n\x07message\x18\x0b \x01(\t\x12\x1c\n\x0flearned_version\x18\x0c \x01(\x04H\x00\x88\x01\x01\x42\x12\n\x10_learned_version\"\xdf\x01\n\x10HeardDescription\x12\x0e\n\x06target\x18\x01 \x01(\t\x12\x0e\n\x04text\x18\x02 \x01(\tH\x00\x12/\n\x07triples\x18\x03 \x01(\x0b\x32\x1c.kbreg.v1.DescriptionTriplesH\x00\x12:\n\x08\x62indings\x18\x04 \x03(\x0b\x32(.kbreg.v1.HeardDescription.BindingsEntry\x1a/\n\rBindingsEntry\x12\x0b\n\x03key\x18\x01 \x01(\t\x12\r\n\x05value\x18\x02 \x01(\t:\x02\x38\x01\x42\r\n\x0b\x64\x65scription\"\xa5\x01\n\x0cLearnRequest\x12\r\n\x05\x61gent\x18\x01 \x01(\t\x12\x30\n\x0c\x64\x65scriptions\x18\x02 \x03(\x0b\x32\x1a.kbreg.v1.HeardDescription\x12\x0e\n\x06\x66orget\x18\x03 \x01(\x08\x12\x1d\n\x10\x65xpected_version\x18\x04 \x01(\x04H\x00\x88\x01\x01\x12\x10\n\x08language\x18\x05 \x01(\tB\x13\n\x11_expected_version\"6\n\rLearnResponse\x12\x0f\n\x07version\x18\x01 \x01(\x04\x12\x14\n\x0c\x64\x65scriptions\x18\x02 \x01(\x04*d\n\x07Outcome\x12\x17\n\x13OUTCOME_UNSPECIFIED\x10\x00\x12\x14\n\x10OUTCOME_RESOLVED\x10\x01\x12\x15\n\x11OUTCOME_AMBIGUOUS\x10\x02\x12\x13\n\x0fOUTCOME_NOTHING\x10\x03\x32\xc9\x01\n\tInterpret\x12\x44\n\tInterpret\x12\x1a.kbreg.v1.InterpretRequest\x1a\x1b.kbreg.v1.InterpretResponse\x12<\n\x05Reply\x12\x16.kbreg.v1.ReplyRequest\x1a\x1b.kbreg.v1.InterpretResponse\x12\x38\n\x05Learn\x12\x16.kbreg.v1.LearnRequest\x1a\x17.kbreg.v1.LearnResponseb\x06proto3')
 
 _globals = globals()
 _builder.BuildMessageAndEnumDescriptors(DESCRIPTOR, _globals)
@@ -35,26 +35,36 @@ if not _descriptor._USE_C_DESCRIPTORS:
   DESCRIPTOR._loaded_options = None
   _globals['_CANDIDATE_BINDINGSENTRY']._loaded_options = None
   _globals['_CANDIDATE_BINDINGSENTRY']._serialized_options = b'8\001'
-  _globals['_OUTCOME']._serialized_start=1457
-  _globals['_OUTCOME']._serialized_end=1557
+  _globals['_HEARDDESCRIPTION_BINDINGSENTRY']._loaded_options = None
+  _globals['_HEARDDESCRIPTION_BINDINGSENTRY']._serialized_options = b'8\001'
+  _globals['_OUTCOME']._serialized_start=1972
+  _globals['_OUTCOME']._serialized_end=2072
   _globals['_DESCRIPTIONTRIPLES']._serialized_start=80
   _globals['_DESCRIPTIONTRIPLES']._serialized_end=135
   _globals['_CLARIFYOPTIONS']._serialized_start=137
   _globals['_CLARIFYOPTIONS']._serialized_end=240
   _globals['_INTERPRETREQUEST']._serialized_start=243
-  _globals['_INTERPRETREQUEST']._serialized_end=521
-  _globals['_DIALOGUECONTEXT']._serialized_start=523
-  _globals['_DIALOGUECONTEXT']._serialized_end=609
-  _globals['_REPLYREQUEST']._serialized_start=612
-  _globals['_REPLYREQUEST']._serialized_end=894
-  _globals['_CANDIDATE']._serialized_start=897
-  _globals['_CANDIDATE']._serialized_end=1067
-  _globals['_CANDIDATE_BINDINGSENTRY']._serialized_start=1020
-  _globals['_CANDIDATE_BINDINGSENTRY']._serialized_end=1067
-  _globals['_UNREADWORD']._serialized_start=1069
-  _globals['_UNREADWORD']._serialized_end=1128
-  _globals['_INTERPRETRESPONSE']._serialized_start=1131
-  _globals['_INTERPRETRESPONSE']._serialized_end=1455
-  _globals['_INTERPRET']._serialized_start=1560
-  _globals['_INTERPRET']._serialized_end=1703
+  _globals['_INTERPRETREQUEST']._serialized_end=536
+  _globals['_DIALOGUECONTEXT']._serialized_start=538
+  _globals['_DIALOGUECONTEXT']._serialized_end=624
+  _globals['_REPLYREQUEST']._serialized_start=627
+  _globals['_REPLYREQUEST']._serialized_end=909
+  _globals['_CANDIDATE']._serialized_start=912
+  _globals['_CANDIDATE']._serialized_end=1082
+  _globals['_CANDIDATE_BINDINGSENTRY']._serialized_start=1035
+  _globals['_CANDIDATE_BINDINGSENTRY']._serialized_end=1082
+  _globals['_UNREADWORD']._serialized_start=1084
+  _globals['_UNREADWORD']._serialized_end=1143
+  _globals['_INTERPRETRESPONSE']._serialized_start=1146
+  _globals['_INTERPRETRESPONSE']._serialized_end=1520
+  _globals['_HEARDDESCRIPTION']._serialized_start=1523
+  _globals['_HEARDDESCRIPTION']._serialized_end=1746
+  _globals['_HEARDDESCRIPTION_BINDINGSENTRY']._serialized_start=1035
+  _globals['_HEARDDESCRIPTION_BINDINGSENTRY']._serialized_end=1082
+  _globals['_LEARNREQUEST']._serialized_start=1749
+  _globals['_LEARNREQUEST']._serialized_end=1914
+  _globals['_LEARNRESPONSE']._serialized_start=1916
+  _globals['_LEARNRESPONSE']._serialized_end=1970
+  _globals['_INTERPRET']._serialized_start=2075
+  _globals['_INTERPRET']._serialized_end=2276
 # @@protoc_insertion_point(module_scope)

@@ -35,7 +35,7 @@ class ClarifyOptions(_message.Message):
     def __init__(self, reg: _Optional[_Union[_reg_pb2.RegOptions, _Mapping]] = ..., max_alternatives: _Optional[int] = ...) -> None: ...
 
 class InterpretRequest(_message.Message):
-    __slots__ = ("agent", "text", "triples", "language", "clarify", "overlay", "expected_version", "hearer")
+    __slots__ = ("agent", "text", "triples", "language", "clarify", "overlay", "expected_version", "hearer", "learn")
     AGENT_FIELD_NUMBER: _ClassVar[int]
     TEXT_FIELD_NUMBER: _ClassVar[int]
     TRIPLES_FIELD_NUMBER: _ClassVar[int]
@@ -44,6 +44,7 @@ class InterpretRequest(_message.Message):
     OVERLAY_FIELD_NUMBER: _ClassVar[int]
     EXPECTED_VERSION_FIELD_NUMBER: _ClassVar[int]
     HEARER_FIELD_NUMBER: _ClassVar[int]
+    LEARN_FIELD_NUMBER: _ClassVar[int]
     agent: str
     text: str
     triples: DescriptionTriples
@@ -52,7 +53,8 @@ class InterpretRequest(_message.Message):
     overlay: _types_pb2.Overlay
     expected_version: int
     hearer: str
-    def __init__(self, agent: _Optional[str] = ..., text: _Optional[str] = ..., triples: _Optional[_Union[DescriptionTriples, _Mapping]] = ..., language: _Optional[str] = ..., clarify: _Optional[_Union[ClarifyOptions, _Mapping]] = ..., overlay: _Optional[_Union[_types_pb2.Overlay, _Mapping]] = ..., expected_version: _Optional[int] = ..., hearer: _Optional[str] = ...) -> None: ...
+    learn: bool
+    def __init__(self, agent: _Optional[str] = ..., text: _Optional[str] = ..., triples: _Optional[_Union[DescriptionTriples, _Mapping]] = ..., language: _Optional[str] = ..., clarify: _Optional[_Union[ClarifyOptions, _Mapping]] = ..., overlay: _Optional[_Union[_types_pb2.Overlay, _Mapping]] = ..., expected_version: _Optional[int] = ..., hearer: _Optional[str] = ..., learn: _Optional[bool] = ...) -> None: ...
 
 class DialogueContext(_message.Message):
     __slots__ = ("triples", "candidates", "turn")
@@ -114,7 +116,7 @@ class UnreadWord(_message.Message):
     def __init__(self, word: _Optional[str] = ..., offset: _Optional[int] = ..., unknown: _Optional[bool] = ...) -> None: ...
 
 class InterpretResponse(_message.Message):
-    __slots__ = ("version", "outcome", "candidates", "question", "understood", "indefinite", "unread", "unmatched", "closest", "context", "message")
+    __slots__ = ("version", "outcome", "candidates", "question", "understood", "indefinite", "unread", "unmatched", "closest", "context", "message", "learned_version")
     VERSION_FIELD_NUMBER: _ClassVar[int]
     OUTCOME_FIELD_NUMBER: _ClassVar[int]
     CANDIDATES_FIELD_NUMBER: _ClassVar[int]
@@ -126,6 +128,7 @@ class InterpretResponse(_message.Message):
     CLOSEST_FIELD_NUMBER: _ClassVar[int]
     CONTEXT_FIELD_NUMBER: _ClassVar[int]
     MESSAGE_FIELD_NUMBER: _ClassVar[int]
+    LEARNED_VERSION_FIELD_NUMBER: _ClassVar[int]
     version: int
     outcome: Outcome
     candidates: _containers.RepeatedCompositeFieldContainer[Candidate]
@@ -137,4 +140,46 @@ class InterpretResponse(_message.Message):
     closest: _containers.RepeatedScalarFieldContainer[str]
     context: DialogueContext
     message: str
-    def __init__(self, version: _Optional[int] = ..., outcome: _Optional[_Union[Outcome, str]] = ..., candidates: _Optional[_Iterable[_Union[Candidate, _Mapping]]] = ..., question: _Optional[str] = ..., understood: _Optional[_Iterable[_Union[_types_pb2.Triple, _Mapping]]] = ..., indefinite: _Optional[bool] = ..., unread: _Optional[_Iterable[_Union[UnreadWord, _Mapping]]] = ..., unmatched: _Optional[_Iterable[str]] = ..., closest: _Optional[_Iterable[str]] = ..., context: _Optional[_Union[DialogueContext, _Mapping]] = ..., message: _Optional[str] = ...) -> None: ...
+    learned_version: int
+    def __init__(self, version: _Optional[int] = ..., outcome: _Optional[_Union[Outcome, str]] = ..., candidates: _Optional[_Iterable[_Union[Candidate, _Mapping]]] = ..., question: _Optional[str] = ..., understood: _Optional[_Iterable[_Union[_types_pb2.Triple, _Mapping]]] = ..., indefinite: _Optional[bool] = ..., unread: _Optional[_Iterable[_Union[UnreadWord, _Mapping]]] = ..., unmatched: _Optional[_Iterable[str]] = ..., closest: _Optional[_Iterable[str]] = ..., context: _Optional[_Union[DialogueContext, _Mapping]] = ..., message: _Optional[str] = ..., learned_version: _Optional[int] = ...) -> None: ...
+
+class HeardDescription(_message.Message):
+    __slots__ = ("target", "text", "triples", "bindings")
+    class BindingsEntry(_message.Message):
+        __slots__ = ("key", "value")
+        KEY_FIELD_NUMBER: _ClassVar[int]
+        VALUE_FIELD_NUMBER: _ClassVar[int]
+        key: str
+        value: str
+        def __init__(self, key: _Optional[str] = ..., value: _Optional[str] = ...) -> None: ...
+    TARGET_FIELD_NUMBER: _ClassVar[int]
+    TEXT_FIELD_NUMBER: _ClassVar[int]
+    TRIPLES_FIELD_NUMBER: _ClassVar[int]
+    BINDINGS_FIELD_NUMBER: _ClassVar[int]
+    target: str
+    text: str
+    triples: DescriptionTriples
+    bindings: _containers.ScalarMap[str, str]
+    def __init__(self, target: _Optional[str] = ..., text: _Optional[str] = ..., triples: _Optional[_Union[DescriptionTriples, _Mapping]] = ..., bindings: _Optional[_Mapping[str, str]] = ...) -> None: ...
+
+class LearnRequest(_message.Message):
+    __slots__ = ("agent", "descriptions", "forget", "expected_version", "language")
+    AGENT_FIELD_NUMBER: _ClassVar[int]
+    DESCRIPTIONS_FIELD_NUMBER: _ClassVar[int]
+    FORGET_FIELD_NUMBER: _ClassVar[int]
+    EXPECTED_VERSION_FIELD_NUMBER: _ClassVar[int]
+    LANGUAGE_FIELD_NUMBER: _ClassVar[int]
+    agent: str
+    descriptions: _containers.RepeatedCompositeFieldContainer[HeardDescription]
+    forget: bool
+    expected_version: int
+    language: str
+    def __init__(self, agent: _Optional[str] = ..., descriptions: _Optional[_Iterable[_Union[HeardDescription, _Mapping]]] = ..., forget: _Optional[bool] = ..., expected_version: _Optional[int] = ..., language: _Optional[str] = ...) -> None: ...
+
+class LearnResponse(_message.Message):
+    __slots__ = ("version", "descriptions")
+    VERSION_FIELD_NUMBER: _ClassVar[int]
+    DESCRIPTIONS_FIELD_NUMBER: _ClassVar[int]
+    version: int
+    descriptions: int
+    def __init__(self, version: _Optional[int] = ..., descriptions: _Optional[int] = ...) -> None: ...

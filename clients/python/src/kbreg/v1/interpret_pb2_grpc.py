@@ -55,6 +55,11 @@ class InterpretStub:
                 request_serializer=kbreg_dot_v1_dot_interpret__pb2.ReplyRequest.SerializeToString,
                 response_deserializer=kbreg_dot_v1_dot_interpret__pb2.InterpretResponse.FromString,
                 _registered_method=True)
+        self.Learn = channel.unary_unary(
+                '/kbreg.v1.Interpret/Learn',
+                request_serializer=kbreg_dot_v1_dot_interpret__pb2.LearnRequest.SerializeToString,
+                response_deserializer=kbreg_dot_v1_dot_interpret__pb2.LearnResponse.FromString,
+                _registered_method=True)
 
 
 class InterpretServicer:
@@ -86,6 +91,17 @@ class InterpretServicer:
         context.set_details('Method not implemented!')
         raise NotImplementedError('Method not implemented!')
 
+    def Learn(self, request, context):
+        """Teaches the speaker's habits descriptions it gave of known entities (the adapted style,
+        `REG_STYLE_ADAPTED`, speaks like them): one write of the agent, journaled like a write of
+        beliefs, kept across restarts and copied by forks. Needs the write role. INVALID_ARGUMENT
+        names a description that does not read or does not fit its target (nothing is learned
+        then).
+        """
+        context.set_code(grpc.StatusCode.UNIMPLEMENTED)
+        context.set_details('Method not implemented!')
+        raise NotImplementedError('Method not implemented!')
+
 
 def add_InterpretServicer_to_server(servicer, server):
     rpc_method_handlers = {
@@ -98,6 +114,11 @@ def add_InterpretServicer_to_server(servicer, server):
                     servicer.Reply,
                     request_deserializer=kbreg_dot_v1_dot_interpret__pb2.ReplyRequest.FromString,
                     response_serializer=kbreg_dot_v1_dot_interpret__pb2.InterpretResponse.SerializeToString,
+            ),
+            'Learn': grpc.unary_unary_rpc_method_handler(
+                    servicer.Learn,
+                    request_deserializer=kbreg_dot_v1_dot_interpret__pb2.LearnRequest.FromString,
+                    response_serializer=kbreg_dot_v1_dot_interpret__pb2.LearnResponse.SerializeToString,
             ),
     }
     generic_handler = grpc.method_handlers_generic_handler(
@@ -165,6 +186,33 @@ class Interpret:
             '/kbreg.v1.Interpret/Reply',
             kbreg_dot_v1_dot_interpret__pb2.ReplyRequest.SerializeToString,
             kbreg_dot_v1_dot_interpret__pb2.InterpretResponse.FromString,
+            options,
+            channel_credentials,
+            insecure,
+            call_credentials,
+            compression,
+            wait_for_ready,
+            timeout,
+            metadata,
+            _registered_method=True)
+
+    @staticmethod
+    def Learn(request,
+            target,
+            options=(),
+            channel_credentials=None,
+            call_credentials=None,
+            insecure=False,
+            compression=None,
+            wait_for_ready=None,
+            timeout=None,
+            metadata=None):
+        return grpc.experimental.unary_unary(
+            request,
+            target,
+            '/kbreg.v1.Interpret/Learn',
+            kbreg_dot_v1_dot_interpret__pb2.LearnRequest.SerializeToString,
+            kbreg_dot_v1_dot_interpret__pb2.LearnResponse.FromString,
             options,
             channel_credentials,
             insecure,
