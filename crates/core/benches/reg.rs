@@ -49,9 +49,18 @@ fn main() {
     let planned = std::env::var("KBREG_BENCH_OVERLAY").is_ok().then(|| {
         kbreg_core::corpus::synth::planned_states(&kb, &apartment_objects, scaled.unwrap_or(1))
     });
+    // profiling aid: the requests in another style (`human`, `adapted`: the agent's habits)
+    let style = match std::env::var("KBREG_BENCH_STYLE").as_deref() {
+        Ok("human") => kbreg_core::reg::Style::human(),
+        Ok("adapted") => kbreg_core::reg::Style::Adapted,
+        _ => kbreg_core::reg::Style::Optimal,
+    };
     let reqs: Vec<RegRequest> = targets
         .iter()
-        .map(|t| RegRequest::new(t.as_str()))
+        .map(|t| RegRequest {
+            style: style.clone(),
+            ..RegRequest::new(t.as_str())
+        })
         .collect();
     let runs = 200;
     if let Ok(only) = std::env::var("KBREG_BENCH_ONLY") {
