@@ -116,7 +116,7 @@ impl RegRequest {
 }
 
 /// A request resolved against a snapshot.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub(crate) struct Problem {
     /// The target.
     pub target: TermId,

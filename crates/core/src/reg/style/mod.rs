@@ -28,6 +28,7 @@
 pub mod features;
 pub mod kinds;
 pub mod learn;
+mod memo;
 pub mod model;
 mod speak;
 

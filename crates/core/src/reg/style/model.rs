@@ -27,7 +27,7 @@ const BETA: f64 = 1.0;
 const ALPHA: f64 = 1.0;
 
 /// Where a feature stands in a description.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Role {
     /// An attribute of the target.
     Target,

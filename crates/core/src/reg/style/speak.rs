@@ -1,8 +1,9 @@
 //! The human styles' expression: the search under people's costs, what people add, the
 //! hearer's cost (see the parent module).
 
-use super::features::{Feature, features};
+use super::features::{Feature, Features, Situation, features};
 use super::kinds::Kind;
+use super::memo::{Memo, Scope, same_arc};
 use super::model::{HumanModel, Role, keys};
 use crate::kb::snapshot::Snapshot;
 use crate::reg::answer::Found;
@@ -14,6 +15,7 @@ use crate::reg::search::{Key, Search};
 use crate::reg::{RegAnswer, RegError};
 use crate::vocab::TermId;
 use rustc_hash::FxHashMap;
+use std::cell::RefCell;
 use std::sync::Arc;
 
 /// The cost of a word for people: each triple said.
@@ -22,14 +24,56 @@ const WORD: f64 = 1.0;
 const FLOOR: f64 = 0.01;
 
 /// Who is speaking: people, or one agent.
-struct Speaker<'a> {
-    model: &'a HumanModel,
-    habits: Option<&'a super::Habits>,
+struct Speaker {
+    /// The model of people (`None`: the shipped one).
+    model: Option<Arc<HumanModel>>,
+    /// The agent's habits, if any.
+    habits: Option<Arc<super::Habits>>,
 }
 
-impl Speaker<'_> {
+/// What a speaker's probabilities were computed from: the beliefs (their names), the model,
+/// the habits.
+struct SpeakerScope {
+    stamp: u64,
+    model: Option<Arc<HumanModel>>,
+    habits: Option<Arc<super::Habits>>,
+}
+
+impl Scope for SpeakerScope {
+    fn same(&self, other: &SpeakerScope) -> bool {
+        self.stamp == other.stamp
+            && same_arc(&self.model, &other.model)
+            && same_arc(&self.habits, &other.habits)
+    }
+}
+
+/// A feature as far as how often it is said goes (its keys are made of these).
+type SaidKey = (Role, Situation, Kind, TermId, Option<TermId>);
+
+impl Speaker {
+    fn model(&self) -> &HumanModel {
+        self.model
+            .as_deref()
+            .unwrap_or_else(|| HumanModel::shipped())
+    }
+
+    /// How often this speaker says the feature, kept per thread for the beliefs.
     fn probability(&self, kb: &Snapshot, role: Role, f: &Feature) -> f64 {
-        self.model.probability(&keys(kb, role, f), self.habits)
+        thread_local! {
+            static MEMO: RefCell<Memo<SpeakerScope, SaidKey, f64>> = RefCell::default();
+        }
+        let scope = SpeakerScope {
+            stamp: kb.stamp(),
+            model: self.model.clone(),
+            habits: self.habits.clone(),
+        };
+        let key = (role, f.situation, f.kind, f.p, f.class);
+        MEMO.with(|memo| {
+            memo.borrow_mut().get_or(scope, key, || {
+                self.model()
+                    .probability(&keys(kb, role, f), self.habits.as_deref())
+            })
+        })
     }
 
     /// True when people (this agent) mention the feature more often than not.
@@ -54,10 +98,10 @@ impl Speaker<'_> {
                     o: p,
                     class: None,
                     kind,
-                    situation: super::features::Situation::Useful,
+                    situation: Situation::Useful,
                 };
                 let prob = self.probability(kb, role, &f).max(FLOOR);
-                (p, WORD - self.model.spread * prob.ln())
+                (p, WORD - self.model().spread * prob.ln())
             })
             .collect()
     }
@@ -67,7 +111,7 @@ impl Speaker<'_> {
 /// same usable properties, so kept on the thread for the last snapshot (by its stamp).
 fn shipped_costs(
     kb: &Snapshot,
-    speaker: &Speaker<'_>,
+    speaker: &Speaker,
     usable: &FxHashMap<TermId, f64>,
 ) -> Arc<FxHashMap<TermId, f64>> {
     type Memo = Vec<(u64, Vec<TermId>, Arc<FxHashMap<TermId, f64>>)>;
@@ -101,26 +145,27 @@ pub(crate) fn refer(
 ) -> Result<RegAnswer, RegError> {
     let hearer = Problem::compile(kb, &index, req)?;
     let (model, habits) = match &req.style {
-        super::Style::Human { model, habits } => (model.as_deref(), habits.as_deref()),
+        super::Style::Human { model, habits } => (model.clone(), habits.clone()),
         // the habits the agent keeps; none yet: what people say
-        super::Style::Adapted => (None, Some(&**kb.habits()).filter(|h| !h.is_empty())),
+        super::Style::Adapted => (None, Some(kb.habits().clone()).filter(|h| !h.is_empty())),
         super::Style::Optimal => unreachable!("the optimal style is the search's own"),
     };
-    let speaker = Speaker {
-        model: model.unwrap_or_else(|| HumanModel::shipped()),
-        habits,
-    };
-    let costs = if model.is_none() && habits.is_none() {
+    let shipped = model.is_none() && habits.is_none();
+    let speaker = Speaker { model, habits };
+    let costs = if shipped {
         shipped_costs(kb, &speaker, &hearer.property_cost)
     } else {
         Arc::new(speaker.costs(kb, &hearer.property_cost))
     };
-    let people = Problem::compile(kb, &index, req)?.with_costs(costs, WORD, 0.0);
-    let mut search = Search::with_problem(kb.clone(), index.clone(), people);
+    let people = hearer.clone().with_costs(costs, WORD, 0.0);
+    // what is said is the draft below: of the search's answer only the verdict is read
+    let mut brief = people.clone();
+    brief.brief = true;
+    let mut search = Search::with_problem(kb.clone(), index.clone(), brief);
     let chosen = search.next_answer();
     let Some((keys, vars, _)) = search.last_reference() else {
-        // named by its label, or nothing matched at all
-        return Ok(chosen);
+        // named by its label, or nothing matched at all: the search's own answer, in full
+        return Ok(Search::with_problem(kb.clone(), index.clone(), people).next_answer());
     };
     let mut draft = Draft {
         kb,
@@ -152,10 +197,23 @@ pub(crate) fn refer(
     Ok(answer)
 }
 
+/// What an entity's features were computed from: the index (of one snapshot, in one
+/// language) and the usable properties.
+struct FeatureScope {
+    index: Arc<RegIndex>,
+    usable: Arc<FxHashMap<TermId, f64>>,
+}
+
+impl Scope for FeatureScope {
+    fn same(&self, other: &FeatureScope) -> bool {
+        Arc::ptr_eq(&self.index, &other.index) && Arc::ptr_eq(&self.usable, &other.usable)
+    }
+}
+
 /// An expression being elaborated: its triples in the order chosen, its variables' entities.
 struct Draft<'a> {
     kb: &'a Snapshot,
-    index: &'a RegIndex,
+    index: &'a Arc<RegIndex>,
     hearer: &'a Problem,
     keys: Vec<Key>,
     vars: Vec<TermId>,
@@ -164,18 +222,18 @@ struct Draft<'a> {
 impl Draft<'_> {
     /// Adds what people add: attributes of the target and of its landmarks, relations of the
     /// target.
-    fn elaborate(&mut self, speaker: &Speaker<'_>) {
-        let (kb, index, hearer) = (self.kb, self.index, self.hearer);
+    fn elaborate(&mut self, speaker: &Speaker) {
+        let (kb, hearer) = (self.kb, self.hearer);
         let target = hearer.target;
         let landmarks: Vec<TermId> = self.vars[hearer.var_entities.len().min(self.vars.len())..]
             .iter()
             .copied()
             .filter(|v| v.0 != u32::MAX)
             .collect();
-        let mine = features(kb, index, &hearer.property_cost, target, None);
+        let mine = self.features(target, None);
         self.add_attributes(speaker, &mine.items, Role::Target, target);
         for l in landmarks {
-            let theirs = features(kb, index, &hearer.property_cost, l, Some(target));
+            let theirs = self.features(l, Some(target));
             self.add_attributes(speaker, &theirs.items, Role::Landmark, l);
         }
         for f in mine.items.iter().filter(|f| f.is_relation()) {
@@ -196,7 +254,7 @@ impl Draft<'_> {
                     p: None,
                     o: class,
                 });
-                let theirs = features(kb, index, &hearer.property_cost, f.o, Some(target));
+                let theirs = self.features(f.o, Some(target));
                 self.add_attributes(speaker, &theirs.items, Role::Landmark, f.o);
             }
             if hearer.complete && !self.complete() {
@@ -206,7 +264,31 @@ impl Draft<'_> {
         }
     }
 
-    fn add_attributes(&mut self, speaker: &Speaker<'_>, items: &[Feature], role: Role, e: TermId) {
+    /// The features of `e` (`exclude` left out of its comparison set), kept per thread for
+    /// the index and the usable properties.
+    fn features(&self, e: TermId, exclude: Option<TermId>) -> Arc<Features> {
+        thread_local! {
+            static MEMO: RefCell<Memo<FeatureScope, (TermId, Option<TermId>), Arc<Features>>> =
+                RefCell::default();
+        }
+        let scope = FeatureScope {
+            index: Arc::clone(self.index),
+            usable: Arc::clone(&self.hearer.property_cost),
+        };
+        MEMO.with(|memo| {
+            memo.borrow_mut().get_or(scope, (e, exclude), || {
+                Arc::new(features(
+                    self.kb,
+                    self.index,
+                    &self.hearer.property_cost,
+                    e,
+                    exclude,
+                ))
+            })
+        })
+    }
+
+    fn add_attributes(&mut self, speaker: &Speaker, items: &[Feature], role: Role, e: TermId) {
         for f in items.iter().filter(|f| !f.is_relation()) {
             if !self.says_already(e, f.p, f.o) && speaker.says(self.kb, role, f) {
                 self.keys.push(Key {
