@@ -267,9 +267,9 @@ impl Draft<'_> {
     /// The features of `e` (`exclude` left out of its comparison set), kept per thread for
     /// the index and the usable properties.
     fn features(&self, e: TermId, exclude: Option<TermId>) -> Arc<Features> {
+        type FeatureMemo = Memo<FeatureScope, (TermId, Option<TermId>), Arc<Features>>;
         thread_local! {
-            static MEMO: RefCell<Memo<FeatureScope, (TermId, Option<TermId>), Arc<Features>>> =
-                RefCell::default();
+            static MEMO: RefCell<FeatureMemo> = RefCell::default();
         }
         let scope = FeatureScope {
             index: Arc::clone(self.index),
