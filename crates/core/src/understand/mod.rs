@@ -261,6 +261,30 @@ pub struct Interpretation {
     pub message: String,
 }
 
+impl Interpretation {
+    /// The description as what its speaker said of `entity`, one of the candidates (with its
+    /// bindings), for the speaker's habits ([`crate::reg::style::learned`]); `None` when the
+    /// description cannot designate `entity`.
+    pub fn said_of(
+        &self,
+        kb: &Snapshot,
+        entity: &str,
+    ) -> Option<Result<crate::reg::style::Said, RegError>> {
+        let c = self.candidates.iter().find(|c| &*c.entity == entity)?;
+        let bindings = c
+            .bindings
+            .iter()
+            .map(|(v, e)| (v.clone(), e.to_string()))
+            .collect();
+        Some(crate::reg::style::Said::from_triples(
+            kb,
+            entity,
+            &self.understood,
+            &bindings,
+        ))
+    }
+}
+
 /// Interprets descriptions; caches each snapshot's vocabulary by content stamp and language
 /// (overlays' are built afresh), like [`RegEngine`] caches REG indexes.
 #[derive(Debug, Default)]
@@ -344,6 +368,31 @@ impl Interpreter {
             let heard = decide::Heard::read(kb, lex, &req.description, "triples")?;
             Ok(turn.first(lex, &heard))
         })
+    }
+
+    /// A description in words the speaker gave of `target`, read in its beliefs as
+    /// [`Interpreter::interpret`] reads it, as what it said of `target` (for its habits,
+    /// [`crate::Agent::learn`]). An error when the words cannot designate `target`.
+    pub fn heard(
+        &self,
+        engine: &RegEngine,
+        kb: &Arc<Snapshot>,
+        target: &str,
+        text: &str,
+        language: Option<String>,
+    ) -> Result<crate::reg::style::Said, UnderstandError> {
+        let mut req = InterpretRequest::text(text);
+        req.options.language = language;
+        // the candidates are enough: no question is asked
+        req.options.max_alternatives = 0;
+        let reading = self.interpret(engine, kb, &req)?;
+        match reading.said_of(kb, target) {
+            Some(said) => Ok(said?),
+            None => Err(UnderstandError::Invalid(format!(
+                "`{text}` cannot designate `{target}`: {}",
+                reading.message
+            ))),
+        }
     }
 
     /// Interprets a reply to a clarification question, with the dialogue it answers.
