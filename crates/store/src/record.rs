@@ -401,6 +401,30 @@ mod tests {
         out
     }
 
+    /// The log records of `kb`'s creation and of a write of `delta` to `name` at `version`,
+    /// numbered in that order.
+    fn creation_and_write(
+        w: &World,
+        numbering: &mut Numbering,
+        kb: &Snapshot,
+        name: &str,
+        version: u64,
+        delta: &Delta,
+    ) -> (Vec<u8>, Vec<u8>) {
+        let create = logged(numbering, w.terms(), |ids| agent(kb, &mut |t| ids(t)));
+        let write = logged(numbering, w.terms(), |ids| {
+            entry(
+                &Entry::Write {
+                    agent: name,
+                    version,
+                    delta,
+                },
+                &mut |t| ids(t),
+            )
+        });
+        (create, write)
+    }
+
     #[test]
     fn entries_round_trip_into_another_interner() {
         let w = World::new();
@@ -425,19 +449,7 @@ mod tests {
         .unwrap();
         let delta = Delta::between(&base, &a.snapshot());
         let mut numbering = Numbering::default();
-        let create = logged(&mut numbering, w.terms(), |ids| {
-            agent(&base, &mut |t| ids(t))
-        });
-        let write = logged(&mut numbering, w.terms(), |ids| {
-            entry(
-                &Entry::Write {
-                    agent: "robot",
-                    version: 9,
-                    delta: &delta,
-                },
-                &mut |t| ids(t),
-            )
-        });
+        let (create, write) = creation_and_write(&w, &mut numbering, &base, "robot", 9, &delta);
         let back = Interner::new();
         let mut scope = Scope::new(&back);
         let Record::Create(got) = decode(&create, &mut scope).unwrap() else {
@@ -506,19 +518,8 @@ mod tests {
         let now = a.snapshot();
         let delta = Delta::between(&base, &now);
         let mut numbering = Numbering::default();
-        let create = logged(&mut numbering, w.terms(), |ids| {
-            agent(&now, &mut |t| ids(t))
-        });
-        let write = logged(&mut numbering, w.terms(), |ids| {
-            entry(
-                &Entry::Write {
-                    agent: "human",
-                    version,
-                    delta: &delta,
-                },
-                &mut |t| ids(t),
-            )
-        });
+        let (create, write) =
+            creation_and_write(&w, &mut numbering, &now, "human", version, &delta);
         let back = Interner::new();
         let mut scope = Scope::new(&back);
         let Record::Create(got) = decode(&create, &mut scope).unwrap() else {
